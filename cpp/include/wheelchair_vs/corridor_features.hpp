@@ -1,0 +1,36 @@
+// The visual features of one frame (paper §4): vanishing point f = (x_f, y_f), the wall/floor
+// boundaries (θ_l, θ_r) and the median line (ρ_m, θ_m) of eq (4)-(5).
+// Line convention everywhere: x cos θ + y sin θ = ρ in normalized coordinates (x right, y down).
+// A floor line at lateral offset X from the camera (X > 0 to the right) seen with the camera
+// aligned has tan θ = -X / h (paper-notes item 2).
+#pragma once
+#include <array>
+#include <limits>
+
+namespace wvs {
+
+struct CorridorFeatures {
+    static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+    double x_f = nan;       // vanishing point x, normalized (unitless)
+    double y_f = nan;       // vanishing point y, normalized (unitless)
+    double theta_l = nan;   // normal angle of the left wall/floor boundary, in [rad]
+    double theta_r = nan;   // normal angle of the right wall/floor boundary, in [rad]
+    double theta_m = nan;   // median line normal angle, eq (5), in [rad]
+    double rho_m = nan;     // median line distance, eq (4), normalized
+    double vp_u = nan;      // vanishing point in input-image pixels, in [px]
+    double vp_v = nan;      // vanishing point in input-image pixels, in [px]
+    // Boundary segments in input-image pixels: x1, y1, x2, y2, in [px] (NaN when not valid).
+    std::array<double, 4> left_boundary{nan, nan, nan, nan};
+    std::array<double, 4> right_boundary{nan, nan, nan, nan};
+    double width_m = nan;   // corridor width h (tan θ_l - tan θ_r), in [m] (paper-notes item 2)
+    bool valid_vp = false;      // a vanishing point was found this frame (or held by the filter)
+    bool valid_left = false;    // the left boundary was found
+    bool valid_right = false;   // the right boundary was found
+    double confidence = 0.0;    // in [0, 1]: share of non-vertical line support behind the vanishing point
+
+    // Both features of the control law (x_f and θ_m) are usable.
+    bool valid() const { return valid_vp && (valid_left || valid_right); }
+};
+
+}  // namespace wvs

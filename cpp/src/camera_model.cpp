@@ -1,0 +1,49 @@
+#include "wheelchair_vs/camera_model.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "wheelchair_vs/error.hpp"
+
+namespace wvs {
+
+void CameraModel::validate() const {
+    if (width <= 0) throw Error("camera width = " + std::to_string(width) + " must be > 0");
+    if (height <= 0) throw Error("camera height = " + std::to_string(height) + " must be > 0");
+    require_positive("camera fx", fx);
+    require_positive("camera fy", fy);
+    require_in_range("camera cx", cx, 0.0, width);
+    require_in_range("camera cy", cy, 0.0, height);
+    const char* names[5] = {"camera k1", "camera k2", "camera p1", "camera p2", "camera k3"};
+    for (int i = 0; i < 5; ++i) require_finite(names[i], dist[i]);
+}
+
+bool CameraModel::has_distortion() const {
+    for (double d : dist)
+        if (d != 0.0) return true;
+    return false;
+}
+
+double CameraModel::horizontal_fov() const { return 2.0 * std::atan(width / (2.0 * fx)); }
+
+CameraModel CameraModel::from_fov(int w, int h, double hfov_rad) {
+    require_in_range("hfov_rad", hfov_rad, 1e-3, M_PI - 1e-3);
+    CameraModel c;
+    c.width = w;
+    c.height = h;
+    c.fx = c.fy = w / (2.0 * std::tan(hfov_rad / 2.0));
+    c.cx = w / 2.0;
+    c.cy = h / 2.0;
+    c.validate();
+    return c;
+}
+
+std::string CameraModel::to_string() const {
+    std::ostringstream os;
+    os << "CameraModel(" << width << "x" << height << ", fx=" << fx << ", fy=" << fy << ", cx=" << cx
+       << ", cy=" << cy << ", dist=[" << dist[0] << ", " << dist[1] << ", " << dist[2] << ", " << dist[3]
+       << ", " << dist[4] << "])";
+    return os.str();
+}
+
+}  // namespace wvs
