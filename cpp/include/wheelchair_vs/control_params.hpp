@@ -1,0 +1,66 @@
+// Every parameter of the assistance control law, with its unit. Validated on construction from
+// Python and by the controller; each error names the offending field.
+#pragma once
+#include <string>
+
+namespace wvs {
+
+// How the joystick force of eq (14) takes its signs.
+enum class ForceSign {
+    Paper,       // eq (15): quadrant of (x_f - x_f*, θ_m - θ_m*), force frame of Fig. 2d (see haptic_force.hpp)
+    Correction,  // signs of the correction u_c = -λ J^⊕H e: the stick is pushed the way the chair is corrected
+};
+
+// What the controller does with the user's command.
+enum class ControlMode {
+    Assist,      // eq (13): u = -λ J^⊕H e + P u_op
+    Passive,     // eq (16): u = -λ J^⊕H e + P (u_op - u_f), u_f from the force on the stick
+    Autonomous,  // corridor following: u = u*, ω servoes s to s* (Pasteau et al. 2016)
+};
+
+struct ControlParams {
+    // Camera mount, eq (1)-(2): c_t_r = (w, h, -l) in the camera frame.
+    double h = 0.8;             // camera height above the floor, in [m]
+    double w = 0.32;            // lateral offset of the camera, positive to the LEFT of the chair's centre, in [m]
+    double l = 0.4;             // camera ahead of the wheel axle, in [m]
+    double fov = 1.4835298641951802;  // horizontal field of view, in [rad] (85°)
+
+    // x_f intervals of eq (9): tolerated [xf_min, xf_max], safe [xf_safe_min, xf_safe_max] (normalized).
+    double xf_min = -0.9;
+    double xf_safe_min = -0.3;
+    double xf_safe_max = 0.3;
+    double xf_max = 0.9;
+
+    // θ_m intervals (eq 17-18, corrected, see theta_intervals.hpp) from the corridor and the margins.
+    double corridor_width = 1.8;  // W_cor, estimated once at start, in [m]
+    double margin_l = 0.15;       // hard camera-to-left-wall margin, in [m]
+    double margin_r = 0.60;       // hard camera-to-right-wall margin, in [m]
+    double margin_act = 0.30;     // activation band inside the hard margins, in [m]
+
+    double lambda = 0.3;          // visual servoing gain λ of eq (12), in [1/s]
+    double alpha = 0.7;           // force normalization α of eq (14), unitless in [0, 1]
+    double f_max = 3.3;           // maximum force of the haptic device at nominal position, in [N]
+    ForceSign force_sign = ForceSign::Paper;
+
+    ControlMode mode = ControlMode::Assist;
+    double u_star = 0.4;          // forward speed of the autonomous mode, in [m/s]
+    // Passive mode (eq 16): velocity per newton on the stick, u_f = passive_gain ⊙ (F + F*), in [(m/s)/N, (rad/s)/N].
+    double passive_gain_u = 0.1;
+    double passive_gain_omega = 0.2;
+
+    // Throws wvs::Error naming the first bad field: non-finite values, h/l/fov/λ/f_max <= 0,
+    // α outside [0, 1], unordered x_f intervals, or θ_m intervals that the width and margins cannot order.
+    void validate() const;
+
+    // The paper's experimental values (§6.1), corridor width 1.8 m.
+    static ControlParams paper_defaults();
+
+    std::string to_string() const;
+};
+
+const char* to_string(ForceSign s);
+const char* to_string(ControlMode m);
+ForceSign force_sign_from_string(const std::string& s);
+ControlMode control_mode_from_string(const std::string& s);
+
+}  // namespace wvs

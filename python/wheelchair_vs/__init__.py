@@ -1,0 +1,16 @@
+"""wheelchair-vs: vision-based adaptive assistance and haptic guidance for wheelchair corridor following.
+
+The C++ core (``wheelchair_vs._core``) holds the features, the control law of the paper (Narayanan et al.,
+CVIU 2016) and the perception chain; this package re-exports a curated API over it.
+"""
+from importlib.metadata import PackageNotFoundError, version as _version
+
+from . import _core
+from ._core import WheelchairVsError
+
+try:
+    __version__ = _version("wheelchair-vs")
+except PackageNotFoundError:  # pragma: no cover - running from a build tree
+    __version__ = _core.__version__
+
+__all__ = ["WheelchairVsError", "__version__"]

@@ -1,0 +1,42 @@
+"""The ``wheelchair-vs`` command line. Each subcommand lives in ``wheelchair_vs/commands/<name>.py``
+and exposes ``register(subparsers)``, which adds its parser and sets ``func``."""
+from __future__ import annotations
+
+import argparse
+import importlib
+import pkgutil
+import sys
+
+from . import __version__, commands
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="wheelchair-vs",
+        description="Vision-based adaptive assistance and haptic guidance for wheelchair corridor following.",
+    )
+    parser.add_argument("--version", action="version", version=f"wheelchair-vs {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda i: i.name):
+        module = importlib.import_module(f"{commands.__name__}.{info.name}")
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 0
+    from . import WheelchairVsError
+
+    try:
+        return int(args.func(args) or 0)
+    except (WheelchairVsError, ValueError, FileNotFoundError) as exc:
+        print(f"wheelchair-vs {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Subcommands of the wheelchair-vs command line, one module each."""

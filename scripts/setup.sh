@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs everything wheelchair-vs needs on Debian 12 and builds it into ./.venv. Safe to run twice.
+#   apt: ViSP 3.5, OpenCV 4.6, Eigen, GoogleTest, CMake, Ninja, ROS 1 (rospy, rosbag), ffmpeg.
+#   venv: /usr/bin/python3 with system site-packages (so Debian's rospy imports), the package, test tools.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+APT_PACKAGES=(libvisp-dev libopencv-dev libeigen3-dev libgtest-dev cmake ninja-build g++ python3-venv python3-dev
+  ros-core python3-rospy python3-rosbag python3-geometry-msgs python3-sensor-msgs python3-std-msgs
+  python3-diagnostic-msgs python3-genpy ffmpeg)
+
+missing=()
+for p in "${APT_PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  echo "[setup] apt-get install ${missing[*]}"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
+
+if [ ! -x .venv/bin/python ]; then
+  echo "[setup] creating .venv"
+  /usr/bin/python3 -m venv --system-site-packages .venv
+fi
+.venv/bin/python -m pip install -q --upgrade pip
+.venv/bin/python -m pip install -q "scikit-build-core>=0.9" "pybind11>=2.12" "numpy>=1.24" pytest hypothesis
+# Build once, with the C++ tests on, in a persistent build dir so the tests and the module share one compile.
+echo "[setup] building and installing wheelchair-vs (C++ core + Python package)"
+.venv/bin/python -m pip install -q --no-build-isolation \
+  -Cbuild-dir=build/py -Ccmake.define.WVS_BUILD_TESTS=ON -Ccmake.args=-GNinja ".[test]"
+echo "[setup] ok: $(.venv/bin/wheelchair-vs --version)"
