@@ -6,11 +6,18 @@ CVIU 2016) and the perception chain; this package re-exports a curated API over 
 from importlib.metadata import PackageNotFoundError, version as _version
 
 from . import _core
-from ._core import WheelchairVsError
+from ._core import AssistanceController, ControlOutput, ControlParams, Interval, WheelchairVsError
 
 try:
     __version__ = _version("wheelchair-vs")
 except PackageNotFoundError:  # pragma: no cover - running from a build tree
     __version__ = _core.__version__
 
-__all__ = ["WheelchairVsError", "__version__"]
+__all__ = [
+    "AssistanceController",
+    "ControlOutput",
+    "ControlParams",
+    "Interval",
+    "WheelchairVsError",
+    "__version__",
+]

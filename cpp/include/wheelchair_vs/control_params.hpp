@@ -8,7 +8,8 @@ namespace wvs {
 // How the joystick force of eq (14) takes its signs.
 enum class ForceSign {
     Paper,       // eq (15): quadrant of (x_f - x_f*, θ_m - θ_m*), force frame of Fig. 2d (see haptic_force.hpp)
-    Correction,  // signs of the correction u_c = -λ J^⊕H e: the stick is pushed the way the chair is corrected
+    Correction,  // signs of the correction u_c = -λ J^⊕H e, smoothed over a band: the stick is pushed the way
+                 // the chair is corrected, and the force stays continuous (eq 15 is not: haptic_force.hpp)
 };
 
 // What the controller does with the user's command.
@@ -40,7 +41,9 @@ struct ControlParams {
     double lambda = 0.3;          // visual servoing gain λ of eq (12), in [1/s]
     double alpha = 0.7;           // force normalization α of eq (14), unitless in [0, 1]
     double f_max = 3.3;           // maximum force of the haptic device at nominal position, in [N]
-    ForceSign force_sign = ForceSign::Paper;
+    ForceSign force_sign = ForceSign::Correction;
+    // Correction signs: F_max,i = f_max clamp(u_c,i / correction_band, -1, 1), band in [m/s] and [rad/s].
+    double correction_band = 0.05;
 
     ControlMode mode = ControlMode::Assist;
     double u_star = 0.4;          // forward speed of the autonomous mode, in [m/s]
