@@ -2,7 +2,6 @@
 #include "wheelchair_vs/error.hpp"
 
 void bind_errors(py::module_& m) {
-    // wvs::Error -> wheelchair_vs.WheelchairVsError (a ValueError), message kept.
-    static py::exception<wvs::Error> exc(m, "WheelchairVsError", PyExc_ValueError);
-    (void)exc;
+    // wvs::Error -> wheelchair_vs.WheelchairVsError (a ValueError subclass), message kept.
+    py::register_exception<wvs::Error>(m, "WheelchairVsError", PyExc_ValueError);
 }
