@@ -1,0 +1,136 @@
+"""``wheelchair-vs replay SOURCE --camera FILE --out DIR``: the pipeline offline on a video, an image folder
+or a rosbag. Writes ``DIR/log.csv``, ``DIR/overlay.mp4`` and the plots (``DIR/*.png``)."""
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "replay", help="run the pipeline offline on a video, image folder or rosbag",
+        description="Runs the perception and control on every frame of SOURCE (a video file, a folder of "
+                    "images, or a rosbag with a sensor_msgs/Image topic) and writes DIR/log.csv, "
+                    "DIR/overlay.mp4 and the paper-layout plots. Without a joystick in the source (a Joy "
+                    "topic in the bag), the user command is constant (--u-op, --omega-op).")
+    p.add_argument("source", metavar="SOURCE", help="video file, image folder or .bag")
+    p.add_argument("--camera", metavar="FILE", default=None,
+                   help="calibration file (required unless the bag has a camera_info topic)")
+    p.add_argument("--out", metavar="DIR", required=True, help="output folder")
+    p.add_argument("--config", metavar="CHAIR.yaml", default=None, help="chair configuration (control parameters)")
+    p.add_argument("--fps", type=float, default=None, help="frame rate of an image folder (default 15) or "
+                                                           "override of the video's rate")
+    p.add_argument("--u-op", type=float, default=0.3, help="constant forward command u_op [m/s] (default 0.3)")
+    p.add_argument("--omega-op", type=float, default=0.0, help="constant turn command omega_op [rad/s] (default 0)")
+    p.add_argument("--topic", default=None, help="rosbag image topic (default: the first */image_raw)")
+    p.add_argument("--joy-topic", default="joy", help="rosbag Joy topic used as the user command (default joy)")
+    p.add_argument("--max-u", type=float, default=0.5, help="Joy full-forward speed [m/s] (default 0.5)")
+    p.add_argument("--max-omega", type=float, default=0.8, help="Joy full-left turn rate [rad/s] (default 0.8)")
+    p.add_argument("--max-frames", type=int, default=None, help="stop after N frames")
+    p.add_argument("--no-video", action="store_true", help="do not write overlay.mp4")
+    p.add_argument("--no-plots", action="store_true", help="do not write the plots")
+    p.add_argument("--bag", action="store_true", help="also write DIR/log.bag (needs rosbag)")
+    p.set_defaults(func=_run)
+
+
+def _run(args) -> int:
+    import numpy as np
+    from tqdm import tqdm
+
+    from ..devices import OK, AxisScaling, ConstantDevice, UserCommand, joy_to_command
+    from ..frame_log import BagRecorder, FrameLogger
+    from ..runner import AssistanceLoop, draw_overlay, make_pipeline_process
+    from ..sources import open_source
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    control = None
+    if args.config:
+        from ..config import load_config
+
+        cfg = load_config(args.config)
+        control = cfg.control_params()
+        if args.camera is None and cfg.camera.calibration:
+            args.camera = cfg.path(cfg.camera.calibration)
+    source = open_source(args.source, fps=args.fps, topic=args.topic)
+    camera_info = getattr(source, "camera_info", None)
+    if args.camera is None and camera_info is None:
+        raise ValueError("no calibration: give --camera FILE (the source has no camera_info)")
+    process = make_pipeline_process(camera_file=args.camera, camera_info=None if args.camera else camera_info,
+                                    control_params=control)
+    pipe = getattr(process, "__self__", None)
+    loop = AssistanceLoop(process)
+    constant = ConstantDevice(args.u_op, args.omega_op)
+    scaling = AxisScaling(max_u=args.max_u, max_omega=args.max_omega)
+    use_joy = bool(getattr(source, "joy", None))
+    fps = source.info.fps or args.fps or 15.0
+    total = source.info.frame_count
+    if args.max_frames:
+        total = min(total or args.max_frames, args.max_frames)
+    print(f"replay: {source.info.summary()}; user command: "
+          f"{'recorded ' + args.joy_topic if use_joy else f'constant u_op={args.u_op} omega_op={args.omega_op}'}",
+          file=sys.stderr)
+
+    writer = None
+    bag = BagRecorder(out / "log.bag") if args.bag else None
+    n = valid = 0
+    ms = []
+    with FrameLogger(out / "log.csv") as logger, tqdm(total=total, unit="frame", desc="replay",
+                                                         file=sys.stderr) as bar:
+        for frame in source:
+            if args.max_frames and n >= args.max_frames:
+                break
+            if use_joy:
+                axes = source.joy_at(frame.stamp)
+                if axes is None:
+                    cmd = UserCommand(state="none", stamp=frame.stamp, detail="no Joy yet")
+                else:
+                    try:
+                        u, w = joy_to_command(axes, scaling)
+                        cmd = UserCommand(u, w, frame.stamp, OK)
+                    except ValueError as exc:
+                        cmd = UserCommand(state="fault", stamp=frame.stamp, detail=str(exc))
+            else:
+                cmd = constant.read(frame.stamp)
+            step = loop.step(frame.image, frame.stamp, cmd)
+            logger.write(step.record)
+            if bag:
+                bag.write(step.record)
+            if step.record.get("valid_vp"):
+                valid += 1
+            total_ms = step.record.get("ms_total")
+            if isinstance(total_ms, float) and math.isfinite(total_ms):
+                ms.append(total_ms)
+            if not args.no_video:
+                overlay = None
+                if pipe is not None and hasattr(pipe, "overlay") and step.result is not None:
+                    try:
+                        overlay = pipe.overlay(frame.image, step.result)
+                    except Exception:
+                        overlay = None
+                if overlay is None:
+                    overlay = draw_overlay(frame.image, step.record)
+                if writer is None:
+                    import imageio
+
+                    writer = imageio.get_writer(str(out / "overlay.mp4"), fps=fps, codec="libx264",
+                                                quality=7, macro_block_size=8)
+                writer.append_data(np.ascontiguousarray(overlay[:, :, ::-1]))
+            n += 1
+            bar.update(1)
+    source.close()
+    if writer is not None:
+        writer.close()
+    if bag:
+        bag.close()
+    if n == 0:
+        raise ValueError(f"{args.source}: no frames")
+    if not args.no_plots:
+        from ..plots import plot_log
+
+        plot_log(out / "log.csv", out)
+    median = f"{float(np.median(ms)):.1f} ms/frame median" if ms else "no timings"
+    print(f"replay: {n} frames, vanishing point in {valid} ({100.0 * valid / n:.0f}%), {median}, "
+          f"{loop.errors} errors -> {out / 'log.csv'}")
+    return 0

@@ -1,0 +1,126 @@
+"""``wheelchair-vs run --config CHAIR.yaml``: drive a chair from one configuration file.
+
+The loop: camera source → device → pipeline → gate → ``cmd_vel`` (ROS, when the configuration uses it) +
+force + log. A camera that stops delivering for ``camera.timeout`` stops the chair; so does a stale device.
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("run", help="run the assistance on a chair described by a YAML configuration",
+                              description="Runs the assistance with the camera, device and outputs of "
+                                          "CHAIR.yaml (see 'wheelchair-vs config --example').")
+    p.add_argument("--config", metavar="CHAIR.yaml", required=True, help="chair configuration")
+    p.add_argument("--max-frames", type=int, default=None, help="stop after N frames")
+    p.add_argument("--duration", type=float, default=None, help="stop after this many seconds")
+    p.add_argument("--realtime", action="store_true",
+                   help="pace file sources (video, image folder) at their frame rate")
+    p.set_defaults(func=_run)
+
+
+def _run(args) -> int:
+    from ..config import load_config
+
+    cfg = load_config(args.config)
+    return run(cfg, max_frames=args.max_frames, duration=args.duration, realtime=args.realtime)
+
+
+def run(cfg, max_frames=None, duration=None, realtime=False) -> int:
+    from .. import devices as dev
+    from ..frame_log import BagRecorder, FrameLogger
+    from ..runner import AssistanceLoop, make_pipeline_process
+    from ..sources import SourceTimeout, open_source
+
+    ros = cfg.uses_ros
+    cmd_pub = None
+    if ros:
+        import rospy
+        from geometry_msgs.msg import Twist
+
+        rospy.init_node("wheelchair_vs_run", anonymous=False, disable_signals=False)
+        cmd_pub = rospy.Publisher(cfg.output.cmd_vel_topic or "cmd_vel", Twist, queue_size=1)
+
+    d = cfg.device
+    scaling = dev.AxisScaling(max_u=d.max_u, max_omega=d.max_omega, deadzone=d.deadzone)
+    if d.backend == "constant":
+        device = dev.ConstantDevice(d.constant_u, d.constant_omega)
+    elif d.backend == "joy":
+        device = dev.JoyDevice(d.topic or "joy", scaling=scaling, timeout=d.timeout)
+    else:
+        o = d.omni
+        mapping = dev.OmniMapping(o.forward_axis, o.left_axis, o.neutral, o.position_scale, o.full_deflection,
+                                  o.deadzone, o.max_force)
+        device = dev.OmniDevice(d.topic or "phantom", mapping=mapping, scaling=scaling, timeout=d.timeout,
+                                require_button=o.require_button)
+
+    c = cfg.camera
+    source = open_source(c.source, fps=c.fps, width=c.width, height=c.height, timeout=c.timeout,
+                         realtime=realtime)
+    print(f"run: {source.info.summary()}; device {d.backend}; ros {'on' if ros else 'off'}", file=sys.stderr)
+    calibration = cfg.path(c.calibration)
+    loop = None
+    if calibration:
+        loop = AssistanceLoop(make_pipeline_process(camera_file=calibration, control_params=cfg.control_params()),
+                              allow_neutral_motion=cfg.control.allow_neutral_motion)
+    logger = FrameLogger(cfg.path(cfg.output.log_csv)) if cfg.output.log_csv else None
+    bag = BagRecorder(cfg.path(cfg.output.rosbag)) if cfg.output.rosbag else None
+
+    def publish(u, omega):
+        if cmd_pub is not None:
+            twist = Twist()
+            twist.linear.x, twist.angular.z = u, omega
+            cmd_pub.publish(twist)
+
+    n = stops = 0
+    t_end = time.time() + duration if duration else None
+    try:
+        while True:
+            if ros and rospy.is_shutdown():
+                break
+            if (max_frames and n >= max_frames) or (t_end and time.time() > t_end):
+                break
+            try:
+                frame = source.read(c.timeout)
+            except SourceTimeout as exc:  # the watchdog: stop now, keep waiting for the camera
+                stops += 1
+                publish(0.0, 0.0)
+                device.apply_force(0.0, 0.0)
+                print(f"run: {exc} -> stop", file=sys.stderr)
+                continue
+            if frame is None:
+                break
+            if loop is None:  # calibration from the ROS camera_info of the source
+                if frame.camera_info is None:
+                    publish(0.0, 0.0)
+                    continue
+                loop = AssistanceLoop(make_pipeline_process(camera_info=frame.camera_info,
+                                                            control_params=cfg.control_params()),
+                                      allow_neutral_motion=cfg.control.allow_neutral_motion)
+            out = loop.step(frame.image, frame.stamp, device.read(), received=frame.received)
+            publish(out.u, out.omega)
+            device.apply_force(out.f_x, out.f_y)
+            if logger:
+                logger.write(out.record)
+            if bag:
+                bag.write(out.record)
+            n += 1
+    except KeyboardInterrupt:
+        pass
+    finally:
+        publish(0.0, 0.0)
+        try:
+            device.apply_force(0.0, 0.0)
+        except Exception:
+            pass
+        source.close()
+        device.close()
+        if logger:
+            logger.close()
+        if bag:
+            bag.close()
+    print(f"run: {n} frames, {stops} camera timeouts"
+          + (f", log {cfg.path(cfg.output.log_csv)}" if cfg.output.log_csv else ""), file=sys.stderr)
+    return 0

@@ -1,0 +1,347 @@
+"""One YAML file per chair: camera source and calibration, mount geometry, margins and gains, device backend
+and topics, outputs. :func:`load_config` validates every field and names the offending one in its error
+(``ConfigError: camera.fps: must be a number > 0, got 'fast'``). :data:`EXAMPLE` is the commented example
+printed by ``wheelchair-vs config --example``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any, Optional
+
+import yaml
+
+EXAMPLE = """\
+# wheelchair-vs chair configuration. Units: metres, radians, seconds, newtons.
+# Validate with:  wheelchair-vs config --check CHAIR.yaml      Run with:  wheelchair-vs run --config CHAIR.yaml
+
+camera:
+  # A device index (0), a V4L2 path (/dev/video0), a GStreamer pipeline (contains '!'), a video file,
+  # a folder of images, or ros:TOPIC for a sensor_msgs/Image topic.
+  source: /dev/video0
+  # Calibration: ROS camera_info YAML, OpenCV YAML or a JSON camera block (relative to this file).
+  # Empty with a ros: source = use the camera_info topic.
+  calibration: camera.yaml
+  width: 640          # requested image width [px]
+  height: 480         # requested image height [px]
+  fps: 90             # requested frame rate [Hz] (also the rate of an image folder)
+  timeout: 0.25       # no frame for this long -> stop the chair [s], 0 < timeout <= 0.3
+
+mount:                # camera on the chair, paper eq (1)-(2)
+  h: 0.8              # camera height above the floor [m]
+  w: 0.32             # camera offset to the LEFT of the chair's centre [m]
+  l: 0.4              # camera ahead of the wheel axle [m]
+
+control:
+  mode: assist        # assist (eq 13) | passive (eq 16) | autonomous (corridor following)
+  corridor_width: 1.8 # W_cor [m]
+  margin_l: 0.15      # hard camera-to-left-wall margin [m]
+  margin_r: 0.60      # hard camera-to-right-wall margin [m]
+  margin_act: 0.30    # activation band inside the hard margins [m]
+  xf_min: -0.9        # x_f tolerated limits and safe interval (normalized image x)
+  xf_safe_min: -0.3
+  xf_safe_max: 0.3
+  xf_max: 0.9
+  lambda: 0.3         # servo gain [1/s]
+  alpha: 0.7          # force normalization, in [0, 1]
+  f_max: 3.3          # device maximum force [N]
+  force_sign: paper   # paper (eq 15) | correction (signs of the correction)
+  u_star: 0.4         # forward speed of the autonomous mode [m/s]
+  allow_neutral_motion: false   # true: the assistance may move the chair with the stick released
+
+device:
+  backend: joy        # joy (sensor_msgs/Joy) | omni (Phantom Omni ROS driver) | constant (fixed command)
+  topic: joy          # Joy topic, or the Omni driver's name (its topics: NAME/pose, NAME/button, NAME/force_feedback)
+  max_u: 0.5          # forward speed at full deflection [m/s]
+  max_omega: 0.8      # turn rate at full deflection [rad/s]
+  deadzone: 0.05      # joystick dead zone, fraction of full deflection
+  timeout: 0.5        # no device message for this long -> stale -> stop [s]
+  constant_u: 0.3     # backend constant: u_op [m/s]
+  constant_omega: 0.0 # backend constant: omega_op [rad/s]
+  omni:
+    forward_axis: -z  # device axis that drives forward (x right, y up, z toward the user)
+    left_axis: -x     # device axis that turns left
+    neutral: [0.0, 0.0, 0.0]   # stylus rest position, in the pose's units
+    position_scale: 1.0        # pose units -> metres (0.001 for mm)
+    full_deflection: 0.04      # displacement for a full command [m]
+    deadzone: 0.004            # displacement treated as neutral [m]
+    max_force: 2.31            # cap on the force sent [N]
+    require_button: false      # grey button as a dead-man switch
+
+output:
+  ros: auto           # publish cmd_vel and the force on ROS: true | false | auto (when source or device is ROS)
+  cmd_vel_topic: cmd_vel
+  log_csv: run/log.csv        # per-frame log (relative to this file); empty = none
+  rosbag: ""                  # per-frame rosbag; empty = none
+"""
+
+
+class ConfigError(ValueError):
+    """A configuration field is missing, unknown or invalid; the message starts with its dotted name."""
+
+
+def _number(path: str, value: Any, *, positive: bool = False, minimum: Optional[float] = None,
+            maximum: Optional[float] = None, integer: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(f"{path}: must be a number, got {value!r}")
+    if integer and not float(value).is_integer():
+        raise ConfigError(f"{path}: must be an integer, got {value!r}")
+    if not math.isfinite(value):
+        raise ConfigError(f"{path}: must be finite, got {value!r}")
+    if positive and value <= 0:
+        raise ConfigError(f"{path}: must be > 0, got {value!r}")
+    if minimum is not None and value < minimum:
+        raise ConfigError(f"{path}: must be >= {minimum}, got {value!r}")
+    if maximum is not None and value > maximum:
+        raise ConfigError(f"{path}: must be <= {maximum}, got {value!r}")
+    return int(value) if integer else float(value)
+
+
+def _choice(path: str, value: Any, choices) -> str:
+    if value not in choices:
+        raise ConfigError(f"{path}: must be one of {', '.join(map(str, choices))}; got {value!r}")
+    return value
+
+
+def _string(path: str, value: Any) -> str:
+    if value is None:
+        return ""
+    if not isinstance(value, (str, int)) or isinstance(value, bool):
+        raise ConfigError(f"{path}: must be a string, got {value!r}")
+    return str(value)
+
+
+def _boolean(path: str, value: Any) -> bool:
+    if not isinstance(value, bool):
+        raise ConfigError(f"{path}: must be true or false, got {value!r}")
+    return value
+
+
+@dataclass
+class CameraConfig:
+    source: str = "/dev/video0"
+    calibration: str = ""
+    width: int = 640
+    height: int = 480
+    fps: float = 30.0
+    timeout: float = 0.25
+
+
+@dataclass
+class MountConfig:
+    h: float = 0.8
+    w: float = 0.32
+    l: float = 0.4
+
+
+@dataclass
+class ControlConfig:
+    mode: str = "assist"
+    corridor_width: float = 1.8
+    margin_l: float = 0.15
+    margin_r: float = 0.60
+    margin_act: float = 0.30
+    xf_min: float = -0.9
+    xf_safe_min: float = -0.3
+    xf_safe_max: float = 0.3
+    xf_max: float = 0.9
+    lambda_: float = 0.3
+    alpha: float = 0.7
+    f_max: float = 3.3
+    force_sign: str = "paper"
+    u_star: float = 0.4
+    allow_neutral_motion: bool = False
+
+
+@dataclass
+class OmniConfig:
+    forward_axis: str = "-z"
+    left_axis: str = "-x"
+    neutral: tuple = (0.0, 0.0, 0.0)
+    position_scale: float = 1.0
+    full_deflection: float = 0.04
+    deadzone: float = 0.004
+    max_force: float = 2.31
+    require_button: bool = False
+
+
+@dataclass
+class DeviceConfig:
+    backend: str = "joy"
+    topic: str = "joy"
+    max_u: float = 0.5
+    max_omega: float = 0.8
+    deadzone: float = 0.05
+    timeout: float = 0.5
+    constant_u: float = 0.3
+    constant_omega: float = 0.0
+    omni: OmniConfig = field(default_factory=OmniConfig)
+
+
+@dataclass
+class OutputConfig:
+    ros: str = "auto"
+    cmd_vel_topic: str = "cmd_vel"
+    log_csv: str = ""
+    rosbag: str = ""
+
+
+@dataclass
+class ChairConfig:
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    mount: MountConfig = field(default_factory=MountConfig)
+    control: ControlConfig = field(default_factory=ControlConfig)
+    device: DeviceConfig = field(default_factory=DeviceConfig)
+    output: OutputConfig = field(default_factory=OutputConfig)
+    base_dir: Path = field(default_factory=Path.cwd)  # relative paths are relative to this (the YAML's folder)
+
+    def path(self, value: str) -> str:
+        """A path of the file resolved against the YAML's folder ('' stays '')."""
+        if not value:
+            return ""
+        p = Path(value).expanduser()
+        return str(p if p.is_absolute() else self.base_dir / p)
+
+    @property
+    def uses_ros(self) -> bool:
+        if self.output.ros == "true":
+            return True
+        if self.output.ros == "false":
+            return False
+        return self.camera.source.startswith("ros:") or self.device.backend in ("joy", "omni")
+
+    def control_params(self):
+        """The core's ControlParams (validated by the core; its error is re-raised naming ``control``)."""
+        from . import ControlParams
+
+        c = self.control
+        kwargs = {"h": self.mount.h, "w": self.mount.w, "l": self.mount.l, "mode": c.mode,
+                  "corridor_width": c.corridor_width, "margin_l": c.margin_l, "margin_r": c.margin_r,
+                  "margin_act": c.margin_act, "xf_min": c.xf_min, "xf_safe_min": c.xf_safe_min,
+                  "xf_safe_max": c.xf_safe_max, "xf_max": c.xf_max, "lambda": c.lambda_, "alpha": c.alpha,
+                  "f_max": c.f_max, "force_sign": c.force_sign, "u_star": c.u_star}
+        try:
+            return ControlParams(**kwargs)
+        except ValueError as exc:
+            raise ConfigError(f"control: {exc}") from exc
+
+
+def _fill(obj, data: Any, path: str, spec: dict) -> None:
+    """Set the dataclass ``obj`` from the mapping ``data`` with per-field validators in ``spec``."""
+    if data is None:
+        return
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: must be a mapping of fields, got {type(data).__name__}")
+    names = {f.name.rstrip("_"): f.name for f in fields(obj)}
+    for key, value in data.items():
+        if key not in spec:
+            known = ", ".join(sorted(spec))
+            raise ConfigError(f"{path}.{key}: unknown field (known: {known})")
+        setattr(obj, names[key], spec[key](f"{path}.{key}", value))
+
+
+def _axis(path: str, value: Any) -> str:
+    return _choice(path, value, ("x", "-x", "y", "-y", "z", "-z", "+x", "+y", "+z"))
+
+
+def _triple(path: str, value: Any) -> tuple:
+    if not isinstance(value, (list, tuple)) or len(value) != 3:
+        raise ConfigError(f"{path}: must be a list of 3 numbers, got {value!r}")
+    return tuple(_number(f"{path}[{i}]", v) for i, v in enumerate(value))
+
+
+def config_from_dict(data: Any, base_dir: Optional[Path] = None) -> ChairConfig:
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"configuration: must be a mapping with sections camera, mount, control, device, "
+                          f"output; got {type(data).__name__}")
+    cfg = ChairConfig(base_dir=Path(base_dir) if base_dir else Path.cwd())
+    sections = {"camera", "mount", "control", "device", "output"}
+    for key in data:
+        if key not in sections:
+            raise ConfigError(f"{key}: unknown section (known: {', '.join(sorted(sections))})")
+    pos = dict(positive=True)
+    _fill(cfg.camera, data.get("camera"), "camera", {
+        "source": _string, "calibration": _string,
+        "width": lambda p, v: _number(p, v, integer=True, **pos),
+        "height": lambda p, v: _number(p, v, integer=True, **pos),
+        "fps": lambda p, v: _number(p, v, **pos),
+        "timeout": lambda p, v: _number(p, v, maximum=0.3, **pos)})
+    _fill(cfg.mount, data.get("mount"), "mount", {
+        "h": lambda p, v: _number(p, v, **pos), "w": _number, "l": _number})
+    _fill(cfg.control, data.get("control"), "control", {
+        "mode": lambda p, v: _choice(p, v, ("assist", "passive", "autonomous")),
+        "corridor_width": lambda p, v: _number(p, v, **pos),
+        "margin_l": lambda p, v: _number(p, v, minimum=0.0), "margin_r": lambda p, v: _number(p, v, minimum=0.0),
+        "margin_act": lambda p, v: _number(p, v, **pos),
+        "xf_min": _number, "xf_safe_min": _number, "xf_safe_max": _number, "xf_max": _number,
+        "lambda": lambda p, v: _number(p, v, **pos),
+        "alpha": lambda p, v: _number(p, v, minimum=0.0, maximum=1.0),
+        "f_max": lambda p, v: _number(p, v, **pos),
+        "force_sign": lambda p, v: _choice(p, v, ("paper", "correction")),
+        "u_star": lambda p, v: _number(p, v, minimum=0.0),
+        "allow_neutral_motion": _boolean})
+    device = data.get("device") or {}
+    omni = None
+    if isinstance(device, dict):
+        device = dict(device)
+        omni = device.pop("omni", None)
+    _fill(cfg.device, device, "device", {
+        "backend": lambda p, v: _choice(p, v, ("joy", "omni", "constant")), "topic": _string,
+        "max_u": lambda p, v: _number(p, v, **pos), "max_omega": lambda p, v: _number(p, v, **pos),
+        "deadzone": lambda p, v: _number(p, v, minimum=0.0, maximum=0.95),
+        "timeout": lambda p, v: _number(p, v, **pos),
+        "constant_u": _number, "constant_omega": _number})
+    _fill(cfg.device.omni, omni, "device.omni", {
+        "forward_axis": _axis, "left_axis": _axis, "neutral": _triple,
+        "position_scale": lambda p, v: _number(p, v, **pos),
+        "full_deflection": lambda p, v: _number(p, v, **pos),
+        "deadzone": lambda p, v: _number(p, v, minimum=0.0),
+        "max_force": lambda p, v: _number(p, v, **pos), "require_button": _boolean})
+    _fill(cfg.output, data.get("output"), "output", {
+        "ros": lambda p, v: _choice(p, {True: "true", False: "false"}.get(v, v), ("true", "false", "auto")),
+        "cmd_vel_topic": _string, "log_csv": _string, "rosbag": _string})
+    _check(cfg)
+    return cfg
+
+
+def _check(cfg: ChairConfig) -> None:
+    """Cross-field rules, each naming its fields."""
+    c = cfg.control
+    if not (c.xf_min < c.xf_safe_min < c.xf_safe_max < c.xf_max):
+        raise ConfigError(f"control.xf_min/xf_safe_min/xf_safe_max/xf_max: must be strictly ordered, got "
+                          f"{c.xf_min}, {c.xf_safe_min}, {c.xf_safe_max}, {c.xf_max}")
+    if not cfg.camera.source:
+        raise ConfigError("camera.source: must not be empty")
+    if cfg.camera.calibration and not Path(cfg.path(cfg.camera.calibration)).is_file():
+        raise ConfigError(f"camera.calibration: file not found: {cfg.path(cfg.camera.calibration)}")
+    if not cfg.camera.calibration and not cfg.camera.source.startswith("ros:"):
+        raise ConfigError("camera.calibration: required unless camera.source is a ros: topic with camera_info")
+    o = cfg.device.omni
+    from .devices import OmniMapping
+
+    try:
+        OmniMapping(o.forward_axis, o.left_axis, o.neutral, o.position_scale, o.full_deflection, o.deadzone,
+                    o.max_force).validate()
+    except ValueError as exc:
+        raise ConfigError(f"device.omni: {exc}") from exc
+    if cfg.device.backend == "omni" and cfg.device.topic == "joy":
+        cfg.device.topic = "phantom"  # the driver's default name
+    cfg.control_params()  # the core's own checks (θ_m intervals from the width and margins), named "control"
+
+
+def load_config(path) -> ChairConfig:
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"configuration file not found: {path}")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: not valid YAML: {exc}") from exc
+    return config_from_dict(data, base_dir=path.resolve().parent)
+
+
+def example_dict() -> dict:
+    return yaml.safe_load(EXAMPLE)

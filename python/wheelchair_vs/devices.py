@@ -1,0 +1,396 @@
+"""Joystick / haptic devices: one interface to read the user's command (u_op, ω_op) and apply a force.
+
+- :class:`JoyDevice`: a plain joystick through ``sensor_msgs/Joy`` (the paper's "traditional joystick"):
+  ``axes[1]`` forward, ``axes[0]`` turn, +1 = full forward / full left, scaled by the maximum speeds. No force.
+- :class:`OmniDevice`: a Phantom Omni / Geomagic Touch through the ROS 1 driver (``omni_common``):
+  ``<name>/pose`` (PoseStamped) and ``<name>/button`` in, ``<name>/force_feedback`` (omni_msgs/OmniFeedback)
+  out. Stylus displacement from a neutral point → (u_op, ω_op) with a dead zone; the force (f_x, f_y) of
+  eq (14) → device axes, capped.
+- :class:`SimulatedJoystickDevice`: the simulator's joystick behind the same interface.
+- :class:`ConstantDevice`: a fixed command (offline replay without a joystick).
+
+Rules every device follows: a device that has sent nothing within its timeout reads as **stale** (neutral,
+never the last deflection); a non-finite value from a device is a **fault** (neutral, logged).
+
+The mappings are plain functions (:func:`joy_to_command`, :func:`stylus_to_command`, :func:`force_to_device`),
+ROS-free and testable; rospy is imported only when a ROS device is built.
+"""
+from __future__ import annotations
+
+import logging
+import math
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Optional, Sequence
+
+import numpy as np
+
+log = logging.getLogger("wheelchair_vs.devices")
+
+OK, STALE, FAULT, NONE = "ok", "stale", "fault", "none"  # UserCommand.state
+
+
+@dataclass
+class UserCommand:
+    u_op: float = 0.0        # user's forward velocity, in [m/s]
+    omega_op: float = 0.0    # user's angular velocity, positive to the left, in [rad/s]
+    stamp: float = 0.0       # time of the device message this came from, in [s] (0 when none)
+    state: str = NONE        # "ok", "stale" (timed out), "fault" (non-finite input), "none" (nothing yet)
+    buttons: tuple = ()      # device buttons, when it has any
+    detail: str = ""         # why the state is not ok
+
+    @property
+    def ok(self) -> bool:
+        return self.state == OK
+
+    @property
+    def neutral(self) -> bool:
+        """No motion requested: the stick is centred, or the device is stale / faulty / silent."""
+        return self.state != OK or (self.u_op == 0.0 and self.omega_op == 0.0)
+
+
+@dataclass
+class AxisScaling:
+    """Dead zone and scaling from a normalized deflection in [-1, 1] to a command."""
+
+    max_u: float = 0.5          # forward speed at full deflection, in [m/s]
+    max_omega: float = 0.8      # angular speed at full deflection, in [rad/s]
+    deadzone: float = 0.05      # deflection treated as neutral, normalized in [0, 1)
+    allow_reverse: bool = True  # full backward deflection gives -max_u (False: clamp at 0)
+
+    def validate(self) -> None:
+        for name in ("max_u", "max_omega"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"{name} must be finite and > 0, got {v}")
+        if not (math.isfinite(self.deadzone) and 0 <= self.deadzone < 1):
+            raise ValueError(f"deadzone must be in [0, 1), got {self.deadzone}")
+
+
+def apply_deadzone(x: float, deadzone: float) -> float:
+    """Deflection in [-1, 1] → [-1, 1], 0 inside the dead zone, continuous at its edge, saturated at ±1."""
+    a = abs(x)
+    if a <= deadzone:
+        return 0.0
+    return math.copysign(min(1.0, (a - deadzone) / (1.0 - deadzone)), x)
+
+
+def _finite(values) -> bool:
+    return all(math.isfinite(float(v)) for v in values)
+
+
+def joy_to_command(axes: Sequence[float], scaling: AxisScaling, forward_axis: int = 1,
+                   turn_axis: int = 0) -> tuple:
+    """``sensor_msgs/Joy`` axes → (u_op, ω_op): +1 on ``forward_axis`` = full forward, +1 on ``turn_axis`` =
+    full left. Raises ValueError on non-finite or missing axes."""
+    if len(axes) <= max(forward_axis, turn_axis):
+        raise ValueError(f"Joy message has {len(axes)} axes, needs index {max(forward_axis, turn_axis)}")
+    fwd, turn = float(axes[forward_axis]), float(axes[turn_axis])
+    if not _finite((fwd, turn)):
+        raise ValueError(f"non-finite joystick axes: forward {fwd}, turn {turn}")
+    n_fwd = apply_deadzone(max(-1.0, min(1.0, fwd)), scaling.deadzone)
+    n_turn = apply_deadzone(max(-1.0, min(1.0, turn)), scaling.deadzone)
+    if not scaling.allow_reverse:
+        n_fwd = max(0.0, n_fwd)
+    return n_fwd * scaling.max_u, n_turn * scaling.max_omega
+
+
+# Device axes are named "x", "-x", "y", "-y", "z", "-z" in the driver's frame (Omni / "sensable" frame:
+# x to the user's right, y up, z toward the user).
+def _axis_vector(name: str) -> np.ndarray:
+    name = name.strip().lower()
+    sign = -1.0 if name.startswith("-") else 1.0
+    key = name.lstrip("+-")
+    if key not in ("x", "y", "z"):
+        raise ValueError(f"device axis must be one of x, -x, y, -y, z, -z; got {name!r}")
+    v = np.zeros(3)
+    v["xyz".index(key)] = sign
+    return v
+
+
+@dataclass
+class OmniMapping:
+    """How the Omni's stylus maps to (u_op, ω_op) and (f_x, f_y) to its motors.
+
+    Defaults: pushing the stylus away from the user (-z) drives forward, moving it left (-x) turns left.
+    The force frame of the paper's Fig. 2d as the core fixes it (haptic_force.hpp): f_x pushes the stick
+    FORWARD (more u), f_y pushes it to the user's RIGHT (a right turn, ω < 0). Both go out on the same device
+    axes as the command: f_x along ``forward_axis``, f_y against ``left_axis``.
+    """
+
+    forward_axis: str = "-z"               # device axis that commands forward speed
+    left_axis: str = "-x"                  # device axis that commands a left turn (ω > 0)
+    neutral: tuple = (0.0, 0.0, 0.0)       # stylus position at rest, in the pose's units (see position_scale)
+    position_scale: float = 1.0            # pose units → metres (0.001 if the driver publishes mm)
+    full_deflection: float = 0.04          # stylus displacement for a full command, in [m]
+    deadzone: float = 0.004                # displacement treated as neutral, in [m]
+    max_force: float = 2.31                # cap on the force magnitude sent, in [N] (α f_max of the paper)
+    lock_position_scale: float = 1000.0    # metres → units of OmniFeedback.position (the driver works in mm)
+
+    def validate(self) -> None:
+        _axis_vector(self.forward_axis)
+        _axis_vector(self.left_axis)
+        if _axis_vector(self.forward_axis).dot(_axis_vector(self.left_axis)) != 0:
+            raise ValueError(f"forward_axis {self.forward_axis!r} and left_axis {self.left_axis!r} must differ")
+        if len(self.neutral) != 3 or not _finite(self.neutral):
+            raise ValueError(f"neutral must be 3 finite numbers, got {self.neutral}")
+        for name in ("position_scale", "full_deflection", "max_force", "lock_position_scale"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"{name} must be finite and > 0, got {v}")
+        if not (math.isfinite(self.deadzone) and 0 <= self.deadzone < self.full_deflection):
+            raise ValueError(f"deadzone must be in [0, full_deflection={self.full_deflection}), got {self.deadzone}")
+
+
+def stylus_to_command(position: Sequence[float], mapping: OmniMapping, scaling: AxisScaling) -> tuple:
+    """Stylus position (driver frame and units) → (u_op, ω_op). Raises ValueError on non-finite input."""
+    p = np.asarray(position, dtype=float)
+    if p.shape != (3,) or not np.all(np.isfinite(p)):
+        raise ValueError(f"non-finite or malformed stylus position {list(p.ravel())}")
+    d = (p - np.asarray(mapping.neutral, dtype=float)) * mapping.position_scale  # in [m]
+    ratio = mapping.deadzone / mapping.full_deflection
+    fwd = float(d.dot(_axis_vector(mapping.forward_axis))) / mapping.full_deflection
+    left = float(d.dot(_axis_vector(mapping.left_axis))) / mapping.full_deflection
+    n_fwd = apply_deadzone(max(-1.0, min(1.0, fwd)), ratio)
+    n_left = apply_deadzone(max(-1.0, min(1.0, left)), ratio)
+    if not scaling.allow_reverse:
+        n_fwd = max(0.0, n_fwd)
+    return n_fwd * scaling.max_u, n_left * scaling.max_omega
+
+
+def force_to_device(fx: float, fy: float, mapping: OmniMapping) -> np.ndarray:
+    """Force (f_x forward, f_y to the user's right) of eq (14) → a 3-vector in the device frame, its
+    magnitude capped at ``max_force``.
+    Non-finite input gives zero force (a fault, logged by the caller)."""
+    if not _finite((fx, fy)):
+        return np.zeros(3)
+    f = float(fx) * _axis_vector(mapping.forward_axis) - float(fy) * _axis_vector(mapping.left_axis)
+    norm = float(np.linalg.norm(f))
+    if norm > mapping.max_force:
+        f *= mapping.max_force / norm
+    return f
+
+
+# --------------------------------------------------------------------------------------------------------------
+class InputDevice:
+    """Base: ``read(now)`` → :class:`UserCommand`; ``apply_force(fx, fy)``; ``close()``."""
+
+    has_force = False
+
+    def __init__(self, timeout: float) -> None:
+        if not (math.isfinite(timeout) and timeout > 0):
+            raise ValueError(f"device timeout must be finite and > 0 s, got {timeout}")
+        self.timeout = float(timeout)    # in [s]
+        self._lock = threading.Lock()
+        self._cmd = UserCommand()        # last decoded command
+        self._received = None            # wall time of the last message, in [s]
+        self.faults = 0                  # count of non-finite / malformed messages
+
+    def _set(self, u: float, omega: float, stamp: float, buttons: tuple = ()) -> None:
+        with self._lock:
+            self._cmd = UserCommand(u, omega, stamp, OK, buttons)
+            self._received = time.time()
+
+    def _fault(self, detail: str, stamp: float = 0.0) -> None:
+        self.faults += 1
+        log.error("device fault (treated as neutral): %s", detail)
+        with self._lock:
+            self._cmd = UserCommand(0.0, 0.0, stamp, FAULT, self._cmd.buttons, detail)
+            self._received = time.time()
+
+    def read(self, now: Optional[float] = None) -> UserCommand:
+        """The current command; neutral with state "stale" when the last message is older than the timeout."""
+        now = time.time() if now is None else now
+        with self._lock:
+            cmd, received = self._cmd, self._received
+        if received is None:
+            return UserCommand(state=NONE, detail="no message yet")
+        age = now - received
+        if age > self.timeout:
+            return UserCommand(0.0, 0.0, cmd.stamp, STALE, cmd.buttons,
+                               f"last message {age:.3f} s ago (timeout {self.timeout:.3f} s)")
+        return cmd
+
+    def apply_force(self, fx: float, fy: float) -> None:
+        """Send the force (f_x, f_y), in [N]. Devices without motors ignore it."""
+
+    def close(self) -> None:
+        pass
+
+
+class ConstantDevice(InputDevice):
+    """A fixed user command, never stale (offline replay of a source without a joystick)."""
+
+    def __init__(self, u_op: float = 0.3, omega_op: float = 0.0) -> None:
+        super().__init__(timeout=1.0)
+        if not _finite((u_op, omega_op)):
+            raise ValueError(f"constant command must be finite, got u_op={u_op}, omega_op={omega_op}")
+        self.u_op, self.omega_op = float(u_op), float(omega_op)
+
+    def read(self, now: Optional[float] = None) -> UserCommand:
+        return UserCommand(self.u_op, self.omega_op, time.time() if now is None else now, OK)
+
+
+class JoyDevice(InputDevice):
+    """``sensor_msgs/Joy`` on ``topic`` (relative, default ``joy``). Needs ``rospy.init_node`` by the caller.
+
+    Joystick drivers publish on change only unless repeating: run ``joy_node`` with ``autorepeat_rate``
+    above 1 / timeout, or the stick reads as stale while held still.
+    """
+
+    def __init__(self, topic: str = "joy", scaling: Optional[AxisScaling] = None, timeout: float = 0.5,
+                 forward_axis: int = 1, turn_axis: int = 0) -> None:
+        super().__init__(timeout)
+        import rospy
+        from sensor_msgs.msg import Joy
+
+        self.scaling = scaling or AxisScaling()
+        self.scaling.validate()
+        self.forward_axis, self.turn_axis = int(forward_axis), int(turn_axis)
+        self._sub = rospy.Subscriber(topic, Joy, self.on_joy, queue_size=1)
+
+    def on_joy(self, msg) -> None:
+        stamp = msg.header.stamp.to_sec() or time.time()
+        try:
+            u, omega = joy_to_command(msg.axes, self.scaling, self.forward_axis, self.turn_axis)
+        except Exception as exc:  # never let a bad message kill the subscriber, never keep the last deflection
+            self._fault(f"joy: {exc}", stamp)
+            return
+        self._set(u, omega, stamp, tuple(int(b) for b in msg.buttons))
+
+    def close(self) -> None:
+        self._sub.unregister()
+
+
+# --------------------------------------------------------------------------------------------------------------
+_MSG_DIR = Path(__file__).resolve().parent / "msg"
+_omni_classes: dict = {}
+
+
+def omni_msg_classes() -> dict:
+    """``{"OmniFeedback": cls, "OmniButtonEvent": cls}`` generated with genpy from the shipped ``.msg`` files
+    (``wheelchair_vs/msg/omni_msgs``), once per process, into genpy's temporary directory. Their type names
+    and MD5 sums match the driver's ``omni_msgs``, so they talk to a real ``omni_common`` node."""
+    if _omni_classes:
+        return _omni_classes
+    import genpy.dynamic
+    from geometry_msgs.msg import Vector3
+
+    sep = "\n" + "=" * 80 + "\n"
+    for name, deps in (("OmniFeedback", ["MSG: geometry_msgs/Vector3\n" + Vector3._full_text]),
+                       ("OmniButtonEvent", [])):
+        text = (_MSG_DIR / "omni_msgs" / f"{name}.msg").read_text()
+        msg_type = f"omni_msgs/{name}"
+        classes = genpy.dynamic.generate_dynamic(msg_type, sep.join([text] + deps))
+        _omni_classes[name] = classes[msg_type]
+    return _omni_classes
+
+
+class OmniDevice(InputDevice):
+    """A Phantom Omni through its ROS 1 driver, topics under ``name`` (relative, default ``phantom``).
+
+    The pose is the liveness signal (the driver publishes it at its rate, buttons only on change). With
+    ``require_button`` the grey button is a dead-man switch: released = neutral.
+    """
+
+    has_force = True
+
+    def __init__(self, name: str = "phantom", mapping: Optional[OmniMapping] = None,
+                 scaling: Optional[AxisScaling] = None, timeout: float = 0.2, require_button: bool = False) -> None:
+        super().__init__(timeout)
+        import rospy
+        from geometry_msgs.msg import PoseStamped
+
+        self.mapping = mapping or OmniMapping()
+        self.mapping.validate()
+        self.scaling = scaling or AxisScaling()
+        self.scaling.validate()
+        self.require_button = bool(require_button)
+        classes = omni_msg_classes()
+        self._Feedback = classes["OmniFeedback"]
+        self._buttons = (0, 0)
+        self.last_force = np.zeros(3)    # last force sent, device frame, in [N]
+        self._subs = [rospy.Subscriber(f"{name}/pose", PoseStamped, self.on_pose, queue_size=1),
+                      rospy.Subscriber(f"{name}/button", classes["OmniButtonEvent"], self.on_button, queue_size=10)]
+        self._pub = rospy.Publisher(f"{name}/force_feedback", self._Feedback, queue_size=1)
+
+    def on_button(self, msg) -> None:
+        self._buttons = (int(msg.grey_button), int(msg.white_button))
+
+    def on_pose(self, msg) -> None:
+        stamp = msg.header.stamp.to_sec() or time.time()
+        p = msg.pose.position
+        try:
+            u, omega = stylus_to_command((p.x, p.y, p.z), self.mapping, self.scaling)
+        except Exception as exc:
+            self._fault(f"omni: {exc}", stamp)
+            return
+        if self.require_button and not self._buttons[0]:
+            u, omega = 0.0, 0.0
+        self._set(u, omega, stamp, self._buttons)
+
+    def apply_force(self, fx: float, fy: float) -> None:
+        if not _finite((fx, fy)):
+            log.error("non-finite force (%s, %s) not sent; zero force instead", fx, fy)
+        f = force_to_device(fx, fy, self.mapping)
+        msg = self._Feedback()
+        msg.force.x, msg.force.y, msg.force.z = (float(v) for v in f)
+        lock = np.asarray(self.mapping.neutral, float) * self.mapping.position_scale * self.mapping.lock_position_scale
+        msg.position.x, msg.position.y, msg.position.z = (float(v) for v in lock)
+        self.last_force = f
+        self._pub.publish(msg)
+
+    def close(self) -> None:
+        try:
+            self.apply_force(0.0, 0.0)
+        except Exception:  # best effort at shutdown
+            pass
+        for sub in self._subs:
+            sub.unregister()
+        self._pub.unregister()
+
+
+class SimulatedJoystickDevice(InputDevice):
+    """The simulator's joystick behind the device interface.
+
+    ``joystick`` is any object with a ``command(t)`` or ``read(t)`` method returning (u_op, ω_op), and
+    optionally ``apply_force(fx, fy)`` (the feedback moves the simulated stick against the hand).
+    ``clock`` gives the simulated time, in [s].
+    """
+
+    has_force = True
+
+    def __init__(self, joystick, clock: Callable[[], float] = time.time, timeout: float = 0.5) -> None:
+        super().__init__(timeout)
+        self.joystick = joystick
+        self.clock = clock
+        self._query = getattr(joystick, "command", None) or getattr(joystick, "read")
+
+    def read(self, now: Optional[float] = None) -> UserCommand:
+        t = self.clock() if now is None else now
+        try:
+            out = self._query(t)
+            u, omega = float(out[0]), float(out[1])
+        except Exception as exc:
+            self._fault(f"simulated joystick: {exc}", t)
+            return UserCommand(state=FAULT, stamp=t, detail=str(exc))
+        if not _finite((u, omega)):
+            self._fault(f"simulated joystick: non-finite command ({u}, {omega})", t)
+            return UserCommand(state=FAULT, stamp=t, detail="non-finite command")
+        return UserCommand(u, omega, t, OK)
+
+    def apply_force(self, fx: float, fy: float) -> None:
+        if hasattr(self.joystick, "apply_force"):
+            if not _finite((fx, fy)):
+                fx, fy = 0.0, 0.0
+            self.joystick.apply_force(float(fx), float(fy))
+
+
+def make_device(kind: str, **kwargs) -> InputDevice:
+    """``"joy"``, ``"omni"`` (ROS) or ``"constant"``."""
+    kinds = {"joy": JoyDevice, "omni": OmniDevice, "constant": ConstantDevice}
+    if kind not in kinds:
+        raise ValueError(f"device must be one of {', '.join(kinds)}; got {kind!r}")
+    return kinds[kind](**kwargs)

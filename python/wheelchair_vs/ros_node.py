@@ -1,0 +1,330 @@
+"""The ROS 1 node: camera + joystick in, ``cmd_vel`` + force + features + diagnostics + overlay out.
+
+Topics (relative, remap them):
+  in   ``camera/image_raw`` (sensor_msgs/Image), ``camera/camera_info`` (sensor_msgs/CameraInfo),
+       ``joy`` (sensor_msgs/Joy) with ``~device: joy``, or ``phantom/pose`` + ``phantom/button`` with ``omni``
+  out  ``cmd_vel`` (geometry_msgs/Twist, one per camera frame, zero from the watchdog),
+       ``phantom/force_feedback`` (omni_msgs/OmniFeedback, ``omni`` only), ``~features``
+       (std_msgs/Float64MultiArray, fields in the layout label, see frame_log.FEATURE_FIELDS),
+       ``/diagnostics`` (diagnostic_msgs/DiagnosticArray), ``~overlay`` (sensor_msgs/Image, bgr8)
+
+Private parameters (defaults): ``~camera_file`` (""; else the camera_info topic gives the calibration),
+``~config`` ("" — a chair YAML, see ``wheelchair-vs config --example``, for the control parameters),
+``~device`` ("joy"), ``~max_u`` (0.5 m/s), ``~max_omega`` (0.8 rad/s), ``~deadzone`` (0.05),
+``~device_timeout`` (0.5 s joy / 0.2 s omni), ``~omni_name`` ("phantom"), ``~camera_timeout`` (0.25 s, at most
+0.3), ``~watchdog_rate`` (20 Hz), ``~diagnostics_rate`` (1 Hz), ``~publish_overlay`` (true), ``~overlay_every``
+(1), ``~allow_neutral_motion`` (false), ``~log_csv`` (""), ``~rosbag`` ("").
+
+Watchdog: no camera frame for ``~camera_timeout`` or a stale / faulty joystick → zero ``cmd_vel`` (and zero
+force) every watchdog period, so the chair gets a stop within timeout + 1/rate (≤ 0.35 s with the defaults).
+"""
+from __future__ import annotations
+
+import math
+import threading
+import time
+from collections import deque
+from typing import Callable, Optional
+
+import rospy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Twist
+from sensor_msgs.msg import CameraInfo, Image
+from std_msgs.msg import Float64MultiArray
+
+from . import devices as dev
+from .frame_log import BagRecorder, FrameLogger, features_msg
+from .runner import AssistanceLoop, draw_overlay
+from .sources import SourceError, camera_info_from_msg, image_from_msg, image_to_msg
+
+MAX_CAMERA_TIMEOUT = 0.3  # in [s]: the watchdog never waits longer than this for a frame
+
+
+class _Rate:
+    """Events per second over a sliding window."""
+
+    def __init__(self, window: float = 2.0) -> None:
+        self.window = window
+        self._times: deque = deque()
+
+    def tick(self, now: float) -> None:
+        self._times.append(now)
+        while self._times and now - self._times[0] > self.window:
+            self._times.popleft()
+
+    def hz(self, now: float) -> float:
+        while self._times and now - self._times[0] > self.window:
+            self._times.popleft()
+        if len(self._times) < 2:
+            return 0.0
+        span = max(now - self._times[0], self._times[-1] - self._times[0])
+        return (len(self._times) - 1) / span if span > 0 else 0.0
+
+
+class AssistanceNode:
+    """The node. ``make_process(camera_file, camera_info, control_params)`` builds the per-frame processing
+    (default: the perception Pipeline's ``step``); tests may pass their own."""
+
+    def __init__(self, camera_file: Optional[str] = None, device: Optional[str] = None,
+                 config_file: Optional[str] = None, make_process: Optional[Callable] = None) -> None:
+        self.camera_file = camera_file if camera_file is not None else rospy.get_param("~camera_file", "")
+        self.device_kind = device if device is not None else rospy.get_param("~device", "joy")
+        config_file = config_file if config_file is not None else rospy.get_param("~config", "")
+        self.max_u = float(rospy.get_param("~max_u", 0.5))
+        self.max_omega = float(rospy.get_param("~max_omega", 0.8))
+        self.deadzone = float(rospy.get_param("~deadzone", 0.05))
+        default_dev_timeout = 0.2 if self.device_kind == "omni" else 0.5
+        self.device_timeout = float(rospy.get_param("~device_timeout", default_dev_timeout))
+        self.omni_name = rospy.get_param("~omni_name", "phantom")
+        self.camera_timeout = min(float(rospy.get_param("~camera_timeout", 0.25)), MAX_CAMERA_TIMEOUT)
+        watchdog_rate = float(rospy.get_param("~watchdog_rate", 20.0))
+        diagnostics_rate = float(rospy.get_param("~diagnostics_rate", 1.0))
+        self.publish_overlay = bool(rospy.get_param("~publish_overlay", True))
+        self.overlay_every = max(1, int(rospy.get_param("~overlay_every", 1)))
+        allow_neutral = bool(rospy.get_param("~allow_neutral_motion", False))
+        log_csv = rospy.get_param("~log_csv", "")
+        bag_path = rospy.get_param("~rosbag", "")
+        for name, value in (("max_u", self.max_u), ("max_omega", self.max_omega),
+                            ("device_timeout", self.device_timeout), ("camera_timeout", self.camera_timeout),
+                            ("watchdog_rate", watchdog_rate), ("diagnostics_rate", diagnostics_rate)):
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"~{name} must be finite and > 0, got {value}")
+
+        self.control_params = None
+        self.config = None
+        if config_file:
+            from .config import load_config
+
+            self.config = load_config(config_file)
+            self.control_params = self.config.control_params()
+            if not self.camera_file and self.config.camera.calibration:
+                self.camera_file = self.config.camera.calibration
+        self._make_process = make_process or default_process_factory
+        self._process_lock = threading.Lock()
+        self.loop: Optional[AssistanceLoop] = None
+        self.allow_neutral = allow_neutral
+        self.camera_info = None
+        if self.camera_file:
+            self.loop = AssistanceLoop(self._make_process(self.camera_file, None, self.control_params),
+                                       allow_neutral_motion=allow_neutral)
+
+        scaling = dev.AxisScaling(max_u=self.max_u, max_omega=self.max_omega, deadzone=self.deadzone)
+        if self.device_kind == "joy":
+            self.device = dev.JoyDevice("joy", scaling=scaling, timeout=self.device_timeout)
+        elif self.device_kind == "omni":
+            self.device = dev.OmniDevice(self.omni_name, scaling=scaling, timeout=self.device_timeout)
+        else:
+            raise ValueError(f"~device must be 'joy' or 'omni', got {self.device_kind!r}")
+
+        self.logger = FrameLogger(log_csv) if log_csv else None
+        self.bag = BagRecorder(bag_path) if bag_path else None
+        self._io_lock = threading.Lock()
+
+        self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        self.features_pub = rospy.Publisher("~features", Float64MultiArray, queue_size=1)
+        self.diag_pub = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=1)
+        self.overlay_pub = rospy.Publisher("~overlay", Image, queue_size=1)
+
+        self.last_frame_wall: Optional[float] = None
+        self.frame_rate, self.cmd_rate = _Rate(), _Rate()
+        self.latencies: deque = deque(maxlen=100)   # capture → publish, in [ms]
+        self.last_record: dict = {}
+        self.watchdog_state = "waiting for camera"
+        self.watchdog_trips = 0
+        self.errors = 0
+        self.frames = 0
+        self._tripped = False
+
+        self.info_sub = rospy.Subscriber("camera/camera_info", CameraInfo, self.on_camera_info, queue_size=1)
+        self.image_sub = rospy.Subscriber("camera/image_raw", Image, self.on_image, queue_size=1,
+                                          buff_size=2 ** 24)
+        self.watchdog_timer = rospy.Timer(rospy.Duration(1.0 / watchdog_rate), self.on_watchdog)
+        self.diag_timer = rospy.Timer(rospy.Duration(1.0 / diagnostics_rate), self.on_diagnostics)
+        rospy.on_shutdown(self.shutdown)
+        rospy.loginfo("wheelchair_vs: device %s, camera %s, camera timeout %.2f s, device timeout %.2f s",
+                      self.device_kind, self.camera_file or "from camera_info", self.camera_timeout,
+                      self.device_timeout)
+
+    # -- inputs -------------------------------------------------------------------------------------------------
+    def on_camera_info(self, msg: CameraInfo) -> None:
+        try:
+            info = camera_info_from_msg(msg)
+            if self.loop is None and not self.camera_file:
+                with self._process_lock:
+                    if self.loop is None:
+                        self.loop = AssistanceLoop(self._make_process(None, info, self.control_params),
+                                                   allow_neutral_motion=self.allow_neutral)
+                        rospy.loginfo("wheelchair_vs: calibration from camera_info (%dx%d, fx %.1f)",
+                                      info.width, info.height, info.fx)
+            self.camera_info = info
+        except Exception as exc:
+            rospy.logerr_throttle(5.0, f"wheelchair_vs: bad camera_info: {exc}")
+
+    def on_image(self, msg: Image) -> None:
+        try:
+            self._process_image(msg)
+        except Exception as exc:  # log, stop the chair, keep the node alive
+            self.errors += 1
+            rospy.logerr_throttle(1.0, f"wheelchair_vs: frame dropped: {exc}")
+            self.publish_stop()
+
+    def _process_image(self, msg: Image) -> None:
+        now = time.time()
+        stamp = msg.header.stamp.to_sec() or rospy.get_time()
+        self.last_frame_wall = now
+        self.frame_rate.tick(now)
+        cmd = self.device.read(now)
+        if self.loop is None:
+            rospy.logwarn_throttle(5.0, "wheelchair_vs: no calibration yet (no ~camera_file, no camera_info)")
+            self.publish_stop()
+            return
+        try:
+            image = image_from_msg(msg)
+        except SourceError as exc:
+            self.errors += 1
+            rospy.logerr_throttle(1.0, f"wheelchair_vs: {exc}")
+            self.publish_stop()
+            return
+        out = self.loop.step(image, stamp, cmd, received=now)
+        watchdog_stale = (time.time() - (self.last_frame_wall or 0)) > self.camera_timeout
+        twist = Twist()
+        if not watchdog_stale:
+            twist.linear.x, twist.angular.z = out.u, out.omega
+        self.cmd_pub.publish(twist)
+        self.cmd_rate.tick(time.time())
+        self.device.apply_force(out.f_x, out.f_y)
+        rec = out.record
+        self.latencies.append((time.time() - now) * 1e3)
+        self.last_record = rec
+        self.frames += 1
+        self.features_pub.publish(features_msg(rec))
+        if self.publish_overlay and self.overlay_pub.get_num_connections() > 0 \
+                and self.frames % self.overlay_every == 0:
+            self.overlay_pub.publish(image_to_msg(self._overlay(image, out), stamp, msg.header.frame_id))
+        with self._io_lock:
+            if self.logger:
+                self.logger.write(rec)
+            if self.bag:
+                self.bag.write(rec)
+
+    def _overlay(self, image, out):
+        process = self.loop.process if self.loop else None
+        owner = getattr(process, "__self__", None)
+        if owner is not None and hasattr(owner, "overlay") and out.result is not None:
+            try:
+                return owner.overlay(image, out.result)
+            except Exception as exc:
+                rospy.logwarn_throttle(10.0, f"wheelchair_vs: pipeline overlay failed ({exc}), plain overlay")
+        return draw_overlay(image, out.record)
+
+    # -- watchdog and diagnostics -------------------------------------------------------------------------------
+    def publish_stop(self) -> None:
+        self.cmd_pub.publish(Twist())
+        self.cmd_rate.tick(time.time())
+        try:
+            self.device.apply_force(0.0, 0.0)
+        except Exception as exc:
+            rospy.logerr_throttle(5.0, f"wheelchair_vs: could not zero the force: {exc}")
+
+    def on_watchdog(self, _event) -> None:
+        try:
+            now = time.time()
+            cmd = self.device.read(now)
+            if self.last_frame_wall is None:
+                state = "waiting for camera"
+            elif now - self.last_frame_wall > self.camera_timeout:
+                state = f"camera stale ({now - self.last_frame_wall:.2f} s)"
+            elif not cmd.ok:
+                state = f"device {cmd.state}"
+            else:
+                state = "ok"
+            if state != "ok":
+                if not self._tripped:
+                    self.watchdog_trips += 1
+                    rospy.logwarn("wheelchair_vs: watchdog: %s -> stop", state)
+                self._tripped = True
+                self.publish_stop()
+            elif self._tripped:
+                rospy.loginfo("wheelchair_vs: watchdog: inputs fresh again")
+                self._tripped = False
+            self.watchdog_state = state
+        except Exception as exc:
+            rospy.logerr_throttle(1.0, f"wheelchair_vs: watchdog error: {exc}")
+
+    def on_diagnostics(self, _event) -> None:
+        try:
+            self.diag_pub.publish(self.diagnostics())
+        except Exception as exc:
+            rospy.logerr_throttle(5.0, f"wheelchair_vs: diagnostics error: {exc}")
+
+    def diagnostics(self) -> DiagnosticArray:
+        now = time.time()
+        rec = self.last_record
+        cmd = self.device.read(now)
+        lat = list(self.latencies)
+        status = DiagnosticStatus()
+        status.name = "wheelchair_vs: assistance"
+        status.hardware_id = self.device_kind
+        if self.watchdog_state == "ok":
+            status.level, status.message = DiagnosticStatus.OK, "running"
+        else:
+            status.level, status.message = DiagnosticStatus.ERROR, f"stopped: {self.watchdog_state}"
+
+        def fmt(v):
+            try:
+                return f"{float(v):.4g}"
+            except (TypeError, ValueError):
+                return str(v)
+
+        values = {
+            "watchdog": self.watchdog_state, "watchdog_trips": self.watchdog_trips,
+            "camera_rate_hz": self.frame_rate.hz(now), "cmd_vel_rate_hz": self.cmd_rate.hz(now),
+            "latency_ms_mean": sum(lat) / len(lat) if lat else math.nan,
+            "latency_ms_max": max(lat) if lat else math.nan,
+            "confidence": rec.get("confidence", math.nan), "valid_vp": rec.get("valid_vp", 0),
+            "valid_left": rec.get("valid_left", 0), "valid_right": rec.get("valid_right", 0),
+            "h_xf": rec.get("h_xf", math.nan), "h_thetam": rec.get("h_thetam", math.nan),
+            "device_state": cmd.state, "gate": rec.get("gate", ""), "frames": self.frames,
+            "errors": self.errors + (self.loop.errors if self.loop else 0),
+            "device_faults": self.device.faults,
+        }
+        status.values = [KeyValue(key=k, value=fmt(v)) for k, v in values.items()]
+        msg = DiagnosticArray()
+        msg.header.stamp = rospy.Time.now()
+        msg.status = [status]
+        return msg
+
+    def shutdown(self) -> None:
+        try:
+            self.publish_stop()
+        except Exception:
+            pass
+        with self._io_lock:
+            if self.logger:
+                self.logger.close()
+                self.logger = None
+            if self.bag:
+                self.bag.close()
+                self.bag = None
+
+
+def default_process_factory(camera_file, camera_info, control_params):
+    from .runner import make_pipeline_process
+
+    return make_pipeline_process(camera_file=camera_file, camera_info=camera_info, control_params=control_params)
+
+
+def main(camera_file: Optional[str] = None, device: Optional[str] = None, config_file: Optional[str] = None,
+         argv: Optional[list] = None) -> int:
+    """Entry point: ``init_node`` here only."""
+    import sys
+
+    rospy.init_node("wheelchair_vs", argv=argv if argv is not None else sys.argv, anonymous=False)
+    node = AssistanceNode(camera_file=camera_file, device=device, config_file=config_file)
+    rospy.spin()
+    node.shutdown()
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())
