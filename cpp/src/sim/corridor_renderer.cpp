@@ -1,0 +1,296 @@
+#include "wheelchair_vs/sim/corridor_renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/calib3d.hpp>
+
+#include "wheelchair_vs/error.hpp"
+
+namespace wvs::sim {
+
+void RenderSettings::validate() const {
+    require_positive("render exposure", exposure);
+    require_positive("render gamma", gamma);
+    require_in_range("render vignetting", vignetting, 0.0, 0.99);
+    require_in_range("render noise_sigma", noise_sigma, 0.0, 100.0);
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The two in-plane axes (a, b) of a quad whose normal is `axis`.
+constexpr int kA[3] = {1, 0, 0};
+constexpr int kB[3] = {2, 2, 1};
+
+inline std::uint64_t splitmix(std::uint64_t x) {
+    x += 0x9E3779B97F4A7C15ull;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+    return x ^ (x >> 31);
+}
+
+// Uniform in [0, 1) from integer cell coordinates and a seed.
+inline double hash01(std::int64_t i, std::int64_t j, std::uint32_t seed) {
+    const std::uint64_t h = splitmix(static_cast<std::uint64_t>(i) * 0x100000001B3ull ^
+                                     splitmix(static_cast<std::uint64_t>(j) ^ (static_cast<std::uint64_t>(seed) << 32)));
+    return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0);
+}
+
+// Share of a pixel footprint `fp` (in [m]) covered by lines of half-width `hw` repeated every `period`.
+inline double line_cover(double coord, double period, double hw, double fp) {
+    if (fp >= period) return 2.0 * hw / period;
+    const double f = coord / period;
+    const double d = std::abs(f - std::floor(f + 0.5)) * period;  // distance to the nearest line
+    return std::clamp((hw + 0.5 * fp - d) / fp, 0.0, 1.0);
+}
+
+// Value noise of cell size `cell`, amplitude fading once the footprint exceeds the cell.
+inline double speckle(double a, double b, double cell, double amp, double fp, std::uint32_t seed) {
+    if (fp > 2.0 * cell) return 0.0;
+    const double fade = fp > cell ? (2.0 - fp / cell) : 1.0;
+    const auto i = static_cast<std::int64_t>(std::floor(a / cell));
+    const auto j = static_cast<std::int64_t>(std::floor(b / cell));
+    return amp * fade * (hash01(i, j, seed) - 0.5);
+}
+
+// Smooth step across an edge at `edge` seen with footprint fp: 0 well below, 1 well above.
+inline double step(double v, double edge, double fp) { return std::clamp((v - edge) / fp + 0.5, 0.0, 1.0); }
+
+// 1 inside [lo, hi], 0 outside, antialiased over the footprint.
+inline double box(double v, double lo, double hi, double fp) { return step(v, lo, fp) * (1.0 - step(v, hi, fp)); }
+
+double floor_albedo(const Quad& q, double a, double b, double fp) {
+    const double tile = 0.6;
+    const auto ti = static_cast<std::int64_t>(std::floor(a / tile));
+    const auto tj = static_cast<std::int64_t>(std::floor(b / tile));
+    double v = q.albedo + 0.08 * (hash01(ti, tj, q.seed) - 0.5);
+    v += speckle(a, b, 0.04, 0.08, fp, q.seed + 1);
+    const double grout = std::max(line_cover(a, tile, 0.006, fp), line_cover(b, tile, 0.006, fp));
+    return v * (1.0 - grout) + 0.22 * grout;
+}
+
+double decal_albedo(const Decal& d, double a, double b, double fp, double base) {
+    const double m = box(a, d.a0, d.a1, fp) * box(b, d.b0, d.b1, fp);
+    if (m <= 0) return base;
+    double v;
+    if (d.kind == Decal::Kind::Door) {
+        const double frame = 0.06;
+        const double inner = box(a, d.a0 + frame, d.a1 - frame, fp) * box(b, d.b0, d.b1 - frame, fp);
+        const double ha = d.a0 + 0.82 * (d.a1 - d.a0);
+        const double handle = box(a, ha, ha + 0.12, fp) * box(b, 0.98, 1.04, fp);
+        v = 0.18 * (1 - inner) + inner * d.albedo;
+        v = v * (1 - handle) + 0.08 * handle;
+    } else {
+        const double border = 0.03;
+        const double inner = box(a, d.a0 + border, d.a1 - border, fp) * box(b, d.b0 + border, d.b1 - border, fp);
+        // Blocks of colour inside the poster, 0.12 m rows and 0.2 m columns.
+        const auto i = static_cast<std::int64_t>(std::floor((a - d.a0) / 0.2));
+        const auto j = static_cast<std::int64_t>(std::floor((b - d.b0) / 0.12));
+        const double block = fp < 0.12 ? 0.6 * hash01(i, j, d.seed) + 0.2 : 0.5;
+        v = 0.9 * (1 - inner) + inner * (0.5 * d.albedo + 0.5 * block);
+    }
+    return base * (1 - m) + v * m;
+}
+
+double wall_albedo(const Quad& q, double a, double b, double fp, double skirting) {
+    double v = q.albedo + speckle(a, b, 0.05, 0.04, fp, q.seed);
+    for (const auto& d : q.decals) {
+        if (a < d.a0 - fp || a > d.a1 + fp) continue;
+        v = decal_albedo(d, a, b, fp, v);
+    }
+    if (skirting > 0) {
+        const double sk = 1.0 - step(b, skirting, fp);
+        v = v * (1 - sk) + 0.16 * sk;
+    }
+    return v;
+}
+
+double ceiling_radiance(const Quad& q, const CorridorWorld& world, double x, double y, double fp, double illum) {
+    const double base = q.albedo * q.shade * illum + speckle(x, y, 0.3, 0.02, fp, q.seed);
+    // Light panels 1.2 m x 0.6 m on the centre line of each leg.
+    const bool second = world.in_second_leg(x, y);
+    const auto& lights = world.lights(second ? 1 : 0);
+    if (lights.empty()) return base;
+    const double s = second ? std::abs(y) : x;
+    const double across = second ? x - world.second_leg().x : y;
+    const double spacing = world.spec().light_spacing;
+    const double k = std::round((s - lights.front().s) / spacing);
+    if (k < 0 || k >= static_cast<double>(lights.size())) return base;
+    const auto& l = lights[static_cast<std::size_t>(k)];
+    const double m = box(s, l.s - 0.6, l.s + 0.6, fp) * box(across, -0.3, 0.3, fp);
+    if (m <= 0) return base;
+    const double panel = l.on ? 1.4 * world.spec().lighting : 0.35 * illum;
+    return base * (1 - m) + panel * m;
+}
+
+// Alpha mask and albedo of a walker billboard: legs, torso, head.
+bool person_albedo(const Quad& q, double a, double b, double* albedo) {
+    const double H = q.b1 - q.b0, Wd = q.a1 - q.a0;
+    const double u = (a - q.a0) / Wd, v = (b - q.b0) / H;  // u across, v up
+    if (v < 0.46) {
+        const bool leg = (u > 0.12 && u < 0.44) || (u > 0.56 && u < 0.88);
+        if (!leg) return false;
+        *albedo = 0.12;
+        return true;
+    }
+    if (v < 0.84) {
+        if (u < 0.02 || u > 0.98) return false;
+        *albedo = q.albedo;
+        return true;
+    }
+    const double du = (u - 0.5) * Wd, dv = (v - 0.92) * H;
+    if (du * du + dv * dv > 0.11 * 0.11) return false;
+    *albedo = 0.5;
+    return true;
+}
+
+struct Hit {
+    double t = kInf;
+    const Quad* quad = nullptr;
+    double a = 0, b = 0;
+    double albedo = 0;  // people only
+};
+
+// inv_d: 1 / d per axis (infinite for a zero component, which then never hits).
+inline void intersect(const Quad& q, const double o[3], const double d[3], const double inv_d[3], Hit& best) {
+    const double t = (q.c - o[q.axis]) * inv_d[q.axis];
+    if (!(t > 1e-6) || t >= best.t) return;
+    const double a = o[kA[q.axis]] + t * d[kA[q.axis]];
+    if (a < q.a0 || a > q.a1) return;
+    const double b = o[kB[q.axis]] + t * d[kB[q.axis]];
+    if (b < q.b0 || b > q.b1) return;
+    if (q.surface == Surface::Person) {
+        double alb = 0;
+        if (!person_albedo(q, a, b, &alb)) return;
+        best.albedo = alb;
+    }
+    best.t = t;
+    best.quad = &q;
+    best.a = a;
+    best.b = b;
+}
+
+double shade_hit(const CorridorWorld& world, const Hit& h, const double o[3], const double d[3], double pix) {
+    if (!h.quad) return 0.0;
+    const Quad& q = *h.quad;
+    const double x = o[0] + h.t * d[0], y = o[1] + h.t * d[1];
+    const double fp = std::min(h.t * pix / std::max(std::abs(d[q.axis]), 0.05), 5.0);
+    const double illum = world.illumination(x, y);
+    switch (q.surface) {
+        case Surface::Floor: return floor_albedo(q, h.a, h.b, fp) * q.shade * illum;
+        case Surface::Wall: return wall_albedo(q, h.a, h.b, fp, world.spec().skirting_height) * q.shade * illum;
+        case Surface::Ceiling: return ceiling_radiance(q, world, x, y, fp, illum);
+        case Surface::Person: return h.albedo * q.shade * illum;
+    }
+    return 0.0;
+}
+
+}  // namespace
+
+CorridorRenderer::CorridorRenderer(const CameraModel& camera) : camera_(camera) {
+    camera_.validate();
+    const int W = camera_.width, H = camera_.height;
+    const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
+    rays_.resize(3 * n);
+    vignette_.resize(n);
+    std::vector<cv::Point2f> px(n), und;
+    for (int v = 0; v < H; ++v)
+        for (int u = 0; u < W; ++u)
+            px[static_cast<std::size_t>(v) * W + u] = cv::Point2f(static_cast<float>(u), static_cast<float>(v));
+    if (camera_.has_distortion()) {
+        const cv::Matx33d K(camera_.fx, 0, camera_.cx, 0, camera_.fy, camera_.cy, 0, 0, 1);
+        const cv::Mat D(1, 5, CV_64F, const_cast<double*>(camera_.dist.data()));
+        cv::undistortPoints(px, und, K, D, cv::noArray(), cv::noArray(),
+                            cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 40, 1e-10));
+    } else {
+        und.resize(n);
+        for (std::size_t i = 0; i < n; ++i)
+            und[i] = cv::Point2f(static_cast<float>(camera_.x_of_u(px[i].x)), static_cast<float>(camera_.y_of_v(px[i].y)));
+    }
+    const double rmax2 = 0.25 * (double(W) * W + double(H) * H);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double x = und[i].x, y = und[i].y;
+        const double norm = std::sqrt(x * x + y * y + 1.0);
+        rays_[3 * i] = static_cast<float>(x / norm);
+        rays_[3 * i + 1] = static_cast<float>(y / norm);
+        rays_[3 * i + 2] = static_cast<float>(1.0 / norm);
+        const double du = px[i].x - camera_.cx, dv = px[i].y - camera_.cy;
+        vignette_[i] = static_cast<float>(1.0 - (du * du + dv * dv) / rmax2);
+    }
+}
+
+double CorridorRenderer::radiance(const CorridorWorld& world, const std::vector<Quad>& people, const CameraPose& pose,
+                                  const Eigen::Vector3d& ray_cam, double* depth) const {
+    const Eigen::Vector3d dw = pose.world_R_cam * ray_cam.normalized();
+    const double o[3] = {pose.position.x(), pose.position.y(), pose.position.z()};
+    const double d[3] = {dw.x(), dw.y(), dw.z()};
+    const double inv_d[3] = {1.0 / d[0], 1.0 / d[1], 1.0 / d[2]};
+    Hit h;
+    for (const auto& q : world.quads()) intersect(q, o, d, inv_d, h);
+    for (const auto& q : people) intersect(q, o, d, inv_d, h);
+    if (depth) *depth = h.t;
+    return shade_hit(world, h, o, d, 1.0 / camera_.fx);
+}
+
+cv::Mat CorridorRenderer::render(const CorridorWorld& world, const std::vector<CameraPose>& poses, double t,
+                                 const RenderSettings& settings) const {
+    settings.validate();
+    require_finite("render t", t);
+    if (poses.empty()) throw Error("render: poses must not be empty");
+    for (const auto& p : poses) {
+        for (int i = 0; i < 3; ++i) require_finite("camera position", p.position[i]);
+        for (int i = 0; i < 9; ++i) require_finite("camera rotation", p.world_R_cam.data()[i]);
+    }
+    const int W = camera_.width, H = camera_.height;
+    const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
+    const std::vector<Quad> people = world.people_at(t);
+    std::vector<const Quad*> all;
+    for (const auto& q : world.quads()) all.push_back(&q);
+    for (const auto& q : people) all.push_back(&q);
+
+    std::vector<float> acc(n, 0.0f);
+    const double pix = 1.0 / camera_.fx;
+    for (const auto& pose : poses) {
+        const Eigen::Matrix3d& R = pose.world_R_cam;
+        const double o[3] = {pose.position.x(), pose.position.y(), pose.position.z()};
+        for (std::size_t i = 0; i < n; ++i) {
+            const double cx = rays_[3 * i], cy = rays_[3 * i + 1], cz = rays_[3 * i + 2];
+            const double d[3] = {R(0, 0) * cx + R(0, 1) * cy + R(0, 2) * cz, R(1, 0) * cx + R(1, 1) * cy + R(1, 2) * cz,
+                                 R(2, 0) * cx + R(2, 1) * cy + R(2, 2) * cz};
+            const double inv_d[3] = {1.0 / d[0], 1.0 / d[1], 1.0 / d[2]};
+            Hit h;
+            for (const Quad* q : all) intersect(*q, o, d, inv_d, h);
+            acc[i] += static_cast<float>(shade_hit(world, h, o, d, pix));
+        }
+    }
+
+    // Tone map through a look-up table: 255 (gain L)^gamma, then noise.
+    constexpr int kLut = 4096;
+    static thread_local std::vector<float> lut;
+    lut.resize(kLut + 1);
+    for (int k = 0; k <= kLut; ++k) lut[k] = static_cast<float>(255.0 * std::pow(double(k) / kLut, settings.gamma));
+    const double gain = settings.exposure / static_cast<double>(poses.size());
+    std::uint64_t seed = splitmix(settings.noise_seed ^ splitmix(static_cast<std::uint64_t>(std::llround(t * 1e6))) ^
+                                  splitmix(static_cast<std::uint64_t>(std::llround(poses.back().position.x() * 1e6))));
+    cv::Mat out(H, W, CV_8UC1);
+    const double sigma = settings.noise_sigma;
+    const double vig = settings.vignetting;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double v = gain * acc[i] * (1.0 - vig * (1.0 - vignette_[i]));
+        const int k = static_cast<int>(std::clamp(v, 0.0, 1.0) * kLut);
+        double g = lut[static_cast<std::size_t>(k)];
+        if (sigma > 0) {
+            // Irwin-Hall approximation of a unit Gaussian from four 16-bit uniforms.
+            const std::uint64_t r = splitmix(seed + i);
+            const double s = double(r & 0xFFFF) + double((r >> 16) & 0xFFFF) + double((r >> 32) & 0xFFFF) +
+                             double((r >> 48) & 0xFFFF);
+            g += sigma * (s / 65535.0 - 2.0) * 1.7320508075688772;
+        }
+        out.data[i] = static_cast<std::uint8_t>(std::clamp(std::lround(g), 0L, 255L));
+    }
+    return out;
+}
+
+}  // namespace wvs::sim
