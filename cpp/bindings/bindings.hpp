@@ -9,5 +9,6 @@ namespace py = pybind11;
 
 void bind_errors(py::module_& m);
 void bind_control(py::module_& m);
+void bind_safety(py::module_& m);
 void bind_perception(py::module_& m);
 void bind_simulation(py::module_& m);

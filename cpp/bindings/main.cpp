@@ -5,6 +5,7 @@ PYBIND11_MODULE(_core, m) {
     m.attr("__version__") = WVS_VERSION;
     bind_errors(m);
     bind_control(m);
+    bind_safety(m);
     bind_perception(m);
     bind_simulation(m);
 }

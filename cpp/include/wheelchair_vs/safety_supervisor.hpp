@@ -1,0 +1,131 @@
+// Safety layer between the assistance law and the motors (ISO 7176-14 practice). It wraps an
+// AssistanceController from outside: the law stays the paper's, the rules below are applied to its
+// inputs and outputs only.
+//
+// Rules, in the order they are applied each tick:
+//  1. Fault: a non-finite or absurd user command, time or feature -> treated as neutral, logged in
+//     `reasons`, and the supervisor disarms.
+//  2. Stale inputs: no camera frame for frame_timeout, no joystick reading for joystick_timeout ->
+//     disarm and stop with the bounded deceleration stop_decel.
+//  3. Interlock: after start-up or a disarm, no motion until fresh inputs AND a neutral stick are seen.
+//  4. Neutral stick -> stop, and no force (a pushed, released stick would otherwise move itself),
+//     unless allow_correction_at_standstill.
+//  5. Feature loss: the last good features are held for feature_hold_time; after that the speed is
+//     limited to degraded_u_max, the correction is off, and a distinct force cue (a pulse on f_x) is sent.
+//  6. No surprise reversal: the command's u never has the opposite sign of the user's u_op.
+//  7. Limits: |u| <= u_max (u_reverse_max backwards), |ω| <= omega_max, acceleration limits, force
+//     norm <= force_max, force rise rate <= force_rate_max (it may always drop at once).
+#pragma once
+#include <Eigen/Dense>
+#include <cstdint>
+#include <string>
+
+#include "wheelchair_vs/assistance_controller.hpp"
+
+namespace wvs {
+
+struct SafetyParams {
+    double frame_timeout = 0.3;       // oldest usable camera frame, in [s] (3 frame periods, at most 0.3)
+    double joystick_timeout = 0.2;    // oldest usable joystick reading, in [s]
+    double neutral_u = 0.03;          // |u_op| below this is a neutral stick, in [m/s]
+    double neutral_omega = 0.05;      // |ω_op| below this is a neutral stick, in [rad/s]
+    bool allow_correction_at_standstill = false;
+    double u_max = 0.8;               // forward speed limit, in [m/s]
+    double u_reverse_max = 0.3;       // backward speed limit, in [m/s]
+    double omega_max = 1.0;           // angular rate limit, in [rad/s]
+    double accel_max = 1.0;           // |du/dt| when speeding up or slowing on command, in [m/s²]
+    double stop_decel = 4.0;          // |du/dt| when stopping for a fault or a neutral stick, in [m/s²]
+    double omega_accel_max = 4.0;     // |dω/dt|, in [rad/s²]
+    double force_max = 2.31;          // force norm cap, in [N] (α f_max of the paper: 0.7 * 3.3)
+    double force_rate_max = 30.0;     // force rise rate, in [N/s]
+    double feature_hold_time = 0.4;   // how long lost features are held, in [s]
+    double min_confidence = 0.2;      // features below this confidence count as lost, in [0, 1]
+    double degraded_u_max = 0.15;     // speed limit once features are lost, in [m/s]
+    double cue_force = 0.8;           // amplitude of the feature-loss cue on f_x, in [N]
+    double cue_hz = 4.0;              // its pulse rate, in [Hz]
+    double absurd_command = 10.0;     // |u_op| or |ω_op| above this is a device fault, in SI units
+
+    // Throws wvs::Error naming the first bad field.
+    void validate() const;
+    // frame_timeout = min(3 / fps, 0.3).
+    static SafetyParams for_frame_rate(double fps);
+};
+
+enum class SafetyState : int {
+    WaitingForNeutral = 0,  // interlock: fresh inputs needed, then a neutral stick
+    Active = 1,             // features fresh (or held), the assistance law runs
+    Degraded = 2,           // features lost beyond the hold time: slow, no correction, cue force
+    Stopping = 3,           // stale input or fault: braking to zero, disarmed
+};
+
+// Bits of SafetyOutput::reasons.
+enum SafetyReason : std::uint32_t {
+    kStaleFrame = 1u << 0,
+    kStaleJoystick = 1u << 1,
+    kBadUserInput = 1u << 2,
+    kBadTime = 1u << 3,
+    kBadFeatures = 1u << 4,
+    kFeaturesHeld = 1u << 5,
+    kFeaturesLost = 1u << 6,
+    kNeutralStick = 1u << 7,
+    kReversalBlocked = 1u << 8,
+    kLimited = 1u << 9,
+    kControllerError = 1u << 10,
+    kNotArmed = 1u << 11,
+};
+
+struct SafetyInput {
+    double t = 0.0;            // time of this tick, in [s]
+    double frame_t = -1e300;   // capture time of the newest camera frame, in [s]
+    double joystick_t = -1e300;  // time of the newest joystick reading, in [s]
+    double u_op = 0.0;         // user's forward command, in [m/s]
+    double omega_op = 0.0;     // user's angular command, in [rad/s]
+    bool features_valid = false;  // the newest frame gave both features
+    double confidence = 0.0;   // their confidence, in [0, 1]
+    double x_f = 0.0, y_f = 0.0, theta_m = 0.0, rho_m = 0.0;  // the newest features
+};
+
+struct SafetyOutput {
+    double u = 0.0;                 // command to the motors, in [m/s]
+    double omega = 0.0;             // in [rad/s]
+    Eigen::Vector2d force{0, 0};    // to the device, force frame, in [N]
+    SafetyState state = SafetyState::WaitingForNeutral;
+    std::uint32_t reasons = 0;      // SafetyReason bits
+    bool must_stop = false;         // a rule requires the chair to be stopping or stopped
+    bool law_ran = false;           // `control` holds this tick's law output
+    ControlOutput control;          // the paper's law, before the safety rules
+    double feature_age = 0.0;       // time since the last good features, in [s]
+
+    std::string reasons_string() const;
+};
+
+class SafetySupervisor {
+public:
+    SafetySupervisor(const AssistanceController& controller, const SafetyParams& params);
+
+    // One tick. Never throws for bad input values; its outputs are always finite and within the limits.
+    SafetyOutput step(const SafetyInput& in);
+
+    // Forget everything: back to the start-up interlock.
+    void reset();
+
+    const SafetyParams& params() const { return params_; }
+    const AssistanceController& controller() const { return controller_; }
+    bool armed() const { return armed_; }
+
+private:
+    AssistanceController controller_;
+    SafetyParams params_;
+    bool armed_ = false;
+    bool have_time_ = false;
+    double last_t_ = 0.0;
+    double u_ = 0.0, omega_ = 0.0;
+    Eigen::Vector2d force_{0, 0};
+    bool have_features_ = false;
+    double features_t_ = 0.0;
+    ControlInput held_;
+};
+
+const char* to_string(SafetyState s);
+
+}  // namespace wvs

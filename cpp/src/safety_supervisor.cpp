@@ -1,0 +1,202 @@
+#include "wheelchair_vs/safety_supervisor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "wheelchair_vs/error.hpp"
+
+namespace wvs {
+
+namespace {
+// Moves `value` toward `target` by at most `max_step`.
+double ramp(double value, double target, double max_step) {
+    return value + std::clamp(target - value, -max_step, max_step);
+}
+}  // namespace
+
+void SafetyParams::validate() const {
+    require_in_range("frame_timeout", frame_timeout, 1e-3, 10.0);
+    require_in_range("joystick_timeout", joystick_timeout, 1e-3, 10.0);
+    require_in_range("neutral_u", neutral_u, 0.0, 1.0);
+    require_in_range("neutral_omega", neutral_omega, 0.0, 1.0);
+    require_in_range("u_max", u_max, 0.0, 5.0);
+    require_in_range("u_reverse_max", u_reverse_max, 0.0, 5.0);
+    require_in_range("omega_max", omega_max, 0.0, 10.0);
+    require_positive("accel_max", accel_max);
+    require_positive("stop_decel", stop_decel);
+    require_positive("omega_accel_max", omega_accel_max);
+    require_in_range("force_max", force_max, 0.0, 100.0);
+    require_positive("force_rate_max", force_rate_max);
+    require_in_range("feature_hold_time", feature_hold_time, 0.0, 10.0);
+    require_in_range("min_confidence", min_confidence, 0.0, 1.0);
+    require_in_range("degraded_u_max", degraded_u_max, 0.0, u_max);
+    require_in_range("cue_force", cue_force, 0.0, force_max);
+    require_in_range("cue_hz", cue_hz, 0.1, 100.0);
+    require_positive("absurd_command", absurd_command);
+}
+
+SafetyParams SafetyParams::for_frame_rate(double fps) {
+    require_in_range("fps", fps, 0.1, 10000.0);
+    SafetyParams p;
+    p.frame_timeout = std::min(3.0 / fps, 0.3);
+    p.validate();
+    return p;
+}
+
+SafetySupervisor::SafetySupervisor(const AssistanceController& controller, const SafetyParams& params)
+    : controller_(controller), params_(params) {
+    params_.validate();
+}
+
+void SafetySupervisor::reset() {
+    armed_ = false;
+    have_time_ = false;
+    u_ = omega_ = 0.0;
+    force_.setZero();
+    have_features_ = false;
+}
+
+SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
+    const SafetyParams& p = params_;
+    SafetyOutput out;
+    std::uint32_t why = 0;
+
+    // Time: a non-finite or backwards clock is a fault; dt = 0 then (nothing may ramp up).
+    double dt = 0.0;
+    if (!std::isfinite(in.t) || (have_time_ && in.t < last_t_)) {
+        why |= kBadTime;
+    } else {
+        dt = have_time_ ? std::min(in.t - last_t_, 0.5) : 0.0;
+        last_t_ = in.t;
+        have_time_ = true;
+    }
+    const double now = have_time_ ? last_t_ : 0.0;
+
+    // Rule 1: device faults.
+    const bool bad_user = !std::isfinite(in.u_op) || !std::isfinite(in.omega_op) ||
+                          std::abs(in.u_op) > p.absurd_command || std::abs(in.omega_op) > p.absurd_command;
+    if (bad_user) why |= kBadUserInput;
+    const double u_op = bad_user ? 0.0 : in.u_op, omega_op = bad_user ? 0.0 : in.omega_op;
+
+    // Rule 2: stale inputs.
+    const bool stale_frame = !std::isfinite(in.frame_t) || now - in.frame_t > p.frame_timeout;
+    const bool stale_joy = !std::isfinite(in.joystick_t) || now - in.joystick_t > p.joystick_timeout;
+    if (stale_frame) why |= kStaleFrame;
+    if (stale_joy) why |= kStaleJoystick;
+    const bool fault = bad_user || stale_frame || stale_joy || (why & kBadTime);
+
+    // Rule 3: interlock.
+    const bool neutral = std::abs(u_op) < p.neutral_u && std::abs(omega_op) < p.neutral_omega;
+    if (fault) armed_ = false;
+    else if (!armed_ && neutral) armed_ = true;
+    if (!armed_) why |= kNotArmed;
+
+    // Features: good ones are remembered for the hold time (rule 5).
+    const bool finite_features = std::isfinite(in.x_f) && std::isfinite(in.y_f) && std::isfinite(in.theta_m) &&
+                                 std::isfinite(in.rho_m) && std::isfinite(in.confidence);
+    if (in.features_valid && !finite_features) why |= kBadFeatures;
+    if (!stale_frame && in.features_valid && finite_features && in.confidence >= p.min_confidence) {
+        held_ = ControlInput{in.x_f, in.y_f, in.theta_m, in.rho_m, 0, 0, 0, 0};
+        have_features_ = true;
+        features_t_ = now;
+    }
+    out.feature_age = have_features_ ? now - features_t_ : INFINITY;
+    const bool features_usable = have_features_ && out.feature_age <= p.feature_hold_time;
+    if (have_features_ && out.feature_age > 0.0 && features_usable) why |= kFeaturesHeld;
+
+    Eigen::Vector2d target(0.0, 0.0);
+    Eigen::Vector2d force_target(0.0, 0.0);
+    bool stopping = !armed_;
+    if (armed_) {
+        if (features_usable) {
+            ControlInput ci = held_;
+            ci.u_op = u_op;
+            ci.omega_op = omega_op;
+            try {
+                out.control = controller_.step(ci);
+                out.law_ran = true;
+                target = Eigen::Vector2d(out.control.u, out.control.omega);
+                force_target = out.control.force;
+            } catch (const std::exception&) {
+                why |= kControllerError;
+                stopping = true;
+            }
+            out.state = SafetyState::Active;
+        } else {
+            // Rule 5: no features: the user drives slowly, without correction, and feels a pulse cue.
+            why |= kFeaturesLost;
+            target = Eigen::Vector2d(std::clamp(u_op, -p.degraded_u_max, p.degraded_u_max), omega_op);
+            const double phase = std::fmod(now * p.cue_hz, 1.0);
+            force_target = Eigen::Vector2d(phase < 0.5 ? -p.cue_force : 0.0, 0.0);
+            out.state = SafetyState::Degraded;
+        }
+        // Rule 4: neutral stick -> stop, no force.
+        if (neutral && !p.allow_correction_at_standstill) {
+            why |= kNeutralStick;
+            target.setZero();
+            force_target.setZero();
+            stopping = true;
+        }
+    } else {
+        out.state = fault ? SafetyState::Stopping : SafetyState::WaitingForNeutral;
+    }
+    if (stopping && !armed_) target.setZero();
+
+    // Rule 6: no surprise reversal (and no correction turning a reverse into forward motion).
+    if ((u_op >= 0.0 && target(0) < 0.0) || (u_op < 0.0 && target(0) > 0.0)) {
+        why |= kReversalBlocked;
+        target(0) = 0.0;
+    }
+    if (!target.allFinite()) {
+        why |= kControllerError;
+        target.setZero();
+        stopping = true;
+    }
+
+    // Rule 7: limits, then acceleration ramps (stopping uses the stop deceleration).
+    const Eigen::Vector2d unclamped = target;
+    target(0) = std::clamp(target(0), -p.u_reverse_max, p.u_max);
+    target(1) = std::clamp(target(1), -p.omega_max, p.omega_max);
+    if (target != unclamped) why |= kLimited;
+    const double omega_rate = stopping ? p.stop_decel * p.omega_max / std::max(p.u_max, 1e-6) : p.omega_accel_max;
+    u_ = ramp(u_, target(0), (stopping ? p.stop_decel : p.accel_max) * dt);
+    omega_ = ramp(omega_, target(1), omega_rate * dt);
+    if (std::abs(u_) < 1e-12) u_ = 0.0;
+    if (std::abs(omega_) < 1e-12) omega_ = 0.0;
+
+    // Force: capped norm; its norm rises at most force_rate_max, and may always drop at once.
+    if (!force_target.allFinite()) force_target.setZero();
+    const double n = force_target.norm(), rise_cap = force_.norm() + p.force_rate_max * dt;
+    const double cap = std::min(p.force_max, rise_cap);
+    force_ = n > cap ? Eigen::Vector2d(force_target * (cap / n)) : force_target;
+    if (!armed_ || (neutral && !p.allow_correction_at_standstill)) force_.setZero();
+
+    out.u = u_;
+    out.omega = omega_;
+    out.force = force_;
+    out.reasons = why;
+    out.must_stop = !armed_ || stopping;
+    return out;
+}
+
+const char* to_string(SafetyState s) {
+    switch (s) {
+        case SafetyState::WaitingForNeutral: return "waiting_for_neutral";
+        case SafetyState::Active: return "active";
+        case SafetyState::Degraded: return "degraded";
+        case SafetyState::Stopping: return "stopping";
+    }
+    return "?";
+}
+
+std::string SafetyOutput::reasons_string() const {
+    static const char* names[] = {"stale_frame",    "stale_joystick",  "bad_user_input", "bad_time",
+                                  "bad_features",   "features_held",   "features_lost",  "neutral_stick",
+                                  "reversal_blocked", "limited",       "controller_error", "not_armed"};
+    std::string s;
+    for (unsigned i = 0; i < sizeof(names) / sizeof(names[0]); ++i)
+        if (reasons & (1u << i)) s += (s.empty() ? "" : ",") + std::string(names[i]);
+    return s;
+}
+
+}  // namespace wvs

@@ -1,0 +1,276 @@
+// Each safety rule of safety_supervisor.hpp, with a test that fails when the rule is broken.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "wheelchair_vs/safety_supervisor.hpp"
+
+using namespace wvs;
+
+namespace {
+constexpr double kDt = 1.0 / 30.0;
+
+struct Rig {
+    AssistanceController ctl{ControlParams::paper_defaults()};
+    SafetyParams sp{};
+    SafetySupervisor sup{ctl, sp};
+    double t = 0.0;
+    // Features of a chair near the right wall (only θ_m active): the law alone would turn it.
+    SafetyInput in() const {
+        SafetyInput i;
+        i.t = t;
+        i.frame_t = t;
+        i.joystick_t = t;
+        i.features_valid = true;
+        i.confidence = 1.0;
+        const Interval& th = ctl.theta_interval();
+        i.theta_m = 0.5 * (th.safe_max + th.max);
+        i.x_f = 0.0;
+        i.y_f = -0.05;
+        i.rho_m = i.y_f * std::sin(i.theta_m);
+        return i;
+    }
+    SafetyOutput tick(SafetyInput i) {
+        i.t = t;
+        t += kDt;
+        return sup.step(i);
+    }
+    SafetyOutput tick(double u_op, double omega_op) {
+        SafetyInput i = in();
+        i.u_op = u_op;
+        i.omega_op = omega_op;
+        return tick(i);
+    }
+    // Neutral, then drive for n ticks.
+    SafetyOutput arm_and_drive(double u_op, int n = 60) {
+        tick(0.0, 0.0);
+        SafetyOutput o;
+        for (int k = 0; k < n; ++k) o = tick(u_op, 0.0);
+        return o;
+    }
+};
+}  // namespace
+
+TEST(Safety, StartupInterlockNoMotionWithADeflectedStickUntilNeutralSeen) {
+    Rig r;
+    for (int k = 0; k < 90; ++k) {
+        const SafetyOutput o = r.tick(0.6, 0.3);
+        ASSERT_EQ(o.u, 0.0) << "tick " << k;
+        ASSERT_EQ(o.omega, 0.0);
+        ASSERT_EQ(o.force.norm(), 0.0);
+        ASSERT_EQ(o.state, SafetyState::WaitingForNeutral);
+    }
+    r.tick(0.0, 0.0);  // neutral seen
+    SafetyOutput o;
+    for (int k = 0; k < 30; ++k) o = r.tick(0.6, 0.0);
+    EXPECT_GT(o.u, 0.3);
+    EXPECT_EQ(o.state, SafetyState::Active);
+}
+
+TEST(Safety, NeutralStickStopsEvenWhereTheLawWouldTurnTheChair) {
+    Rig r;
+    r.arm_and_drive(0.5);
+    SafetyOutput o;
+    for (int k = 0; k < 30; ++k) o = r.tick(0.0, 0.0);
+    ASSERT_TRUE(o.law_ran);
+    EXPECT_GT(std::abs(o.control.omega), 1e-3) << "eq (13) alone would rotate the chair (paper-notes 6)";
+    EXPECT_EQ(o.u, 0.0);
+    EXPECT_EQ(o.omega, 0.0);
+    EXPECT_EQ(o.force.norm(), 0.0);
+    EXPECT_TRUE(o.reasons & kNeutralStick);
+}
+
+TEST(Safety, CorrectionAtStandstillOnlyWhenConfiguredExplicitly) {
+    Rig r;
+    r.sp.allow_correction_at_standstill = true;
+    r.sup = SafetySupervisor(r.ctl, r.sp);
+    r.tick(0.0, 0.0);
+    SafetyOutput o;
+    for (int k = 0; k < 30; ++k) o = r.tick(0.0, 0.0);
+    EXPECT_GT(std::abs(o.omega), 1e-3);
+}
+
+TEST(Safety, LostCameraStopsWithinTimeoutPlusBoundedBrakingAndNeedsNeutralToResume) {
+    Rig r;
+    const SafetyOutput cruising = r.arm_and_drive(0.6);
+    ASSERT_GT(cruising.u, 0.5);
+    const double last_frame = r.t - kDt;
+    double stopped_at = -1.0, prev_u = cruising.u;
+    for (int k = 0; k < 60; ++k) {
+        SafetyInput i = r.in();
+        i.u_op = 0.6;
+        i.frame_t = last_frame;  // no new frames
+        const SafetyOutput o = r.tick(i);
+        ASSERT_LE(prev_u - o.u, r.sp.stop_decel * kDt + 1e-9) << "bounded deceleration";
+        prev_u = o.u;
+        if (o.u == 0.0 && o.omega == 0.0 && stopped_at < 0) stopped_at = r.t - kDt;
+    }
+    ASSERT_GT(stopped_at, 0.0);
+    EXPECT_LE(stopped_at - last_frame, 0.5) << "zero command within 0.5 s of the last frame";
+    // Frames come back but the stick is still deflected: stays stopped.
+    for (int k = 0; k < 30; ++k) ASSERT_EQ(r.tick(0.6, 0.0).u, 0.0);
+    r.tick(0.0, 0.0);
+    SafetyOutput o;
+    for (int k = 0; k < 20; ++k) o = r.tick(0.6, 0.0);
+    EXPECT_GT(o.u, 0.0);
+}
+
+TEST(Safety, LostJoystickStopsAndNeverReplaysTheLastDeflection) {
+    Rig r;
+    r.arm_and_drive(0.6);
+    const double last_joy = r.t - kDt;
+    SafetyOutput o;
+    for (int k = 0; k < 30; ++k) {
+        SafetyInput i = r.in();
+        i.u_op = 0.6;  // the stale reading
+        i.joystick_t = last_joy;
+        o = r.tick(i);
+    }
+    EXPECT_EQ(o.u, 0.0);
+    EXPECT_TRUE(o.must_stop);
+    EXPECT_TRUE(o.reasons & kStaleJoystick);
+}
+
+TEST(Safety, NonFiniteAndAbsurdUserCommandsAreFaultsNotMotion) {
+    for (double bad : {double(NAN), double(INFINITY), -double(INFINITY), 1e6}) {
+        Rig r;
+        r.arm_and_drive(0.5);
+        SafetyOutput o;
+        for (int k = 0; k < 30; ++k) o = r.tick(bad, bad);
+        EXPECT_EQ(o.u, 0.0) << bad;
+        EXPECT_EQ(o.omega, 0.0) << bad;
+        EXPECT_TRUE(o.reasons & kBadUserInput);
+        EXPECT_TRUE(std::isfinite(o.force(0)) && std::isfinite(o.force(1)));
+    }
+}
+
+TEST(Safety, CorrectionNeverTurnsForwardIntoReverse) {
+    Rig r;
+    r.tick(0.0, 0.0);
+    // Both features far out, near the left wall and heading into it: the law's u is the correction
+    // alone and negative (it backs away).
+    SafetyInput i = r.in();
+    i.x_f = 0.95;
+    i.theta_m = r.ctl.theta_interval().min - 0.2;
+    i.rho_m = i.x_f * std::cos(i.theta_m) + i.y_f * std::sin(i.theta_m);
+    i.u_op = 0.3;
+    SafetyOutput o;
+    bool law_reversed = false;
+    for (int k = 0; k < 60; ++k) {
+        i.frame_t = i.joystick_t = r.t;  // fresh inputs every tick
+        o = r.tick(i);
+        law_reversed |= o.law_ran && o.control.u < 0.0;
+        ASSERT_GE(o.u, 0.0) << "tick " << k;
+    }
+    EXPECT_TRUE(law_reversed) << "the case must exercise a reversing correction";
+    EXPECT_TRUE(o.reasons & kReversalBlocked);
+}
+
+TEST(Safety, SpeedAccelerationAndRateLimits) {
+    Rig r;
+    r.tick(0.0, 0.0);
+    double prev_u = 0.0, prev_w = 0.0;
+    for (int k = 0; k < 120; ++k) {
+        const SafetyOutput o = r.tick(3.0, k < 60 ? 5.0 : -5.0);
+        ASSERT_LE(o.u, r.sp.u_max + 1e-12);
+        ASSERT_LE(std::abs(o.omega), r.sp.omega_max + 1e-12);
+        ASSERT_LE(o.u - prev_u, r.sp.accel_max * kDt + 1e-12);
+        ASSERT_LE(std::abs(o.omega - prev_w), r.sp.omega_accel_max * kDt + 1e-12);
+        prev_u = o.u;
+        prev_w = o.omega;
+    }
+}
+
+TEST(Safety, ForceIsCappedAndRisesAtBoundedRate) {
+    Rig r;
+    r.sp.force_max = 1.0;
+    r.sup = SafetySupervisor(r.ctl, r.sp);
+    r.tick(0.0, 0.0);
+    SafetyInput i = r.in();
+    i.x_f = 0.95;
+    i.theta_m = r.ctl.theta_interval().min - 0.2;  // law force (-2.31, 2.31) N, norm 3.27 N
+    i.rho_m = i.x_f * std::cos(i.theta_m) + i.y_f * std::sin(i.theta_m);
+    i.u_op = 0.3;
+    double prev = 0.0;
+    for (int k = 0; k < 30; ++k) {
+        i.frame_t = i.joystick_t = r.t;
+        const SafetyOutput o = r.tick(i);
+        ASSERT_LE(o.force.norm(), 1.0 + 1e-12);
+        ASSERT_LE(o.force.norm() - prev, r.sp.force_rate_max * kDt + 1e-9);
+        prev = o.force.norm();
+    }
+    EXPECT_NEAR(prev, 1.0, 1e-9);
+}
+
+TEST(Safety, LostFeaturesAreHeldBrieflyThenSpeedIsLimitedWithACue) {
+    Rig r;
+    r.arm_and_drive(0.6);
+    bool held_seen = false, cue_seen = false;
+    double t_lost = r.t;
+    SafetyOutput o;
+    for (int k = 0; k < 90; ++k) {
+        SafetyInput i = r.in();
+        i.u_op = 0.6;
+        i.features_valid = false;
+        o = r.tick(i);
+        const double age = r.t - kDt - t_lost;
+        if (age < r.sp.feature_hold_time - 1e-9) {
+            ASSERT_TRUE(o.law_ran) << "held features keep the assistance running";
+            held_seen |= (o.reasons & kFeaturesHeld) != 0;
+        } else if (age > r.sp.feature_hold_time + 0.6) {
+            ASSERT_EQ(o.state, SafetyState::Degraded);
+            ASSERT_LE(o.u, r.sp.degraded_u_max + 1e-12);
+            cue_seen |= o.force(0) < 0.0;
+        }
+    }
+    EXPECT_TRUE(held_seen);
+    EXPECT_TRUE(cue_seen);
+    EXPECT_TRUE(o.reasons & kFeaturesLost);
+}
+
+TEST(Safety, LowConfidenceAndNonFiniteFeaturesCountAsLost) {
+    Rig r;
+    r.arm_and_drive(0.6);
+    SafetyOutput o;
+    for (int k = 0; k < 60; ++k) {
+        SafetyInput i = r.in();
+        i.u_op = 0.6;
+        if (k % 2) i.confidence = 0.05;
+        else i.theta_m = NAN;
+        o = r.tick(i);
+    }
+    EXPECT_EQ(o.state, SafetyState::Degraded);
+    EXPECT_LE(o.u, r.sp.degraded_u_max + 1e-12);
+}
+
+TEST(Safety, FuzzedInputsGiveFiniteBoundedOutputsAndNeverThrow) {
+    Rig r;
+    std::mt19937 rng(99);
+    std::uniform_real_distribution<double> U(-3.0, 3.0);
+    std::uniform_int_distribution<int> pick(0, 9);
+    const double specials[] = {NAN, INFINITY, -INFINITY, 1e308, -1e308, 0.0};
+    auto val = [&]() { return pick(rng) == 0 ? specials[pick(rng) % 6] : U(rng); };
+    for (int k = 0; k < 20000; ++k) {
+        SafetyInput i;
+        i.t = pick(rng) == 0 ? val() : r.t;
+        r.t += kDt;
+        i.frame_t = pick(rng) < 8 ? i.t : val();
+        i.joystick_t = pick(rng) < 8 ? i.t : val();
+        i.u_op = val();
+        i.omega_op = val();
+        i.features_valid = pick(rng) < 7;
+        i.confidence = val();
+        i.x_f = val();
+        i.y_f = val();
+        i.theta_m = val();
+        i.rho_m = val();
+        SafetyOutput o;
+        ASSERT_NO_THROW(o = r.sup.step(i));
+        ASSERT_TRUE(std::isfinite(o.u) && std::isfinite(o.omega) && o.force.allFinite());
+        ASSERT_LE(o.u, r.sp.u_max + 1e-12);
+        ASSERT_GE(o.u, -r.sp.u_reverse_max - 1e-12);
+        ASSERT_LE(std::abs(o.omega), r.sp.omega_max + 1e-12);
+        ASSERT_LE(o.force.norm(), r.sp.force_max + 1e-12);
+    }
+}
