@@ -130,8 +130,11 @@ class OmniMapping:
     lock_position_scale: float = 1000.0    # metres → units of OmniFeedback.position (the driver works in mm)
 
     def validate(self) -> None:
-        _axis_vector(self.forward_axis)
-        _axis_vector(self.left_axis)
+        for name in ("forward_axis", "left_axis"):
+            try:
+                _axis_vector(getattr(self, name))
+            except ValueError as exc:
+                raise ValueError(f"{name}: {exc}") from None
         if _axis_vector(self.forward_axis).dot(_axis_vector(self.left_axis)) != 0:
             raise ValueError(f"forward_axis {self.forward_axis!r} and left_axis {self.left_axis!r} must differ")
         if len(self.neutral) != 3 or not _finite(self.neutral):

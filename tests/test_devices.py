@@ -1,0 +1,190 @@
+"""Joystick / haptic devices: mappings, dead zones, force caps, stale and faulty devices read as neutral.
+
+The ROS transport of these devices is exercised in test_ros_node.py; here the device callbacks are fed real
+ROS message objects directly (no master needed)."""
+import math
+import time
+
+import numpy as np
+import pytest
+from geometry_msgs.msg import PoseStamped
+from sensor_msgs.msg import Joy
+
+from wheelchair_vs import devices as dev
+
+
+def joy(axes, buttons=()):
+    m = Joy()
+    m.axes = list(axes)
+    m.buttons = list(buttons)
+    return m
+
+
+def pose(x, y, z):
+    m = PoseStamped()
+    m.pose.position.x, m.pose.position.y, m.pose.position.z = x, y, z
+    m.pose.orientation.w = 1.0
+    return m
+
+
+def test_joy_full_forward_and_full_left_scale_to_the_maximum_speeds():
+    s = dev.AxisScaling(max_u=0.7, max_omega=0.9, deadzone=0.05)
+    assert dev.joy_to_command([0.0, 1.0], s) == (pytest.approx(0.7), 0.0)
+    assert dev.joy_to_command([1.0, 0.0], s) == (0.0, pytest.approx(0.9))
+    assert dev.joy_to_command([-1.0, -1.0], s) == (pytest.approx(-0.7), pytest.approx(-0.9))
+
+
+def test_joy_dead_zone_is_neutral_and_the_mapping_is_continuous_past_it():
+    s = dev.AxisScaling(max_u=1.0, max_omega=1.0, deadzone=0.1)
+    assert dev.joy_to_command([0.09, -0.1], s) == (0.0, 0.0)
+    u, _ = dev.joy_to_command([0.0, 0.1 + 1e-6], s)
+    assert 0 < u < 1e-5
+    u_half, _ = dev.joy_to_command([0.0, 0.55], s)
+    assert u_half == pytest.approx(0.5)
+
+
+def test_joy_out_of_range_axes_saturate_and_reverse_can_be_disabled():
+    s = dev.AxisScaling(max_u=0.5, max_omega=0.8, deadzone=0.0, allow_reverse=False)
+    assert dev.joy_to_command([0.0, 3.0], s)[0] == pytest.approx(0.5)
+    assert dev.joy_to_command([0.0, -1.0], s)[0] == 0.0
+
+
+def test_joy_non_finite_or_missing_axes_are_rejected():
+    s = dev.AxisScaling()
+    with pytest.raises(ValueError, match="non-finite"):
+        dev.joy_to_command([0.0, math.nan], s)
+    with pytest.raises(ValueError, match="axes"):
+        dev.joy_to_command([0.3], s)
+
+
+def test_joy_device_reads_the_last_message_then_stale_as_neutral_never_the_last_deflection():
+    d = dev.JoyDevice("test_joy_stale", dev.AxisScaling(max_u=0.5, max_omega=0.8), timeout=0.2)
+    assert d.read().state == dev.NONE and d.read().neutral
+    d.on_joy(joy([0.0, 1.0]))
+    cmd = d.read()
+    assert cmd.ok and cmd.u_op == pytest.approx(0.5) and not cmd.neutral
+    later = d.read(now=time.time() + 0.25)
+    assert later.state == dev.STALE and later.neutral and (later.u_op, later.omega_op) == (0.0, 0.0)
+    d.close()
+
+
+def test_joy_device_non_finite_message_is_a_fault_read_as_neutral_and_counted():
+    d = dev.JoyDevice("test_joy_fault", timeout=1.0)
+    d.on_joy(joy([0.0, 1.0]))
+    d.on_joy(joy([math.inf, 1.0]))
+    cmd = d.read()
+    assert cmd.state == dev.FAULT and cmd.neutral and (cmd.u_op, cmd.omega_op) == (0.0, 0.0)
+    assert d.faults == 1
+    d.on_joy(joy([0.0, 0.5]))  # a good message recovers
+    assert d.read().ok
+    d.close()
+
+
+def test_stylus_forward_push_drives_forward_and_leftward_move_turns_left():
+    m = dev.OmniMapping(neutral=(0.01, 0.02, 0.03), full_deflection=0.04, deadzone=0.004)
+    s = dev.AxisScaling(max_u=0.5, max_omega=0.8)
+    u, w = dev.stylus_to_command((0.01, 0.02, 0.03 - 0.04), m, s)   # -z = away from the user = forward
+    assert (u, w) == (pytest.approx(0.5), 0.0)
+    u, w = dev.stylus_to_command((0.01 - 0.04, 0.02, 0.03), m, s)   # -x = to the user's left
+    assert (u, w) == (0.0, pytest.approx(0.8))
+    assert dev.stylus_to_command((0.01 + 0.003, 0.02 + 0.01, 0.03 - 0.003), m, s) == (0.0, 0.0)  # dead zone; y ignored
+
+
+def test_stylus_units_are_scaled_to_metres():
+    m = dev.OmniMapping(position_scale=0.001, full_deflection=0.04, deadzone=0.0)
+    u, _ = dev.stylus_to_command((0.0, 0.0, -20.0), m, dev.AxisScaling(max_u=1.0))  # 20 mm = half deflection
+    assert u == pytest.approx(0.5)
+
+
+def test_force_goes_to_the_command_axes_forward_and_right_and_is_capped():
+    m = dev.OmniMapping(max_force=2.0)
+    f = dev.force_to_device(1.0, 0.0, m)
+    assert np.allclose(f, [0, 0, -1.0])           # f_x pushes the stick forward (-z)
+    f = dev.force_to_device(0.0, 1.0, m)
+    assert np.allclose(f, [1.0, 0, 0])            # f_y pushes it to the user's right (+x)
+    f = dev.force_to_device(3.0, -3.0, m)
+    assert np.linalg.norm(f) == pytest.approx(2.0)
+    assert f[2] < 0 and f[0] < 0                  # direction kept
+    assert np.allclose(dev.force_to_device(math.nan, 1.0, m), 0.0)
+
+
+def test_omni_device_maps_pose_messages_and_goes_stale_and_faults_to_neutral():
+    d = dev.OmniDevice("test_omni", dev.OmniMapping(full_deflection=0.04, deadzone=0.0),
+                       dev.AxisScaling(max_u=0.5, max_omega=0.8), timeout=0.1)
+    d.on_pose(pose(0.0, 0.0, -0.04))
+    assert d.read().ok and d.read().u_op == pytest.approx(0.5)
+    assert d.read(now=time.time() + 0.2).state == dev.STALE
+    d.on_pose(pose(math.nan, 0.0, 0.0))
+    assert d.read().state == dev.FAULT and d.read().neutral and d.faults == 1
+    d.close()
+
+
+def test_omni_dead_man_button_holds_the_command_at_neutral_until_pressed():
+    classes = dev.omni_msg_classes()
+    d = dev.OmniDevice("test_omni_btn", dev.OmniMapping(deadzone=0.0), require_button=True, timeout=1.0)
+    d.on_pose(pose(0.0, 0.0, -0.04))
+    assert d.read().neutral
+    d.on_button(classes["OmniButtonEvent"](grey_button=1, white_button=0))
+    d.on_pose(pose(0.0, 0.0, -0.04))
+    assert not d.read().neutral and d.read().buttons == (1, 0)
+    d._subs[0].unregister()
+    d._subs[1].unregister()
+
+
+def test_generated_omni_messages_match_the_driver_type_and_md5():
+    classes = dev.omni_msg_classes()
+    fb, btn = classes["OmniFeedback"], classes["OmniButtonEvent"]
+    assert fb._type == "omni_msgs/OmniFeedback" and btn._type == "omni_msgs/OmniButtonEvent"
+    # MD5 sums of the omni_msgs package of the phantom_omni / Geomagic Touch drivers.
+    assert fb._md5sum == "e9083ac4fd95494e94fbb0c0f90b6c00"
+    assert btn._md5sum == "fb77877e6b639935c3360838062f05f0"
+    msg = fb()
+    msg.force.x = 1.5
+    from io import BytesIO
+
+    buf = BytesIO()
+    msg.serialize(buf)
+    back = fb()
+    back.deserialize(buf.getvalue())
+    assert back.force.x == 1.5
+
+
+def test_constant_device_is_never_stale():
+    d = dev.ConstantDevice(0.3, 0.1)
+    cmd = d.read(now=time.time() + 1e6)
+    assert cmd.ok and (cmd.u_op, cmd.omega_op) == (0.3, 0.1)
+
+
+class _Stick:
+    def __init__(self):
+        self.forces = []
+        self.value = (0.4, -0.2)
+
+    def command(self, t):
+        return self.value
+
+    def apply_force(self, fx, fy):
+        self.forces.append((fx, fy))
+
+
+def test_simulated_joystick_behind_the_interface_passes_commands_forces_and_faults():
+    stick = _Stick()
+    d = dev.SimulatedJoystickDevice(stick, clock=lambda: 12.0)
+    cmd = d.read()
+    assert cmd.ok and (cmd.u_op, cmd.omega_op) == (0.4, -0.2) and cmd.stamp == 12.0
+    d.apply_force(1.0, -0.5)
+    d.apply_force(math.nan, 1.0)
+    assert stick.forces == [(1.0, -0.5), (0.0, 0.0)]
+    stick.value = (math.nan, 0.0)
+    assert d.read().state == dev.FAULT and d.read().neutral
+
+
+def test_bad_mappings_are_rejected_naming_the_field():
+    with pytest.raises(ValueError, match="forward_axis"):
+        dev.OmniMapping(forward_axis="w").validate()
+    with pytest.raises(ValueError, match="deadzone"):
+        dev.OmniMapping(deadzone=0.05, full_deflection=0.04).validate()
+    with pytest.raises(ValueError, match="max_u"):
+        dev.AxisScaling(max_u=0.0).validate()
+    with pytest.raises(ValueError, match="timeout"):
+        dev.InputDevice(timeout=0.0)
