@@ -1,5 +1,6 @@
 // Thin bindings of the safety layer.
 #include "bindings.hpp"
+#include "wheelchair_vs/error.hpp"
 #include "wheelchair_vs/safety_supervisor.hpp"
 
 using namespace wvs;
