@@ -1,0 +1,145 @@
+"""Chair configuration: the printed example is valid, every field is checked, errors name the field."""
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from wheelchair_vs import config as cfgmod
+from wheelchair_vs.config import ConfigError, config_from_dict, load_config
+
+DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
+
+
+def calibration(tmp_path) -> Path:
+    gt = DATA / "yud-indoor" / "ground_truth.json"
+    if not gt.is_file():
+        pytest.fail(f"shared data missing: {gt}")
+    return gt
+
+
+def example(tmp_path):
+    data = cfgmod.example_dict()
+    data["camera"]["calibration"] = str(calibration(tmp_path))
+    return data
+
+
+def test_config_example_command_prints_a_commented_yaml_that_validates(tmp_path):
+    out = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "config", "--example"], capture_output=True,
+                         text=True, check=True).stdout
+    assert out.count("#") > 30  # commented
+    path = tmp_path / "chair.yaml"
+    path.write_text(out.replace("calibration: camera.yaml", f"calibration: {calibration(tmp_path)}"))
+    cfg = load_config(path)
+    assert cfg.mount.h == 0.8 and cfg.mount.w == 0.32 and cfg.mount.l == 0.4
+    assert cfg.device.backend == "joy" and cfg.camera.timeout <= 0.3
+    params = cfg.control_params()
+    assert params.h == 0.8 and params.f_max == 3.3 and params.mode == "assist"
+    check = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "config", "--check", str(path)],
+                           capture_output=True, text=True)
+    assert check.returncode == 0 and "ok" in check.stdout
+
+
+def test_every_example_field_is_read_into_the_config(tmp_path):
+    data = example(tmp_path)
+    cfg = config_from_dict(data)
+    for section, fields in data.items():
+        for key, value in fields.items():
+            if isinstance(value, dict):
+                for k2, v2 in value.items():
+                    got = getattr(getattr(cfg, section).omni, k2)
+                    assert got == (tuple(v2) if isinstance(v2, list) else v2), f"{section}.{key}.{k2}"
+                continue
+            got = getattr(getattr(cfg, section), key if key != "lambda" else "lambda_")
+            if section == "output" and key == "ros":
+                value = str(value).lower()
+            assert got == value, f"{section}.{key}"
+
+
+@pytest.mark.parametrize("section,key,value,message", [
+    ("camera", "fps", "fast", "camera.fps: must be a number"),
+    ("camera", "fps", -5, "camera.fps: must be > 0"),
+    ("camera", "width", 640.5, "camera.width: must be an integer"),
+    ("camera", "timeout", 0.5, "camera.timeout: must be <= 0.3"),
+    ("camera", "colour", True, "camera.colour: unknown field"),
+    ("mount", "h", 0.0, "mount.h: must be > 0"),
+    ("mount", "w", float("nan"), "mount.w: must be finite"),
+    ("control", "mode", "turbo", "control.mode: must be one of assist, passive, autonomous"),
+    ("control", "alpha", 1.5, "control.alpha: must be <= 1"),
+    ("control", "lambda", 0, "control.lambda: must be > 0"),
+    ("control", "force_sign", "up", "control.force_sign"),
+    ("control", "allow_neutral_motion", "yes", "control.allow_neutral_motion: must be true or false"),
+    ("control", "xf_safe_min", -0.95, "control.xf_min/xf_safe_min/xf_safe_max/xf_max: must be strictly ordered"),
+    ("device", "backend", "wiimote", "device.backend: must be one of joy, omni, constant"),
+    ("device", "max_u", -1, "device.max_u: must be > 0"),
+    ("device", "timeout", None, "device.timeout: must be a number"),
+    ("output", "ros", "maybe", "output.ros"),
+])
+def test_each_bad_field_is_rejected_with_its_name(tmp_path, section, key, value, message):
+    data = example(tmp_path)
+    data[section][key] = value
+    with pytest.raises(ConfigError) as err:
+        config_from_dict(data)
+    assert message in str(err.value)
+
+
+def test_bad_omni_fields_and_sections_are_named(tmp_path):
+    data = example(tmp_path)
+    data["device"]["omni"]["forward_axis"] = "q"
+    with pytest.raises(ConfigError, match=r"device\.omni\.forward_axis"):
+        config_from_dict(data)
+    data = example(tmp_path)
+    data["device"]["omni"]["neutral"] = [0, 0]
+    with pytest.raises(ConfigError, match=r"device\.omni\.neutral: must be a list of 3 numbers"):
+        config_from_dict(data)
+    data = example(tmp_path)
+    data["wheels"] = {}
+    with pytest.raises(ConfigError, match="wheels: unknown section"):
+        config_from_dict(data)
+
+
+def test_margins_the_core_cannot_order_are_rejected_under_control(tmp_path):
+    data = example(tmp_path)
+    data["control"]["corridor_width"] = 0.5  # narrower than the margins
+    with pytest.raises(ConfigError, match="^control: "):
+        config_from_dict(data)
+
+
+def test_calibration_is_resolved_next_to_the_yaml_and_must_exist(tmp_path):
+    data = example(tmp_path)
+    cal = tmp_path / "cams" / "cam.json"
+    cal.parent.mkdir()
+    cal.write_text(calibration(tmp_path).read_text())
+    data["camera"]["calibration"] = "cams/cam.json"
+    path = tmp_path / "chair.yaml"
+    path.write_text(yaml.safe_dump(data))
+    cfg = load_config(path)
+    assert Path(cfg.path(cfg.camera.calibration)) == cal
+    data["camera"]["calibration"] = "cams/missing.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ConfigError, match="camera.calibration: file not found"):
+        load_config(path)
+
+
+def test_invalid_yaml_and_missing_files_are_clear_errors(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text("camera: [1, 2\n")
+    with pytest.raises(ConfigError, match="not valid YAML"):
+        load_config(path)
+    with pytest.raises(FileNotFoundError):
+        load_config(tmp_path / "nope.yaml")
+    cli = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "config", "--check", str(path)],
+                         capture_output=True, text=True)
+    assert cli.returncode == 2 and "not valid YAML" in cli.stderr
+
+
+def test_ros_use_follows_the_source_and_device(tmp_path):
+    data = example(tmp_path)
+    data["device"]["backend"] = "constant"
+    data["camera"]["source"] = "/tmp/video.mp4"
+    assert not config_from_dict(data).uses_ros
+    data["camera"]["source"] = "ros:camera/image_raw"
+    assert config_from_dict(data).uses_ros
+    data["output"]["ros"] = False
+    assert not config_from_dict(data).uses_ros
