@@ -1,4 +1,298 @@
-#include "bindings.hpp"
+// Perception bindings: Camera, PerceptionParams, Features, PipelineResult, Pipeline, LineSegmentDetector.
+// Images: numpy uint8 HxW (gray) or HxWx3 (BGR), C-contiguous, wrapped in a cv::Mat without a copy; the GIL
+// is released while C++ works on them.
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <memory>
+#include <mutex>
+#include <string>
 
-// Placeholder until the perception bindings land; replaced by the owner of that concept.
-void bind_perception(py::module_& m) { (void)m; }
+#include <opencv2/core.hpp>
+
+#include "bindings.hpp"
+#include "wheelchair_vs/camera_model.hpp"
+#include "wheelchair_vs/corridor_features.hpp"
+#include "wheelchair_vs/error.hpp"
+#include "wheelchair_vs/line_segment_detector.hpp"
+#include "wheelchair_vs/pipeline.hpp"
+
+using namespace wvs;
+
+namespace {
+
+// A cv::Mat over the numpy buffer (no copy). Throws wvs::Error naming what is wrong.
+cv::Mat mat_view(const py::object& obj, const char* name) {
+    if (!py::isinstance<py::array>(obj))
+        throw Error(std::string(name) + " must be a numpy uint8 array, not " +
+                    std::string(py::str(py::type::handle_of(obj).attr("__name__"))));
+    py::array a = py::reinterpret_borrow<py::array>(obj);
+    if (!a.dtype().is(py::dtype::of<uint8_t>()))
+        throw Error(std::string(name) + " dtype " + std::string(py::str(a.dtype())) + " must be uint8");
+    std::string shape = "(";
+    for (py::ssize_t i = 0; i < a.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a.shape(i));
+    shape += a.ndim() == 1 ? ",)" : ")";
+    if (a.ndim() != 2 && !(a.ndim() == 3 && a.shape(2) == 3))
+        throw Error(std::string(name) + " shape " + shape + " must be HxW (gray) or HxWx3 (BGR)");
+    if (a.size() == 0) throw Error(std::string(name) + " shape " + shape + " is empty");
+    if (!(a.flags() & py::array::c_style))
+        throw Error(std::string(name) + " of shape " + shape +
+                    " is not C-contiguous (pass numpy.ascontiguousarray(image); no silent copy is made)");
+    const int rows = static_cast<int>(a.shape(0)), cols = static_cast<int>(a.shape(1));
+    const int type = a.ndim() == 2 ? CV_8UC1 : CV_8UC3;
+    return cv::Mat(rows, cols, type, const_cast<void*>(a.data()), static_cast<size_t>(a.strides(0)));
+}
+
+py::object opt_float(double v) { return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none()); }
+
+py::object segment_or_none(bool valid, const std::array<double, 4>& s) {
+    if (!valid) return py::none();
+    py::list p1, p2, out;
+    p1.append(s[0]);
+    p1.append(s[1]);
+    p2.append(s[2]);
+    p2.append(s[3]);
+    out.append(p1);
+    out.append(p2);
+    return std::move(out);
+}
+
+py::object vp_or_none(const CorridorFeatures& f) {
+    if (!f.valid_vp) return py::none();
+    return py::make_tuple(f.vp_u, f.vp_v);
+}
+
+// The Pipeline plus a lock: step() runs without the GIL, two Python threads must not share its state.
+struct PyPipeline {
+    PyPipeline(const CameraModel& c, const ControlParams& p, const FeatureParams& f) : pipe(c, p, f) {}
+    Pipeline pipe;
+    std::mutex mu;
+};
+
+py::array_t<uint8_t> to_numpy(const cv::Mat& bgr) {
+    py::array_t<uint8_t> out({bgr.rows, bgr.cols, 3});
+    for (int r = 0; r < bgr.rows; ++r)
+        std::memcpy(out.mutable_data(r, 0, 0), bgr.ptr(r), static_cast<size_t>(bgr.cols) * 3);
+    return out;
+}
+
+}  // namespace
+
+void bind_perception(py::module_& m) {
+    py::class_<CameraModel>(m, "Camera",
+                            "Calibrated pinhole camera, OpenCV 5-coefficient distortion (k1, k2, p1, p2, k3).")
+        .def(py::init([](int width, int height, double fx, double fy, double cx, double cy,
+                         const std::vector<double>& dist) {
+                 CameraModel c;
+                 c.width = width;
+                 c.height = height;
+                 c.fx = fx;
+                 c.fy = fy;
+                 c.cx = cx;
+                 c.cy = cy;
+                 if (dist.size() > 5)
+                     throw Error("camera dist has " + std::to_string(dist.size()) + " coefficients, at most 5");
+                 for (size_t i = 0; i < dist.size(); ++i) c.dist[i] = dist[i];
+                 c.validate();
+                 return c;
+             }),
+             py::arg("width"), py::arg("height"), py::arg("fx"), py::arg("fy"), py::arg("cx"), py::arg("cy"),
+             py::arg("dist") = std::vector<double>{})
+        .def_readonly("width", &CameraModel::width, "in [px]")
+        .def_readonly("height", &CameraModel::height, "in [px]")
+        .def_readonly("fx", &CameraModel::fx, "in [px]")
+        .def_readonly("fy", &CameraModel::fy, "in [px]")
+        .def_readonly("cx", &CameraModel::cx, "in [px]")
+        .def_readonly("cy", &CameraModel::cy, "in [px]")
+        .def_property_readonly(
+            "dist", [](const CameraModel& c) { return std::vector<double>(c.dist.begin(), c.dist.end()); },
+            "k1, k2, p1, p2, k3")
+        .def_property_readonly("horizontal_fov", &CameraModel::horizontal_fov, "in [rad]")
+        .def_property_readonly("has_distortion", &CameraModel::has_distortion)
+        .def_static("from_fov", &CameraModel::from_fov, py::arg("width"), py::arg("height"), py::arg("hfov_rad"))
+        .def("__repr__", &CameraModel::to_string);
+
+    py::class_<FeatureParams>(m, "PerceptionParams", "Knobs of the feature extraction (§4); units in the names.")
+        .def(py::init([](const py::kwargs& kw) {
+                 auto p = std::make_unique<FeatureParams>();
+                 py::object self = py::cast(p.get(), py::return_value_policy::reference);
+                 for (auto item : kw) {
+                     const std::string key = py::str(item.first);
+                     if (!py::hasattr(self, key.c_str()) || key.rfind("_", 0) == 0)
+                         throw Error("unknown PerceptionParams field '" + key + "'");
+                     py::setattr(self, key.c_str(), item.second);
+                 }
+                 p->validate();
+                 return p;
+             }),
+             "PerceptionParams(**fields): defaults overridden by the given fields, validated.")
+        .def_readwrite("vertical_tolerance_rad", &FeatureParams::vertical_tolerance_rad)
+        .def_property(
+            "processing_scale", [](const FeatureParams& p) { return p.lsd.processing_scale; },
+            [](FeatureParams& p, double v) { p.lsd.processing_scale = v; }, "scale LSD runs at, in (0, 1]")
+        .def_property(
+            "lsd_refine", [](const FeatureParams& p) { return p.lsd.refine; },
+            [](FeatureParams& p, bool v) { p.lsd.refine = v; })
+        .def_property(
+            "min_length_px", [](const FeatureParams& p) { return p.lsd.min_length_px; },
+            [](FeatureParams& p, double v) { p.lsd.min_length_px = v; })
+        .def_property(
+            "alpha_f", [](const FeatureParams& p) { return p.vp.alpha_f; },
+            [](FeatureParams& p, double v) { p.vp.alpha_f = v; }, "temporal filter α_f of §4.1")
+        .def_property(
+            "inlier_rad", [](const FeatureParams& p) { return p.vp.inlier_rad; },
+            [](FeatureParams& p, double v) { p.vp.inlier_rad = v; })
+        .def_property(
+            "horizon_sigma_rad", [](const FeatureParams& p) { return p.vp.horizon_sigma_rad; },
+            [](FeatureParams& p, double v) { p.vp.horizon_sigma_rad = v; }, "Manhattan prior; 0 disables it")
+        .def_property(
+            "gate_rad", [](const FeatureParams& p) { return p.vp.gate_rad; },
+            [](FeatureParams& p, double v) { p.vp.gate_rad = v; })
+        .def_property(
+            "outside_gate_weight", [](const FeatureParams& p) { return p.vp.outside_gate_weight; },
+            [](FeatureParams& p, double v) { p.vp.outside_gate_weight = v; })
+        .def_property(
+            "max_held_frames", [](const FeatureParams& p) { return p.vp.max_held_frames; },
+            [](FeatureParams& p, int v) { p.vp.max_held_frames = v; })
+        .def_property(
+            "min_confidence", [](const FeatureParams& p) { return p.vp.min_confidence; },
+            [](FeatureParams& p, double v) { p.vp.min_confidence = v; })
+        .def_property(
+            "vp_distance_px", [](const FeatureParams& p) { return p.boundary.vp_distance_px; },
+            [](FeatureParams& p, double v) { p.boundary.vp_distance_px = v; })
+        .def_property(
+            "foot_distance_px", [](const FeatureParams& p) { return p.boundary.foot_distance_px; },
+            [](FeatureParams& p, double v) { p.boundary.foot_distance_px = v; })
+        .def("validate", &FeatureParams::validate);
+
+    py::class_<CorridorFeatures>(m, "Features", "The visual features of one frame (§4); pixels of the input image.")
+        .def_readonly("x_f", &CorridorFeatures::x_f, "vanishing point x, normalized (NaN when not valid)")
+        .def_readonly("y_f", &CorridorFeatures::y_f, "vanishing point y, normalized")
+        .def_readonly("theta_l", &CorridorFeatures::theta_l, "left boundary normal angle [rad]")
+        .def_readonly("theta_r", &CorridorFeatures::theta_r, "right boundary normal angle [rad]")
+        .def_readonly("theta_m", &CorridorFeatures::theta_m, "median line normal angle, eq (5) [rad]")
+        .def_readonly("rho_m", &CorridorFeatures::rho_m, "median line distance, eq (4), normalized")
+        .def_property_readonly("vp_px", &vp_or_none, "(u, v) in input pixels, or None")
+        .def_property_readonly(
+            "left_boundary", [](const CorridorFeatures& f) { return segment_or_none(f.valid_left, f.left_boundary); },
+            "[[u1, v1], [u2, v2]] in input pixels (vanishing point -> image border), or None")
+        .def_property_readonly(
+            "right_boundary",
+            [](const CorridorFeatures& f) { return segment_or_none(f.valid_right, f.right_boundary); })
+        .def_property_readonly(
+            "width_m", [](const CorridorFeatures& f) { return opt_float(f.width_m); },
+            "corridor width h |tan θ_l - tan θ_r| [m] (both boundaries), or None")
+        .def_readonly("valid_vp", &CorridorFeatures::valid_vp)
+        .def_readonly("valid_left", &CorridorFeatures::valid_left)
+        .def_readonly("valid_right", &CorridorFeatures::valid_right)
+        .def_property_readonly("valid", &CorridorFeatures::valid, "x_f and θ_m both usable")
+        .def_readonly("confidence", &CorridorFeatures::confidence, "in [0, 1]")
+        .def_readonly("theta_m_from_width", &CorridorFeatures::theta_m_from_width,
+                      "one boundary only: θ_m used the known corridor width")
+        .def("__repr__", [](const CorridorFeatures& f) {
+            std::ostringstream os;
+            os << "Features(valid=" << (f.valid() ? "True" : "False") << ", x_f=" << f.x_f << ", y_f=" << f.y_f
+               << ", theta_m=" << f.theta_m << ", rho_m=" << f.rho_m << ", left=" << f.valid_left
+               << ", right=" << f.valid_right << ", confidence=" << f.confidence << ")";
+            return os.str();
+        });
+
+    py::class_<PipelineResult>(m, "PipelineResult", "One frame: features, command, force, timings.")
+        .def_readonly("features", &PipelineResult::features)
+        .def_readonly("control", &PipelineResult::control)
+        .def_property_readonly("u", [](const PipelineResult& r) { return r.control.u; }, "[m/s]")
+        .def_property_readonly("omega", [](const PipelineResult& r) { return r.control.omega; }, "[rad/s]")
+        .def_property_readonly("force", [](const PipelineResult& r) { return r.control.force; }, "(f_x, f_y) [N]")
+        .def_property_readonly("h", [](const PipelineResult& r) { return r.control.h; }, "(h_xf, h_thetam)")
+        .def_property_readonly("status", [](const PipelineResult& r) { return std::string(to_string(r.status)); },
+                               "'ok', 'no_vanishing_point' or 'no_boundary' (the last two: stopped)")
+        .def_readonly("message", &PipelineResult::message)
+        .def_readonly("t", &PipelineResult::t, "[s]")
+        .def_property_readonly(
+            "timings_ms",
+            [](const PipelineResult& r) {
+                py::dict d;
+                for (const auto& [k, v] : r.timings_ms) d[py::str(k)] = v;
+                return d;
+            },
+            "stage -> [ms], in pipeline order, plus 'total'")
+        .def("__repr__", [](const PipelineResult& r) {
+            return "PipelineResult(status=" + std::string(to_string(r.status)) + ", u=" + std::to_string(r.control.u) +
+                   ", omega=" + std::to_string(r.control.omega) + ")";
+        });
+
+    py::class_<PyPipeline>(m, "Pipeline", "rectify -> features (§4) -> AssistanceController (§5), one call per frame.")
+        .def(py::init([](const CameraModel& cam, const ControlParams& params, const py::object& perception) {
+                 FeatureParams f = perception.is_none() ? FeatureParams{} : perception.cast<FeatureParams>();
+                 return std::make_unique<PyPipeline>(cam, params, f);
+             }),
+             py::arg("camera"), py::arg("params"), py::arg("perception") = py::none())
+        .def(
+            "step",
+            [](PyPipeline& p, const py::object& image, double t, double u_op, double omega_op) {
+                const cv::Mat view = mat_view(image, "image");  // `image` keeps the buffer alive
+                py::gil_scoped_release release;
+                std::lock_guard<std::mutex> lock(p.mu);
+                return p.pipe.step(view, t, u_op, omega_op);
+            },
+            py::arg("image"), py::arg("t") = 0.0, py::arg("u_op") = 0.0, py::arg("omega_op") = 0.0,
+            "One frame: image HxW uint8 or HxWx3 BGR, t [s], u_op [m/s], omega_op [rad/s].")
+        .def(
+            "overlay",
+            [](PyPipeline& p, const py::object& image, const PipelineResult& r) {
+                const cv::Mat view = mat_view(image, "image");
+                cv::Mat bgr;
+                {
+                    py::gil_scoped_release release;
+                    std::lock_guard<std::mutex> lock(p.mu);
+                    bgr = p.pipe.overlay(view, r);
+                }
+                return to_numpy(bgr);
+            },
+            py::arg("image"), py::arg("result"), "BGR HxWx3 copy of the image with the features drawn (Figs. 10, 15, 16).")
+        .def("reset", [](PyPipeline& p) {
+            std::lock_guard<std::mutex> lock(p.mu);
+            p.pipe.reset();
+        }, "Forget the temporal filter (a new sequence).")
+        .def_property_readonly("camera", [](const PyPipeline& p) { return p.pipe.camera(); })
+        .def_property_readonly("theta_star", [](const PyPipeline& p) { return p.pipe.controller().theta_star(); })
+        .def_property_readonly("xf_interval", [](const PyPipeline& p) { return p.pipe.controller().xf_interval(); })
+        .def_property_readonly("theta_interval",
+                               [](const PyPipeline& p) { return p.pipe.controller().theta_interval(); });
+
+    py::class_<LineSegmentDetector>(m, "LineSegmentDetector", "OpenCV LSD, optionally on a downscaled image.")
+        .def(py::init([](double processing_scale, bool refine, double lsd_scale, double min_length_px) {
+                 LineSegmentDetectorParams p;
+                 p.processing_scale = processing_scale;
+                 p.refine = refine;
+                 p.lsd_scale = lsd_scale;
+                 p.min_length_px = min_length_px;
+                 return LineSegmentDetector(p);
+             }),
+             py::arg("processing_scale") = 1.0, py::arg("refine") = true, py::arg("lsd_scale") = 0.8,
+             py::arg("min_length_px") = 0.0)
+        .def(
+            "detect",
+            [](const LineSegmentDetector& d, const py::object& image) {
+                const cv::Mat view = mat_view(image, "image");
+                if (view.channels() != 1) throw Error("image must be gray (HxW) for the line segment detector");
+                std::vector<LineSegment> segs;
+                {
+                    py::gil_scoped_release release;
+                    segs = d.detect(view);
+                }
+                py::array_t<double> out({static_cast<py::ssize_t>(segs.size()), py::ssize_t{4}});
+                auto o = out.mutable_unchecked<2>();
+                for (size_t i = 0; i < segs.size(); ++i) {
+                    o(i, 0) = segs[i].u1;
+                    o(i, 1) = segs[i].v1;
+                    o(i, 2) = segs[i].u2;
+                    o(i, 3) = segs[i].v2;
+                }
+                return out;
+            },
+            py::arg("image"), "Segments (N x 4: u1, v1, u2, v2) in full-resolution pixels.");
+
+    m.def("set_num_threads", [](int n) { cv::setNumThreads(n); }, py::arg("n"),
+          "OpenCV's worker threads (1: everything on the calling thread).");
+}

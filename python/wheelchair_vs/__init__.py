@@ -7,6 +7,9 @@ from importlib.metadata import PackageNotFoundError, version as _version
 
 from . import _core
 from ._core import AssistanceController, ControlOutput, ControlParams, Interval, WheelchairVsError
+from ._core import SafetyOutput, SafetyParams, SafetySupervisor
+from ._core import Features, PerceptionParams, Pipeline, PipelineResult
+from .camera import Camera
 
 try:
     __version__ = _version("wheelchair-vs")
@@ -15,9 +18,17 @@ except PackageNotFoundError:  # pragma: no cover - running from a build tree
 
 __all__ = [
     "AssistanceController",
+    "Camera",
     "ControlOutput",
     "ControlParams",
+    "Features",
     "Interval",
+    "PerceptionParams",
+    "Pipeline",
+    "PipelineResult",
+    "SafetyOutput",
+    "SafetyParams",
+    "SafetySupervisor",
     "WheelchairVsError",
     "__version__",
 ]

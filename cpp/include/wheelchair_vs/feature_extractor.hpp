@@ -1,0 +1,69 @@
+// The visual features of one rectified frame (paper §4): line segments (LSD) -> merging -> vertical /
+// non-vertical -> vanishing point (Gaussian sphere + temporal filter) -> wall/floor boundaries ->
+// θ_l, θ_r -> θ_m (eq 5), ρ_m (eq 4), corridor width h |tan θ_l - tan θ_r| (paper-notes item 2).
+// A level camera turned by ψ (x_f = tan ψ) sees a floor line at lateral offset X with tan θ = -X/(h cos ψ),
+// so the width is h |tan θ_l - tan θ_r| cos ψ (item 2 when aligned). With one boundary only (the chair
+// close to a wall) the other is inferred from the known corridor width W: tan θ_r = tan θ_l - W/(h cos ψ)
+// (or tan θ_l = tan θ_r + W/(h cos ψ)), θ_m follows, width_m stays NaN and `theta_m_from_width` says so.
+#pragma once
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "wheelchair_vs/boundary_detector.hpp"
+#include "wheelchair_vs/camera_model.hpp"
+#include "wheelchair_vs/corridor_features.hpp"
+#include "wheelchair_vs/line_segment_detector.hpp"
+#include "wheelchair_vs/segment_merger.hpp"
+#include "wheelchair_vs/vanishing_point_estimator.hpp"
+
+namespace wvs {
+
+struct FeatureParams {
+    double camera_height = 0.8;     // h, camera above the floor, in [m]
+    double corridor_width = 1.8;    // W_cor, to infer a boundary that is not visible, in [m]
+    double vertical_tolerance_rad = 10.0 * M_PI / 180.0;  // segments nearer the v axis are vertical
+    LineSegmentDetectorParams lsd;
+    SegmentMergerParams merger;
+    VanishingPointParams vp;
+    BoundaryParams boundary;
+
+    void validate() const;  // throws wvs::Error naming the first bad field
+};
+
+// Per-stage wall-clock times, in [ms], in pipeline order.
+using StageTimings = std::vector<std::pair<std::string, double>>;
+
+// What the overlay and the tests look at besides the features.
+struct FeatureDetails {
+    std::vector<LineSegment> segments;      // merged, rectified [px]
+    std::vector<LineSegment> vertical;
+    std::vector<LineSegment> non_vertical;
+    std::vector<bool> vp_inlier;            // per non_vertical segment
+    VanishingPointMeasurement measurement;  // before the temporal filter
+    Boundaries boundaries;                  // rectified [px]
+    int raw_segments = 0;                   // before merging
+};
+
+class FeatureExtractor {
+public:
+    FeatureExtractor(const CameraModel& camera, const FeatureParams& params = {});
+
+    // Features of an 8-bit gray rectified image of the camera's size. Pixel outputs (vp_u, boundaries)
+    // are in rectified pixels here; the Pipeline maps them to input pixels. Appends stage times.
+    CorridorFeatures extract(const cv::Mat& gray, StageTimings* timings = nullptr, FeatureDetails* details = nullptr);
+
+    void reset() { vp_.reset(); }
+    const FeatureParams& params() const { return params_; }
+    const CameraModel& camera() const { return camera_; }
+
+private:
+    CameraModel camera_;
+    FeatureParams params_;
+    LineSegmentDetector lsd_;
+    VanishingPointEstimator vp_;
+};
+
+}  // namespace wvs

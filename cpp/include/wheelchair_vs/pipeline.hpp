@@ -1,0 +1,60 @@
+// One camera frame, end to end: rectify -> features (§4) -> AssistanceController::step (§5).
+// Safety rule: when the features are not valid (no vanishing point, or no boundary at all) the pipeline
+// does NOT call the controller and commands no motion: u = ω = 0, force = 0, h = 0, with `status` saying why.
+#pragma once
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "wheelchair_vs/assistance_controller.hpp"
+#include "wheelchair_vs/control_params.hpp"
+#include "wheelchair_vs/feature_extractor.hpp"
+#include "wheelchair_vs/rectifier.hpp"
+
+namespace wvs {
+
+enum class PipelineStatus {
+    Ok,                 // features valid, command from the controller
+    NoVanishingPoint,   // no vanishing point this frame: stopped
+    NoBoundary,         // vanishing point but no wall/floor boundary: stopped
+};
+const char* to_string(PipelineStatus s);
+
+struct PipelineResult {
+    CorridorFeatures features;   // pixel fields in input-image pixels
+    ControlOutput control;       // zero when status != Ok
+    PipelineStatus status = PipelineStatus::NoVanishingPoint;
+    std::string message;         // why, in words
+    double t = 0.0;              // timestamp of the frame, in [s]
+    StageTimings timings_ms;     // stage -> [ms], plus "total"
+};
+
+class Pipeline {
+public:
+    // Throws wvs::Error from the camera, the control parameters or the feature parameters. The feature
+    // parameters take h and W_cor from the control parameters.
+    Pipeline(const CameraModel& camera, const ControlParams& control, const FeatureParams& features = {});
+
+    // image: CV_8UC1 gray or CV_8UC3 BGR of the camera's size. t in [s] (finite; going back in time
+    // resets the temporal filter), u_op in [m/s], omega_op in [rad/s] (finite).
+    PipelineResult step(const cv::Mat& image, double t, double u_op, double omega_op,
+                        FeatureDetails* details = nullptr);
+
+    // The overlay of a result on (a BGR copy of) its image.
+    cv::Mat overlay(const cv::Mat& image, const PipelineResult& result) const;
+
+    void reset();
+    const CameraModel& camera() const { return rectifier_.camera(); }
+    const AssistanceController& controller() const { return controller_; }
+    const FeatureParams& feature_params() const { return extractor_.params(); }
+
+private:
+    Rectifier rectifier_;
+    FeatureExtractor extractor_;
+    AssistanceController controller_;
+    bool has_last_t_ = false;
+    double last_t_ = 0.0;
+    cv::Mat gray_, rectified_;  // reused buffers
+};
+
+}  // namespace wvs

@@ -1,0 +1,121 @@
+#include "wheelchair_vs/feature_extractor.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "wheelchair_vs/error.hpp"
+#include "wheelchair_vs/segment_classifier.hpp"
+
+namespace wvs {
+
+void FeatureParams::validate() const {
+    require_positive("camera_height", camera_height);
+    require_positive("corridor_width", corridor_width);
+    require_in_range("vertical_tolerance_rad", vertical_tolerance_rad, 1e-3, M_PI / 4);
+    lsd.validate();
+    merger.validate();
+    vp.validate();
+    boundary.validate();
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point& t0) {
+    const auto t1 = Clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    t0 = t1;
+    return ms;
+}
+
+}  // namespace
+
+FeatureExtractor::FeatureExtractor(const CameraModel& camera, const FeatureParams& params)
+    : camera_(camera), params_(params), lsd_(params.lsd), vp_(camera, params.vp) {
+    camera_.validate();
+    params_.validate();
+}
+
+CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* timings, FeatureDetails* details) {
+    if (gray.cols != camera_.width || gray.rows != camera_.height)
+        throw Error("feature extractor: image size " + std::to_string(gray.cols) + "x" + std::to_string(gray.rows) +
+                    " does not match the camera's " + std::to_string(camera_.width) + "x" +
+                    std::to_string(camera_.height));
+    FeatureDetails local;
+    FeatureDetails& det = details ? *details : local;
+    auto t0 = Clock::now();
+    auto record = [&](const char* stage) {
+        const double ms = ms_since(t0);
+        if (timings) timings->emplace_back(stage, ms);
+    };
+
+    const auto raw = lsd_.detect(gray);
+    det.raw_segments = static_cast<int>(raw.size());
+    record("lsd");
+    det.segments = merge_segments(raw, params_.merger);
+    auto cls = classify_segments(det.segments, params_.vertical_tolerance_rad);
+    det.vertical = std::move(cls.vertical);
+    det.non_vertical = std::move(cls.non_vertical);
+    record("merge");
+
+    det.measurement = vp_.measure(det.non_vertical, det.vertical);
+    det.vp_inlier = det.measurement.inlier;
+    const VanishingPointState& st = vp_.update(det.measurement);
+    record("vanishing_point");
+
+    CorridorFeatures f;
+    f.valid_vp = st.valid;
+    f.confidence = st.valid ? st.confidence : det.measurement.confidence;
+    if (!st.valid) {
+        det.boundaries = Boundaries{};
+        record("boundaries");
+        return f;
+    }
+    f.x_f = st.x;
+    f.y_f = st.y;
+    f.vp_u = camera_.u_of_x(st.x);
+    f.vp_v = camera_.v_of_y(st.y);
+
+    // §4.2 boundaries: candidates are all merged segments (a boundary near a wall is steep, it can be
+    // classified vertical), feet are the vertical segments.
+    det.boundaries = detect_boundaries(det.segments, det.vertical, f.vp_u, f.vp_v, camera_, params_.boundary);
+    const Boundary& L = det.boundaries.left;
+    const Boundary& R = det.boundaries.right;
+    f.valid_left = L.found;
+    f.valid_right = R.found;
+    if (L.found) {
+        f.theta_l = L.theta;
+        f.left_boundary = L.segment;
+    }
+    if (R.found) {
+        f.theta_r = R.theta;
+        f.right_boundary = R.segment;
+    }
+    // Level camera turned by ψ from the corridor (x_f = tan ψ): a floor line at lateral offset X has
+    // tan θ = -X / (h cos ψ), cos ψ = 1/sqrt(1 + x_f²); aligned (x_f = 0) this is paper-notes item 2.
+    const double h = params_.camera_height, W = params_.corridor_width;
+    const double sec_psi = std::sqrt(1.0 + f.x_f * f.x_f);
+    double tl = 0, tr = 0;
+    if (L.found && R.found) {
+        tl = std::tan(L.theta);
+        tr = std::tan(R.theta);
+        f.width_m = h * std::abs(tl - tr) / sec_psi;  // W = h |tan θ_l - tan θ_r| cos ψ
+    } else if (L.found) {
+        tl = std::tan(L.theta);
+        tr = tl - W * sec_psi / h;  // X_r = X_l + W
+        f.theta_m_from_width = true;
+    } else if (R.found) {
+        tr = std::tan(R.theta);
+        tl = tr + W * sec_psi / h;
+        f.theta_m_from_width = true;
+    }
+    if (L.found || R.found) {
+        f.theta_m = std::atan(0.5 * (tl + tr));                             // eq (5)
+        f.rho_m = f.x_f * std::cos(f.theta_m) + f.y_f * std::sin(f.theta_m);  // eq (4)
+    }
+    record("boundaries");
+    return f;
+}
+
+}  // namespace wvs

@@ -1,0 +1,43 @@
+#include "wheelchair_vs/line_segment_detector.hpp"
+
+#include "wheelchair_vs/error.hpp"
+
+namespace wvs {
+
+void LineSegmentDetectorParams::validate() const {
+    require_in_range("lsd processing_scale", processing_scale, 0.05, 1.0);
+    require_in_range("lsd lsd_scale", lsd_scale, 0.05, 1.0);
+    require_finite("lsd min_length_px", min_length_px);
+    if (min_length_px < 0) throw Error("lsd min_length_px = " + std::to_string(min_length_px) + " must be >= 0");
+}
+
+LineSegmentDetector::LineSegmentDetector(const LineSegmentDetectorParams& params) : params_(params) {
+    params_.validate();
+    lsd_ = cv::createLineSegmentDetector(params_.refine ? cv::LSD_REFINE_STD : cv::LSD_REFINE_NONE,
+                                         params_.lsd_scale);
+}
+
+std::vector<LineSegment> LineSegmentDetector::detect(const cv::Mat& gray) const {
+    if (gray.empty()) throw Error("line segment detector: image is empty");
+    if (gray.type() != CV_8UC1) throw Error("line segment detector: image type " + std::to_string(gray.type()) +
+                                            " is not 8-bit single channel (CV_8UC1)");
+    const double s = params_.processing_scale;
+    const cv::Mat* img = &gray;
+    if (s < 1.0) {
+        cv::resize(gray, small_, cv::Size(), s, s, cv::INTER_AREA);
+        img = &small_;
+    }
+    std::vector<cv::Vec4f> raw;
+    lsd_->detect(*img, raw);
+    // Pixel centres: full-resolution u = (u_small + 0.5) / s - 0.5.
+    std::vector<LineSegment> out;
+    out.reserve(raw.size());
+    for (const auto& r : raw) {
+        LineSegment seg{(r[0] + 0.5) / s - 0.5, (r[1] + 0.5) / s - 0.5, (r[2] + 0.5) / s - 0.5,
+                        (r[3] + 0.5) / s - 0.5};
+        if (seg.length() >= params_.min_length_px) out.push_back(seg);
+    }
+    return out;
+}
+
+}  // namespace wvs

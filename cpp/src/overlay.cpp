@@ -1,0 +1,89 @@
+#include "wheelchair_vs/overlay.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "wheelchair_vs/error.hpp"
+
+namespace wvs {
+
+namespace {
+
+const cv::Scalar kGreen(0, 200, 0), kBlue(255, 64, 0), kMagenta(255, 0, 255), kRed(0, 0, 255), kYellow(0, 220, 255);
+
+// Points of the line of normal angle θ through the normalized point (x0, y0), from it down to the image
+// border, sampled in rectified pixels and mapped to input pixels (a straight line bends with distortion).
+std::vector<cv::Point> median_like_line(double x0, double y0, double theta, const Rectifier& r) {
+    const CameraModel& c = r.camera();
+    const double u0 = c.u_of_x(x0), v0 = c.v_of_y(y0);
+    const double du = -std::sin(theta) * c.fx, dv = std::cos(theta) * c.fy;  // direction, pointing down
+    const double n = std::hypot(du, dv);
+    double t = 4.0 * (c.width + c.height);  // far enough, then clip by sampling
+    std::vector<cv::Point> pts;
+    const int samples = 24;
+    for (int k = 0; k <= samples; ++k) {
+        const double s = t * k / samples;
+        const cv::Point2d p = r.to_input({u0 + s * du / n, v0 + s * dv / n});
+        if (p.y > c.height * 2 || p.x < -c.width || p.x > 2 * c.width) {
+            pts.emplace_back(cvRound(p.x), cvRound(p.y));
+            break;
+        }
+        pts.emplace_back(cvRound(p.x), cvRound(p.y));
+    }
+    return pts;
+}
+
+void dashed(cv::Mat& img, const std::vector<cv::Point>& pts, const cv::Scalar& color) {
+    for (size_t i = 0; i + 1 < pts.size(); ++i) {
+        const cv::Point2d a = pts[i], b = pts[i + 1];
+        const double len = cv::norm(b - a);
+        const int dashes = std::max(1, static_cast<int>(len / 10.0));
+        for (int k = 0; k < dashes; k += 2) {
+            const cv::Point2d p = a + (b - a) * (static_cast<double>(k) / dashes);
+            const cv::Point2d q = a + (b - a) * (static_cast<double>(k + 1) / dashes);
+            cv::line(img, p, q, color, 1, cv::LINE_AA);
+        }
+    }
+}
+
+}  // namespace
+
+void draw_overlay(cv::Mat& bgr, const OverlayInput& in, const Rectifier& rectifier) {
+    if (bgr.empty() || bgr.type() != CV_8UC3) throw Error("overlay: image must be a non-empty 8-bit BGR image");
+    const CorridorFeatures& f = in.features;
+    const CameraModel& c = rectifier.camera();
+    auto boundary = [&](const std::array<double, 4>& s) {
+        cv::line(bgr, cv::Point2d(s[0], s[1]), cv::Point2d(s[2], s[3]), kMagenta, 2, cv::LINE_AA);
+    };
+    if (f.valid_left) boundary(f.left_boundary);
+    if (f.valid_right) boundary(f.right_boundary);
+
+    if (f.valid_vp) {
+        if (in.draw_limits) {
+            // x_f limits: ticks at the top of the image (rectified x = const, mapped).
+            for (double x : {in.xf_interval.min, in.xf_interval.max}) {
+                const cv::Point2d p = rectifier.to_input({c.u_of_x(x), 0.0});
+                cv::line(bgr, cv::Point2d(p.x, 0), cv::Point2d(p.x, 12), kRed, 2);
+            }
+            if (std::isfinite(f.theta_m)) {
+                for (double th : {in.theta_interval.min, in.theta_interval.max})
+                    dashed(bgr, median_like_line(f.x_f, f.y_f, th, rectifier), kRed);
+            }
+        }
+        if (std::isfinite(f.theta_m)) {
+            const auto pts = median_like_line(f.x_f, f.y_f, f.theta_m, rectifier);
+            cv::polylines(bgr, pts, false, in.h_theta > 0 ? kBlue : kGreen, 2, cv::LINE_AA);
+        }
+        const cv::Point2d vp(f.vp_u, f.vp_v);
+        const cv::Scalar col = in.h_xf > 0 ? kBlue : kGreen;
+        cv::line(bgr, vp + cv::Point2d(-12, 0), vp + cv::Point2d(12, 0), col, 2, cv::LINE_AA);
+        cv::line(bgr, vp + cv::Point2d(0, -12), vp + cv::Point2d(0, 12), col, 2, cv::LINE_AA);
+    }
+    if (!in.status.empty())
+        cv::putText(bgr, in.status, cv::Point(8, bgr.rows - 10), cv::FONT_HERSHEY_SIMPLEX, 0.5, kYellow, 1,
+                    cv::LINE_AA);
+}
+
+}  // namespace wvs

@@ -1,0 +1,132 @@
+#include "wheelchair_vs/pipeline.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "wheelchair_vs/error.hpp"
+#include "wheelchair_vs/overlay.hpp"
+
+namespace wvs {
+
+const char* to_string(PipelineStatus s) {
+    switch (s) {
+        case PipelineStatus::Ok: return "ok";
+        case PipelineStatus::NoVanishingPoint: return "no_vanishing_point";
+        case PipelineStatus::NoBoundary: return "no_boundary";
+    }
+    return "unknown";
+}
+
+namespace {
+
+FeatureParams with_control(FeatureParams f, const ControlParams& c) {
+    f.camera_height = c.h;
+    f.corridor_width = c.corridor_width;
+    return f;
+}
+
+using Clock = std::chrono::steady_clock;
+
+}  // namespace
+
+Pipeline::Pipeline(const CameraModel& camera, const ControlParams& control, const FeatureParams& features)
+    : rectifier_(camera), extractor_(camera, with_control(features, control)), controller_(control) {}
+
+void Pipeline::reset() {
+    extractor_.reset();
+    has_last_t_ = false;
+}
+
+PipelineResult Pipeline::step(const cv::Mat& image, double t, double u_op, double omega_op, FeatureDetails* details) {
+    require_finite("t", t);
+    require_finite("u_op", u_op);
+    require_finite("omega_op", omega_op);
+    if (image.empty()) throw Error("image is empty");
+    if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
+        throw Error("image type " + std::to_string(image.type()) +
+                    " is neither 8-bit gray (CV_8UC1) nor 8-bit BGR (CV_8UC3)");
+    const CameraModel& cam = rectifier_.camera();
+    if (image.cols != cam.width || image.rows != cam.height)
+        throw Error("image size " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                    " does not match the camera's " + std::to_string(cam.width) + "x" + std::to_string(cam.height));
+    if (has_last_t_ && t < last_t_) extractor_.reset();  // a new sequence: the filter must not mix them
+    has_last_t_ = true;
+    last_t_ = t;
+
+    PipelineResult r;
+    r.t = t;
+    const auto start = Clock::now();
+    auto t0 = start;
+    // Rectify the gray image only: the features need no colour.
+    const cv::Mat* gray = &image;
+    if (image.channels() == 3) {
+        cv::cvtColor(image, gray_, cv::COLOR_BGR2GRAY);
+        gray = &gray_;
+    }
+    rectifier_.rectify(*gray, rectified_);
+    auto t1 = Clock::now();
+    r.timings_ms.emplace_back("rectify", std::chrono::duration<double, std::milli>(t1 - t0).count());
+
+    CorridorFeatures f = extractor_.extract(rectified_, &r.timings_ms, details);
+    // Pixels at the I/O edge: rectified -> input image.
+    if (f.valid_vp) {
+        const cv::Point2d p = rectifier_.to_input({f.vp_u, f.vp_v});
+        f.vp_u = p.x;
+        f.vp_v = p.y;
+    }
+    auto map_segment = [&](std::array<double, 4>& s) {
+        const cv::Point2d a = rectifier_.to_input({s[0], s[1]}), b = rectifier_.to_input({s[2], s[3]});
+        s = {a.x, a.y, b.x, b.y};
+    };
+    if (f.valid_left) map_segment(f.left_boundary);
+    if (f.valid_right) map_segment(f.right_boundary);
+    r.features = f;
+
+    t0 = Clock::now();
+    if (!f.valid_vp) {
+        r.status = PipelineStatus::NoVanishingPoint;
+        r.message = "no vanishing point in this frame: stopped (u = omega = 0, no force)";
+    } else if (!f.valid()) {
+        r.status = PipelineStatus::NoBoundary;
+        r.message = "no wall/floor boundary in this frame: stopped (u = omega = 0, no force)";
+    } else {
+        ControlInput in;
+        in.x_f = f.x_f;
+        in.y_f = f.y_f;
+        in.theta_m = f.theta_m;
+        in.rho_m = f.rho_m;
+        in.u_op = u_op;
+        in.omega_op = omega_op;
+        r.control = controller_.step(in);
+        r.status = PipelineStatus::Ok;
+        r.message = f.theta_m_from_width ? "ok (one boundary; theta_m from the corridor width)" : "ok";
+    }
+    const auto end = Clock::now();
+    r.timings_ms.emplace_back("control", std::chrono::duration<double, std::milli>(end - t0).count());
+    r.timings_ms.emplace_back("total", std::chrono::duration<double, std::milli>(end - start).count());
+    return r;
+}
+
+cv::Mat Pipeline::overlay(const cv::Mat& image, const PipelineResult& result) const {
+    if (image.empty()) throw Error("image is empty");
+    cv::Mat bgr;
+    if (image.channels() == 1)
+        cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
+    else if (image.channels() == 3)
+        bgr = image.clone();
+    else
+        throw Error("overlay: image must have 1 or 3 channels, not " + std::to_string(image.channels()));
+    OverlayInput in;
+    in.features = result.features;
+    in.h_xf = result.control.h[0];
+    in.h_theta = result.control.h[1];
+    in.xf_interval = controller_.xf_interval();
+    in.theta_interval = controller_.theta_interval();
+    if (result.status != PipelineStatus::Ok) in.status = result.message;
+    draw_overlay(bgr, in, rectifier_);
+    return bgr;
+}
+
+}  // namespace wvs

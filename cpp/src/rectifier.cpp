@@ -1,0 +1,59 @@
+#include "wheelchair_vs/rectifier.hpp"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "wheelchair_vs/error.hpp"
+
+namespace wvs {
+
+Rectifier::Rectifier(const CameraModel& camera) : camera_(camera) {
+    camera_.validate();
+    identity_ = !camera_.has_distortion();
+    K_ = (cv::Mat_<double>(3, 3) << camera_.fx, 0, camera_.cx, 0, camera_.fy, camera_.cy, 0, 0, 1);
+    dist_ = cv::Mat(1, 5, CV_64F);
+    for (int i = 0; i < 5; ++i) dist_.at<double>(0, i) = camera_.dist[i];
+    if (!identity_) {
+        // Rectified camera = same intrinsics, no distortion: computed once, CV_16SC2 fixed point (~0.7 ms remap).
+        cv::initUndistortRectifyMap(K_, dist_, cv::Mat(), K_, cv::Size(camera_.width, camera_.height), CV_16SC2,
+                                    map1_, map2_);
+    }
+}
+
+void Rectifier::rectify(const cv::Mat& input, cv::Mat& output) const {
+    if (input.empty()) throw Error("image is empty");
+    if (input.cols != camera_.width || input.rows != camera_.height) {
+        throw Error("image size " + std::to_string(input.cols) + "x" + std::to_string(input.rows) +
+                    " does not match the camera's " + std::to_string(camera_.width) + "x" +
+                    std::to_string(camera_.height));
+    }
+    if (identity_) {
+        output = input;
+        return;
+    }
+    cv::remap(input, output, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+}
+
+cv::Point2d Rectifier::to_input(const cv::Point2d& p) const {
+    if (identity_) return p;
+    // Normalized undistorted point -> OpenCV's distortion model -> input pixel.
+    const double x = camera_.x_of_u(p.x), y = camera_.y_of_v(p.y);
+    const double k1 = camera_.dist[0], k2 = camera_.dist[1], p1 = camera_.dist[2], p2 = camera_.dist[3],
+                 k3 = camera_.dist[4];
+    const double r2 = x * x + y * y;
+    const double radial = 1 + k1 * r2 + k2 * r2 * r2 + k3 * r2 * r2 * r2;
+    const double xd = x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x);
+    const double yd = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y;
+    return {camera_.u_of_x(xd), camera_.v_of_y(yd)};
+}
+
+cv::Point2d Rectifier::to_rectified(const cv::Point2d& p) const {
+    if (identity_) return p;
+    std::vector<cv::Point2d> in{p}, out;
+    cv::undistortPoints(in, out, K_, dist_, cv::noArray(), K_,
+                        cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 20, 1e-9));
+    return out[0];
+}
+
+}  // namespace wvs

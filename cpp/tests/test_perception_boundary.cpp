@@ -1,0 +1,91 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "perception_scene.hpp"
+#include "wheelchair_vs/boundary_detector.hpp"
+#include "wheelchair_vs/feature_extractor.hpp"
+
+namespace {
+
+const wvs::CameraModel kCam = wvs::CameraModel::from_fov(640, 480, 85.0 * M_PI / 180.0);
+
+wvs::CorridorFeatures features_of(const wvs_test::Scene& s) {
+    wvs::FeatureParams p;
+    p.camera_height = s.h;
+    p.corridor_width = s.d_left + s.d_right;
+    wvs::FeatureExtractor ex(kCam, p);
+    return ex.extract(wvs_test::render(kCam, s));
+}
+
+}  // namespace
+
+TEST(BoundaryDetector, PicksTheLineThroughTheVanishingPointAndTheVerticalFeet) {
+    // Two candidates through the vanishing point on the left: the one with door-frame feet wins over a
+    // longer one with none.
+    const double vu = 320, vv = 200;
+    std::vector<wvs::LineSegment> cands{{vu - 20, vv + 20, vu - 200, vv + 200},  // 45°, feet on it
+                                        {vu - 10, vv + 20, vu - 150, vv + 300}}; // steeper, longer, no feet
+    std::vector<wvs::LineSegment> vertical;
+    for (double t : {80.0, 130.0, 170.0}) vertical.push_back({vu - t, vv + t - 120, vu - t, vv + t});
+    const auto b = wvs::detect_boundaries(cands, vertical, vu, vv, kCam);
+    ASSERT_TRUE(b.left.found);
+    EXPECT_FALSE(b.right.found);
+    EXPECT_EQ(b.left.feet, 3);
+    // direction (-1, 1) in pixels: θ = atan2(1/fx, 1/fy) = 45° (fx = fy)
+    EXPECT_NEAR(b.left.theta, M_PI / 4, 1e-6);
+}
+
+TEST(BoundaryDetector, IgnoresLinesThatMissTheVanishingPoint) {
+    std::vector<wvs::LineSegment> cands{{300, 250, 100, 450}};  // its line passes 20+ px from (320, 200)
+    const auto b = wvs::detect_boundaries(cands, {}, 320, 200, kCam);
+    EXPECT_FALSE(b.left.found);
+    EXPECT_FALSE(b.right.found);
+}
+
+TEST(BoundaryDetector, FeaturesMatchTheExactGeometryOverLateralPositionsAndHeadings) {
+    // Sweep: lateral position (distance to the left wall) and heading; corridor 1.8 m, h = 0.8 m.
+    for (double dl : {0.6, 0.9, 1.2}) {
+        for (double yaw : {-0.15, 0.0, 0.15}) {
+            wvs_test::Scene s;
+            s.d_left = dl;
+            s.d_right = 1.8 - dl;
+            s.yaw = yaw;
+            const auto f = features_of(s);
+            ASSERT_TRUE(f.valid_vp) << dl << " " << yaw;
+            ASSERT_TRUE(f.valid_left && f.valid_right) << dl << " " << yaw;
+            const Eigen::Vector2d vp = wvs_test::exact_vp(s);
+            const double tl = std::tan(wvs_test::exact_theta(s, -s.d_left));
+            const double tr = std::tan(wvs_test::exact_theta(s, s.d_right));
+            const double theta_m = std::atan(0.5 * (tl + tr));  // eq (5)
+            EXPECT_NEAR(f.x_f, vp.x(), 0.004) << dl << " " << yaw;
+            EXPECT_NEAR(f.theta_m, theta_m, 0.01) << dl << " " << yaw;
+            EXPECT_NEAR(f.rho_m, f.x_f * std::cos(f.theta_m) + f.y_f * std::sin(f.theta_m), 1e-12);  // eq (4)
+            if (yaw == 0.0) {
+                EXPECT_NEAR(f.width_m, 1.8, 0.05) << dl;  // h |tan θ_l - tan θ_r|
+            }
+            EXPECT_FALSE(f.theta_m_from_width);
+        }
+    }
+}
+
+TEST(BoundaryDetector, TurnedTowardsAWallReportsTheOneVisibleSideAndStillGivesThetaM) {
+    // Turned 46° towards the left wall: the vanishing point leaves the image on the right and the right
+    // boundary with it; only the left one is visible.
+    wvs_test::Scene s;
+    s.d_left = 0.5;
+    s.d_right = 1.3;
+    s.yaw = -0.8;
+    const auto f = features_of(s);
+    ASSERT_TRUE(f.valid_vp);
+    EXPECT_GT(f.vp_u, kCam.width);
+    EXPECT_TRUE(f.valid_left);
+    EXPECT_FALSE(f.valid_right);
+    EXPECT_TRUE(f.valid());
+    EXPECT_TRUE(f.theta_m_from_width);
+    EXPECT_TRUE(std::isnan(f.width_m));
+    const double tl = std::tan(wvs_test::exact_theta(s, -s.d_left));
+    const double tr = std::tan(wvs_test::exact_theta(s, s.d_right));
+    EXPECT_NEAR(f.theta_l, std::atan(tl), 0.01);
+    EXPECT_NEAR(f.theta_m, std::atan(0.5 * (tl + tr)), 0.01);  // the right one inferred from W
+}

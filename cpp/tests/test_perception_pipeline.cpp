@@ -1,0 +1,90 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "perception_scene.hpp"
+#include "wheelchair_vs/error.hpp"
+#include "wheelchair_vs/pipeline.hpp"
+#include "wheelchair_vs/rectifier.hpp"
+
+namespace {
+
+const wvs::CameraModel kCam = wvs::CameraModel::from_fov(640, 480, 85.0 * M_PI / 180.0);
+
+double timing(const wvs::PipelineResult& r, const std::string& stage) {
+    for (const auto& [k, v] : r.timings_ms)
+        if (k == stage) return v;
+    return -1.0;
+}
+
+}  // namespace
+
+TEST(Pipeline, ALostFrameCommandsNoMotion) {
+    wvs::Pipeline pipe(kCam, wvs::ControlParams::paper_defaults());
+    const cv::Mat blank(480, 640, CV_8UC1, cv::Scalar(90));
+    const auto r = pipe.step(blank, 0.0, 0.6, 0.2);
+    EXPECT_EQ(r.status, wvs::PipelineStatus::NoVanishingPoint);
+    EXPECT_EQ(r.control.u, 0.0);
+    EXPECT_EQ(r.control.omega, 0.0);
+    EXPECT_EQ(r.control.force.norm(), 0.0);
+    EXPECT_FALSE(r.message.empty());
+}
+
+TEST(Pipeline, ACorridorFrameRunsTheControllerAndTimesEveryStage) {
+    wvs_test::Scene s;
+    s.d_left = 0.5;  // camera on the left handle, near the left wall
+    s.d_right = 1.3;
+    cv::Mat gray = wvs_test::render(kCam, s), bgr;
+    cv::cvtColor(gray, bgr, cv::COLOR_GRAY2BGR);
+    wvs::Pipeline pipe(kCam, wvs::ControlParams::paper_defaults());
+    const auto r = pipe.step(bgr, 0.0, 0.5, 0.0);
+    ASSERT_EQ(r.status, wvs::PipelineStatus::Ok) << r.message;
+    EXPECT_TRUE(r.features.valid());
+    EXPECT_TRUE(std::isfinite(r.control.u));
+    EXPECT_GT(r.control.u, 0.0);  // the user's forward command passes
+    for (const char* stage : {"rectify", "lsd", "merge", "vanishing_point", "boundaries", "control", "total"})
+        EXPECT_GE(timing(r, stage), 0.0) << stage;
+    const cv::Mat ov = pipe.overlay(bgr, r);
+    EXPECT_EQ(ov.type(), CV_8UC3);
+    EXPECT_GT(cv::norm(ov, bgr, cv::NORM_L1), 0.0);  // something was drawn
+}
+
+TEST(Pipeline, RejectsAnImageOfTheWrongSizeOrType) {
+    wvs::Pipeline pipe(kCam, wvs::ControlParams::paper_defaults());
+    EXPECT_THROW(pipe.step(cv::Mat(240, 320, CV_8UC1, cv::Scalar(0)), 0, 0, 0), wvs::Error);
+    EXPECT_THROW(pipe.step(cv::Mat(480, 640, CV_16UC1, cv::Scalar(0)), 0, 0, 0), wvs::Error);
+    EXPECT_THROW(pipe.step(cv::Mat(), 0, 0, 0), wvs::Error);
+    EXPECT_THROW(pipe.step(cv::Mat(480, 640, CV_8UC1, cv::Scalar(0)), NAN, 0, 0), wvs::Error);
+}
+
+TEST(Rectifier, MapsPointsBothWaysWithDistortion) {
+    wvs::CameraModel c = kCam;
+    c.dist = {-0.28, 0.09, 0.001, -0.0005, -0.01};
+    wvs::Rectifier r(c);
+    EXPECT_FALSE(r.is_identity());
+    for (const cv::Point2d p : {cv::Point2d(20, 30), cv::Point2d(320, 240), cv::Point2d(600, 450)}) {
+        const cv::Point2d q = r.to_input(r.to_rectified(p));
+        EXPECT_NEAR(q.x, p.x, 1e-3);
+        EXPECT_NEAR(q.y, p.y, 1e-3);
+    }
+    // a blob drawn at to_input(p) in the input image is at p after remap
+    cv::Mat in(480, 640, CV_8UC1, cv::Scalar(0)), out;
+    const cv::Point2d a = r.to_input({100, 100}), b = r.to_input({100, 100});
+    cv::circle(in, a, 3, cv::Scalar(255), cv::FILLED);
+    r.rectify(in, out);
+    const cv::Moments mo = cv::moments(out);
+    ASSERT_GT(mo.m00, 0.0);
+    EXPECT_NEAR(mo.m10 / mo.m00, 100, 1.0);  // the blob (drawn at a rounded pixel) lands at p
+    EXPECT_NEAR(mo.m01 / mo.m00, 100, 1.0);
+    (void)b;
+}
+
+TEST(Rectifier, WithoutDistortionSharesThePixels) {
+    wvs::Rectifier r(kCam);
+    EXPECT_TRUE(r.is_identity());
+    cv::Mat in(480, 640, CV_8UC1, cv::Scalar(7)), out;
+    r.rectify(in, out);
+    EXPECT_EQ(out.data, in.data);
+}

@@ -1,0 +1,237 @@
+"""The calibrated camera: intrinsics (fx, fy, cx, cy in pixels) and OpenCV's 5-coefficient distortion
+(k1, k2, p1, p2, k3), read from the calibration files found around a wheelchair camera.
+
+Formats read by :meth:`Camera.from_file`:
+
+- ROS ``camera_info`` YAML, as written by ``camera_calibration`` (``image_width``, ``camera_matrix.data``,
+  ``distortion_model: plumb_bob``, ``distortion_coefficients.data``), or a dumped ``sensor_msgs/CameraInfo``
+  (``width``, ``K``, ``D``);
+- OpenCV FileStorage YAML/XML (``%YAML:1.0`` header, ``!!opencv-matrix`` nodes ``camera_matrix`` /
+  ``cameraMatrix`` / ``K`` and ``distortion_coefficients`` / ``dist_coeffs`` / ``D``, ``image_width`` /
+  ``image_height``);
+- JSON, either a camera block (``width``, ``height``, ``fx``, ``fy``, ``cx``, ``cy``, ``distortion``) or a
+  document holding one under ``"camera"`` (``../shared/data/*/ground_truth.json``);
+- ViSP's ``vpCameraParameters`` XML (``<camera>`` with ``<image_width>``, ``<model>`` ``px py u0 v0`` and,
+  for ``perspectiveProjWithDistortion``, ``kud`` = OpenCV's k1).
+
+A missing file, a missing field or a value the camera model rejects raises :class:`WheelchairVsError`
+naming the file and the field.
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+from ._core import Camera as _CoreCamera
+from ._core import WheelchairVsError
+
+__all__ = ["Camera"]
+
+
+def _fail(path: Path | str, what: str) -> WheelchairVsError:
+    return WheelchairVsError(f"camera file {path}: {what}")
+
+
+def _number(path, name: str, value: Any) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise _fail(path, f"{name} = {value!r} is not a number") from None
+    if not math.isfinite(v):
+        raise _fail(path, f"{name} = {value!r} must be finite")
+    return v
+
+
+def _size(path, name: str, value: Any) -> int:
+    v = _number(path, name, value)
+    if v != int(v) or v <= 0:
+        raise _fail(path, f"{name} = {value!r} must be a positive integer")
+    return int(v)
+
+
+def _dist5(path, name: str, values: Sequence[Any] | None) -> list[float]:
+    if values is None:
+        return [0.0] * 5
+    d = [_number(path, f"{name}[{i}]", v) for i, v in enumerate(values)]
+    if len(d) > 5 and any(x != 0.0 for x in d[5:]):
+        raise _fail(path, f"{name} has {len(d)} coefficients; only OpenCV's 5-coefficient model "
+                          "(k1, k2, p1, p2, k3) is supported")
+    return (d + [0.0] * 5)[:5]
+
+
+def _matrix3(path, name: str, data: Sequence[Any] | None) -> tuple[float, float, float, float]:
+    if data is None:
+        raise _fail(path, f"missing {name}")
+    flat = [_number(path, f"{name}[{i}]", v) for i, v in enumerate(data)]
+    if len(flat) != 9:
+        raise _fail(path, f"{name} has {len(flat)} values, a 3x3 camera matrix needs 9")
+    return flat[0], flat[4], flat[2], flat[5]  # fx, fy, cx, cy
+
+
+def _first(d: Mapping[str, Any], *keys: str) -> Any:
+    for k in keys:
+        if k in d and d[k] is not None:
+            return d[k]
+    return None
+
+
+def _data(node: Any) -> Any:
+    """`{rows, cols, data}` (ROS / OpenCV YAML) or a plain list."""
+    if isinstance(node, Mapping):
+        return node.get("data")
+    return node
+
+
+class Camera(_CoreCamera):
+    """A calibrated camera: ``Camera(width, height, fx, fy, cx, cy, dist=[k1, k2, p1, p2, k3])``."""
+
+    @classmethod
+    def from_file(cls, path: str | Path) -> "Camera":
+        """Reads a ROS camera_info YAML, an OpenCV FileStorage YAML/XML, a JSON camera block or a ViSP XML."""
+        p = Path(path)
+        if not p.is_file():
+            raise WheelchairVsError(f"camera file {p} does not exist")
+        text = p.read_text(encoding="utf-8", errors="replace")
+        stripped = text.lstrip()
+        if not stripped:
+            raise _fail(p, "is empty")
+        if p.suffix.lower() == ".json" or stripped.startswith("{"):
+            try:
+                doc = json.loads(text)
+            except json.JSONDecodeError as exc:
+                raise _fail(p, f"is not valid JSON ({exc})") from None
+            return cls.from_dict(doc, source=p)
+        if stripped.startswith("%YAML") or "!!opencv-matrix" in text or "<opencv_storage>" in text:
+            return cls._from_opencv_storage(p)
+        if stripped.startswith("<"):
+            return cls._from_visp_xml(p, text)
+        import yaml
+
+        try:
+            doc = yaml.safe_load(text)
+        except yaml.YAMLError as exc:
+            raise _fail(p, f"is not valid YAML ({exc})") from None
+        if not isinstance(doc, Mapping):
+            raise _fail(p, "holds no camera calibration mapping")
+        return cls.from_dict(doc, source=p)
+
+    @classmethod
+    def from_dict(cls, doc: Mapping[str, Any], source: str | Path = "<dict>") -> "Camera":
+        """A JSON camera block, a document with a ``camera`` block, or a ROS camera_info mapping."""
+        if not isinstance(doc, Mapping):
+            raise _fail(source, "holds no camera calibration mapping")
+        if "camera" in doc and isinstance(doc["camera"], Mapping):
+            doc = doc["camera"]
+        if "fx" in doc:  # JSON camera block
+            for k in ("width", "height", "fx", "fy", "cx", "cy"):
+                if doc.get(k) is None:
+                    raise _fail(source, f"missing {k}")
+            dist = _first(doc, "distortion", "dist", "D")
+            return cls._checked(source, _size(source, "width", doc["width"]), _size(source, "height", doc["height"]),
+                                _number(source, "fx", doc["fx"]), _number(source, "fy", doc["fy"]),
+                                _number(source, "cx", doc["cx"]), _number(source, "cy", doc["cy"]),
+                                _dist5(source, "distortion", _data(dist)))
+        # ROS camera_info (camera_calibration's YAML, or a dumped sensor_msgs/CameraInfo)
+        width = _first(doc, "image_width", "width")
+        height = _first(doc, "image_height", "height")
+        K = _data(_first(doc, "camera_matrix", "K", "k"))
+        if width is None or height is None:
+            raise _fail(source, "missing image_width/image_height (or width/height)")
+        if K is None:
+            raise _fail(source, "missing camera_matrix (or K)")
+        model = _first(doc, "distortion_model")
+        if model is not None and str(model) not in ("plumb_bob", "rational_polynomial"):
+            raise _fail(source, f"distortion_model {model!r} is not supported (plumb_bob: k1, k2, p1, p2, k3)")
+        fx, fy, cx, cy = _matrix3(source, "camera_matrix", K)
+        D = _data(_first(doc, "distortion_coefficients", "D", "d"))
+        return cls._checked(source, _size(source, "image_width", width), _size(source, "image_height", height),
+                            fx, fy, cx, cy, _dist5(source, "distortion_coefficients", D))
+
+    @classmethod
+    def _from_opencv_storage(cls, p: Path) -> "Camera":
+        import cv2
+
+        try:
+            fs = cv2.FileStorage(str(p), cv2.FILE_STORAGE_READ)
+        except cv2.error as exc:
+            raise _fail(p, f"is not a readable OpenCV FileStorage file ({exc})") from None
+        try:
+            if not fs.isOpened():
+                raise _fail(p, "is not a readable OpenCV FileStorage file")
+
+            def node(*names):
+                for n in names:
+                    nd = fs.getNode(n)
+                    if not nd.empty():
+                        return nd
+                return None
+
+            K = node("camera_matrix", "cameraMatrix", "K", "Camera_Matrix")
+            if K is None:
+                raise _fail(p, "missing camera_matrix (or cameraMatrix, K)")
+            Km = K.mat()
+            if Km is None or Km.size != 9:
+                raise _fail(p, "camera_matrix is not a 3x3 matrix")
+            D = node("distortion_coefficients", "dist_coeffs", "distCoeffs", "D", "Distortion_Coefficients")
+            Dm = None if D is None else D.mat()
+            w = node("image_width", "width", "imageWidth")
+            h = node("image_height", "height", "imageHeight")
+            if w is None or h is None:
+                size = node("image_size", "imageSize")
+                if size is None:
+                    raise _fail(p, "missing image_width/image_height")
+                sv = size.mat().ravel() if size.isSeq() is False and size.mat() is not None else \
+                    [size.at(i).real() for i in range(size.size())]
+                width, height = sv[0], sv[1]
+            else:
+                width, height = w.real(), h.real()
+            k = Km.ravel().tolist()
+            return cls._checked(p, _size(p, "image_width", width), _size(p, "image_height", height),
+                                _number(p, "fx", k[0]), _number(p, "fy", k[4]), _number(p, "cx", k[2]),
+                                _number(p, "cy", k[5]),
+                                _dist5(p, "distortion_coefficients", None if Dm is None else Dm.ravel().tolist()))
+        finally:
+            fs.release()
+
+    @classmethod
+    def _from_visp_xml(cls, p: Path, text: str) -> "Camera":
+        import xml.etree.ElementTree as ET
+
+        try:
+            root = ET.fromstring(text)
+        except ET.ParseError as exc:
+            raise _fail(p, f"is not valid XML ({exc})") from None
+        cam = root if root.tag == "camera" else root.find(".//camera")
+        if cam is None:
+            raise _fail(p, "no <camera> element (ViSP vpCameraParameters XML)")
+        models = cam.findall("model")
+        if not models:
+            raise _fail(p, "no <model> in <camera>")
+        # Prefer the model with distortion when both are given.
+        model = next((m for m in models if (m.findtext("type") or "").strip() == "perspectiveProjWithDistortion"),
+                     models[0])
+
+        def val(elem, name):
+            t = elem.findtext(name)
+            if t is None:
+                raise _fail(p, f"missing <{name}>")
+            return _number(p, name, t)
+
+        width, height = val(cam, "image_width"), val(cam, "image_height")
+        kud = val(model, "kud") if (model.findtext("type") or "").strip() == "perspectiveProjWithDistortion" else 0.0
+        return cls._checked(p, _size(p, "image_width", width), _size(p, "image_height", height), val(model, "px"),
+                            val(model, "py"), val(model, "u0"), val(model, "v0"), [kud, 0.0, 0.0, 0.0, 0.0])
+
+    @classmethod
+    def _checked(cls, source, width, height, fx, fy, cx, cy, dist) -> "Camera":
+        try:
+            return cls(width, height, fx, fy, cx, cy, dist)
+        except WheelchairVsError as exc:
+            raise _fail(source, str(exc)) from None
+
+    def to_dict(self) -> dict:
+        """The JSON camera block."""
+        return {"width": self.width, "height": self.height, "fx": self.fx, "fy": self.fy, "cx": self.cx,
+                "cy": self.cy, "distortion": list(self.dist)}
