@@ -1,0 +1,44 @@
+<?xml version="1.0"?>
+<!-- The wheelchair-vs assistance node.
+       export ROS_PACKAGE_PATH=$PWD/ros:$ROS_PACKAGE_PATH
+       roslaunch launch/wheelchair_vs.launch camera:=$PWD/camera.yaml device:=omni cmd_vel:=/chair/cmd_vel
+     In:  camera/image_raw (+ camera/camera_info), joy (device:=joy) or phantom/pose + phantom/button (device:=omni)
+     Out: cmd_vel, phantom/force_feedback, ~features, /diagnostics, ~overlay -->
+<launch>
+  <arg name="camera" default="" doc="calibration file (ROS camera_info YAML, OpenCV YAML, JSON camera block); empty: the camera_info topic"/>
+  <arg name="device" default="joy" doc="joy (sensor_msgs/Joy) or omni (Phantom Omni driver)"/>
+  <arg name="config" default="" doc="chair YAML for the control parameters (wheelchair-vs config --example)"/>
+  <arg name="image" default="camera/image_raw"/>
+  <arg name="camera_info" default="camera/camera_info"/>
+  <arg name="joy" default="joy"/>
+  <arg name="cmd_vel" default="cmd_vel"/>
+  <arg name="omni_name" default="phantom" doc="namespace of the Omni driver's topics"/>
+  <arg name="max_u" default="0.5" doc="forward speed at full stick [m/s]"/>
+  <arg name="max_omega" default="0.8" doc="turn rate at full stick [rad/s]"/>
+  <arg name="camera_timeout" default="0.25" doc="no frame for this long: stop [s], at most 0.3"/>
+  <arg name="log_csv" default="" doc="per-frame CSV log; empty: none"/>
+  <arg name="rosbag" default="" doc="per-frame rosbag; empty: none"/>
+  <arg name="start_joy" default="false" doc="also start joy_node (package joy) repeating at 20 Hz"/>
+
+  <node pkg="wheelchair_vs" type="wheelchair_vs_node" name="wheelchair_vs" output="screen" required="true">
+    <param name="camera_file" type="str" value="$(arg camera)"/>
+    <param name="device" type="str" value="$(arg device)"/>
+    <param name="config" type="str" value="$(arg config)"/>
+    <param name="omni_name" type="str" value="$(arg omni_name)"/>
+    <param name="max_u" type="double" value="$(arg max_u)"/>
+    <param name="max_omega" type="double" value="$(arg max_omega)"/>
+    <param name="camera_timeout" type="double" value="$(arg camera_timeout)"/>
+    <param name="log_csv" type="str" value="$(arg log_csv)"/>
+    <param name="rosbag" type="str" value="$(arg rosbag)"/>
+    <remap from="camera/image_raw" to="$(arg image)"/>
+    <remap from="camera/camera_info" to="$(arg camera_info)"/>
+    <remap from="joy" to="$(arg joy)"/>
+    <remap from="cmd_vel" to="$(arg cmd_vel)"/>
+  </node>
+
+  <!-- joy_node publishes on change only unless autorepeat_rate is set; the node's watchdog needs a steady stream. -->
+  <node if="$(arg start_joy)" pkg="joy" type="joy_node" name="joy_node">
+    <param name="autorepeat_rate" value="20.0"/>
+    <remap from="joy" to="$(arg joy)"/>
+  </node>
+</launch>

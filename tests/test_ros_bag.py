@@ -1,0 +1,116 @@
+"""Rosbags: a recorded camera + joystick bag replays through the pipeline with the recorded commands, and the
+per-frame bag of a run reads back. No master needed."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+import rosbag
+import rospy
+from sensor_msgs.msg import CameraInfo, Joy
+
+from wheelchair_vs.frame_log import FEATURE_FIELDS, BagRecorder, read_log
+from wheelchair_vs.sources import RosbagSource, image_to_msg, open_source
+
+DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
+
+
+def yud() -> Path:
+    path = DATA / "yud-indoor"
+    if not (path / "ground_truth.json").is_file():
+        pytest.fail(f"shared data missing: {path} (real photographs and their camera)")
+    return path
+
+
+def info_msg():
+    c = json.loads((yud() / "ground_truth.json").read_text())["camera"]
+    m = CameraInfo()
+    m.width, m.height, m.distortion_model = c["width"], c["height"], "plumb_bob"
+    m.D = [0.0] * 5
+    m.K = [c["fx"], 0.0, c["cx"], 0.0, c["fy"], c["cy"], 0.0, 0.0, 1.0]
+    return m
+
+
+@pytest.fixture(scope="module")
+def recorded_bag(tmp_path_factory):
+    """A bag as a chair would record it: 6 real photos at 10 Hz, camera_info, and a Joy stream at 20 Hz whose
+    forward axis steps from 0.2 to 1.0 half way."""
+    path = tmp_path_factory.mktemp("bag") / "chair.bag"
+    photos = sorted(yud().glob("*.jpg"))[:6]
+    t0 = 1000.0
+    with rosbag.Bag(str(path), "w") as bag:
+        bag.write("camera/camera_info", info_msg(), rospy.Time.from_sec(t0))
+        for k in range(13):
+            t = t0 + k * 0.05
+            j = Joy()
+            j.header.stamp = rospy.Time.from_sec(t)
+            j.axes = [0.0, 0.2 if t < t0 + 0.3 else 1.0]
+            bag.write("joy", j, j.header.stamp)
+        for i, p in enumerate(photos):
+            t = t0 + 0.001 + i * 0.1
+            bag.write("camera/image_raw", image_to_msg(cv2.imread(str(p)), t), rospy.Time.from_sec(t))
+    return path, photos
+
+
+def test_rosbag_source_reads_the_images_in_order_with_stamps_calibration_and_joy(recorded_bag):
+    path, photos = recorded_bag
+    src = open_source(path)
+    assert isinstance(src, RosbagSource) and src.topic == "camera/image_raw"
+    assert src.camera_info is not None and src.camera_info.width == 640
+    frames = list(src)
+    src.close()
+    assert len(frames) == 6
+    assert [f.stamp for f in frames] == pytest.approx([1000.001 + 0.1 * i for i in range(6)])
+    for f, p in zip(frames, photos):
+        assert np.array_equal(f.image, cv2.imread(str(p)))
+    assert src.joy_at(999.0) is None
+    assert src.joy_at(1000.12)[1] == pytest.approx(0.2) and src.joy_at(1000.41)[1] == pytest.approx(1.0)
+
+
+def test_rosbag_source_names_a_missing_topic(recorded_bag):
+    from wheelchair_vs.sources import SourceError
+
+    with pytest.raises(SourceError, match="no topic 'front/image'"):
+        RosbagSource(recorded_bag[0], topic="front/image")
+
+
+def test_replay_of_a_rosbag_uses_its_camera_info_and_recorded_joystick(recorded_bag, tmp_path):
+    path, _ = recorded_bag
+    res = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "replay", str(path), "--out", str(tmp_path),
+                          "--bag", "--no-video"], capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    log = read_log(tmp_path / "log.csv")
+    assert len(log["t"]) == 6
+    su = (0.2 - 0.05) / 0.95  # default dead zone rescaling, max_u 0.5
+    assert log["u_op"][:3] == pytest.approx([su * 0.5] * 3) and log["u_op"][3:] == pytest.approx([0.5] * 3)
+    with rosbag.Bag(str(tmp_path / "log.bag")) as bag:
+        cmds = [m.linear.x for _, m, _ in bag.read_messages(topics=["cmd_vel"])]
+        users = [m.vector.x for _, m, _ in bag.read_messages(topics=["joy_command"])]
+    assert cmds == pytest.approx(list(log["u"])) and users == pytest.approx(list(log["u_op"]))
+
+
+def test_bag_recorder_writes_every_record_and_reads_back(tmp_path):
+    records = [{"stamp": 5.0 + 0.1 * i, "u": 0.1 * i, "omega": -0.05 * i, "f_x": 0.5, "f_y": -0.25 * i,
+                "x_f": 0.01 * i, "theta_m": -0.4, "u_op": 0.3, "omega_op": 0.0, "valid_vp": 1}
+               for i in range(5)]
+    img = cv2.imread(str(sorted(yud().glob("*.jpg"))[0]))
+    with BagRecorder(tmp_path / "r.bag", images=True) as rec:
+        for r in records:
+            rec.write(r, img)
+    with rosbag.Bag(str(tmp_path / "r.bag")) as bag:
+        info = bag.get_type_and_topic_info().topics
+        assert {t: info[t].message_count for t in ("cmd_vel", "features", "force", "joy_command",
+                                                   "camera/image_raw")} == dict.fromkeys(
+            ("cmd_vel", "features", "force", "joy_command", "camera/image_raw"), 5)
+        twists = [(m.linear.x, m.angular.z, t.to_sec()) for _, m, t in bag.read_messages(topics=["cmd_vel"])]
+        feats = [m for _, m, _ in bag.read_messages(topics=["features"])]
+    assert np.allclose([tw[:2] for tw in twists], [(r["u"], r["omega"]) for r in records])
+    assert [tw[2] for tw in twists] == pytest.approx([r["stamp"] for r in records])
+    row = dict(zip(feats[3].layout.dim[0].label.split(","), feats[3].data))
+    assert list(row) == FEATURE_FIELDS
+    assert row["x_f"] == pytest.approx(0.03) and row["f_y"] == pytest.approx(-0.75) and np.isnan(row["width_m"])
+    frames = list(RosbagSource(tmp_path / "r.bag"))
+    assert len(frames) == 5 and np.array_equal(frames[0].image, img)
