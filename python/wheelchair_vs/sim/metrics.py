@@ -1,0 +1,113 @@
+"""Metrics of a run (issue 4) and their aggregation over runs, in the ``metrics.json`` format:
+
+    {"modes": {"manual": {...}, "assist": {...}, "assist_haptic": {...}}}
+
+Per run:
+- ``collision``: any point of the footprint touched a wall; ``min_clearance_m``: closest approach, in [m];
+- ``time_to_end_s``: time to the goal line (NaN if not reached);
+- ``authority``: share of frames with h_xf = h_θm = 0 (manual: 1, the assistance is off);
+- ``mean_abs_du`` [m/s], ``mean_abs_domega`` [rad/s]: mean |u - u_op|, |ω - ω_op| (command vs user);
+- ``mean_correction``: corrective effort, mean ‖u_c‖ of §6.3 with u_c = -λ J^⊕H e as (m/s, rad/s), plus its
+  parts ``mean_abs_u_c`` [m/s] and ``mean_abs_omega_c`` [rad/s];
+- ``rms_force_n``, ``peak_force_n``: of ‖F‖ applied to the stick (0 without a haptic device);
+- perception against ground truth: ``xf_mae``, ``theta_m_mae_rad`` (frames where the perception was valid),
+  ``perception_valid`` (share of frames).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["run_metrics", "aggregate", "format_table", "TABLE_KEYS"]
+
+
+def _mean(a) -> float:
+    a = np.asarray(a, float)
+    a = a[np.isfinite(a)]
+    return float(a.mean()) if a.size else math.nan
+
+
+def run_metrics(log) -> dict:
+    c = log.cols
+    manual = log.mode == "manual"
+    h_both_zero = (np.nan_to_num(c["h_xf"], nan=1.0) == 0.0) & (np.nan_to_num(c["h_theta"], nan=1.0) == 0.0)
+    fnorm = np.hypot(c["f_x"], c["f_y"])
+    valid = c["valid"] > 0.5
+    return {
+        "collision": bool(log.collision),
+        "min_clearance_m": float(log.min_clearance),
+        "time_to_end_s": float(log.time_to_end),
+        "end": log.end_reason,
+        "frames": int(c["t"].size),
+        "authority": 1.0 if manual else float(h_both_zero.mean()) if h_both_zero.size else math.nan,
+        "mean_abs_du": _mean(np.abs(c["u"] - c["u_op"])),
+        "mean_abs_domega": _mean(np.abs(c["omega"] - c["omega_op"])),
+        "mean_correction": _mean(np.hypot(c["u_c"], c["omega_c"])),
+        "mean_abs_u_c": _mean(np.abs(c["u_c"])),
+        "mean_abs_omega_c": _mean(np.abs(c["omega_c"])),
+        "rms_force_n": float(np.sqrt(np.mean(fnorm ** 2))) if fnorm.size else math.nan,
+        "peak_force_n": float(fnorm.max()) if fnorm.size else math.nan,
+        "xf_mae": _mean(np.abs(c["x_f"] - c["x_f_gt"])[valid]),
+        "theta_m_mae_rad": _mean(np.abs(c["theta_m"] - c["theta_m_gt"])[valid]),
+        "perception_valid": float(valid.mean()) if valid.size else math.nan,
+        "ms_render": _mean(c["ms_render"]),
+        "ms_perception": _mean(c["ms_perception"]),
+    }
+
+
+def aggregate(per_run: list[dict]) -> dict:
+    """One mode over runs: counts, worst clearance, means (maxima for the peak force)."""
+    if not per_run:
+        return {"runs": 0}
+    out = {
+        "runs": len(per_run),
+        "collisions": int(sum(r["collision"] for r in per_run)),
+        "min_clearance_m": float(min(r["min_clearance_m"] for r in per_run)),
+        "mean_min_clearance_m": _mean([r["min_clearance_m"] for r in per_run]),
+        "reached_end": int(sum(math.isfinite(r["time_to_end_s"]) for r in per_run)),
+        "time_to_end_s": _mean([r["time_to_end_s"] for r in per_run]),
+        "peak_force_n": float(max(r["peak_force_n"] for r in per_run)),
+    }
+    for k in ("authority", "mean_abs_du", "mean_abs_domega", "mean_correction", "mean_abs_u_c", "mean_abs_omega_c",
+              "rms_force_n", "xf_mae", "theta_m_mae_rad", "perception_valid", "ms_render", "ms_perception"):
+        out[k] = _mean([r[k] for r in per_run])
+    return out
+
+
+TABLE_KEYS = (
+    ("runs", "runs", "{:d}"),
+    ("collisions", "collisions", "{:d}"),
+    ("min_clearance_m", "min clear. [m]", "{:.3f}"),
+    ("time_to_end_s", "t end [s]", "{:.1f}"),
+    ("authority", "authority", "{:.2f}"),
+    ("mean_abs_du", "|u-u_op| [m/s]", "{:.3f}"),
+    ("mean_abs_domega", "|w-w_op| [rad/s]", "{:.3f}"),
+    ("mean_correction", "|u_c| mean", "{:.3f}"),
+    ("rms_force_n", "F rms [N]", "{:.2f}"),
+    ("peak_force_n", "F peak [N]", "{:.2f}"),
+    ("xf_mae", "x_f err", "{:.3f}"),
+    ("theta_m_mae_rad", "th_m err [rad]", "{:.3f}"),
+)
+
+
+def format_table(modes: dict, markdown: bool = False) -> str:
+    """The metrics table, one row per mode."""
+    head = ["mode"] + [label for _, label, _ in TABLE_KEYS]
+    rows = []
+    for name, m in modes.items():
+        row = [name]
+        for key, _, fmt in TABLE_KEYS:
+            v = m.get(key, math.nan)
+            if isinstance(v, float) and not math.isfinite(v):
+                row.append("-")
+            else:
+                row.append(fmt.format(v))
+        rows.append(row)
+    if markdown:
+        lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        lines += ["| " + " | ".join(r) + " |" for r in rows]
+        return "\n".join(lines)
+    widths = [max(len(str(x[i])) for x in [head] + rows) for i in range(len(head))]
+    fmt_row = lambda r: "  ".join(str(x).rjust(w) for x, w in zip(r, widths))
+    return "\n".join([fmt_row(head), fmt_row(["-" * w for w in widths])] + [fmt_row(r) for r in rows])
