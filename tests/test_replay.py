@@ -124,3 +124,27 @@ def test_offline_tools_run_without_importing_ros(tmp_path):
             "assert not bad, bad\n")
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
+
+
+def test_run_with_a_config_drives_a_file_source_and_logs_every_frame(tmp_path):
+    (tmp_path / "chair.yaml").write_text(
+        "camera:\n"
+        f"  source: {yud()}\n"
+        f"  calibration: {yud() / 'ground_truth.json'}\n"
+        "  fps: 10\n"
+        "device:\n  backend: constant\n  constant_u: 0.2\n  constant_omega: -0.1\n"
+        "output:\n  log_csv: out/log.csv\n")
+    res = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "run", "--config", str(tmp_path / "chair.yaml"),
+                          "--max-frames", "5"], capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    log = read_log(tmp_path / "out" / "log.csv")  # relative to the YAML's folder
+    assert len(log["t"]) == 5 and np.allclose(log["t"], np.arange(5) / 10.0)
+    assert np.all(log["u_op"] == 0.2) and np.all(log["omega_op"] == -0.1)
+    assert "ros off" in res.stderr
+
+
+def test_run_rejects_a_bad_config_naming_the_field(tmp_path):
+    (tmp_path / "chair.yaml").write_text("camera:\n  source: x\n  fps: 0\n")
+    res = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "run", "--config", str(tmp_path / "chair.yaml")],
+                         capture_output=True, text=True)
+    assert res.returncode == 2 and "camera.fps: must be > 0" in res.stderr

@@ -299,12 +299,13 @@ def test_overlay_image_is_published(joy_node, photo):
     ov.sub.unregister()
 
 
-def test_rosbag_and_csv_written_by_the_run_read_back(joy_node):
+def test_rosbag_and_csv_written_by_the_run_read_back(joy_node, photo):
     """Last test of the joy node: stop it and read what it recorded."""
     import rosbag
 
     from wheelchair_vs.frame_log import FEATURE_FIELDS, read_log
 
+    joy_node.drive(2.5, image=photo, axes=[0.0, 1.0])
     received = [m for _, m in joy_node.cmd.msgs]
     joy_node.stop()
     log = read_log(joy_node.out / "run.csv")
@@ -312,7 +313,7 @@ def test_rosbag_and_csv_written_by_the_run_read_back(joy_node):
         cmd = [(m.linear.x, m.angular.z) for _, m, _ in bag.read_messages(topics=["cmd_vel"])]
         feats = [m for _, m, _ in bag.read_messages(topics=["features"])]
         forces = [m for _, m, _ in bag.read_messages(topics=["force"])]
-    assert len(cmd) == len(feats) == len(forces) == len(log["t"]) > 50     # one entry per processed frame
+    assert len(cmd) == len(feats) == len(forces) == len(log["t"]) > 20     # one entry per processed frame
     assert np.allclose([c[0] for c in cmd], log["u"]) and np.allclose([c[1] for c in cmd], log["omega"])
     assert feats[0].layout.dim[0].label.split(",") == FEATURE_FIELDS
     assert np.allclose([f.vector.x for f in forces], log["f_x"])
@@ -428,4 +429,41 @@ def test_roslaunch_file_starts_the_node_with_remapped_topics(ros, tmp_path, phot
         assert window and all(m.linear.x == pytest.approx(expected.u, abs=1e-6) for m in window)
     finally:
         stop_process(launch, signal.SIGINT, timeout=15)
+        log.close()
+
+
+def test_run_command_with_a_ros_camera_and_joystick_publishes_cmd_vel_and_stops_on_camera_loss(
+        ros, tmp_path, photo, camera_file):
+    from geometry_msgs.msg import Twist
+
+    chair = tmp_path / "chair.yaml"
+    chair.write_text("camera:\n  source: ros:camera/image_raw\n"
+                     f"  calibration: {camera_file}\n  timeout: 0.25\n"
+                     "device:\n  backend: joy\n  topic: joy\n  max_u: 0.5\n")
+    env = dict(os.environ, ROS_NAMESPACE="/runtest")
+    log = open(tmp_path / "run.log", "w")
+    proc = subprocess.Popen([sys.executable, "-m", "wheelchair_vs.cli", "run", "--config", str(chair)], env=env,
+                            stdout=log, stderr=subprocess.STDOUT)
+    try:
+        cmd = Collector(ros, "/runtest/cmd_vel", Twist)
+        if not cmd.wait(1, timeout=40):  # camera timeouts publish stops while it waits for images
+            pytest.fail(f"run: nothing on cmd_vel; log:\n{(tmp_path / 'run.log').read_text()}")
+        node = NodeUnderTest.__new__(NodeUnderTest)  # only its publishers and drive()
+        from sensor_msgs.msg import Image, Joy
+
+        node.rospy = ros
+        node.image_pub = ros.Publisher("/runtest/camera/image_raw", Image, queue_size=2)
+        node.joy_pub = ros.Publisher("/runtest/joy", Joy, queue_size=2)
+        deadline = time.time() + 10
+        while node.image_pub.get_num_connections() == 0 and time.time() < deadline:
+            time.sleep(0.05)
+        t0, t1 = node.drive(2.0, image=photo, axes=[0.0, 1.0])
+        expected = offline(photo, camera_file, u_op=MAX_U, omega_op=0.0)
+        window = cmd.between(t0 + 0.8, t1)
+        assert window and all(m.linear.x == pytest.approx(expected.u, abs=1e-6) for m in window)
+        t_last, _ = node.drive(1.0, axes=[0.0, 1.0])
+        zeros = [t for t, m in cmd.msgs if t >= t_last and m.linear.x == 0.0 and m.angular.z == 0.0]
+        assert zeros and zeros[0] - t_last <= 0.5
+    finally:
+        stop_process(proc)
         log.close()

@@ -72,6 +72,10 @@ class FrameLogger:
             self._file.flush()
 
     def close(self) -> None:
+        if self._file.closed:
+            return
+        if self._writer is None:  # no frame: still a valid, empty log
+            csv.writer(self._file).writerow(COLUMNS + [c for c in self._extra if c not in COLUMNS])
         self._file.close()
 
     def __enter__(self):
