@@ -1,0 +1,80 @@
+"""``wheelchair-vs detect --camera FILE [--json] [--overlay DIR] IMAGE...``: the corridor features of
+single photographs (each image on its own: the temporal filter is reset between them)."""
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "detect", help="vanishing point and wall/floor boundaries of images",
+        description="Runs rectification and feature extraction (paper §4) on each IMAGE. With --json, prints "
+                    "one JSON object per image: image, vp_px [u, v] or null, left_boundary / right_boundary "
+                    "[[x1, y1], [x2, y2]] (input-image pixels) or null, x_f, theta_m (rad), width_m or null, "
+                    "ms.")
+    p.add_argument("images", metavar="IMAGE", nargs="+", help="image files (the camera's size)")
+    p.add_argument("--camera", metavar="FILE", required=True,
+                   help="calibration: ROS camera_info YAML, OpenCV YAML, JSON camera block or ViSP XML")
+    p.add_argument("--json", action="store_true", help="one JSON object per image on stdout")
+    p.add_argument("--overlay", metavar="DIR", type=Path, default=None, help="write <image>_overlay.png here")
+    p.set_defaults(func=run)
+
+
+def _num(v):
+    return None if v is None or (isinstance(v, float) and not math.isfinite(v)) else float(v)
+
+
+def result_json(path: str, res, ms: float) -> dict:
+    f = res.features
+    return {
+        "image": path,
+        "vp_px": None if f.vp_px is None else [float(f.vp_px[0]), float(f.vp_px[1])],
+        "left_boundary": f.left_boundary,
+        "right_boundary": f.right_boundary,
+        "x_f": _num(f.x_f),
+        "theta_m": _num(f.theta_m),
+        "width_m": _num(f.width_m),
+        "ms": ms,
+    }
+
+
+def run(args) -> int:
+    import cv2
+
+    from .. import Camera, ControlParams, Pipeline, WheelchairVsError
+
+    cam = Camera.from_file(args.camera)
+    pipe = Pipeline(cam, ControlParams.paper_defaults())
+    if args.overlay is not None:
+        args.overlay.mkdir(parents=True, exist_ok=True)
+    failures = 0
+    for path in args.images:
+        img = cv2.imread(path, cv2.IMREAD_COLOR)
+        try:
+            if img is None:
+                raise WheelchairVsError(f"cannot read image {path}")
+            pipe.reset()
+            t0 = time.perf_counter()
+            res = pipe.step(img, t=0.0, u_op=0.0, omega_op=0.0)
+            ms = (time.perf_counter() - t0) * 1e3
+        except WheelchairVsError as exc:
+            print(f"wheelchair-vs detect: error: {path}: {exc}", file=sys.stderr)
+            failures += 1
+            continue
+        out = result_json(path, res, ms)
+        if args.json:
+            print(json.dumps(out), flush=True)
+        else:
+            f = res.features
+            vp = "none" if f.vp_px is None else f"({f.vp_px[0]:.1f}, {f.vp_px[1]:.1f}) px"
+            sides = "+".join(s for s, ok in (("left", f.valid_left), ("right", f.valid_right)) if ok) or "none"
+            print(f"{path}: vp {vp}, x_f {f.x_f:.4f}, theta_m {f.theta_m:.4f} rad, boundaries {sides}, "
+                  f"width {'-' if out['width_m'] is None else format(out['width_m'], '.2f') + ' m'}, "
+                  f"confidence {f.confidence:.2f}, {res.status}, {ms:.1f} ms")
+        if args.overlay is not None:
+            cv2.imwrite(str(args.overlay / (Path(path).stem + "_overlay.png")), pipe.overlay(img, res))
+    return 2 if failures else 0

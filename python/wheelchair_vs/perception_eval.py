@@ -1,0 +1,200 @@
+"""Evaluation of the perception chain on real photographs (issue 3).
+
+- YUD indoor (``yud-indoor/``): angle in degrees between the detected forward vanishing direction,
+  back-projected with the intrinsics, and ``forward_direction_camera`` of ``ground_truth.json``.
+- CMU corridor (``cmu-corridor/``): IoU between the floor region bounded by the detected wall/floor
+  boundaries and the image bottom and the labelled floor mask, over the rows below the vanishing point.
+
+Each image is a new sequence (the temporal filter is reset), and the data are read in place.
+"""
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Optional
+
+import numpy as np
+
+from . import ControlParams, PerceptionParams, Pipeline, WheelchairVsError
+from .camera import Camera
+
+
+def _imread(path: Path, flags=None) -> np.ndarray:
+    import cv2
+
+    img = cv2.imread(str(path), cv2.IMREAD_COLOR if flags is None else flags)
+    if img is None:
+        raise WheelchairVsError(f"cannot read image {path}")
+    return img
+
+
+def angle_deg(a: np.ndarray, b: np.ndarray) -> float:
+    """Angle between two undirected 3-D directions, in degrees."""
+    a = np.asarray(a, float) / np.linalg.norm(a)
+    b = np.asarray(b, float) / np.linalg.norm(b)
+    return math.degrees(math.acos(min(1.0, abs(float(a @ b)))))
+
+
+def direction_of_pixel(cam: Camera, u: float, v: float) -> np.ndarray:
+    """Back-projected viewing direction of a (rectified) pixel, camera frame (x right, y down, z forward)."""
+    d = np.array([(u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0])
+    return d / np.linalg.norm(d)
+
+
+def _u_at(seg, v: float) -> float:
+    (u1, v1), (u2, v2) = seg
+    if abs(v2 - v1) < 1e-9:
+        return float("nan")
+    return u1 + (u2 - u1) * (v - v1) / (v2 - v1)
+
+
+def floor_mask(shape, vp_px, left, right) -> np.ndarray:
+    """Floor region below the vanishing point, between the boundary lines (or the image side when one is
+    missing), down to the image bottom."""
+    h, w = shape
+    mask = np.zeros((h, w), bool)
+    if vp_px is None or (left is None and right is None):
+        return mask
+    v0 = max(0, int(math.floor(vp_px[1])) + 1)
+    cols = np.arange(w)
+    for v in range(v0, h):
+        lo = _u_at(left, v) if left is not None else -1.0
+        hi = _u_at(right, v) if right is not None else float(w)
+        if math.isnan(lo) or math.isnan(hi) or hi <= lo:
+            continue
+        mask[v] = (cols >= lo) & (cols <= hi)
+    return mask
+
+
+def iou(a: np.ndarray, b: np.ndarray) -> float:
+    union = np.logical_or(a, b).sum()
+    return float(np.logical_and(a, b).sum() / union) if union else float("nan")
+
+
+@dataclass
+class YudRow:
+    image: str
+    error_deg: float
+    ms: float
+    detected_px: Optional[tuple]
+    truth_px: tuple
+
+
+@dataclass
+class CmuRow:
+    image: str
+    iou: float
+    left: bool
+    right: bool
+    ms: float
+
+
+@dataclass
+class Report:
+    yud: list = field(default_factory=list)
+    cmu: list = field(default_factory=list)
+    peer: list = field(default_factory=list)  # (image, error_deg, ms) of Lu et al. 2017 when installed
+
+
+def evaluate_yud(root: Path, perception: Optional[PerceptionParams] = None) -> list[YudRow]:
+    doc = json.loads((root / "ground_truth.json").read_text())
+    cam = Camera.from_dict(doc, source=root / "ground_truth.json")
+    pipe = Pipeline(cam, ControlParams.paper_defaults(), perception)
+    rows = []
+    for item in doc["images"]:
+        img = _imread(root / item["image"])
+        pipe.reset()
+        t0 = time.perf_counter()
+        res = pipe.step(img, t=0.0, u_op=0.0, omega_op=0.0)
+        ms = (time.perf_counter() - t0) * 1e3
+        vp = res.features.vp_px
+        truth = item["forward_direction_camera"]
+        err = 90.0 if vp is None else angle_deg(direction_of_pixel(cam, *vp), truth)
+        rows.append(YudRow(item["image"], err, ms, vp, tuple(item["forward_vp_px"])))
+    return rows
+
+
+def evaluate_cmu(root: Path, perception: Optional[PerceptionParams] = None, overlay_dir: Optional[Path] = None):
+    import cv2
+
+    doc = json.loads((root / "ground_truth.json").read_text())
+    cam = Camera.from_dict(doc, source=root / "ground_truth.json")
+    pipe = Pipeline(cam, ControlParams.paper_defaults(), perception)
+    rows = []
+    for item in doc["images"]:
+        img = _imread(root / item["image"])
+        label = _imread(root / item["floor_mask"], cv2.IMREAD_GRAYSCALE)
+        img = np.ascontiguousarray(img[: cam.height])
+        truth = label[: cam.height] > 127
+        pipe.reset()
+        t0 = time.perf_counter()
+        res = pipe.step(img, t=0.0)
+        ms = (time.perf_counter() - t0) * 1e3
+        f = res.features
+        det = floor_mask(truth.shape, f.vp_px, f.left_boundary, f.right_boundary)
+        if f.vp_px is not None:
+            rows_below = np.zeros_like(truth)
+            rows_below[max(0, int(math.floor(f.vp_px[1])) + 1):] = True
+            score = iou(det, truth & rows_below)
+        else:
+            score = 0.0
+        rows.append(CmuRow(item["image"], score, f.valid_left, f.valid_right, ms))
+        if overlay_dir is not None:
+            overlay_dir.mkdir(parents=True, exist_ok=True)
+            ov = pipe.overlay(img, res)
+            cv2.imwrite(str(overlay_dir / (Path(item["image"]).stem + "_overlay.png")), ov)
+    return rows
+
+
+def _adapt_peer_to_opencv(module) -> None:
+    """lu-vp-detect 1.0.4 expects LSD's OpenCV 4 output shape N x 1 x 4; OpenCV 5 returns N x 4. Give the
+    module a cv2 whose LSD answers in the old shape (nothing else changes)."""
+    import types
+
+    import cv2
+
+    if getattr(module.cv2, "_wvs_adapted", False):
+        return
+
+    class _LSD:
+        def __init__(self, inner):
+            self._inner = inner
+
+        def detect(self, img):
+            out = list(self._inner.detect(img))
+            if out[0] is not None:
+                out[0] = np.asarray(out[0]).reshape(-1, 1, 4)
+            return tuple(out)
+
+    shim = types.SimpleNamespace(**{k: getattr(cv2, k) for k in dir(cv2) if not k.startswith("__")})
+    shim.createLineSegmentDetector = lambda *a, **k: _LSD(cv2.createLineSegmentDetector(*a, **k))
+    shim._wvs_adapted = True
+    module.cv2 = shim
+
+
+def evaluate_peer_yud(root: Path) -> Optional[list]:
+    """Lu et al. 2017 (PyPI lu-vp-detect) on the same images, most lenient matching (closest of its three
+    directions, as in the dataset's README); None when the package is not installed."""
+    try:
+        from lu_vp_detect import VPDetection
+        from lu_vp_detect import vp_detection as _lu_module
+    except Exception:  # not installed, or its dependencies missing
+        return None
+    _adapt_peer_to_opencv(_lu_module)
+    doc = json.loads((root / "ground_truth.json").read_text())
+    c = doc["camera"]
+    out = []
+    for item in doc["images"]:
+        det = VPDetection(length_thresh=30, principal_point=(c["cx"], c["cy"]), focal_length=c["fx"], seed=1337)
+        t0 = time.perf_counter()
+        det.find_vps(str(root / item["image"]))
+        ms = (time.perf_counter() - t0) * 1e3
+        truth = np.asarray(item["forward_direction_camera"], float)
+        # Its vanishing points in pixels, back-projected with the same intrinsics.
+        errs = [angle_deg(np.array([(u - c["cx"]) / c["fx"], (v - c["cy"]) / c["fy"], 1.0]), truth)
+                for u, v in np.asarray(det.vps_2D)]
+        out.append((item["image"], min(errs), ms))
+    return out
