@@ -1,0 +1,148 @@
+"""Camera.from_file: ROS camera_info YAML, OpenCV FileStorage YAML, the JSON camera block, ViSP XML; clear
+errors for missing or bad calibrations."""
+import json
+
+import pytest
+
+from wheelchair_vs import Camera, WheelchairVsError
+from corridor_scene import shared_data
+
+ROS_YAML = """image_width: 640
+image_height: 480
+camera_name: narrow_stereo
+camera_matrix:
+  rows: 3
+  cols: 3
+  data: [500.5, 0, 321.5, 0, 501.25, 239.75, 0, 0, 1]
+distortion_model: plumb_bob
+distortion_coefficients:
+  rows: 1
+  cols: 5
+  data: [-0.28, 0.09, 0.001, -0.0005, 0.0]
+rectification_matrix:
+  rows: 3
+  cols: 3
+  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]
+projection_matrix:
+  rows: 3
+  cols: 4
+  data: [500.5, 0, 321.5, 0, 0, 501.25, 239.75, 0, 0, 0, 1, 0]
+"""
+
+OPENCV_YAML = """%YAML:1.0
+---
+image_width: 640
+image_height: 480
+camera_matrix: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 500.5, 0., 321.5, 0., 501.25, 239.75, 0., 0., 1. ]
+distortion_coefficients: !!opencv-matrix
+   rows: 1
+   cols: 5
+   dt: d
+   data: [ -0.28, 0.09, 0.001, -0.0005, 0. ]
+"""
+
+VISP_XML = """<?xml version="1.0"?>
+<root>
+  <camera>
+    <name>Camera</name>
+    <image_width>640</image_width>
+    <image_height>480</image_height>
+    <model>
+      <type>perspectiveProjWithoutDistortion</type>
+      <px>500.5</px><py>501.25</py><u0>321.5</u0><v0>239.75</v0>
+    </model>
+    <model>
+      <type>perspectiveProjWithDistortion</type>
+      <px>500.5</px><py>501.25</py><u0>321.5</u0><v0>239.75</v0>
+      <kud>-0.28</kud><kdu>0.3</kdu>
+    </model>
+  </camera>
+</root>
+"""
+
+
+def _check(cam, dist):
+    assert (cam.width, cam.height) == (640, 480)
+    assert cam.fx == pytest.approx(500.5)
+    assert cam.fy == pytest.approx(501.25)
+    assert cam.cx == pytest.approx(321.5)
+    assert cam.cy == pytest.approx(239.75)
+    assert cam.dist == pytest.approx(dist)
+
+
+def test_reads_a_ros_camera_info_yaml(tmp_path):
+    p = tmp_path / "camera.yaml"
+    p.write_text(ROS_YAML)
+    _check(Camera.from_file(p), [-0.28, 0.09, 0.001, -0.0005, 0.0])
+
+
+def test_reads_an_opencv_filestorage_yaml(tmp_path):
+    p = tmp_path / "calib.yml"
+    p.write_text(OPENCV_YAML)
+    _check(Camera.from_file(p), [-0.28, 0.09, 0.001, -0.0005, 0.0])
+
+
+def test_reads_a_json_camera_block(tmp_path):
+    p = tmp_path / "cam.json"
+    p.write_text(json.dumps({"camera": {"width": 640, "height": 480, "fx": 500.5, "fy": 501.25, "cx": 321.5,
+                                        "cy": 239.75, "distortion": None}}))
+    _check(Camera.from_file(p), [0.0] * 5)
+
+
+def test_reads_a_visp_camera_xml_with_its_radial_distortion(tmp_path):
+    p = tmp_path / "camera.xml"
+    p.write_text(VISP_XML)
+    _check(Camera.from_file(p), [-0.28, 0.0, 0.0, 0.0, 0.0])
+
+
+def test_reads_the_shared_ground_truth_camera():
+    cam = Camera.from_file(shared_data("yud-indoor") / "ground_truth.json")
+    doc = json.loads((shared_data("yud-indoor") / "ground_truth.json").read_text())["camera"]
+    assert cam.fx == pytest.approx(doc["fx"])
+    assert cam.cy == pytest.approx(doc["cy"])
+    assert not cam.has_distortion
+
+
+def test_a_missing_file_is_a_clear_error(tmp_path):
+    with pytest.raises(WheelchairVsError, match="does not exist"):
+        Camera.from_file(tmp_path / "nope.yaml")
+
+
+def test_a_missing_field_is_named(tmp_path):
+    p = tmp_path / "camera.yaml"
+    p.write_text(ROS_YAML.replace("image_width: 640\n", ""))
+    with pytest.raises(WheelchairVsError, match="image_width"):
+        Camera.from_file(p)
+
+
+def test_a_bad_focal_length_is_named(tmp_path):
+    p = tmp_path / "cam.json"
+    p.write_text(json.dumps({"width": 640, "height": 480, "fx": -3, "fy": 500, "cx": 320, "cy": 240}))
+    with pytest.raises(WheelchairVsError, match="fx"):
+        Camera.from_file(p)
+
+
+def test_an_unsupported_distortion_model_is_refused(tmp_path):
+    p = tmp_path / "camera.yaml"
+    p.write_text(ROS_YAML.replace("plumb_bob", "equidistant"))
+    with pytest.raises(WheelchairVsError, match="equidistant"):
+        Camera.from_file(p)
+
+
+def test_garbage_is_a_clear_error(tmp_path):
+    p = tmp_path / "camera.yaml"
+    p.write_text("just: [unbalanced\n")
+    with pytest.raises(WheelchairVsError, match="camera file"):
+        Camera.from_file(p)
+
+
+def test_is_a_subclass_usable_by_the_pipeline():
+    from wheelchair_vs import ControlParams, Pipeline
+
+    cam = Camera(640, 480, 400.0, 400.0, 320.0, 240.0)
+    pipe = Pipeline(cam, ControlParams.paper_defaults())
+    assert pipe.camera.fx == 400.0

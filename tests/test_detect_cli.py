@@ -1,0 +1,75 @@
+"""``wheelchair-vs detect --camera FILE [--json] [--overlay DIR] IMAGE...`` on the shared photographs."""
+import json
+import subprocess
+import sys
+
+import pytest
+
+from corridor_scene import shared_data
+
+KEYS = {"image", "vp_px", "left_boundary", "right_boundary", "x_f", "theta_m", "width_m", "ms"}
+
+
+def _detect(*args):
+    return subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "detect", *map(str, args)],
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_json_gives_one_object_per_image_with_the_issue_fields():
+    yud = shared_data("yud-indoor")
+    doc = json.loads((yud / "ground_truth.json").read_text())
+    items = doc["images"][:3]
+    p = _detect("--camera", yud / "ground_truth.json", "--json", *(yud / i["image"] for i in items))
+    assert p.returncode == 0, p.stderr
+    lines = p.stdout.strip().splitlines()
+    assert len(lines) == 3
+    for line, item in zip(lines, items):
+        out = json.loads(line)
+        assert set(out) == KEYS
+        assert out["image"].endswith(item["image"])
+        u, v = out["vp_px"]
+        tu, tv = item["forward_vp_px"]
+        assert abs(u - tu) < 30 and abs(v - tv) < 30  # ~2.5° at f = 675 px
+        assert isinstance(out["ms"], float) and out["ms"] > 0
+
+
+def test_boundaries_are_pixel_segments_and_width_null_with_one_side():
+    cmu = shared_data("cmu-corridor")
+    p = _detect("--camera", cmu / "ground_truth.json", "--json", cmu / "rgb_0115.png", cmu / "rgb_0185.png")
+    assert p.returncode == 0, p.stderr
+    both, near = (json.loads(line) for line in p.stdout.strip().splitlines())
+    for seg in (both["left_boundary"], both["right_boundary"]):
+        assert len(seg) == 2 and all(len(pt) == 2 for pt in seg)
+        assert max(pt[1] for pt in seg) == pytest.approx(479, abs=1)  # vanishing point -> image bottom
+    assert isinstance(both["width_m"], float)
+    assert near["right_boundary"] is None and near["width_m"] is None
+    assert near["left_boundary"] is not None and isinstance(near["theta_m"], float)
+
+
+def test_overlay_writes_one_png_per_image(tmp_path):
+    cmu = shared_data("cmu-corridor")
+    p = _detect("--camera", cmu / "ground_truth.json", "--overlay", tmp_path, cmu / "rgb_0115.png")
+    assert p.returncode == 0, p.stderr
+    assert "rgb_0115.png: vp (" in p.stdout
+    png = tmp_path / "rgb_0115_overlay.png"
+    assert png.is_file() and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_missing_calibration_fails_clearly(tmp_path):
+    cmu = shared_data("cmu-corridor")
+    p = _detect("--camera", tmp_path / "none.yaml", "--json", cmu / "rgb_0115.png")
+    assert p.returncode == 2
+    assert "none.yaml" in p.stderr and "does not exist" in p.stderr
+
+
+def test_an_image_of_the_wrong_size_is_reported_and_the_others_still_run(tmp_path):
+    import cv2
+    import numpy as np
+
+    small = tmp_path / "small.png"
+    cv2.imwrite(str(small), np.zeros((240, 320), np.uint8))
+    cmu = shared_data("cmu-corridor")
+    p = _detect("--camera", cmu / "ground_truth.json", "--json", small, cmu / "rgb_0115.png")
+    assert p.returncode == 2
+    assert "320x240" in p.stderr
+    assert len(p.stdout.strip().splitlines()) == 1

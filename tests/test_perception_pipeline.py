@@ -1,0 +1,159 @@
+"""Pipeline.step on rendered corridors: features against the exact geometry, the no-motion rule on lost
+frames, image checks (dtype, shape, emptiness, contiguity), zero-copy and GIL release, the overlay colours."""
+import math
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from wheelchair_vs import Camera, ControlParams, PerceptionParams, Pipeline, WheelchairVsError
+from corridor_scene import Scene, exact_theta_m, exact_vp, render
+
+CAM = Camera.from_fov(640, 480, math.radians(85.0))
+
+
+def _pipe(**perception):
+    return Pipeline(CAM, ControlParams.paper_defaults(), PerceptionParams(**perception) if perception else None)
+
+
+@pytest.mark.parametrize("d_left,yaw", [(0.6, 0.0), (0.9, 0.1), (1.2, -0.1), (0.5, 0.2)])
+def test_features_match_the_exact_corridor_geometry(d_left, yaw):
+    s = Scene(d_left=d_left, d_right=1.8 - d_left, yaw=yaw)
+    res = _pipe().step(render(CAM, s), t=0.0, u_op=0.4, omega_op=0.0)
+    f = res.features
+    assert f.valid and f.valid_left and f.valid_right
+    x, y = exact_vp(s)
+    assert f.x_f == pytest.approx(x, abs=0.004)
+    assert f.y_f == pytest.approx(y, abs=0.004)
+    assert f.theta_m == pytest.approx(exact_theta_m(s), abs=0.01)
+    assert f.rho_m == pytest.approx(f.x_f * math.cos(f.theta_m) + f.y_f * math.sin(f.theta_m), abs=1e-12)
+    assert f.width_m == pytest.approx(1.8, abs=0.06)
+    u, v = f.vp_px
+    assert u == pytest.approx(CAM.cx + CAM.fx * x, abs=2.0)
+    assert res.status == "ok"
+
+
+def test_a_lost_frame_commands_no_motion_and_says_why():
+    pipe = _pipe()
+    blank = np.full((480, 640), 90, np.uint8)
+    res = pipe.step(blank, t=0.0, u_op=0.8, omega_op=0.3)
+    assert res.status == "no_vanishing_point"
+    assert "stopped" in res.message
+    assert res.u == 0.0 and res.omega == 0.0
+    assert list(res.force) == [0.0, 0.0]
+    assert not res.features.valid
+    assert res.features.vp_px is None and res.features.left_boundary is None
+
+
+def test_a_frame_lost_after_a_good_one_also_stops():
+    pipe = _pipe()
+    good = pipe.step(render(CAM, Scene(d_left=0.7, d_right=1.1)), t=0.0, u_op=0.5)
+    assert good.status == "ok" and good.u > 0
+    lost = pipe.step(np.full((480, 640), 90, np.uint8), t=0.011, u_op=0.5)
+    assert lost.status == "no_vanishing_point"
+    assert lost.u == 0.0 and lost.omega == 0.0
+
+
+def test_gray_and_bgr_give_the_same_features():
+    gray = render(CAM, Scene(d_left=0.8, d_right=1.0, yaw=0.05))
+    bgr = np.ascontiguousarray(np.repeat(gray[..., None], 3, axis=2))
+    a = _pipe().step(gray).features
+    b = _pipe().step(bgr).features
+    assert a.x_f == pytest.approx(b.x_f, abs=1e-9)
+    assert a.theta_m == pytest.approx(b.theta_m, abs=1e-9)
+
+
+def test_timings_name_every_stage():
+    res = _pipe().step(render(CAM, Scene()), t=0.0)
+    assert list(res.timings_ms) == ["rectify", "lsd", "merge", "vanishing_point", "boundaries", "control", "total"]
+    assert all(v >= 0.0 for v in res.timings_ms.values())
+    assert res.timings_ms["total"] >= res.timings_ms["lsd"]
+
+
+@pytest.mark.parametrize("bad,needle", [
+    (np.zeros((480, 640), np.float32), "dtype float32"),
+    (np.zeros((480, 640, 4), np.uint8), "shape (480, 640, 4)"),
+    (np.zeros((0, 640), np.uint8), "empty"),
+    (np.zeros((240, 320), np.uint8), "320x240"),
+    ([[0, 1], [2, 3]], "numpy"),
+])
+def test_a_bad_image_is_a_clear_error(bad, needle):
+    with pytest.raises(WheelchairVsError) as e:
+        _pipe().step(bad)
+    assert needle in str(e.value)
+
+
+def test_a_non_contiguous_image_is_refused_rather_than_copied():
+    img = np.zeros((480, 1280), np.uint8)[:, ::2]
+    with pytest.raises(WheelchairVsError, match="C-contiguous"):
+        _pipe().step(img)
+
+
+def test_the_image_is_not_copied_nor_changed():
+    img = render(CAM, Scene())
+    before = img.copy()
+    ptr = img.ctypes.data
+    _pipe().step(img)
+    assert img.ctypes.data == ptr
+    assert np.array_equal(img, before)
+
+
+def test_the_gil_is_released_during_the_step():
+    pipe = _pipe(processing_scale=1.0)  # ~20 ms per step: long enough to see the other thread run
+    img = render(CAM, Scene())
+    ticks = []
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            ticks.append(time.perf_counter())
+
+    th = threading.Thread(target=count)
+    th.start()
+    try:
+        inside = 0
+        for _ in range(3):
+            t0 = time.perf_counter()
+            pipe.step(img)
+            t1 = time.perf_counter()
+            lo, hi = t0 + 0.2 * (t1 - t0), t1 - 0.2 * (t1 - t0)
+            inside += sum(lo < t < hi for t in ticks[-100000:])
+    finally:
+        stop.set()
+        th.join()
+    assert inside > 0, "no Python code ran in another thread while the C++ step worked"
+
+
+def _pixel_color(img, u, v):
+    return tuple(int(c) for c in img[int(round(v)), int(round(u))])
+
+
+def test_overlay_colours_the_vanishing_point_by_its_activation():
+    pipe = _pipe()
+    # Straight ahead: x_f = 0 inside the safe interval -> h_xf = 0 -> green cross.
+    img = render(CAM, Scene(d_left=0.9, d_right=0.9, yaw=0.0))
+    res = pipe.step(img)
+    assert res.h[0] == 0.0
+    u, v = res.features.vp_px
+    ov = pipe.overlay(img, res)
+    assert ov.shape == (480, 640, 3) and ov.dtype == np.uint8
+    b, g, r = _pixel_color(ov, u + 8, v)
+    assert g > 150 and b < 100 and r < 100
+    # Turned 0.45 rad: x_f ~ -0.48 beyond the safe bound -> h_xf > 0 -> blue cross.
+    pipe.reset()
+    img = render(CAM, Scene(d_left=0.9, d_right=0.9, yaw=0.45))
+    res = pipe.step(img)
+    assert res.h[0] > 0.0
+    u, v = res.features.vp_px
+    b, g, r = _pixel_color(pipe.overlay(img, res), u + 8, v)
+    assert b > 200 and r < 100
+
+
+def test_perception_params_reject_unknown_and_bad_fields():
+    with pytest.raises(WheelchairVsError, match="unknown PerceptionParams field 'scale'"):
+        PerceptionParams(scale=0.5)
+    with pytest.raises(WheelchairVsError, match="processing_scale"):
+        PerceptionParams(processing_scale=2.0)
+    with pytest.raises(WheelchairVsError, match="alpha_f"):
+        PerceptionParams(alpha_f=1.0)
