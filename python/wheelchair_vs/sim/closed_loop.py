@@ -148,8 +148,9 @@ def _observation(world, chair: Chair, t: float) -> Observation:
 
 def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, progress: Optional[Callable] = None,
         world=None) -> RunLog:
-    """One run of `mode` in scenario `sc`. ``frame_callback(log, k, image, result, state)`` sees every frame
-    (for the video); ``progress(t)`` is called once per frame with the sim time [s]."""
+    """One run of `mode` in scenario `sc`. ``frame_callback(log, k, image, result, pipeline, chair)`` sees every
+    frame (for the video; `result` is the PipelineResult, or the ground-truth dict with the oracle);
+    ``progress(t)`` is called once per frame with the sim time [s]."""
     if mode not in MODES:
         raise ValueError(f"mode {mode!r} must be one of {', '.join(MODES)}")
     if sc.perception not in ("pipeline", "oracle"):
@@ -179,7 +180,6 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
     force = np.zeros(2)
     n_frames = int(math.ceil(sc.max_time_s * sc.fps))
     t = 0.0
-    prev_pose = _core.camera_pose(_core.ChairPose(chair.x, chair.y, chair.yaw), mount)
 
     def clearance_now() -> float:
         return float(np.min(world.wall_distances(chair.footprint())))
@@ -203,7 +203,6 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
             settings = _core.RenderSettings(exposure=exposure, noise_sigma=sc.noise_sigma, noise_seed=sc.seed * 7919 + k)
             image = renderer.render(world, poses, t, settings)
             ms_render = (time.perf_counter() - t0) * 1e3
-        prev_pose = pose
 
         u_op, omega_op = stick.command()
         t0 = time.perf_counter()
@@ -255,7 +254,7 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
                 hand_x=math.nan, hand_y=math.nan)
         log.status.append(status)
         if frame_callback is not None:
-            frame_callback(log, k, image, result if use_pipeline else gt, pipeline)
+            frame_callback(log, k, image, result if use_pipeline else gt, pipeline, chair)
         if progress is not None:
             progress(t)
 
