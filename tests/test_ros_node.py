@@ -160,6 +160,12 @@ class NodeUnderTest:
             time.sleep(max(0.0, t0 + i / rate - time.time()))
         return t0, time.time()
 
+    def arm(self, image, omni=False):
+        """Fresh inputs with the stick at neutral: the safety layer's start-up interlock releases."""
+        if omni:
+            return self.drive(0.6, image=image, pose=(0.0, 0.0, 0.0))
+        return self.drive(0.6, image=image, axes=[0.0, 0.0])
+
     def alive(self):
         return self.proc.poll() is None
 
@@ -200,10 +206,11 @@ def test_cmd_vel_is_the_pipeline_command_for_the_stick_at_the_camera_rate(joy_no
     from diagnostic_msgs.msg import DiagnosticArray
 
     diag = Collector(joy_node.rospy, "/diagnostics", DiagnosticArray)
-    t0, t1 = joy_node.drive(2.5, image=photo, axes=[0.0, 1.0])        # full forward
+    joy_node.arm(photo)
+    t0, t1 = joy_node.drive(3.0, image=photo, axes=[0.0, 1.0])        # full forward
     expected = offline(photo, camera_file, u_op=MAX_U, omega_op=0.0)
     assert expected.status == "ok" and abs(expected.u) > 0
-    window = joy_node.cmd.between(t0 + 0.7, t1)
+    window = joy_node.cmd.between(t0 + 1.2, t1)                          # after the acceleration ramp
     assert RATE * 1.8 * 0.6 <= len(window) <= RATE * 1.8 * 1.4          # one cmd_vel per camera frame
     for m in window:
         assert m.linear.x == pytest.approx(expected.u, abs=1e-6)
@@ -217,10 +224,10 @@ def test_cmd_vel_is_the_pipeline_command_for_the_stick_at_the_camera_rate(joy_no
 
 
 def test_turning_the_stick_left_gives_the_pipeline_command_for_a_left_turn(joy_node, photo, camera_file):
-    t0, t1 = joy_node.drive(1.5, image=photo, axes=[0.5, 0.5])
+    t0, t1 = joy_node.drive(2.0, image=photo, axes=[0.5, 0.5])
     su = (0.5 - 0.05) / 0.95  # the default dead zone rescales the deflection
     expected = offline(photo, camera_file, u_op=su * MAX_U, omega_op=su * MAX_OMEGA)
-    window = joy_node.cmd.between(t0 + 0.7, t1)
+    window = joy_node.cmd.between(t0 + 1.2, t1)
     assert window
     for m in window:
         assert (m.linear.x, m.angular.z) == pytest.approx((expected.u, expected.omega), abs=1e-6)
@@ -246,7 +253,20 @@ def test_neutral_stick_gives_zero_cmd_vel_although_the_assistance_would_move(joy
     feats.sub.unregister()
 
 
+def test_law_commands_beyond_the_limits_never_reach_cmd_vel(joy_node, camera_file):
+    """This photo gives the law a far-off θ_m with a low confidence: the law asks for tens of m/s; the safety
+    layer treats the features as lost and limits the speed."""
+    wild = cv2.imread(str(yud() / "P1040795.jpg"))
+    assert abs(offline(wild, camera_file, u_op=MAX_U, omega_op=0.0).u) > 5.0
+    joy_node.arm(wild)
+    t0, t1 = joy_node.drive(2.0, image=wild, axes=[0.0, 1.0])
+    window = joy_node.cmd.between(t0, t1)
+    assert window and max(abs(m.linear.x) for m in window) <= 0.8 + 1e-9
+    assert max(abs(m.linear.x) for m in window) > 0.0                 # slowed, not stopped by this rule
+
+
 def test_camera_watchdog_stops_the_chair_within_half_a_second(joy_node, photo):
+    joy_node.arm(photo)
     joy_node.drive(1.0, image=photo, axes=[0.0, 1.0])
     moving = joy_node.cmd.msgs[-1][1]
     assert moving.linear.x != 0.0
@@ -259,7 +279,16 @@ def test_camera_watchdog_stops_the_chair_within_half_a_second(joy_node, photo):
     assert joy_node.alive()
 
 
+def test_after_a_watchdog_stop_the_chair_resumes_only_through_a_neutral_stick(joy_node, photo):
+    t0, t1 = joy_node.drive(1.5, image=photo, axes=[0.0, 1.0])         # camera back, stick still pushed
+    assert all(m.linear.x == 0.0 for m in joy_node.cmd.between(t0, t1))
+    joy_node.arm(photo)
+    t0, t1 = joy_node.drive(1.5, image=photo, axes=[0.0, 1.0])
+    assert joy_node.cmd.between(t1 - 0.3, t1)[-1].linear.x > 0.0
+
+
 def test_joystick_watchdog_stops_the_chair_after_its_timeout(joy_node, photo):
+    joy_node.arm(photo)
     joy_node.drive(1.0, image=photo, axes=[0.0, 1.0])
     assert joy_node.cmd.msgs[-1][1].linear.x != 0.0
     t_last, _ = joy_node.drive(2.0, image=photo)                         # camera on, joystick silent
@@ -305,6 +334,7 @@ def test_rosbag_and_csv_written_by_the_run_read_back(joy_node, photo):
 
     from wheelchair_vs.frame_log import FEATURE_FIELDS, read_log
 
+    joy_node.arm(photo)
     joy_node.drive(2.5, image=photo, axes=[0.0, 1.0])
     received = [m for _, m in joy_node.cmd.msgs]
     joy_node.stop()
@@ -335,16 +365,20 @@ def test_omni_stylus_drives_and_the_force_goes_back_capped_on_force_feedback(omn
     fb_cls = omni_msg_classes()["OmniFeedback"]
     forces = Collector(omni_node.rospy, "/omnitest/phantom/force_feedback", fb_cls)
     time.sleep(0.5)
-    t0, t1 = omni_node.drive(2.0, image=photo, pose=(0.0, 0.0, -0.04), rate=RATE)  # stylus pushed fully forward
+    # Start-up interlock: a stylus already pushed when the node starts does not move the chair.
+    t0, t1 = omni_node.drive(1.0, image=photo, pose=(0.0, 0.0, -0.04))
+    assert all(m.linear.x == 0.0 for m in omni_node.cmd.between(t0, t1))
+    omni_node.arm(photo, omni=True)
+    t0, t1 = omni_node.drive(2.5, image=photo, pose=(0.0, 0.0, -0.04), rate=RATE)  # stylus pushed fully forward
     expected = offline(photo, camera_file, u_op=MAX_U, omega_op=0.0)
-    window = omni_node.cmd.between(t0 + 0.7, t1)
+    window = omni_node.cmd.between(t0 + 1.2, t1)
     assert window and all(m.linear.x == pytest.approx(expected.u, abs=1e-6) for m in window)
     fx, fy = expected.force
     device = np.array([fy, 0.0, -fx])       # f_x forward (-z), f_y to the user's right (+x)
     norm = np.linalg.norm(device)
     assert norm > 2.31                      # this photo asks for more than the cap
     device *= 2.31 / norm
-    got = forces.between(t0 + 0.7, t1)
+    got = forces.between(t0 + 1.2, t1)
     assert got
     for m in got:
         assert (m.force.x, m.force.y, m.force.z) == pytest.approx(tuple(device), abs=1e-6)
@@ -356,6 +390,7 @@ def test_omni_stale_stylus_stops_the_chair_and_zeroes_the_force(omni_node, photo
 
     forces = Collector(omni_node.rospy, "/omnitest/phantom/force_feedback", omni_msg_classes()["OmniFeedback"])
     time.sleep(0.3)
+    omni_node.arm(photo, omni=True)
     omni_node.drive(1.0, image=photo, pose=(0.0, 0.0, -0.04))
     t_last, _ = omni_node.drive(1.5, image=photo)               # the driver stops publishing its pose
     zeros = [t for t, m in omni_node.cmd.msgs if t >= t_last and m.linear.x == 0.0 and m.angular.z == 0.0]
@@ -386,9 +421,10 @@ def test_camera_info_topic_gives_the_calibration_when_no_file_is_given(ros, tmp_
     try:
         t0, t1 = node.drive(1.0, image=photo, axes=[0.0, 1.0])         # no calibration yet: stopped
         assert all(m.linear.x == 0.0 for m in node.cmd.between(t0, t1))
-        t0, t1 = node.drive(2.0, image=photo, axes=[0.0, 1.0], info=camera_info_msg(camera_file))
+        node.drive(0.6, image=photo, axes=[0.0, 0.0], info=camera_info_msg(camera_file))
+        t0, t1 = node.drive(2.5, image=photo, axes=[0.0, 1.0], info=camera_info_msg(camera_file))
         expected = offline(photo, camera_file, u_op=MAX_U, omega_op=0.0)
-        window = node.cmd.between(t0 + 1.0, t1)
+        window = node.cmd.between(t0 + 1.2, t1)
         assert window and all(m.linear.x == pytest.approx(expected.u, abs=1e-6) for m in window)
     finally:
         node.stop()
@@ -419,13 +455,13 @@ def test_roslaunch_file_starts_the_node_with_remapped_topics(ros, tmp_path, phot
         deadline = time.time() + 10
         while img_pub.get_num_connections() == 0 and time.time() < deadline:
             time.sleep(0.05)
-        t0 = time.time()
-        while time.time() - t0 < 2.0:
-            joy_pub.publish(Joy(axes=[0.0, 1.0]))
+        t_arm = time.time()
+        while time.time() - t_arm < 3.0:
+            joy_pub.publish(Joy(axes=[0.0, 0.0 if time.time() - t_arm < 0.6 else 1.0]))
             img_pub.publish(image_to_msg(photo))
             time.sleep(1.0 / RATE)
         expected = offline(photo, camera_file, u_op=MAX_U, omega_op=0.0)
-        window = chair.between(t0 + 0.8, time.time())
+        window = chair.between(t_arm + 2.0, time.time())
         assert window and all(m.linear.x == pytest.approx(expected.u, abs=1e-6) for m in window)
     finally:
         stop_process(launch, signal.SIGINT, timeout=15)
@@ -457,9 +493,10 @@ def test_run_command_with_a_ros_camera_and_joystick_publishes_cmd_vel_and_stops_
         deadline = time.time() + 10
         while node.image_pub.get_num_connections() == 0 and time.time() < deadline:
             time.sleep(0.05)
-        t0, t1 = node.drive(2.0, image=photo, axes=[0.0, 1.0])
+        node.drive(0.6, image=photo, axes=[0.0, 0.0])
+        t0, t1 = node.drive(2.5, image=photo, axes=[0.0, 1.0])
         expected = offline(photo, camera_file, u_op=MAX_U, omega_op=0.0)
-        window = cmd.between(t0 + 0.8, t1)
+        window = cmd.between(t0 + 1.2, t1)
         assert window and all(m.linear.x == pytest.approx(expected.u, abs=1e-6) for m in window)
         t_last, _ = node.drive(1.0, axes=[0.0, 1.0])
         zeros = [t for t, m in cmd.msgs if t >= t_last and m.linear.x == 0.0 and m.angular.z == 0.0]

@@ -49,6 +49,7 @@ control:
   force_sign: paper   # paper (eq 15) | correction (signs of the correction)
   u_star: 0.4         # forward speed of the autonomous mode [m/s]
   allow_neutral_motion: false   # true: the assistance may move the chair with the stick released
+  safety: true        # the safety layer between the law and the motors (interlock, limits, feature hold)
 
 device:
   backend: joy        # joy (sensor_msgs/Joy) | omni (Phantom Omni ROS driver) | constant (fixed command)
@@ -152,6 +153,7 @@ class ControlConfig:
     force_sign: str = "paper"
     u_star: float = 0.4
     allow_neutral_motion: bool = False
+    safety: bool = True
 
 
 @dataclass
@@ -282,7 +284,7 @@ def config_from_dict(data: Any, base_dir: Optional[Path] = None) -> ChairConfig:
         "f_max": lambda p, v: _number(p, v, **pos),
         "force_sign": lambda p, v: _choice(p, v, ("paper", "correction")),
         "u_star": lambda p, v: _number(p, v, minimum=0.0),
-        "allow_neutral_motion": _boolean})
+        "allow_neutral_motion": _boolean, "safety": _boolean})
     device = data.get("device") or {}
     omni = None
     if isinstance(device, dict):

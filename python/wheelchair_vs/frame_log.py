@@ -5,7 +5,8 @@ in pixels of the input image; ``x_f``, ``y_f``, ``rho_m`` normalized; ``theta_l`
 rad; ``width_m`` in m; ``valid_*`` 0/1; ``confidence`` in [0, 1]), the weights ``h_xf``, ``h_thetam`` of eq (9),
 the user's command ``u_op`` (m/s), ``omega_op`` (rad/s) and the device state, the command sent ``u``, ``omega``,
 the correction ``u_c``, ``omega_c`` (§6.3), the force ``f_x``, ``f_y`` (N), the gate that decided the command,
-the latency (ms) and the per-stage timings ``ms_<stage>`` (ms).
+the safety layer's state and reasons, the law's own command ``u_law``, ``omega_law`` (before the safety layer
+and the gate), the latency (ms) and the per-stage timings ``ms_<stage>`` (ms).
 
 :func:`read_log` reads a log back as a dict of numpy arrays (no pandas needed). :class:`BagRecorder` writes
 the same rows as ROS messages (rosbag imported only when used).
@@ -26,9 +27,9 @@ COLUMNS = [
     "h_xf", "h_thetam",
     "u_op", "omega_op", "device_state",
     "u", "omega", "u_c", "omega_c", "f_x", "f_y",
-    "gate", "status", "latency_ms",
+    "gate", "status", "safety_state", "safety_reasons", "u_law", "omega_law", "latency_ms",
 ]
-TEXT_COLUMNS = {"device_state", "gate", "status"}
+TEXT_COLUMNS = {"device_state", "gate", "status", "safety_state", "safety_reasons"}
 
 # What the Float64MultiArray on ~features carries, in this order (its layout label lists them too).
 FEATURE_FIELDS = ["stamp", "x_f", "y_f", "theta_m", "rho_m", "theta_l", "theta_r", "vp_u", "vp_v", "width_m",

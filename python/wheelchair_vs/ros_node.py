@@ -13,10 +13,13 @@ Private parameters (defaults): ``~camera_file`` (""; else the camera_info topic 
 ``~device`` ("joy"), ``~max_u`` (0.5 m/s), ``~max_omega`` (0.8 rad/s), ``~deadzone`` (0.05),
 ``~device_timeout`` (0.5 s joy / 0.2 s omni), ``~omni_name`` ("phantom"), ``~camera_timeout`` (0.25 s, at most
 0.3), ``~watchdog_rate`` (20 Hz), ``~diagnostics_rate`` (1 Hz), ``~publish_overlay`` (true), ``~overlay_every``
-(1), ``~allow_neutral_motion`` (false), ``~log_csv`` (""), ``~rosbag`` ("").
+(1), ``~allow_neutral_motion`` (false), ``~safety`` (true: the core's SafetySupervisor between the law and
+``cmd_vel`` — start-up interlock, speed/acceleration/force limits, feature hold, no reversal), ``~log_csv`` (""),
+``~rosbag`` ("").
 
 Watchdog: no camera frame for ``~camera_timeout`` or a stale / faulty joystick → zero ``cmd_vel`` (and zero
-force) every watchdog period, so the chair gets a stop within timeout + 1/rate (≤ 0.35 s with the defaults).
+force) every watchdog period, so the chair gets a stop within timeout + 1/rate (≤ 0.35 s with the defaults);
+with ``~safety`` the chair then resumes only after fresh inputs and a neutral stick.
 """
 from __future__ import annotations
 
@@ -82,6 +85,7 @@ class AssistanceNode:
         self.publish_overlay = bool(rospy.get_param("~publish_overlay", True))
         self.overlay_every = max(1, int(rospy.get_param("~overlay_every", 1)))
         allow_neutral = bool(rospy.get_param("~allow_neutral_motion", False))
+        self.use_safety = bool(rospy.get_param("~safety", True))
         log_csv = rospy.get_param("~log_csv", "")
         bag_path = rospy.get_param("~rosbag", "")
         for name, value in (("max_u", self.max_u), ("max_omega", self.max_omega),
@@ -98,15 +102,14 @@ class AssistanceNode:
             self.config = load_config(config_file)
             self.control_params = self.config.control_params()
             if not self.camera_file and self.config.camera.calibration:
-                self.camera_file = self.config.camera.calibration
+                self.camera_file = self.config.path(self.config.camera.calibration)
         self._make_process = make_process or default_process_factory
         self._process_lock = threading.Lock()
         self.loop: Optional[AssistanceLoop] = None
         self.allow_neutral = allow_neutral
         self.camera_info = None
         if self.camera_file:
-            self.loop = AssistanceLoop(self._make_process(self.camera_file, None, self.control_params),
-                                       allow_neutral_motion=allow_neutral)
+            self.loop = self._make_loop(self.camera_file, None)
 
         scaling = dev.AxisScaling(max_u=self.max_u, max_omega=self.max_omega, deadzone=self.deadzone)
         if self.device_kind == "joy":
@@ -145,6 +148,15 @@ class AssistanceNode:
                       self.device_kind, self.camera_file or "from camera_info", self.camera_timeout,
                       self.device_timeout)
 
+    def _make_loop(self, camera_file, camera_info) -> AssistanceLoop:
+        safety = None
+        if self.use_safety:
+            from .runner import make_safety
+
+            safety = make_safety(self.control_params, allow_neutral_motion=self.allow_neutral)
+        return AssistanceLoop(self._make_process(camera_file, camera_info, self.control_params),
+                              allow_neutral_motion=self.allow_neutral, safety=safety)
+
     # -- inputs -------------------------------------------------------------------------------------------------
     def on_camera_info(self, msg: CameraInfo) -> None:
         try:
@@ -152,8 +164,7 @@ class AssistanceNode:
             if self.loop is None and not self.camera_file:
                 with self._process_lock:
                     if self.loop is None:
-                        self.loop = AssistanceLoop(self._make_process(None, info, self.control_params),
-                                                   allow_neutral_motion=self.allow_neutral)
+                        self.loop = self._make_loop(None, info)
                         rospy.loginfo("wheelchair_vs: calibration from camera_info (%dx%d, fx %.1f)",
                                       info.width, info.height, info.fx)
             self.camera_info = info
@@ -242,6 +253,8 @@ class AssistanceNode:
                 if not self._tripped:
                     self.watchdog_trips += 1
                     rospy.logwarn("wheelchair_vs: watchdog: %s -> stop", state)
+                    if self.loop is not None:
+                        self.loop.trip()
                 self._tripped = True
                 self.publish_stop()
             elif self._tripped:
@@ -285,6 +298,7 @@ class AssistanceNode:
             "valid_left": rec.get("valid_left", 0), "valid_right": rec.get("valid_right", 0),
             "h_xf": rec.get("h_xf", math.nan), "h_thetam": rec.get("h_thetam", math.nan),
             "device_state": cmd.state, "gate": rec.get("gate", ""), "frames": self.frames,
+            "safety_state": rec.get("safety_state", "off"), "safety_reasons": rec.get("safety_reasons", ""),
             "errors": self.errors + (self.loop.errors if self.loop else 0),
             "device_faults": self.device.faults,
         }

@@ -108,19 +108,42 @@ def record_from_result(result, stamp: float, cmd: UserCommand) -> dict:
 
 
 class AssistanceLoop:
-    """Runs ``process`` on frames with the user's command and gates the result.
+    """Runs ``process`` on frames with the user's command, then the safety layer, then the gate.
 
-    The gate enforces what must hold whatever the control law says: a stale, faulty or silent device, or a
-    neutral stick, gives a zero command (unless ``allow_neutral_motion``); non-finite outputs or a processing
-    error give a zero command and zero force, logged.
+    ``safety`` (optional) is the core's :class:`SafetySupervisor` (issue 6: start-up interlock, limits,
+    feature hold / degraded mode, no reversal, force cap and rate); when given, the command and force sent are
+    its output. The gate applies on top, whatever the law or the supervisor say: a stale, faulty or silent
+    device, or a neutral stick, gives a zero command at once (unless ``allow_neutral_motion``); a processing
+    error or non-finite output gives a zero command and zero force, logged.
     """
 
-    def __init__(self, process: Callable, allow_neutral_motion: bool = False) -> None:
+    def __init__(self, process: Callable, allow_neutral_motion: bool = False, safety=None) -> None:
         self.process = process
         self.allow_neutral_motion = bool(allow_neutral_motion)
+        self.safety = safety
         self.t0: Optional[float] = None
         self.frames = 0
         self.errors = 0
+
+    def trip(self) -> None:
+        """An input went stale outside a frame (the watchdog): back to the start-up interlock, so that the
+        chair resumes only after fresh inputs and a neutral stick."""
+        if self.safety is not None:
+            self.safety.reset()
+
+    def _supervise(self, rec: dict, stamp: float, cmd: UserCommand):
+        fault = cmd.state == "fault"
+        fresh = cmd.ok or fault
+        sout = self.safety.step(
+            t=stamp, frame_t=stamp, joystick_t=stamp if fresh else -1e300,
+            u_op=math.nan if fault else cmd.u_op, omega_op=math.nan if fault else cmd.omega_op,
+            features_valid=bool(rec["valid_vp"] and (rec["valid_left"] or rec["valid_right"])),
+            confidence=rec["confidence"] if math.isfinite(rec["confidence"]) else 0.0,
+            x_f=rec["x_f"], y_f=rec["y_f"], theta_m=rec["theta_m"], rho_m=rec["rho_m"])
+        rec["safety_state"] = sout.state
+        rec["safety_reasons"] = sout.reason_names
+        fx, fy = _pair(sout.force)
+        return float(sout.u), float(sout.omega), fx, fy
 
     def step(self, image: np.ndarray, stamp: float, cmd: UserCommand, received: Optional[float] = None) -> StepOutput:
         if self.t0 is None:
@@ -134,7 +157,15 @@ class AssistanceLoop:
             log.error("processing failed at t=%.3f: %s", stamp, exc)
             result = None
             rec = record_from_result(None, stamp, cmd)
+        rec["u_law"], rec["omega_law"] = rec["u"], rec["omega"]
         u, omega, fx, fy = rec["u"], rec["omega"], rec["f_x"], rec["f_y"]
+        if self.safety is not None and result is not None:
+            try:
+                u, omega, fx, fy = self._supervise(rec, stamp, cmd)
+            except Exception as exc:
+                self.errors += 1
+                log.error("safety layer failed at t=%.3f: %s", stamp, exc)
+                result = None
         if result is None or not all(math.isfinite(v) for v in (u, omega)):
             gate, u, omega = GATE_ERROR, 0.0, 0.0
             fx, fy = 0.0, 0.0
@@ -152,6 +183,20 @@ class AssistanceLoop:
                     "latency_ms": (time.time() - received) * 1e3 if received else math.nan})
         self.frames += 1
         return StepOutput(u, omega, fx, fy, gate, rec, result)
+
+
+def make_safety(control_params=None, fps: Optional[float] = None, allow_neutral_motion: bool = False, **fields):
+    """The core's SafetySupervisor over an AssistanceController with these control parameters; ``fps`` sets
+    its frame timeout (3 frame periods, at most 0.3 s); other SafetyParams fields by keyword."""
+    from . import AssistanceController, ControlParams, SafetyParams, SafetySupervisor
+
+    params = SafetyParams.for_frame_rate(fps) if fps else SafetyParams()
+    params.allow_correction_at_standstill = bool(allow_neutral_motion)
+    for k, v in fields.items():
+        setattr(params, k, v)
+    params.validate()
+    control = control_params if control_params is not None else ControlParams.paper_defaults()
+    return SafetySupervisor(AssistanceController(control), params)
 
 
 # --------------------------------------------------------------------------------------------------------------

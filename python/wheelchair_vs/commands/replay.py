@@ -31,6 +31,8 @@ def register(subparsers) -> None:
     p.add_argument("--no-video", action="store_true", help="do not write overlay.mp4")
     p.add_argument("--no-plots", action="store_true", help="do not write the plots")
     p.add_argument("--bag", action="store_true", help="also write DIR/log.bag (needs rosbag)")
+    p.add_argument("--safety", action="store_true",
+                   help="run the safety layer after the law, as on the chair (default: the paper's law alone)")
     p.set_defaults(func=_run)
 
 
@@ -40,7 +42,7 @@ def _run(args) -> int:
 
     from ..devices import OK, AxisScaling, ConstantDevice, UserCommand, joy_to_command
     from ..frame_log import BagRecorder, FrameLogger
-    from ..runner import AssistanceLoop, draw_overlay, make_pipeline_process
+    from ..runner import AssistanceLoop, draw_overlay, make_pipeline_process, make_safety
     from ..sources import open_source
 
     out = Path(args.out)
@@ -60,11 +62,11 @@ def _run(args) -> int:
     process = make_pipeline_process(camera_file=args.camera, camera_info=None if args.camera else camera_info,
                                     control_params=control)
     pipe = getattr(process, "__self__", None)
-    loop = AssistanceLoop(process)
+    fps = source.info.fps or args.fps or 15.0
+    loop = AssistanceLoop(process, safety=make_safety(control, fps=fps) if args.safety else None)
     constant = ConstantDevice(args.u_op, args.omega_op)
     scaling = AxisScaling(max_u=args.max_u, max_omega=args.max_omega)
     use_joy = bool(getattr(source, "joy", None))
-    fps = source.info.fps or args.fps or 15.0
     total = source.info.frame_count
     if args.max_frames:
         total = min(total or args.max_frames, args.max_frames)

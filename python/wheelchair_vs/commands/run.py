@@ -31,7 +31,7 @@ def _run(args) -> int:
 def run(cfg, max_frames=None, duration=None, realtime=False) -> int:
     from .. import devices as dev
     from ..frame_log import BagRecorder, FrameLogger
-    from ..runner import AssistanceLoop, make_pipeline_process
+    from ..runner import AssistanceLoop, make_pipeline_process, make_safety
     from ..sources import SourceTimeout, open_source
 
     ros = cfg.uses_ros
@@ -61,10 +61,16 @@ def run(cfg, max_frames=None, duration=None, realtime=False) -> int:
                          realtime=realtime)
     print(f"run: {source.info.summary()}; device {d.backend}; ros {'on' if ros else 'off'}", file=sys.stderr)
     calibration = cfg.path(c.calibration)
-    loop = None
-    if calibration:
-        loop = AssistanceLoop(make_pipeline_process(camera_file=calibration, control_params=cfg.control_params()),
-                              allow_neutral_motion=cfg.control.allow_neutral_motion)
+
+    def make_loop(**camera):
+        safety = None
+        if cfg.control.safety:
+            safety = make_safety(cfg.control_params(), fps=c.fps,
+                                 allow_neutral_motion=cfg.control.allow_neutral_motion)
+        return AssistanceLoop(make_pipeline_process(control_params=cfg.control_params(), **camera),
+                              allow_neutral_motion=cfg.control.allow_neutral_motion, safety=safety)
+
+    loop = make_loop(camera_file=calibration) if calibration else None
     logger = FrameLogger(cfg.path(cfg.output.log_csv)) if cfg.output.log_csv else None
     bag = BagRecorder(cfg.path(cfg.output.rosbag)) if cfg.output.rosbag else None
 
@@ -86,6 +92,8 @@ def run(cfg, max_frames=None, duration=None, realtime=False) -> int:
                 frame = source.read(c.timeout)
             except SourceTimeout as exc:  # the watchdog: stop now, keep waiting for the camera
                 stops += 1
+                if loop is not None:
+                    loop.trip()
                 publish(0.0, 0.0)
                 device.apply_force(0.0, 0.0)
                 print(f"run: {exc} -> stop", file=sys.stderr)
@@ -96,9 +104,7 @@ def run(cfg, max_frames=None, duration=None, realtime=False) -> int:
                 if frame.camera_info is None:
                     publish(0.0, 0.0)
                     continue
-                loop = AssistanceLoop(make_pipeline_process(camera_info=frame.camera_info,
-                                                            control_params=cfg.control_params()),
-                                      allow_neutral_motion=cfg.control.allow_neutral_motion)
+                loop = make_loop(camera_info=frame.camera_info)
             out = loop.step(frame.image, frame.stamp, device.read(), received=frame.received)
             publish(out.u, out.omega)
             device.apply_force(out.f_x, out.f_y)
