@@ -155,28 +155,32 @@ def test_constant_device_is_never_stale():
     assert cmd.ok and (cmd.u_op, cmd.omega_op) == (0.3, 0.1)
 
 
-class _Stick:
-    def __init__(self):
-        self.forces = []
-        self.value = (0.4, -0.2)
+def test_simulated_haptic_joystick_behind_the_interface_feels_the_force():
+    from wheelchair_vs.sim.joystick import HapticJoystick, JoystickParams
 
-    def command(self, t):
-        return self.value
+    clock = [0.0]
+    stick = HapticJoystick(JoystickParams(u_max=0.8, omega_max=0.8, compliance=0.15, time_constant_s=0.05))
+    d = dev.SimulatedJoystickDevice(stick, hand=lambda t: (0.5, 0.0), clock=lambda: clock[0])
+    for _ in range(50):                      # 1 s of the hand holding half forward, no force
+        clock[0] += 0.02
+        cmd = d.read()
+    assert cmd.ok and cmd.stamp == pytest.approx(1.0)
+    assert cmd.u_op == pytest.approx(0.4, abs=1e-3) and cmd.omega_op == 0.0
+    d.apply_force(0.0, 2.0)                  # f_y pushes the stick to the user's right: a right turn
+    for _ in range(50):
+        clock[0] += 0.02
+        cmd = d.read()
+    assert cmd.omega_op == pytest.approx(-0.8 * 0.15 * 2.0, abs=1e-3)
+    d.apply_force(math.nan, 0.0)             # a non-finite force is not applied
+    assert d.force == (0.0, 0.0)
 
-    def apply_force(self, fx, fy):
-        self.forces.append((fx, fy))
 
+def test_simulated_joystick_non_finite_hand_is_a_fault_read_as_neutral():
+    from wheelchair_vs.sim.joystick import HapticJoystick
 
-def test_simulated_joystick_behind_the_interface_passes_commands_forces_and_faults():
-    stick = _Stick()
-    d = dev.SimulatedJoystickDevice(stick, clock=lambda: 12.0)
+    d = dev.SimulatedJoystickDevice(HapticJoystick(), hand=lambda t: (math.nan, 0.0), clock=lambda: 1.0)
     cmd = d.read()
-    assert cmd.ok and (cmd.u_op, cmd.omega_op) == (0.4, -0.2) and cmd.stamp == 12.0
-    d.apply_force(1.0, -0.5)
-    d.apply_force(math.nan, 1.0)
-    assert stick.forces == [(1.0, -0.5), (0.0, 0.0)]
-    stick.value = (math.nan, 0.0)
-    assert d.read().state == dev.FAULT and d.read().neutral
+    assert cmd.state == dev.FAULT and cmd.neutral and d.faults == 1
 
 
 def test_bad_mappings_are_rejected_naming_the_field():

@@ -356,39 +356,46 @@ class OmniDevice(InputDevice):
 
 
 class SimulatedJoystickDevice(InputDevice):
-    """The simulator's joystick behind the device interface.
+    """The simulator's haptic joystick (``wheelchair_vs.sim.joystick.HapticJoystick``) behind the device interface.
 
-    ``joystick`` is any object with a ``command(t)`` or ``read(t)`` method returning (u_op, ω_op), and
-    optionally ``apply_force(fx, fy)`` (the feedback moves the simulated stick against the hand).
-    ``clock`` gives the simulated time, in [s].
+    ``hand(t)`` gives where the user's hand wants the stick, (p_x forward, p_y right) in [-1, 1] (for example a
+    ``sim.users.User``'s ``hand`` fed with the observation at t); each ``read`` moves the stick toward it for the
+    elapsed simulated time under the last force sent with ``apply_force`` — so the guidance force changes what
+    the user commands (§5.3). Without ``hand`` the stick is read where it is. ``clock`` gives the simulated
+    time, in [s]. A non-finite hand, force or command is a fault (neutral), like any device.
     """
 
     has_force = True
 
-    def __init__(self, joystick, clock: Callable[[], float] = time.time, timeout: float = 0.5) -> None:
+    def __init__(self, joystick, hand: Optional[Callable[[float], Sequence[float]]] = None,
+                 clock: Callable[[], float] = time.time, timeout: float = 0.5) -> None:
         super().__init__(timeout)
         self.joystick = joystick
+        self.hand = hand
         self.clock = clock
-        self._query = getattr(joystick, "command", None) or getattr(joystick, "read")
+        self.force = (0.0, 0.0)          # last force applied, force frame, in [N]
+        self._last_t: Optional[float] = None
 
     def read(self, now: Optional[float] = None) -> UserCommand:
         t = self.clock() if now is None else now
         try:
-            out = self._query(t)
-            u, omega = float(out[0]), float(out[1])
+            if self.hand is not None:
+                target = [float(v) for v in self.hand(t)]
+                if not _finite(target):
+                    raise ValueError(f"non-finite hand position {target}")
+                dt = 0.0 if self._last_t is None else max(0.0, t - self._last_t)
+                self.joystick.update(target, self.force, dt)
+            self._last_t = t
+            u, omega = (float(v) for v in self.joystick.command())
+            if not _finite((u, omega)):
+                raise ValueError(f"non-finite command ({u}, {omega})")
         except Exception as exc:
             self._fault(f"simulated joystick: {exc}", t)
             return UserCommand(state=FAULT, stamp=t, detail=str(exc))
-        if not _finite((u, omega)):
-            self._fault(f"simulated joystick: non-finite command ({u}, {omega})", t)
-            return UserCommand(state=FAULT, stamp=t, detail="non-finite command")
         return UserCommand(u, omega, t, OK)
 
     def apply_force(self, fx: float, fy: float) -> None:
-        if hasattr(self.joystick, "apply_force"):
-            if not _finite((fx, fy)):
-                fx, fy = 0.0, 0.0
-            self.joystick.apply_force(float(fx), float(fy))
+        self.force = (float(fx), float(fy)) if _finite((fx, fy)) else (0.0, 0.0)
 
 
 def make_device(kind: str, **kwargs) -> InputDevice:
