@@ -1,0 +1,108 @@
+"""``wheelchair-vs evaluate --runs N [--seed S] --out DIR``: Monte Carlo over user models and corridor widths.
+
+Run i uses user model ``users[i % len(users)]``, width ``widths[(i // len(users)) % len(widths)]`` and seed
+S + i, each in the three modes (manual, assist, assist_haptic) — the same user and corridor in every mode.
+Writes ``metrics.json`` (the demo's format, aggregated over runs, plus every run) and ``report.md`` with the
+table overall and per user model; prints the table.
+"""
+from __future__ import annotations
+
+import json
+import math
+import time
+from pathlib import Path
+
+DEFAULT_USERS = "ideal,drifting,tremor,jerky,inattentive"
+DEFAULT_WIDTHS = "1.5,1.8,2.1,2.4"
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("evaluate", help="Monte Carlo of the three modes over user models and corridor widths",
+                              description=__doc__)
+    p.add_argument("--runs", type=int, required=True, help="number of (user, width, seed) draws")
+    p.add_argument("--seed", type=int, default=1, help="first seed (default: %(default)s)")
+    p.add_argument("--out", metavar="DIR", required=True, help="output folder")
+    p.add_argument("--users", default=DEFAULT_USERS, help="comma-separated user models (default: %(default)s)")
+    p.add_argument("--widths", default=DEFAULT_WIDTHS, help="comma-separated corridor widths [m] (default: %(default)s)")
+    p.add_argument("--length", type=float, default=20.0, help="corridor length [m] (default: %(default)s)")
+    p.add_argument("--oracle", action="store_true",
+                   help="ground-truth features instead of the perception on rendered frames (much faster)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_run)
+
+
+def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.0, oracle: bool = False,
+             quiet: bool = False) -> dict:
+    from tqdm import tqdm
+
+    from .. import WheelchairVsError
+    from ..sim import MODES, USER_MODELS, Scenario, aggregate, format_table, make_world, run, run_metrics
+
+    if runs < 1:
+        raise ValueError(f"--runs = {runs} must be >= 1")
+    for u in users:
+        if u not in USER_MODELS:
+            raise ValueError(f"user model {u!r} must be one of {', '.join(USER_MODELS)}")
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    per_mode = {m: [] for m in MODES}
+    skipped = []
+    t0 = time.perf_counter()
+    bar = tqdm(total=runs * len(MODES), unit="run", disable=quiet, desc="evaluating")
+    try:
+        for i in range(runs):
+            user = users[i % len(users)]
+            width = widths[(i // len(users)) % len(widths)]
+            sc = Scenario(user=user, width_m=width, length_m=length, seed=seed + i,
+                          perception="oracle" if oracle else "pipeline")
+            try:
+                world = make_world(sc)
+                for mode in MODES:
+                    bar.set_postfix_str(f"{user} {width:.2f} m {mode}")
+                    m = run_metrics(run(sc, mode, world=world))
+                    m.update(user=user, width_m=width, seed=seed + i)
+                    per_mode[mode].append(m)
+                    bar.update(1)
+            except WheelchairVsError as exc:
+                # e.g. a corridor too narrow for the margins (theta_intervals)
+                skipped.append({"user": user, "width_m": width, "seed": seed + i, "reason": str(exc)})
+                bar.update(len(MODES))
+    finally:
+        bar.close()
+    wall = time.perf_counter() - t0
+    modes = {m: dict(aggregate(rs), per_run=rs) for m, rs in per_mode.items()}
+    by_user = {}
+    for u in users:
+        by_user[u] = {m: aggregate([r for r in rs if r["user"] == u]) for m, rs in per_mode.items()}
+    doc = {"runs": runs, "seed": seed, "users": list(users), "widths_m": list(widths),
+           "perception": "oracle" if oracle else "pipeline", "modes": modes, "by_user": by_user,
+           "skipped": skipped, "wall_time_s": wall}
+    (out / "metrics.json").write_text(json.dumps(doc, indent=2, default=lambda o: str(o)))
+    lines = [f"# wheelchair-vs evaluate: {runs} runs, seed {seed}, perception {doc['perception']}", "",
+             f"Users {', '.join(users)}; widths {', '.join(f'{w:.2f}' for w in widths)} m; corridor {length:.0f} m.", "",
+             "## All runs", "", format_table(modes, markdown=True), ""]
+    for u, ms in by_user.items():
+        if ms[MODES[0]].get("runs", 0):
+            lines += [f"## {u}", "", format_table(ms, markdown=True), ""]
+    if skipped:
+        lines += ["## Skipped", ""] + [f"- {s['user']} {s['width_m']} m seed {s['seed']}: {s['reason']}" for s in skipped]
+    (out / "report.md").write_text("\n".join(lines) + "\n")
+    print(format_table(modes))
+    for s in skipped:
+        print(f"skipped {s['user']} {s['width_m']} m (seed {s['seed']}): {s['reason']}")
+    print(f"wrote {out / 'metrics.json'}, {out / 'report.md'} in {wall:.0f} s")
+    return doc
+
+
+def _floats(text: str):
+    try:
+        return [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise ValueError(f"widths {text!r} must be comma-separated numbers") from None
+
+
+def _run(args) -> int:
+    users = [u.strip() for u in args.users.split(",") if u.strip()]
+    evaluate(args.runs, args.seed, Path(args.out), users, _floats(args.widths), length=args.length,
+             oracle=args.oracle, quiet=args.quiet)
+    return 0

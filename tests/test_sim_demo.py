@@ -1,0 +1,52 @@
+"""``wheelchair-vs demo`` and ``evaluate`` (short versions) run and write metrics.json in the issue's format."""
+import json
+import math
+
+from wheelchair_vs.cli import main
+
+REQUIRED = ("runs", "collisions", "min_clearance_m", "authority", "mean_abs_du", "mean_abs_domega",
+            "mean_correction", "peak_force_n")
+
+
+def _check_modes(doc):
+    assert set(doc["modes"]) == {"manual", "assist", "assist_haptic"}
+    for mode, m in doc["modes"].items():
+        for key in REQUIRED:
+            assert key in m, (mode, key)
+        assert isinstance(m["runs"], int) and isinstance(m["collisions"], int)
+        assert 0 <= m["collisions"] <= m["runs"]
+        assert 0.0 <= m["authority"] <= 1.0
+
+
+def test_demo_writes_report_video_and_metrics(tmp_path, capsys):
+    out = tmp_path / "demo"
+    assert main(["demo", "--out", str(out), "--length", "5", "--fps", "10", "--quiet"]) == 0
+    doc = json.loads((out / "metrics.json").read_text())
+    _check_modes(doc)
+    assert doc["scenario"]["user"] == "jerky" and doc["scenario"]["width_m"] == 1.5
+    assert doc["modes"]["manual"]["mean_abs_du"] == 0.0
+    for name in ("report.md", "demo.mp4", "map.png", "fig_xf.png", "fig_theta_m.png", "fig_velocities.png",
+                 "fig_forces.png", "fig_corrections.png", "log_manual.csv"):
+        assert (out / name).stat().st_size > 0, name
+    printed = capsys.readouterr().out
+    assert "assist_haptic" in printed and "collisions" in printed
+
+
+def test_evaluate_aggregates_runs_per_mode(tmp_path):
+    out = tmp_path / "eval"
+    assert main(["evaluate", "--runs", "3", "--seed", "5", "--out", str(out), "--oracle", "--length", "6",
+                 "--users", "ideal,jerky", "--widths", "1.5,2.0", "--quiet"]) == 0
+    doc = json.loads((out / "metrics.json").read_text())
+    _check_modes(doc)
+    assert doc["modes"]["assist"]["runs"] == 3
+    assert [r["user"] for r in doc["modes"]["manual"]["per_run"]] == ["ideal", "jerky", "ideal"]
+    assert [r["width_m"] for r in doc["modes"]["manual"]["per_run"]] == [1.5, 1.5, 2.0]
+
+
+def test_evaluate_reports_corridors_too_narrow_for_the_margins(tmp_path):
+    out = tmp_path / "narrow"
+    assert main(["evaluate", "--runs", "1", "--out", str(out), "--oracle", "--length", "5", "--users", "ideal",
+                 "--widths", "1.2", "--quiet"]) == 0
+    doc = json.loads((out / "metrics.json").read_text())
+    assert doc["modes"]["manual"]["runs"] == 0
+    assert "1.35" in doc["skipped"][0]["reason"]
