@@ -21,6 +21,8 @@ def register(subparsers) -> None:
     p.add_argument("--seed", type=int, default=7, help="user and corridor seed (default: %(default)s)")
     p.add_argument("--fps", type=float, default=15.0, help="camera frame rate (default: %(default)s)")
     p.add_argument("--oracle", action="store_true", help="drive the controller with ground-truth features")
+    p.add_argument("--no-safety", action="store_true",
+                   help="send the law's output as is (default: through the SafetySupervisor, as on the chair)")
     p.add_argument("--no-video", action="store_true", help="skip the MP4")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)
@@ -75,7 +77,8 @@ def _core_camera_xy(chair):
 
 
 def run_demo(out: Path, user: str = "jerky", width: float = 1.5, length: float = 20.0, seed: int = 7,
-             fps: float = 15.0, oracle: bool = False, video: bool = True, quiet: bool = False) -> dict:
+             fps: float = 15.0, oracle: bool = False, video: bool = True, quiet: bool = False,
+             safety: bool = True) -> dict:
     from tqdm import tqdm
 
     from ..sim import MODES, Scenario, aggregate, format_table, make_world, run, run_metrics
@@ -84,7 +87,7 @@ def run_demo(out: Path, user: str = "jerky", width: float = 1.5, length: float =
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     sc = Scenario(user=user, width_m=width, length_m=length, seed=seed, fps=fps,
-                  perception="oracle" if oracle else "pipeline", render=True if video else None)
+                  perception="oracle" if oracle else "pipeline", render=True if video else None, safety=safety)
     world = make_world(sc)
     goal = world.first_leg().end - sc.goal_margin_m
     est_frames = int(goal / (sc.joystick.u_max * 0.75) * fps) + 1
@@ -135,7 +138,8 @@ def _write_report(out, sc, logs, modes, figures, video, wall):
         "",
         f"User **{sc.user}** (seed {sc.seed}) in a **{sc.width_m:.2f} m** corridor of {sc.length_m:.0f} m; camera "
         f"{sc.image_width}x{sc.image_height} at {sc.fps:.0f} fps, {sc.hfov_deg:.0f}° fov, lens k1 = {sc.distortion[0]}; "
-        f"perception: **{sc.perception}**. Same user, same jerks, same corridor in every mode.",
+        f"perception: **{sc.perception}**; safety supervisor: **{'on' if sc.safety else 'off'}**. "
+        "Same user, same jerks, same corridor in every mode.",
         "",
         f"Intervals: x_f [{xi.min:.2f}, {xi.safe_min:.2f}, {xi.safe_max:.2f}, {xi.max:.2f}], θ_m "
         f"[{iv.min:.3f}, {iv.safe_min:.3f}, {iv.safe_max:.3f}, {iv.max:.3f}] rad, θ_m* = {logs[0].theta_star:.3f} rad.",
@@ -184,5 +188,5 @@ def _write_report(out, sc, logs, modes, figures, video, wall):
 
 def _run(args) -> int:
     run_demo(Path(args.out), user=args.user, width=args.width, length=args.length, seed=args.seed, fps=args.fps,
-             oracle=args.oracle, video=not args.no_video, quiet=args.quiet)
+             oracle=args.oracle, video=not args.no_video, quiet=args.quiet, safety=not args.no_safety)
     return 0

@@ -27,12 +27,13 @@ def register(subparsers) -> None:
     p.add_argument("--length", type=float, default=20.0, help="corridor length [m] (default: %(default)s)")
     p.add_argument("--oracle", action="store_true",
                    help="ground-truth features instead of the perception on rendered frames (much faster)")
+    p.add_argument("--no-safety", action="store_true", help="send the law's output without the SafetySupervisor")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)
 
 
 def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.0, oracle: bool = False,
-             quiet: bool = False) -> dict:
+             quiet: bool = False, safety: bool = True) -> dict:
     from tqdm import tqdm
 
     from .. import WheelchairVsError
@@ -54,7 +55,7 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
             user = users[i % len(users)]
             width = widths[(i // len(users)) % len(widths)]
             sc = Scenario(user=user, width_m=width, length_m=length, seed=seed + i,
-                          perception="oracle" if oracle else "pipeline")
+                          perception="oracle" if oracle else "pipeline", safety=safety)
             try:
                 world = make_world(sc)
                 for mode in MODES:
@@ -75,10 +76,11 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
     for u in users:
         by_user[u] = {m: aggregate([r for r in rs if r["user"] == u]) for m, rs in per_mode.items()}
     doc = {"runs": runs, "seed": seed, "users": list(users), "widths_m": list(widths),
-           "perception": "oracle" if oracle else "pipeline", "modes": modes, "by_user": by_user,
+           "perception": "oracle" if oracle else "pipeline", "safety": safety, "modes": modes, "by_user": by_user,
            "skipped": skipped, "wall_time_s": wall}
     (out / "metrics.json").write_text(json.dumps(doc, indent=2, default=lambda o: str(o)))
-    lines = [f"# wheelchair-vs evaluate: {runs} runs, seed {seed}, perception {doc['perception']}", "",
+    lines = [f"# wheelchair-vs evaluate: {runs} runs, seed {seed}, perception {doc['perception']}, "
+             f"safety supervisor {'on' if safety else 'off'}", "",
              f"Users {', '.join(users)}; widths {', '.join(f'{w:.2f}' for w in widths)} m; corridor {length:.0f} m.", "",
              "## All runs", "", format_table(modes, markdown=True), ""]
     for u, ms in by_user.items():
@@ -104,5 +106,5 @@ def _floats(text: str):
 def _run(args) -> int:
     users = [u.strip() for u in args.users.split(",") if u.strip()]
     evaluate(args.runs, args.seed, Path(args.out), users, _floats(args.widths), length=args.length,
-             oracle=args.oracle, quiet=args.quiet)
+             oracle=args.oracle, quiet=args.quiet, safety=not args.no_safety)
     return 0

@@ -6,7 +6,9 @@ Per camera frame (``fps``):
     3. the stick → (u_op, ω_op); the real ``Pipeline.step(image, t, u_op, ω_op)`` (or, with
        ``perception="oracle"``, ``AssistanceController.step`` on the ground-truth features);
     4. the mode picks the chair command: ``manual`` → (u_op, ω_op); ``assist`` → eq (13) (no force on the
-       stick); ``assist_haptic`` → eq (13) plus the eq (14) force on the stick;
+       stick); ``assist_haptic`` → eq (13) plus the eq (14) force on the stick. With ``safety`` (default) the
+       assisted modes run the law inside the ``SafetySupervisor`` on the measured features, as the chair does
+       (neutral stick → stop, feature hold, limits, force rate); without it the law's output is sent as is;
 Between frames (``physics_hz``): the user's hand (delayed view of the true state), the stick under the
 force, the chair (latency, limits), and the footprint against the walls.
 
@@ -59,6 +61,7 @@ class Scenario:
     exposure_s: float = 0.02            # exposure time for motion blur, in [s]
     perception: str = "pipeline"        # "pipeline" (real perception on the frames) or "oracle" (ground truth)
     render: Optional[bool] = None       # render frames (default: with the pipeline, or when video is wanted)
+    safety: bool = True                 # assisted modes go through the SafetySupervisor, as on the chair
     chair: ChairParams = field(default_factory=ChairParams)
     joystick: JoystickParams = field(default_factory=JoystickParams)
     control_overrides: dict = field(default_factory=dict)  # ControlParams fields to change
@@ -110,6 +113,7 @@ class RunLog:
         self.scenario = scenario
         self.rows = {k: [] for k in self.COLUMNS}
         self.status: list[str] = []
+        self.safety_state: list[str] = []
         self.collision = False
         self.collision_point = None
         self.min_clearance = math.inf
@@ -131,6 +135,17 @@ class RunLog:
 
     def __getitem__(self, k):
         return self.cols[k]
+
+
+class _SupervisedControl:
+    """The supervisor's command and force with the law's activations and correction (when it ran)."""
+
+    def __init__(self, out):
+        self.u, self.omega, self.force = out.u, out.omega, out.force
+        if out.law_ran:
+            self.h, self.u_c = out.control.h, out.control.u_c
+        else:
+            self.h, self.u_c = (math.nan, math.nan), (0.0, 0.0)
 
 
 def _oracle_step(controller, gt: dict, u_op: float, omega_op: float):
@@ -162,6 +177,8 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
     controller = _core.AssistanceController(params)
     use_pipeline = sc.perception == "pipeline"
     pipeline = _core.Pipeline(cam, params) if use_pipeline else None
+    supervisor = (_core.SafetySupervisor(controller, _core.SafetyParams.for_frame_rate(sc.fps))
+                  if sc.safety and mode != "manual" else None)
     do_render = use_pipeline or (sc.render if sc.render is not None else frame_callback is not None)
     renderer = _core.CorridorRenderer(cam) if do_render else None
     user = make_user(sc.user, sc.seed, omega_max=sc.joystick.omega_max)
@@ -212,11 +229,22 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
             ctl = result.control
             status = result.status
             x_f, theta_m, valid = feats.x_f, feats.theta_m, bool(feats.valid)
+            y_f, rho_m, confidence = feats.y_f, feats.rho_m, feats.confidence
         else:
             ctl = _oracle_step(controller, gt, u_op, omega_op) if gt["valid_vp"] else None
             result = ctl
             status = "ok" if ctl is not None else "no_vanishing_point"
             x_f, theta_m, valid = gt["x_f"], gt["theta_m"], bool(gt["valid_vp"])
+            y_f, rho_m, confidence = gt["y_f"], gt["rho_m"], 1.0
+        safety_state = ""
+        if supervisor is not None:
+            finite = all(math.isfinite(v) for v in (x_f, y_f, theta_m, rho_m))
+            out = supervisor.step(t=t, frame_t=t, joystick_t=t, u_op=u_op, omega_op=omega_op,
+                                  features_valid=valid and finite, confidence=confidence,
+                                  x_f=x_f if finite else 0.0, y_f=y_f if finite else 0.0,
+                                  theta_m=theta_m if finite else 0.0, rho_m=rho_m if finite else 0.0)
+            ctl = _SupervisedControl(out)
+            safety_state = out.state
         ms_perception = (time.perf_counter() - t0) * 1e3
 
         if ctl is not None:
@@ -229,9 +257,6 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
             f_a = np.zeros(2)
             h = np.array([math.nan, math.nan])
             u_c = np.zeros(2)
-        if status != "ok":
-            # the perception lost the features: the assistance stops the chair (its own contract)
-            u_a, omega_a = (float(ctl.u), float(ctl.omega)) if ctl is not None else (0.0, 0.0)
         if mode == "manual":
             u_cmd, omega_cmd = u_op, omega_op
             force = np.zeros(2)
@@ -253,6 +278,7 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
                 theta_m_gt=gt["theta_m"], clearance=clearance, ms_render=ms_render, ms_perception=ms_perception,
                 hand_x=math.nan, hand_y=math.nan)
         log.status.append(status)
+        log.safety_state.append(safety_state)
         if frame_callback is not None:
             frame_callback(log, k, image, result if use_pipeline else gt, pipeline, chair)
         if progress is not None:

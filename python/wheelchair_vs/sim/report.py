@@ -169,9 +169,9 @@ def write_log_csv(log, path: Path) -> Path:
     keys = list(log.cols.keys())
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(keys + ["status"])
+        w.writerow(keys + ["status", "safety_state"])
         for i in range(len(log.cols["t"])):
-            w.writerow([f"{log.cols[k][i]:.6g}" for k in keys] + [log.status[i]])
+            w.writerow([f"{log.cols[k][i]:.6g}" for k in keys] + [log.status[i], log.safety_state[i]])
     return Path(path)
 
 
