@@ -182,6 +182,9 @@ void bind_perception(py::module_& m) {
         .def_property_readonly(
             "width_m", [](const CorridorFeatures& f) { return opt_float(f.width_m); },
             "corridor width h |tan θ_l - tan θ_r| [m] (both boundaries), or None")
+        .def_property_readonly(
+            "floor_end_v", [](const CorridorFeatures& f) { return opt_float(f.floor_end_v); },
+            "input-image row where the floor ends (far wall or obstacle) [px], or None")
         .def_readonly("valid_vp", &CorridorFeatures::valid_vp)
         .def_readonly("valid_left", &CorridorFeatures::valid_left)
         .def_readonly("valid_right", &CorridorFeatures::valid_right)

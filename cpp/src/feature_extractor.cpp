@@ -16,6 +16,7 @@ void FeatureParams::validate() const {
     merger.validate();
     vp.validate();
     boundary.validate();
+    floor_end.validate();
 }
 
 namespace {
@@ -79,7 +80,8 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
 
     // §4.2 boundaries: candidates are all merged segments (a boundary near a wall is steep, it can be
     // classified vertical), feet are the vertical segments.
-    det.boundaries = detect_boundaries(det.segments, det.vertical, f.vp_u, f.vp_v, camera_, params_.boundary);
+    det.boundaries =
+        detect_boundaries(det.segments, det.vertical, f.vp_u, f.vp_v, camera_, params_.boundary, &gray);
     const Boundary& L = det.boundaries.left;
     const Boundary& R = det.boundaries.right;
     f.valid_left = L.found;
@@ -111,6 +113,7 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
         f.theta_m_from_width = true;
     }
     if (L.found || R.found) {
+        f.floor_end_v = detect_floor_end(det.non_vertical, f.vp_u, f.vp_v, det.boundaries, camera_, params_.floor_end);
         f.theta_m = std::atan(0.5 * (tl + tr));                             // eq (5)
         f.rho_m = f.x_f * std::cos(f.theta_m) + f.y_f * std::sin(f.theta_m);  // eq (4)
     }

@@ -80,6 +80,10 @@ PipelineResult Pipeline::step(const cv::Mat& image, double t, double u_op, doubl
         const cv::Point2d a = rectifier_.to_input({s[0], s[1]}), b = rectifier_.to_input({s[2], s[3]});
         s = {a.x, a.y, b.x, b.y};
     };
+    if (std::isfinite(f.floor_end_v)) {
+        const double u_mid = 0.5 * cam.width;
+        f.floor_end_v = rectifier_.to_input({u_mid, f.floor_end_v}).y;
+    }
     if (f.valid_left) map_segment(f.left_boundary);
     if (f.valid_right) map_segment(f.right_boundary);
     r.features = f;

@@ -20,6 +20,8 @@ struct Scene {
     double yaw = 0.0;      // heading relative to the corridor, in [rad], positive to the right
     bool doors = true;     // dark door frames (vertical edges ending on the floor) on both walls
     bool floor_stripes = true;  // lines along the corridor on the floor
+    double skirting = 0.0;  // height of a dark skirting board along both walls, in [m] (0: none)
+    double end_z = 0.0;     // distance to a wall closing the corridor, in [m] (0: open corridor)
 };
 
 inline Eigen::Matrix3d corridor_to_camera(double yaw) {
@@ -64,6 +66,7 @@ inline cv::Mat render(const wvs::CameraModel& cam, const Scene& s) {
             if (r.y() < -1e-9) hit(ceiling / r.y(), 4);
             if (r.x() < -1e-9) hit(-s.d_left / r.x(), 2);
             if (r.x() > 1e-9) hit(s.d_right / r.x(), 3);
+            if (s.end_z > 0 && r.z() > 1e-9) hit(s.end_z / r.z(), 5);
             const Eigen::Vector3d P = t * r;
             int g = 0;
             switch (surface) {
@@ -80,8 +83,10 @@ inline cv::Mat render(const wvs::CameraModel& cam, const Scene& s) {
                     const double m = std::fmod(z + 400.0, 4.0);
                     if (s.doors && P.y() > s.h - 2.0 && m > 1.0 && m < 2.0) g = 120;
                     if (s.doors && P.y() > s.h - 2.0 && ((m > 0.92 && m < 1.0) || (m > 2.0 && m < 2.08))) g = 40;
+                    if (P.y() > s.h - s.skirting) g = 25;
                     break;
                 }
+                case 5: g = 150; break;
                 case 4: g = 235; break;
                 default: g = 0;
             }

@@ -89,3 +89,39 @@ TEST(BoundaryDetector, TurnedTowardsAWallReportsTheOneVisibleSideAndStillGivesTh
     EXPECT_NEAR(f.theta_l, std::atan(tl), 0.01);
     EXPECT_NEAR(f.theta_m, std::atan(0.5 * (tl + tr)), 0.01);  // the right one inferred from W
 }
+
+TEST(BoundaryDetector, TakesTheFloorEdgeOfADarkSkirtingNotItsTop) {
+    wvs_test::Scene s;
+    s.d_left = 0.7;
+    s.d_right = 1.1;
+    s.skirting = 0.1;
+    wvs::FeatureParams p;
+    p.camera_height = s.h;
+    p.corridor_width = 1.8;
+    wvs::FeatureExtractor ex(kCam, p);
+    wvs::FeatureDetails det;
+    const auto f = ex.extract(wvs_test::render(kCam, s), nullptr, &det);
+    ASSERT_TRUE(f.valid_left && f.valid_right);
+    EXPECT_TRUE(det.boundaries.left.skirting_corrected || det.boundaries.right.skirting_corrected);
+    // the floor line X = -d_left, not the skirting's top (tan θ = d_left / (h - 0.1))
+    EXPECT_NEAR(f.theta_l, wvs_test::exact_theta(s, -s.d_left), 0.01);
+    EXPECT_NEAR(f.theta_r, wvs_test::exact_theta(s, s.d_right), 0.01);
+    EXPECT_NEAR(f.width_m, 1.8, 0.05);
+}
+
+TEST(FloorEnd, FindsTheBaseOfTheWallClosingTheCorridor) {
+    wvs_test::Scene s;
+    s.d_left = 0.8;
+    s.d_right = 1.0;
+    s.end_z = 6.0;
+    const auto f = features_of(s);
+    ASSERT_TRUE(f.valid());
+    EXPECT_NEAR(f.floor_end_v, kCam.v_of_y(s.h / s.end_z), 2.0);  // the end wall meets the floor at y = h / Z
+}
+
+TEST(FloorEnd, IsAbsentInAnOpenCorridor) {
+    wvs_test::Scene s;
+    const auto f = features_of(s);
+    ASSERT_TRUE(f.valid());
+    EXPECT_TRUE(std::isnan(f.floor_end_v));
+}

@@ -51,14 +51,16 @@ def _u_at(seg, v: float) -> float:
     return u1 + (u2 - u1) * (v - v1) / (v2 - v1)
 
 
-def floor_mask(shape, vp_px, left, right) -> np.ndarray:
-    """Floor region below the vanishing point, between the boundary lines (or the image side when one is
-    missing), down to the image bottom."""
+def floor_mask(shape, vp_px, left, right, floor_end_v=None) -> np.ndarray:
+    """Floor region below the vanishing point (and below the detected far end of the floor, when given),
+    between the boundary lines (or the image side when one is missing), down to the image bottom."""
     h, w = shape
     mask = np.zeros((h, w), bool)
     if vp_px is None or (left is None and right is None):
         return mask
     v0 = max(0, int(math.floor(vp_px[1])) + 1)
+    if floor_end_v is not None:
+        v0 = max(v0, int(math.ceil(floor_end_v)))
     cols = np.arange(w)
     for v in range(v0, h):
         lo = _u_at(left, v) if left is not None else -1.0
@@ -86,9 +88,11 @@ class YudRow:
 @dataclass
 class CmuRow:
     image: str
-    iou: float
+    iou: float          # floor bounded by the boundaries, the image bottom and the detected far end
+    iou_no_end: float   # the same without the far end (the dataset README's measure as written)
     left: bool
     right: bool
+    floor_end_v: Optional[float]
     ms: float
 
 
@@ -134,14 +138,15 @@ def evaluate_cmu(root: Path, perception: Optional[PerceptionParams] = None, over
         res = pipe.step(img, t=0.0)
         ms = (time.perf_counter() - t0) * 1e3
         f = res.features
-        det = floor_mask(truth.shape, f.vp_px, f.left_boundary, f.right_boundary)
+        det = floor_mask(truth.shape, f.vp_px, f.left_boundary, f.right_boundary, f.floor_end_v)
+        det_no_end = floor_mask(truth.shape, f.vp_px, f.left_boundary, f.right_boundary)
         if f.vp_px is not None:
             rows_below = np.zeros_like(truth)
             rows_below[max(0, int(math.floor(f.vp_px[1])) + 1):] = True
-            score = iou(det, truth & rows_below)
+            score, score_no_end = iou(det, truth & rows_below), iou(det_no_end, truth & rows_below)
         else:
-            score = 0.0
-        rows.append(CmuRow(item["image"], score, f.valid_left, f.valid_right, ms))
+            score = score_no_end = 0.0
+        rows.append(CmuRow(item["image"], score, score_no_end, f.valid_left, f.valid_right, f.floor_end_v, ms))
         if overlay_dir is not None:
             overlay_dir.mkdir(parents=True, exist_ok=True)
             ov = pipe.overlay(img, res)

@@ -29,6 +29,7 @@ struct CorridorFeatures {
     bool valid_right = false;   // the right boundary was found
     double confidence = 0.0;    // in [0, 1]: share of non-vertical line support behind the vanishing point
     bool theta_m_from_width = false;  // one boundary only: the other inferred from the known corridor width
+    double floor_end_v = nan;   // input-image row where the floor ends (far wall or obstacle), in [px]; NaN: none
 
     // Both features of the control law (x_f and θ_m) are usable.
     bool valid() const { return valid_vp && (valid_left || valid_right); }

@@ -15,6 +15,7 @@
 #include "wheelchair_vs/boundary_detector.hpp"
 #include "wheelchair_vs/camera_model.hpp"
 #include "wheelchair_vs/corridor_features.hpp"
+#include "wheelchair_vs/floor_end_detector.hpp"
 #include "wheelchair_vs/line_segment_detector.hpp"
 #include "wheelchair_vs/segment_merger.hpp"
 #include "wheelchair_vs/vanishing_point_estimator.hpp"
@@ -29,6 +30,7 @@ struct FeatureParams {
     SegmentMergerParams merger;
     VanishingPointParams vp;
     BoundaryParams boundary;
+    FloorEndParams floor_end;
 
     void validate() const;  // throws wvs::Error naming the first bad field
 };

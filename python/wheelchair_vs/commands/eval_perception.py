@@ -50,7 +50,8 @@ def run(args) -> int:
                             "truth_px": list(r.truth_px)} for r in yrows],
                 **ysum, "median_ms": float(np.median([r.ms for r in yrows])),
                 "target": {"median_deg": 1.0, "p90_deg": 2.5}},
-        "cmu": {"images": [{"image": r.image, "iou": r.iou, "left": r.left, "right": r.right, "ms": r.ms}
+        "cmu": {"images": [{"image": r.image, "iou": r.iou, "iou_without_floor_end": r.iou_no_end, "left": r.left,
+                            "right": r.right, "floor_end_v": r.floor_end_v, "ms": r.ms}
                            for r in crows],
                 "target_iou_both_sides": 0.85},
         "peer_lu2017": None if peer is None else {
@@ -78,11 +79,13 @@ def run(args) -> int:
               f"median {ps['median_ms']:.1f} ms/image (closest of its 3 directions)")
     else:
         print("  Lu2017: not installed (pip install lu-vp-detect to run it side by side)")
-    print(f"CMU corridor ({len(crows)} images): floor IoU below the vanishing point")
+    print(f"CMU corridor ({len(crows)} images): floor IoU below the vanishing point "
+          "(floor = boundaries + image bottom + detected far end; in brackets without the far end)")
     for r in crows:
         sides = "both boundaries" if r.left and r.right else ("left only" if r.left else
                                                               ("right only" if r.right else "no boundary"))
-        print(f"  {r.image:<14} IoU {r.iou:.3f}  ({sides}, {r.ms:.1f} ms)")
+        end = "no far end" if r.floor_end_v is None else f"far end at row {r.floor_end_v:.0f}"
+        print(f"  {r.image:<14} IoU {r.iou:.3f} ({r.iou_no_end:.3f})  ({sides}, {end}, {r.ms:.1f} ms)")
     both = [r.iou for r in crows if r.left and r.right]
     if both:
         print(f"  both sides visible: mean IoU {np.mean(both):.3f} (target >= 0.85)")
