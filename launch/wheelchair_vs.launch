@@ -15,7 +15,7 @@
   <arg name="omni_name" default="phantom" doc="namespace of the Omni driver's topics"/>
   <arg name="max_u" default="0.5" doc="forward speed at full stick [m/s]"/>
   <arg name="max_omega" default="0.8" doc="turn rate at full stick [rad/s]"/>
-  <arg name="camera_timeout" default="0.25" doc="no frame for this long: stop [s], at most 0.3"/>
+  <arg name="camera_timeout" default="0" doc="no frame for this long: stop [s], at most 0.3; 0: 3 frame periods (0.1-0.3 s)"/>
   <arg name="log_csv" default="" doc="per-frame CSV log; empty: none"/>
   <arg name="rosbag" default="" doc="per-frame rosbag; empty: none"/>
   <arg name="start_joy" default="false" doc="also start joy_node (package joy) repeating at 20 Hz"/>

@@ -11,8 +11,9 @@ Topics (relative, remap them):
 Private parameters (defaults): ``~camera_file`` (""; else the camera_info topic gives the calibration),
 ``~config`` ("" — a chair YAML, see ``wheelchair-vs config --example``, for the control parameters),
 ``~device`` ("joy"), ``~max_u`` (0.5 m/s), ``~max_omega`` (0.8 rad/s), ``~deadzone`` (0.05),
-``~device_timeout`` (0.5 s joy / 0.2 s omni), ``~omni_name`` ("phantom"), ``~camera_timeout`` (0.25 s, at most
-0.3), ``~watchdog_rate`` (20 Hz), ``~diagnostics_rate`` (1 Hz), ``~publish_overlay`` (true), ``~overlay_every``
+``~device_timeout`` (0.5 s joy / 0.2 s omni), ``~omni_name`` ("phantom"), ``~camera_timeout`` (default: 3 periods
+of the measured camera rate, within [0.1, 0.3] s, 0.3 s until the rate is known; 0 means that default; an
+explicit value is capped at 0.3), ``~watchdog_rate`` (20 Hz), ``~diagnostics_rate`` (1 Hz), ``~publish_overlay`` (true), ``~overlay_every``
 (1), ``~allow_neutral_motion`` (false), ``~safety`` (true: the core's SafetySupervisor between the law and
 ``cmd_vel`` — start-up interlock, speed/acceleration/force limits, feature hold, no reversal), ``~log_csv`` (""),
 ``~rosbag`` ("").
@@ -41,6 +42,7 @@ from .runner import AssistanceLoop, draw_overlay
 from .sources import SourceError, camera_info_from_msg, image_from_msg, image_to_msg
 
 MAX_CAMERA_TIMEOUT = 0.3  # in [s]: the watchdog never waits longer than this for a frame
+MIN_AUTO_CAMERA_TIMEOUT = 0.1  # in [s]: floor of the rate-derived timeout (scheduling jitter of a Python node)
 
 
 class _Rate:
@@ -79,7 +81,10 @@ class AssistanceNode:
         default_dev_timeout = 0.2 if self.device_kind == "omni" else 0.5
         self.device_timeout = float(rospy.get_param("~device_timeout", default_dev_timeout))
         self.omni_name = rospy.get_param("~omni_name", "phantom")
-        self.camera_timeout = min(float(rospy.get_param("~camera_timeout", 0.25)), MAX_CAMERA_TIMEOUT)
+        explicit = rospy.get_param("~camera_timeout", None)
+        self.camera_timeout_auto = explicit is None or explicit == "" or float(explicit) <= 0
+        self.camera_timeout = MAX_CAMERA_TIMEOUT if self.camera_timeout_auto else min(float(explicit),
+                                                                                        MAX_CAMERA_TIMEOUT)
         watchdog_rate = float(rospy.get_param("~watchdog_rate", 20.0))
         diagnostics_rate = float(rospy.get_param("~diagnostics_rate", 1.0))
         self.publish_overlay = bool(rospy.get_param("~publish_overlay", True))
@@ -130,7 +135,8 @@ class AssistanceNode:
 
         self.last_frame_wall: Optional[float] = None
         self.frame_rate, self.cmd_rate = _Rate(), _Rate()
-        self.latencies: deque = deque(maxlen=100)   # capture → publish, in [ms]
+        self.latencies: deque = deque(maxlen=100)   # receipt → publish (processing), in [ms]
+        self.ages: deque = deque(maxlen=100)        # capture stamp → publish, in [ms] (needs synced clocks)
         self.last_record: dict = {}
         self.watchdog_state = "waiting for camera"
         self.watchdog_trips = 0
@@ -144,9 +150,10 @@ class AssistanceNode:
         self.watchdog_timer = rospy.Timer(rospy.Duration(1.0 / watchdog_rate), self.on_watchdog)
         self.diag_timer = rospy.Timer(rospy.Duration(1.0 / diagnostics_rate), self.on_diagnostics)
         rospy.on_shutdown(self.shutdown)
-        rospy.loginfo("wheelchair_vs: device %s, camera %s, camera timeout %.2f s, device timeout %.2f s",
-                      self.device_kind, self.camera_file or "from camera_info", self.camera_timeout,
-                      self.device_timeout)
+        rospy.loginfo("wheelchair_vs: device %s, camera %s, camera timeout %s, device timeout %.2f s, safety %s",
+                      self.device_kind, self.camera_file or "from camera_info",
+                      "3 frame periods (0.1-0.3 s)" if self.camera_timeout_auto else f"{self.camera_timeout:.2f} s",
+                      self.device_timeout, "on" if self.use_safety else "off")
 
     def _make_loop(self, camera_file, camera_info) -> AssistanceLoop:
         safety = None
@@ -184,6 +191,10 @@ class AssistanceNode:
         stamp = msg.header.stamp.to_sec() or rospy.get_time()
         self.last_frame_wall = now
         self.frame_rate.tick(now)
+        if self.camera_timeout_auto and self.frames >= 10:
+            hz = self.frame_rate.hz(now)
+            if hz > 0:
+                self.camera_timeout = min(MAX_CAMERA_TIMEOUT, max(MIN_AUTO_CAMERA_TIMEOUT, 3.0 / hz))
         cmd = self.device.read(now)
         if self.loop is None:
             rospy.logwarn_throttle(5.0, "wheelchair_vs: no calibration yet (no ~camera_file, no camera_info)")
@@ -206,6 +217,8 @@ class AssistanceNode:
         self.device.apply_force(out.f_x, out.f_y)
         rec = out.record
         self.latencies.append((time.time() - now) * 1e3)
+        if msg.header.stamp.to_sec() > 0:
+            self.ages.append((rospy.get_time() - msg.header.stamp.to_sec()) * 1e3)
         self.last_record = rec
         self.frames += 1
         self.features_pub.publish(features_msg(rec))
@@ -294,6 +307,8 @@ class AssistanceNode:
             "camera_rate_hz": self.frame_rate.hz(now), "cmd_vel_rate_hz": self.cmd_rate.hz(now),
             "latency_ms_mean": sum(lat) / len(lat) if lat else math.nan,
             "latency_ms_max": max(lat) if lat else math.nan,
+            "capture_age_ms_mean": sum(self.ages) / len(self.ages) if self.ages else math.nan,
+            "camera_timeout_s": self.camera_timeout,
             "confidence": rec.get("confidence", math.nan), "valid_vp": rec.get("valid_vp", 0),
             "valid_left": rec.get("valid_left", 0), "valid_right": rec.get("valid_right", 0),
             "h_xf": rec.get("h_xf", math.nan), "h_thetam": rec.get("h_thetam", math.nan),

@@ -131,7 +131,11 @@ def _run(args) -> int:
     if not args.no_plots:
         from ..plots import plot_log
 
-        plot_log(out / "log.csv", out)
+        bounds = {}
+        if pipe is not None and hasattr(pipe, "xf_interval"):
+            bounds = {name: (iv.min, iv.safe_min, iv.safe_max, iv.max)
+                      for name, iv in (("x_f", pipe.xf_interval), ("theta_m", pipe.theta_interval))}
+        plot_log(out / "log.csv", out, bounds=bounds)
     median = f"{float(np.median(ms)):.1f} ms/frame median" if ms else "no timings"
     print(f"replay: {n} frames, vanishing point in {valid} ({100.0 * valid / n:.0f}%), {median}, "
           f"{loop.errors} errors -> {out / 'log.csv'}")
