@@ -315,6 +315,34 @@ def test_non_finite_joystick_is_a_fault_neutral_and_the_node_survives(joy_node, 
     diag.sub.unregister()
 
 
+def test_corrupt_images_stop_the_chair_and_the_node_survives(joy_node, photo):
+    from diagnostic_msgs.msg import DiagnosticArray
+
+    from wheelchair_vs.sources import image_to_msg
+
+    joy_node.arm(photo)
+    joy_node.drive(1.0, image=photo, axes=[0.0, 1.0])
+    assert joy_node.cmd.msgs[-1][1].linear.x > 0.0
+    bad = image_to_msg(photo)
+    bad.data = bad.data[: len(bad.data) // 2]         # truncated buffer
+    black = np.zeros((240, 320, 3), np.uint8)          # wrong size for the calibration
+    t0 = time.time()
+    diag = Collector(joy_node.rospy, "/diagnostics", DiagnosticArray)
+    from sensor_msgs.msg import Joy
+
+    while time.time() - t0 < 1.5:
+        joy_node.joy_pub.publish(Joy(axes=[0.0, 1.0]))
+        joy_node.image_pub.publish(bad if int((time.time() - t0) * RATE) % 2 else image_to_msg(black))
+        time.sleep(1.0 / RATE)
+    late = joy_node.cmd.between(t0 + 0.5, time.time())
+    assert late and all(m.linear.x == 0.0 and m.angular.z == 0.0 for m in late)
+    assert joy_node.alive()
+    assert diag.wait(1, timeout=3)
+    values = {kv.key: kv.value for kv in diag.msgs[-1][1].status[0].values}
+    assert int(values["errors"]) >= 1
+    diag.sub.unregister()
+
+
 def test_overlay_image_is_published(joy_node, photo):
     from sensor_msgs.msg import Image
 
