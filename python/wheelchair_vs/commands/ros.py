@@ -1,8 +1,6 @@
 """``wheelchair-vs ros``: the ROS 1 node (see wheelchair_vs.ros_node for topics and parameters)."""
 from __future__ import annotations
 
-import argparse
-
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
@@ -10,7 +8,7 @@ def register(subparsers) -> None:
         description="The assistance as a ROS 1 node. Subscribes camera/image_raw (+ camera/camera_info) and "
                     "joy (or phantom/pose + phantom/button); publishes cmd_vel, phantom/force_feedback, "
                     "~features, /diagnostics, ~overlay. Extra arguments are ROS remappings and private "
-                    "parameters (cmd_vel:=/chair/cmd_vel _max_u:=0.6).")
+                    "parameters, after the options (--camera cam.yaml cmd_vel:=/chair/cmd_vel _max_u:=0.6).")
     p.add_argument("--camera", metavar="FILE", default=None,
                    help="calibration file (ROS camera_info YAML, OpenCV YAML, JSON camera block); "
                         "default: ~camera_file, else the camera_info topic")
@@ -18,7 +16,7 @@ def register(subparsers) -> None:
                    help="joystick: joy (sensor_msgs/Joy, default) or omni (Phantom Omni driver)")
     p.add_argument("--config", metavar="CHAIR.yaml", default=None,
                    help="chair configuration for the control parameters (wheelchair-vs config --example)")
-    p.add_argument("ros_args", nargs=argparse.REMAINDER, help="ROS remappings and _param:=value")
+    p.add_argument("ros_args", nargs="*", metavar="NAME:=VALUE", help="ROS remappings and _param:=value")
     p.set_defaults(func=_run)
 
 
