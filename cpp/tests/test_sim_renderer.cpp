@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <opencv2/core/utility.hpp>
 #include <random>
 
 #include "wheelchair_vs/error.hpp"
@@ -167,15 +168,36 @@ TEST(SimRenderer, RendersFasterThanRealTimeAt640x480) {
     CameraModel cam = paper_camera();
     cam.dist = {-0.28, 0.08, 0.0, 0.0, 0.0};
     const CorridorRenderer r(cam);
-    const int n = 20;
-    double worst = 0, total = 0;
-    for (int i = 0; i < n; ++i) {
-        const auto t0 = std::chrono::steady_clock::now();
-        r.render(world, {camera_pose(ChairPose{0.3 * i, 0.05, 0.02 * i}, CameraMount{})}, 0.1 * i, RenderSettings{});
-        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-        worst = std::max(worst, ms);
-        total += ms;
+    const int before = cv::getNumThreads();
+    double single_mean = 0;
+    for (int threads : {1, before}) {
+        cv::setNumThreads(threads);
+        const int n = 20;
+        double worst = 0, total = 0;
+        for (int i = 0; i < n; ++i) {
+            const auto t0 = std::chrono::steady_clock::now();
+            r.render(world, {camera_pose(ChairPose{0.3 * i, 0.05, 0.02 * i}, CameraMount{})}, 0.1 * i, RenderSettings{});
+            const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            worst = std::max(worst, ms);
+            total += ms;
+        }
+        std::printf("[render 640x480, %d thread(s)] mean %.2f ms, worst %.2f ms (15 fps period 66.7 ms)\n", threads,
+                    total / n, worst);
+        if (threads == 1) single_mean = total / n;
     }
-    std::printf("[render 640x480] mean %.2f ms, worst %.2f ms (15 fps period 66.7 ms)\n", total / n, worst);
-    EXPECT_LT(total / n, 66.7);  // keeps up with the paper's 15 fps camera on one shared core
+    cv::setNumThreads(before);
+    EXPECT_LT(single_mean, 66.7);  // one thread keeps up with the paper's 15 fps camera
+}
+
+TEST(SimRenderer, TheFrameDoesNotDependOnTheThreadCount) {
+    const CorridorWorld world(busy_spec(8, Turn::Right));
+    const CorridorRenderer r(paper_camera(320, 240));
+    const std::vector<CameraPose> pose{camera_pose(ChairPose{5.0, -0.1, 0.2}, CameraMount{})};
+    const int before = cv::getNumThreads();
+    cv::setNumThreads(1);
+    const cv::Mat one = r.render(world, pose, 2.0, RenderSettings{});
+    cv::setNumThreads(2);
+    const cv::Mat two = r.render(world, pose, 2.0, RenderSettings{});
+    cv::setNumThreads(before);
+    EXPECT_EQ(cv::norm(one, two, cv::NORM_L1), 0.0);
 }

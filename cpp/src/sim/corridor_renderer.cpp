@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/utility.hpp>
 
 #include "wheelchair_vs/error.hpp"
 
@@ -255,7 +256,12 @@ cv::Mat CorridorRenderer::render(const CorridorWorld& world, const std::vector<C
     for (const auto& pose : poses) {
         const Eigen::Matrix3d& R = pose.world_R_cam;
         const double o[3] = {pose.position.x(), pose.position.y(), pose.position.z()};
-        for (std::size_t i = 0; i < n; ++i) {
+        // Rows in parallel over OpenCV's worker threads (cv::setNumThreads; 1 = this thread only).
+        // Every pixel's value depends on its index only, so the frame is the same for any thread count.
+        cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& rows) {
+        const std::size_t i0 = static_cast<std::size_t>(rows.start) * static_cast<std::size_t>(W);
+        const std::size_t i1 = static_cast<std::size_t>(rows.end) * static_cast<std::size_t>(W);
+        for (std::size_t i = i0; i < i1; ++i) {
             const double cx = rays_[3 * i], cy = rays_[3 * i + 1], cz = rays_[3 * i + 2];
             const double d[3] = {R(0, 0) * cx + R(0, 1) * cy + R(0, 2) * cz, R(1, 0) * cx + R(1, 1) * cy + R(1, 2) * cz,
                                  R(2, 0) * cx + R(2, 1) * cy + R(2, 2) * cz};
@@ -264,6 +270,7 @@ cv::Mat CorridorRenderer::render(const CorridorWorld& world, const std::vector<C
             for (const Quad* q : all) intersect(*q, o, d, inv_d, h);
             acc[i] += static_cast<float>(shade_hit(world, h, o, d, pix));
         }
+        }, 8);
     }
 
     // Tone map through a look-up table: 255 (gain L)^gamma, then noise.
@@ -288,7 +295,7 @@ cv::Mat CorridorRenderer::render(const CorridorWorld& world, const std::vector<C
                              double((r >> 48) & 0xFFFF);
             g += sigma * (s / 65535.0 - 2.0) * 1.7320508075688772;
         }
-        out.data[i] = static_cast<std::uint8_t>(std::clamp(std::lround(g), 0L, 255L));
+        out.data[i] = static_cast<std::uint8_t>(g <= 0.0 ? 0 : (g >= 255.0 ? 255 : static_cast<int>(g + 0.5)));
     }
     return out;
 }

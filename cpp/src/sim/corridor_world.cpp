@@ -114,12 +114,6 @@ CorridorWorld::CorridorWorld(const CorridorSpec& spec) : spec_(spec) {
     build();
 }
 
-bool CorridorWorld::in_second_leg(double x, double y) const {
-    if (spec_.turn == Turn::None) return false;
-    const double sgn = spec_.turn == Turn::Left ? 1.0 : -1.0;
-    return x >= spec_.length && x <= spec_.length + spec_.width && sgn * y > spec_.width / 2;
-}
-
 void CorridorWorld::build() {
     const CorridorSpec& s = spec_;
     std::mt19937 rng(s.seed);
@@ -195,21 +189,6 @@ void CorridorWorld::build() {
     };
     make_lights(s.start, Lend, lights1_, profile1_, s0_1_);
     if (turn) make_lights(hw, hw + T, lights2_, profile2_, s0_2_);
-}
-
-double CorridorWorld::profile(const std::vector<double>& table, double s0, double s) const {
-    if (table.empty()) return 1.0;
-    double f = (s - s0) / light_step_;
-    f = std::clamp(f, 0.0, static_cast<double>(table.size() - 1));
-    const auto i = static_cast<std::size_t>(f);
-    const std::size_t j = std::min(i + 1, table.size() - 1);
-    const double r = f - static_cast<double>(i);
-    return table[i] * (1 - r) + table[j] * r;
-}
-
-double CorridorWorld::illumination(double x, double y) const {
-    if (in_second_leg(x, y)) return spec_.lighting * profile(profile2_, s0_2_, std::abs(y));
-    return spec_.lighting * profile(profile1_, s0_1_, x);
 }
 
 std::vector<Quad> CorridorWorld::people_at(double t) const {

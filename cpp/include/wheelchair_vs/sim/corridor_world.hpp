@@ -97,7 +97,10 @@ public:
     // The walkers' billboards at time t, in [s].
     std::vector<Quad> people_at(double t) const;
     // Relative illumination at a floor point (ceiling lights, some off), times spec.lighting.
-    double illumination(double x, double y) const;
+    double illumination(double x, double y) const {
+        if (in_second_leg(x, y)) return spec_.lighting * profile(profile2_, s0_2_, y < 0 ? -y : y);
+        return spec_.lighting * profile(profile1_, s0_1_, x);
+    }
 
     // The leg a floor point belongs to (the second leg once past the turn's inner corner).
     CorridorAxis axis_at(double x, double y) const;
@@ -124,10 +127,24 @@ public:
     };
     const std::vector<Light>& lights(int leg) const { return leg == 0 ? lights1_ : lights2_; }
     // Whether (x, y) lies in the second leg's floor area.
-    bool in_second_leg(double x, double y) const;
+    bool in_second_leg(double x, double y) const {
+        if (spec_.turn == Turn::None) return false;
+        const double sy = spec_.turn == Turn::Left ? y : -y;
+        return x >= spec_.length && x <= spec_.length + spec_.width && sy > spec_.width / 2;
+    }
 
 private:
-    double profile(const std::vector<double>& table, double s0, double s) const;
+    // Linear interpolation in an illumination table (inline: it runs once per pixel).
+    double profile(const std::vector<double>& table, double s0, double s) const {
+        if (table.empty()) return 1.0;
+        double f = (s - s0) / light_step_;
+        const double last = static_cast<double>(table.size() - 1);
+        f = f < 0.0 ? 0.0 : (f > last ? last : f);
+        const auto i = static_cast<std::size_t>(f);
+        const std::size_t j = i + 1 < table.size() ? i + 1 : i;
+        const double r = f - static_cast<double>(i);
+        return table[i] * (1 - r) + table[j] * r;
+    }
     std::vector<Light> lights1_, lights2_;
     std::vector<double> profile1_, profile2_;  // illumination profile along each leg, every light_step_
     double s0_1_ = 0.0, s0_2_ = 0.0;          // coordinate of the first sample of each profile, in [m]
