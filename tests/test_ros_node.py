@@ -22,7 +22,7 @@ from wheelchair_vs import Camera, ControlParams, Pipeline
 
 REPO = Path(__file__).resolve().parents[1]
 DATA = REPO.parent / "shared" / "data"
-RATE = 15.0  # camera rate of the test publisher, in [Hz]
+RATE = 10.0  # camera rate of the test publisher, in [Hz]: 3 periods = the 0.3 s cap of the camera timeout
 MAX_U, MAX_OMEGA = 0.5, 0.8  # the node's default full-stick speeds
 
 
