@@ -534,3 +534,29 @@ def test_run_command_with_a_ros_camera_and_joystick_publishes_cmd_vel_and_stops_
     finally:
         stop_process(proc)
         log.close()
+
+
+def test_ros_image_source_delivers_stamped_frames_with_camera_info_and_times_out(ros, photo, camera_file):
+    from sensor_msgs.msg import CameraInfo, Image
+
+    from wheelchair_vs.sources import RosImageSource, SourceTimeout, image_to_msg
+
+    img_pub = ros.Publisher("/srctest/camera/image_raw", Image, queue_size=2)
+    info_pub = ros.Publisher("/srctest/camera/camera_info", CameraInfo, queue_size=2)
+    src = RosImageSource("/srctest/camera/image_raw", "/srctest/camera/camera_info", timeout=0.3)
+    try:
+        deadline = time.time() + 10
+        while (img_pub.get_num_connections() == 0 or info_pub.get_num_connections() == 0) and time.time() < deadline:
+            time.sleep(0.05)
+        info_pub.publish(camera_info_msg(camera_file))
+        time.sleep(0.3)
+        img_pub.publish(image_to_msg(photo, stamp=1234.5))
+        frame = src.read(timeout=5.0)
+        assert frame.stamp == pytest.approx(1234.5) and np.array_equal(frame.image, photo)
+        assert frame.camera_info is not None and frame.camera_info.fx == pytest.approx(camera_info_msg(camera_file).K[0])
+        t0 = time.monotonic()
+        with pytest.raises(SourceTimeout, match="no image within"):
+            src.read()                                    # nothing more published
+        assert 0.25 <= time.monotonic() - t0 < 1.0
+    finally:
+        src.close()
