@@ -109,6 +109,18 @@ def test_plot_command_draws_the_paper_figures_from_a_log(folder_run, tmp_path):
         assert (tmp_path / n).stat().st_size > 5000
 
 
+def test_replay_where_every_frame_fails_says_why(tmp_path):
+    video = tmp_path / "small.avi"
+    writer = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"MJPG"), 10.0, (320, 240))
+    for p in sorted(yud().glob("*.jpg"))[:3]:
+        writer.write(cv2.resize(cv2.imread(str(p)), (320, 240)))  # not the calibrated 640x480
+    writer.release()
+    res = replay(video, "--camera", yud() / "ground_truth.json", "--out", tmp_path / "out", "--no-video")
+    assert res.returncode == 2 and "every frame failed" in res.stderr
+    log = read_log(tmp_path / "out" / "log.csv")
+    assert len(log["t"]) == 3 and np.all(log["u"] == 0.0) and set(log["gate"]) == {"error"}
+
+
 def test_replay_without_calibration_is_a_clear_error(tmp_path):
     res = replay(yud(), "--out", tmp_path)
     assert res.returncode == 2 and "no calibration" in res.stderr

@@ -68,6 +68,14 @@ def test_image_folder_of_the_real_photographs():
     assert frames[-1].stamp == pytest.approx(13 / 10.0)
 
 
+def test_image_folder_pattern_selects_the_frames():
+    folder = shared_data("cmu-corridor")
+    frames = list(src.open_source(folder, pattern="rgb_*.png"))
+    assert [Path(f.path).name for f in frames] == ["rgb_0115.png", "rgb_0185.png"]
+    with pytest.raises(src.SourceError, match="no images"):
+        src.ImageFolderSource(folder, pattern="depth_*.png")
+
+
 def test_image_folder_realtime_paces_delivery_to_its_rate(tmp_path):
     for i in range(5):
         cv2.imwrite(str(tmp_path / f"{i}.png"), marked_frame(i))

@@ -124,6 +124,14 @@ class AssistanceLoop:
         self.t0: Optional[float] = None
         self.frames = 0
         self.errors = 0
+        self.first_error: Optional[str] = None  # the first processing error, in words
+
+    def _error(self, stamp: float, what: str, exc: Exception) -> None:
+        self.errors += 1
+        if self.first_error is None:
+            self.first_error = f"{what}: {exc}"
+        if self.errors <= 3 or self.errors % 100 == 0:  # do not flood the log with one error per frame
+            log.error("%s failed at t=%.3f (%d errors so far): %s", what, stamp, self.errors, exc)
 
     def trip(self) -> None:
         """An input went stale outside a frame (the watchdog): back to the start-up interlock, so that the
@@ -153,8 +161,7 @@ class AssistanceLoop:
             result = self.process(image, stamp, u_op, omega_op)
             rec = record_from_result(result, stamp, cmd)
         except Exception as exc:  # a bad frame or a core error stops the chair, never the program
-            self.errors += 1
-            log.error("processing failed at t=%.3f: %s", stamp, exc)
+            self._error(stamp, "processing", exc)
             result = None
             rec = record_from_result(None, stamp, cmd)
         rec["u_law"], rec["omega_law"] = rec["u"], rec["omega"]
@@ -163,8 +170,7 @@ class AssistanceLoop:
             try:
                 u, omega, fx, fy = self._supervise(rec, stamp, cmd)
             except Exception as exc:
-                self.errors += 1
-                log.error("safety layer failed at t=%.3f: %s", stamp, exc)
+                self._error(stamp, "safety layer", exc)
                 result = None
         if result is None or not all(math.isfinite(v) for v in (u, omega)):
             gate, u, omega = GATE_ERROR, 0.0, 0.0

@@ -320,16 +320,18 @@ class VideoFileSource(FrameSource):
 class ImageFolderSource(FrameSource):
     """The images of a folder in sorted file-name order, at a fixed rate (stamp = index / fps)."""
 
-    def __init__(self, folder, fps: float = 15.0, realtime: bool = False, grayscale: bool = False) -> None:
+    def __init__(self, folder, fps: float = 15.0, realtime: bool = False, grayscale: bool = False,
+                 pattern: str = "*") -> None:
         super().__init__()
         if fps <= 0:
             raise ValueError(f"fps must be > 0, got {fps}")
         self.folder = Path(folder)
         if not self.folder.is_dir():
             raise FileNotFoundError(f"image folder not found: {self.folder}")
-        self.files = sorted(p for p in self.folder.iterdir() if p.suffix.lower() in IMAGE_EXTENSIONS)
+        self.files = sorted(p for p in self.folder.glob(pattern)
+                            if p.is_file() and p.suffix.lower() in IMAGE_EXTENSIONS)
         if not self.files:
-            raise SourceError(f"no images ({', '.join(IMAGE_EXTENSIONS)}) in {self.folder}")
+            raise SourceError(f"no images ({pattern}, {', '.join(IMAGE_EXTENSIONS)}) in {self.folder}")
         self.fps = float(fps)
         self.grayscale = grayscale
         self.info = SourceInfo(kind="folder", description=str(self.folder), fps=self.fps,
@@ -543,7 +545,8 @@ class RosbagSource(FrameSource):
 
 # --------------------------------------------------------------------------------------------------------------
 def open_source(spec, fps: Optional[float] = None, width: Optional[int] = None, height: Optional[int] = None,
-                timeout: float = 1.0, realtime: bool = False, topic: Optional[str] = None) -> FrameSource:
+                timeout: float = 1.0, realtime: bool = False, topic: Optional[str] = None,
+                pattern: str = "*") -> FrameSource:
     """A source from a string:
 
     ``0`` / ``/dev/video0`` → :class:`CaptureSource`; a string with ``!`` → :class:`GStreamerSource`;
@@ -561,7 +564,7 @@ def open_source(spec, fps: Optional[float] = None, width: Optional[int] = None, 
         return RosImageSource(spec[4:] or "camera/image_raw", timeout=timeout)
     path = Path(spec)
     if path.is_dir():
-        return ImageFolderSource(path, fps or 15.0, realtime=realtime)
+        return ImageFolderSource(path, fps or 15.0, realtime=realtime, pattern=pattern)
     if not path.exists():
         raise FileNotFoundError(f"camera source not found: {spec}")
     if path.suffix.lower() == ".bag":

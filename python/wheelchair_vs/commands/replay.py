@@ -23,6 +23,7 @@ def register(subparsers) -> None:
                                                            "override of the video's rate")
     p.add_argument("--u-op", type=float, default=0.3, help="constant forward command u_op [m/s] (default 0.3)")
     p.add_argument("--omega-op", type=float, default=0.0, help="constant turn command omega_op [rad/s] (default 0)")
+    p.add_argument("--pattern", default="*", help="file-name pattern of an image folder (default *, e.g. 'rgb_*.png')")
     p.add_argument("--topic", default=None, help="rosbag image topic (default: the first */image_raw)")
     p.add_argument("--joy-topic", default="joy", help="rosbag Joy topic used as the user command (default joy)")
     p.add_argument("--max-u", type=float, default=0.5, help="Joy full-forward speed [m/s] (default 0.5)")
@@ -55,7 +56,7 @@ def _run(args) -> int:
         control = cfg.control_params()
         if args.camera is None and cfg.camera.calibration:
             args.camera = cfg.path(cfg.camera.calibration)
-    source = open_source(args.source, fps=args.fps, topic=args.topic)
+    source = open_source(args.source, fps=args.fps, topic=args.topic, pattern=args.pattern)
     camera_info = getattr(source, "camera_info", None)
     if args.camera is None and camera_info is None:
         raise ValueError("no calibration: give --camera FILE (the source has no camera_info)")
@@ -128,6 +129,8 @@ def _run(args) -> int:
         bag.close()
     if n == 0:
         raise ValueError(f"{args.source}: no frames")
+    if loop.errors == n:
+        raise ValueError(f"every frame failed ({loop.first_error}); log in {out / 'log.csv'}")
     if not args.no_plots:
         from ..plots import plot_log
 
@@ -138,5 +141,5 @@ def _run(args) -> int:
         plot_log(out / "log.csv", out, bounds=bounds)
     median = f"{float(np.median(ms)):.1f} ms/frame median" if ms else "no timings"
     print(f"replay: {n} frames, vanishing point in {valid} ({100.0 * valid / n:.0f}%), {median}, "
-          f"{loop.errors} errors -> {out / 'log.csv'}")
+          f"{loop.errors} errors{f' (first: {loop.first_error})' if loop.errors else ''} -> {out / 'log.csv'}")
     return 0
