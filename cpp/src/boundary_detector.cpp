@@ -101,11 +101,16 @@ Boundaries detect_boundaries(const std::vector<LineSegment>& segments, const std
         const bool left = d.x() < 0;
         // Second criterion: bottom ends of the vertical segments near it, on its side of the point.
         int feet = 0;
+        // A foot is a segment that ends on the line and rises away from it: a steep piece of the line itself
+        // (a floor joint classified vertical) is not one.
         for (const auto& v : vertical) {
             const double bu = v.bottom_u() - vp_u, bv = v.bottom_v() - vp_v;
             if (bv <= 0) continue;
             if (bu * d.x() + bv * d.y() <= 0) continue;
-            if (std::abs(bu * d.y() - bv * d.x()) <= p.foot_distance_px) ++feet;
+            if (std::abs(bu * d.y() - bv * d.x()) > p.foot_distance_px) continue;
+            const double tu = (v.v1 < v.v2 ? v.u1 : v.u2) - vp_u, tv = std::min(v.v1, v.v2) - vp_v;
+            if (std::abs(tu * d.y() - tv * d.x()) <= 2.0 * p.foot_distance_px) continue;
+            ++feet;
         }
         const double r1 = q1.dot(d), r2 = q2.dot(d);
         side[left ? 0 : 1].push_back({d, std::atan2(std::abs(d.x()), d.y()), len, std::min(r1, r2),
@@ -127,7 +132,6 @@ Boundaries detect_boundaries(const std::vector<LineSegment>& segments, const std
                 const double gap = best->phi - c.phi;
                 if (gap <= 0.25 * M_PI / 180.0 || gap > p.floor_edge_max_angle_rad) continue;
                 if (c.len < p.floor_edge_min_length * best->len) continue;
-                if (2 * c.feet < best->feet) continue;  // the floor edge keeps most of the vertical feet
                 if (!steeper || c.phi > steeper->phi) steeper = &c;
             }
             if (steeper) {

@@ -203,3 +203,44 @@ def evaluate_peer_yud(root: Path) -> Optional[list]:
                 for u, v in np.asarray(det.vps_2D)]
         out.append((item["image"], min(errs), ms))
     return out
+
+
+@dataclass
+class SyntheticRow:
+    y_m: float          # chair centre from the corridor centre line, left positive, in [m]
+    yaw_rad: float      # heading, left positive, in [rad]
+    valid: bool
+    x_f_error: float    # |x_f - x_f exact|, normalized
+    theta_m_error: float  # |θ_m - θ_m exact|, in [rad]
+
+
+def evaluate_synthetic(width_m: float = 1.8, ys=(-0.45, -0.25, 0.0, 0.25, 0.45),
+                       yaws=(-0.25, -0.1, 0.0, 0.1, 0.25), perception: Optional[PerceptionParams] = None):
+    """x_f and θ_m errors against the exact values over a sweep of lateral positions and headings, on
+    frames of the simulator's renderer (distorted lens, noise, a person walking ahead; issue 4).
+    None when the simulator is not available."""
+    try:
+        from . import _core
+        from .sim.closed_loop import Scenario, make_camera, make_world
+    except Exception:
+        return None
+    sc = Scenario(width_m=width_m, length_m=30.0, walkers=1)
+    cam = make_camera(sc)
+    world = make_world(sc)
+    renderer = _core.CorridorRenderer(cam)
+    mount = _core.CameraMount()
+    params = ControlParams.paper_defaults()
+    params.corridor_width = width_m
+    pipe = Pipeline(Camera(cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy, list(cam.dist)), params, perception)
+    rows = []
+    for y in ys:
+        for yaw in yaws:
+            pose = _core.camera_pose(_core.ChairPose(2.0, y, yaw), mount)
+            gt = _core.ground_truth_features(cam, pose, world)
+            img = renderer.render(world, [pose], 0.0, _core.RenderSettings(noise_seed=7))
+            pipe.reset()
+            f = pipe.step(img, t=0.0).features
+            ok = bool(f.valid) and bool(gt["valid_vp"])
+            rows.append(SyntheticRow(y, yaw, ok, abs(f.x_f - gt["x_f"]) if ok else float("nan"),
+                                     abs(f.theta_m - gt["theta_m"]) if ok else float("nan")))
+    return rows

@@ -6,7 +6,7 @@
 // Baseboards: a dark skirting gives two lines through the vanishing point, its top (wall side) and its
 // bottom (the real floor edge, steeper in the image). When the gray image is given, the winner is replaced
 // by the nearest steeper candidate (within `floor_edge_max_angle_rad`, at least `floor_edge_min_length`
-// of its length, at least half its vertical feet) when the band between the two differs in mean intensity
+// of its length) when the band between the two differs in mean intensity
 // from the floor beyond (sampled 1.5 gaps past it) by more than `floor_edge_contrast` gray levels: a band
 // that is not floor is a skirting; a band that looks like the floor beyond it (a painted stripe, a tile
 // joint) keeps the first line.

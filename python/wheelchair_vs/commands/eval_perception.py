@@ -20,6 +20,7 @@ def register(subparsers) -> None:
                    help="folder holding yud-indoor/ and cmu-corridor/ (default ../shared/data)")
     p.add_argument("--scale", type=float, default=None, help="LSD processing scale (default: the pipeline's)")
     p.add_argument("--no-peer", action="store_true", help="do not run lu-vp-detect even when installed")
+    p.add_argument("--no-synthetic", action="store_true", help="skip the rendered sweep of poses")
     p.add_argument("--overlay", type=Path, default=None, help="write the CMU overlays into this folder")
     p.add_argument("--json", action="store_true", help="one JSON document on stdout instead of the table")
     p.set_defaults(func=run)
@@ -43,6 +44,7 @@ def run(args) -> int:
     yrows = ev.evaluate_yud(yud, perception)
     crows = ev.evaluate_cmu(cmu, perception, args.overlay)
     peer = None if args.no_peer else ev.evaluate_peer_yud(yud)
+    srows = None if args.no_synthetic else ev.evaluate_synthetic(perception=perception)
     ysum = _summary([r.error_deg for r in yrows])
     out = {
         "yud": {"images": [{"image": r.image, "error_deg": r.error_deg, "ms": r.ms,
@@ -54,6 +56,9 @@ def run(args) -> int:
                             "right": r.right, "floor_end_v": r.floor_end_v, "ms": r.ms}
                            for r in crows],
                 "target_iou_both_sides": 0.85},
+        "synthetic": None if srows is None else {
+            "poses": [{"y_m": r.y_m, "yaw_rad": r.yaw_rad, "valid": r.valid, "x_f_error": r.x_f_error,
+                       "theta_m_error_rad": r.theta_m_error} for r in srows]},
         "peer_lu2017": None if peer is None else {
             "images": [{"image": n, "error_deg": e, "ms": ms} for n, e, ms in peer],
             **_summary([e for _, e, _ in peer]), "median_ms": float(np.median([ms for _, _, ms in peer]))},
@@ -89,4 +94,17 @@ def run(args) -> int:
     both = [r.iou for r in crows if r.left and r.right]
     if both:
         print(f"  both sides visible: mean IoU {np.mean(both):.3f} (target >= 0.85)")
+    if srows is None:
+        print("Synthetic sweep: simulator not available")
+    else:
+        ok = [r for r in srows if r.valid]
+        ex = np.array([r.x_f_error for r in ok]) if ok else np.array([np.nan])
+        et = np.array([r.theta_m_error for r in ok]) if ok else np.array([np.nan])
+        ys = sorted({r.y_m for r in srows})
+        yaws = sorted({r.yaw_rad for r in srows})
+        print(f"Synthetic sweep (simulator renderer, distorted lens, noise, a walker; lateral {ys} m x heading "
+              f"{yaws} rad): {len(ok)}/{len(srows)} valid")
+        print(f"  |x_f error|     median {np.median(ex):.4f}, p90 {np.percentile(ex, 90):.4f}, max {ex.max():.4f}")
+        print(f"  |theta_m error| median {np.median(et):.4f}, p90 {np.percentile(et, 90):.4f}, "
+              f"max {et.max():.4f} rad")
     return 0
