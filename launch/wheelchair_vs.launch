@@ -6,15 +6,15 @@
      Out: cmd_vel, phantom/force_feedback, ~features, /diagnostics, ~overlay -->
 <launch>
   <arg name="camera" default="" doc="calibration file (ROS camera_info YAML, OpenCV YAML, JSON camera block); empty: the camera_info topic"/>
-  <arg name="device" default="joy" doc="joy (sensor_msgs/Joy) or omni (Phantom Omni driver)"/>
-  <arg name="config" default="" doc="chair YAML for the control parameters (wheelchair-vs config --example)"/>
+  <arg name="device" default="" doc="joy (sensor_msgs/Joy) or omni (Phantom Omni driver); empty: the config's, else joy"/>
+  <arg name="config" default="" doc="chair YAML (wheelchair-vs config --example): control parameters, calibration, device, speeds; the other args override it"/>
   <arg name="image" default="camera/image_raw"/>
   <arg name="camera_info" default="camera/camera_info"/>
   <arg name="joy" default="joy"/>
   <arg name="cmd_vel" default="cmd_vel"/>
-  <arg name="omni_name" default="phantom" doc="namespace of the Omni driver's topics"/>
-  <arg name="max_u" default="0.5" doc="forward speed at full stick [m/s]"/>
-  <arg name="max_omega" default="0.8" doc="turn rate at full stick [rad/s]"/>
+  <arg name="omni_name" default="" doc="namespace of the Omni driver's topics; empty: the config's, else phantom"/>
+  <arg name="max_u" default="" doc="forward speed at full stick [m/s]; empty: the config's, else 0.5"/>
+  <arg name="max_omega" default="" doc="turn rate at full stick [rad/s]; empty: the config's, else 0.8"/>
   <arg name="camera_timeout" default="0" doc="no frame for this long: stop [s], at most 0.3; 0: 3 frame periods (0.1-0.3 s)"/>
   <arg name="log_csv" default="" doc="per-frame CSV log; empty: none"/>
   <arg name="rosbag" default="" doc="per-frame rosbag; empty: none"/>
@@ -25,8 +25,8 @@
     <param name="device" type="str" value="$(arg device)"/>
     <param name="config" type="str" value="$(arg config)"/>
     <param name="omni_name" type="str" value="$(arg omni_name)"/>
-    <param name="max_u" type="double" value="$(arg max_u)"/>
-    <param name="max_omega" type="double" value="$(arg max_omega)"/>
+    <param if="$(eval arg('max_u') != '')" name="max_u" type="double" value="$(arg max_u)"/>
+    <param if="$(eval arg('max_omega') != '')" name="max_omega" type="double" value="$(arg max_omega)"/>
     <param name="camera_timeout" type="double" value="$(arg camera_timeout)"/>
     <param name="log_csv" type="str" value="$(arg log_csv)"/>
     <param name="rosbag" type="str" value="$(arg rosbag)"/>

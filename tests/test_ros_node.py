@@ -460,21 +460,24 @@ def test_camera_info_topic_gives_the_calibration_when_no_file_is_given(ros, tmp_
         node.stop()
 
 
-def test_roslaunch_file_starts_the_node_with_remapped_topics(ros, tmp_path, photo, camera_file):
+def test_roslaunch_file_starts_the_node_from_a_chair_config_with_remapped_topics(ros, tmp_path, photo, camera_file):
     from geometry_msgs.msg import Twist
 
+    chair = tmp_path / "chair.yaml"
+    chair.write_text(f"camera:\n  source: ros:camera/image_raw\n  calibration: {camera_file}\n"
+                     "device:\n  backend: joy\n  max_u: 0.4\n")
     exe = tmp_path / "wheelchair-vs"
     exe.write_text(f"#!/bin/sh\nexec {sys.executable} -m wheelchair_vs.cli \"$@\"\n")
     exe.chmod(exe.stat().st_mode | stat.S_IEXEC)
     env = dict(os.environ, ROS_NAMESPACE="/launchtest", WHEELCHAIR_VS_EXE=str(exe),
                ROS_PACKAGE_PATH=f"{REPO / 'ros'}:{os.environ.get('ROS_PACKAGE_PATH', '/usr/share')}")
-    chair = Collector(ros, "/launchtest/chair/cmd_vel", Twist)
+    cmd = Collector(ros, "/launchtest/chair/cmd_vel", Twist)
     log = open(tmp_path / "roslaunch.log", "w")
     launch = subprocess.Popen(["roslaunch", str(REPO / "launch" / "wheelchair_vs.launch"),
-                               f"camera:={camera_file}", "cmd_vel:=chair/cmd_vel", "image:=cam/image"],
+                               f"config:={chair}", "cmd_vel:=chair/cmd_vel", "image:=cam/image"],
                               env=env, stdout=log, stderr=subprocess.STDOUT)
     try:
-        if not chair.wait(1, timeout=40):
+        if not cmd.wait(1, timeout=40):
             pytest.fail(f"roslaunch: no cmd_vel on the remapped topic; log:\n{(tmp_path / 'roslaunch.log').read_text()}")
         from sensor_msgs.msg import Image, Joy
 
@@ -490,8 +493,8 @@ def test_roslaunch_file_starts_the_node_with_remapped_topics(ros, tmp_path, phot
             joy_pub.publish(Joy(axes=[0.0, 0.0 if time.time() - t_arm < 0.6 else 1.0]))
             img_pub.publish(image_to_msg(photo))
             time.sleep(1.0 / RATE)
-        expected = offline(photo, camera_file, u_op=MAX_U, omega_op=0.0)
-        window = chair.between(t_arm + 2.0, time.time())
+        expected = offline(photo, camera_file, u_op=0.4, omega_op=0.0)  # full stick = the config's max_u
+        window = cmd.between(t_arm + 2.0, time.time())
         assert window and all(m.linear.x == pytest.approx(expected.u, abs=1e-6) for m in window)
     finally:
         stop_process(launch, signal.SIGINT, timeout=15)

@@ -9,7 +9,8 @@ Topics (relative, remap them):
        ``/diagnostics`` (diagnostic_msgs/DiagnosticArray), ``~overlay`` (sensor_msgs/Image, bgr8)
 
 Private parameters (defaults): ``~camera_file`` (""; else the camera_info topic gives the calibration),
-``~config`` ("" — a chair YAML, see ``wheelchair-vs config --example``, for the control parameters),
+``~config`` ("" — a chair YAML, see ``wheelchair-vs config --example``: control parameters, calibration, device
+backend, speeds, dead zone, timeout and Omni mapping; the parameters below override it),
 ``~device`` ("joy"), ``~max_u`` (0.5 m/s), ``~max_omega`` (0.8 rad/s), ``~deadzone`` (0.05),
 ``~device_timeout`` (0.5 s joy / 0.2 s omni), ``~omni_name`` ("phantom"), ``~camera_timeout`` (default: 3 periods
 of the measured camera rate, within [0.1, 0.3] s, 0.3 s until the rate is known; 0 means that default; an
@@ -72,15 +73,38 @@ class AssistanceNode:
 
     def __init__(self, camera_file: Optional[str] = None, device: Optional[str] = None,
                  config_file: Optional[str] = None, make_process: Optional[Callable] = None) -> None:
-        self.camera_file = camera_file if camera_file is not None else rospy.get_param("~camera_file", "")
-        self.device_kind = device if device is not None else rospy.get_param("~device", "joy")
         config_file = config_file if config_file is not None else rospy.get_param("~config", "")
-        self.max_u = float(rospy.get_param("~max_u", 0.5))
-        self.max_omega = float(rospy.get_param("~max_omega", 0.8))
-        self.deadzone = float(rospy.get_param("~deadzone", 0.05))
-        default_dev_timeout = 0.2 if self.device_kind == "omni" else 0.5
+        self.config = None
+        self.control_params = None
+        d = {"device": "joy", "max_u": 0.5, "max_omega": 0.8, "deadzone": 0.05, "device_timeout": None,
+             "omni_name": "phantom", "camera_file": "", "allow_neutral_motion": False, "safety": True}
+        mapping = None
+        if config_file:  # the chair YAML gives the defaults; explicit private parameters still win
+            from .config import load_config
+
+            self.config = cfg = load_config(config_file)
+            self.control_params = cfg.control_params()
+            dc = cfg.device
+            if dc.backend in ("joy", "omni"):
+                d["device"] = dc.backend
+            d.update(max_u=dc.max_u, max_omega=dc.max_omega, deadzone=dc.deadzone, device_timeout=dc.timeout,
+                     camera_file=cfg.path(cfg.camera.calibration),
+                     allow_neutral_motion=cfg.control.allow_neutral_motion, safety=cfg.control.safety)
+            if dc.backend == "omni":
+                d["omni_name"] = dc.topic or "phantom"
+            o = dc.omni
+            mapping = dev.OmniMapping(o.forward_axis, o.left_axis, o.neutral, o.position_scale,
+                                      o.full_deflection, o.deadzone, o.max_force)
+        self.omni_mapping = mapping
+        # Empty strings (what a launch file passes for an unset argument) mean "the default".
+        self.camera_file = camera_file or rospy.get_param("~camera_file", "") or d["camera_file"]
+        self.device_kind = device or rospy.get_param("~device", "") or d["device"]
+        self.max_u = float(rospy.get_param("~max_u", d["max_u"]))
+        self.max_omega = float(rospy.get_param("~max_omega", d["max_omega"]))
+        self.deadzone = float(rospy.get_param("~deadzone", d["deadzone"]))
+        default_dev_timeout = d["device_timeout"] or (0.2 if self.device_kind == "omni" else 0.5)
         self.device_timeout = float(rospy.get_param("~device_timeout", default_dev_timeout))
-        self.omni_name = rospy.get_param("~omni_name", "phantom")
+        self.omni_name = rospy.get_param("~omni_name", "") or d["omni_name"]
         explicit = rospy.get_param("~camera_timeout", None)
         self.camera_timeout_auto = explicit is None or explicit == "" or float(explicit) <= 0
         self.camera_timeout = MAX_CAMERA_TIMEOUT if self.camera_timeout_auto else min(float(explicit),
@@ -89,8 +113,8 @@ class AssistanceNode:
         diagnostics_rate = float(rospy.get_param("~diagnostics_rate", 1.0))
         self.publish_overlay = bool(rospy.get_param("~publish_overlay", True))
         self.overlay_every = max(1, int(rospy.get_param("~overlay_every", 1)))
-        allow_neutral = bool(rospy.get_param("~allow_neutral_motion", False))
-        self.use_safety = bool(rospy.get_param("~safety", True))
+        allow_neutral = bool(rospy.get_param("~allow_neutral_motion", d["allow_neutral_motion"]))
+        self.use_safety = bool(rospy.get_param("~safety", d["safety"]))
         log_csv = rospy.get_param("~log_csv", "")
         bag_path = rospy.get_param("~rosbag", "")
         for name, value in (("max_u", self.max_u), ("max_omega", self.max_omega),
@@ -99,15 +123,6 @@ class AssistanceNode:
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"~{name} must be finite and > 0, got {value}")
 
-        self.control_params = None
-        self.config = None
-        if config_file:
-            from .config import load_config
-
-            self.config = load_config(config_file)
-            self.control_params = self.config.control_params()
-            if not self.camera_file and self.config.camera.calibration:
-                self.camera_file = self.config.path(self.config.camera.calibration)
         self._make_process = make_process or default_process_factory
         self._process_lock = threading.Lock()
         self.loop: Optional[AssistanceLoop] = None
@@ -120,7 +135,8 @@ class AssistanceNode:
         if self.device_kind == "joy":
             self.device = dev.JoyDevice("joy", scaling=scaling, timeout=self.device_timeout)
         elif self.device_kind == "omni":
-            self.device = dev.OmniDevice(self.omni_name, scaling=scaling, timeout=self.device_timeout)
+            self.device = dev.OmniDevice(self.omni_name, mapping=self.omni_mapping, scaling=scaling,
+                                         timeout=self.device_timeout)
         else:
             raise ValueError(f"~device must be 'joy' or 'omni', got {self.device_kind!r}")
 
