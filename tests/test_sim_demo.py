@@ -8,6 +8,13 @@ REQUIRED = ("runs", "collisions", "min_clearance_m", "authority", "mean_abs_du",
             "mean_correction", "peak_force_n")
 
 
+def _strict(text):
+    """Parse as strict JSON: NaN / Infinity are not JSON."""
+    def reject(name):
+        raise ValueError(f"metrics.json holds {name}, which is not JSON")
+    return json.loads(text, parse_constant=reject)
+
+
 def _check_modes(doc):
     assert set(doc["modes"]) == {"manual", "assist", "assist_haptic"}
     for mode, m in doc["modes"].items():
@@ -21,7 +28,7 @@ def _check_modes(doc):
 def test_demo_writes_report_video_and_metrics(tmp_path, capsys):
     out = tmp_path / "demo"
     assert main(["demo", "--out", str(out), "--length", "5", "--fps", "10", "--quiet"]) == 0
-    doc = json.loads((out / "metrics.json").read_text())
+    doc = _strict((out / "metrics.json").read_text())
     _check_modes(doc)
     assert doc["scenario"]["user"] == "jerky" and doc["scenario"]["width_m"] == 1.5
     assert doc["modes"]["manual"]["mean_abs_du"] == 0.0
@@ -36,7 +43,7 @@ def test_evaluate_aggregates_runs_per_mode(tmp_path):
     out = tmp_path / "eval"
     assert main(["evaluate", "--runs", "3", "--seed", "5", "--out", str(out), "--oracle", "--length", "6",
                  "--users", "ideal,jerky", "--widths", "1.5,2.0", "--quiet"]) == 0
-    doc = json.loads((out / "metrics.json").read_text())
+    doc = _strict((out / "metrics.json").read_text())
     _check_modes(doc)
     assert doc["modes"]["assist"]["runs"] == 3
     assert [r["user"] for r in doc["modes"]["manual"]["per_run"]] == ["ideal", "jerky", "ideal"]
@@ -47,6 +54,6 @@ def test_evaluate_reports_corridors_too_narrow_for_the_margins(tmp_path):
     out = tmp_path / "narrow"
     assert main(["evaluate", "--runs", "1", "--out", str(out), "--oracle", "--length", "5", "--users", "ideal",
                  "--widths", "1.2", "--quiet"]) == 0
-    doc = json.loads((out / "metrics.json").read_text())
+    doc = _strict((out / "metrics.json").read_text())
     assert doc["modes"]["manual"]["runs"] == 0
     assert "1.35" in doc["skipped"][0]["reason"]

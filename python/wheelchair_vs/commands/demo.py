@@ -82,6 +82,7 @@ def run_demo(out: Path, user: str = "jerky", width: float = 1.5, length: float =
     from tqdm import tqdm
 
     from ..sim import MODES, Scenario, aggregate, format_table, make_world, run, run_metrics
+    from ..sim.metrics import json_ready
     from ..sim.report import plot_runs, write_log_csv
 
     out = Path(out)
@@ -111,7 +112,7 @@ def run_demo(out: Path, user: str = "jerky", width: float = 1.5, length: float =
     wall = time.perf_counter() - t0
     figures = plot_runs(logs, world, out)
     doc = {"scenario": sc.to_dict(), "modes": modes, "wall_time_s": wall}
-    (out / "metrics.json").write_text(json.dumps(doc, indent=2, default=_json_default))
+    (out / "metrics.json").write_text(json.dumps(json_ready(doc), indent=2, allow_nan=False))
     _write_report(out, sc, logs, modes, figures, video, wall)
     print(format_table(modes))
     for mode, log in zip(MODES, logs):
@@ -121,11 +122,21 @@ def run_demo(out: Path, user: str = "jerky", width: float = 1.5, length: float =
     return doc
 
 
-def _json_default(o):
-    try:
-        return float(o)
-    except (TypeError, ValueError):
-        return str(o)
+def _outcome(modes) -> list:
+    """What the run shows on the three claims of issue 4, measured (no judgement beyond the numbers)."""
+    m, a, h = modes.get("manual", {}), modes.get("assist", {}), modes.get("assist_haptic", {})
+    out = []
+    if m:
+        out.append(f"- manual collides: **{'yes' if m['collisions'] else 'no'}** "
+                   f"(min clearance {m['min_clearance_m']:.3f} m)")
+    if a and h:
+        out.append(f"- assisted modes collide: assist **{'yes' if a['collisions'] else 'no'}**, "
+                   f"assist_haptic **{'yes' if h['collisions'] else 'no'}**")
+        lower = h["mean_correction"] < a["mean_correction"]
+        out.append(f"- corrective effort lower with haptics: **{'yes' if lower else 'no'}** "
+                   f"(mean |u_c| {h['mean_correction']:.4f} vs {a['mean_correction']:.4f}; "
+                   f"mean |ω_c| {h['mean_abs_omega_c']:.4f} vs {a['mean_abs_omega_c']:.4f} rad/s)")
+    return out
 
 
 def _write_report(out, sc, logs, modes, figures, video, wall):
@@ -151,6 +162,11 @@ def _write_report(out, sc, logs, modes, figures, video, wall):
     ]
     for log in logs:
         lines.append(f"- **{log.mode}**: {log.end_reason}; min clearance {log.min_clearance:.3f} m.")
+    lines += ["", "## Outcome against the issue's expectation", ""] + _outcome(modes)
+    ms_r = [m["per_run"][0]["ms_render"] for m in modes.values()]
+    ms_p = [m["per_run"][0]["ms_perception"] for m in modes.values()]
+    lines += ["", f"Mean per frame: render {sum(ms_r) / len(ms_r):.1f} ms, perception + control "
+              f"{sum(ms_p) / len(ms_p):.1f} ms (frame period {1000 / sc.fps:.1f} ms)."]
     lines += [
         "",
         "authority = share of frames with both activations h = 0 (manual: assistance off, so 1). "

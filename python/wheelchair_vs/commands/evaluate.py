@@ -38,6 +38,7 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
 
     from .. import WheelchairVsError
     from ..sim import MODES, USER_MODELS, Scenario, aggregate, format_table, make_world, run, run_metrics
+    from ..sim.metrics import json_ready
 
     if runs < 1:
         raise ValueError(f"--runs = {runs} must be >= 1")
@@ -78,7 +79,7 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
     doc = {"runs": runs, "seed": seed, "users": list(users), "widths_m": list(widths),
            "perception": "oracle" if oracle else "pipeline", "safety": safety, "modes": modes, "by_user": by_user,
            "skipped": skipped, "wall_time_s": wall}
-    (out / "metrics.json").write_text(json.dumps(doc, indent=2, default=lambda o: str(o)))
+    (out / "metrics.json").write_text(json.dumps(json_ready(doc), indent=2, allow_nan=False))
     lines = [f"# wheelchair-vs evaluate: {runs} runs, seed {seed}, perception {doc['perception']}, "
              f"safety supervisor {'on' if safety else 'off'}", "",
              f"Users {', '.join(users)}; widths {', '.join(f'{w:.2f}' for w in widths)} m; corridor {length:.0f} m.", "",

@@ -19,7 +19,24 @@ import math
 
 import numpy as np
 
-__all__ = ["run_metrics", "aggregate", "format_table", "TABLE_KEYS"]
+__all__ = ["run_metrics", "aggregate", "format_table", "json_ready", "TABLE_KEYS"]
+
+
+def json_ready(obj):
+    """A copy with NaN/inf replaced by None (strict JSON has no NaN) and numpy scalars as Python numbers."""
+    if isinstance(obj, dict):
+        return {str(k): json_ready(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [json_ready(v) for v in obj]
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, (int, np.integer)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        return float(obj) if math.isfinite(obj) else None
+    if obj is None or isinstance(obj, str):
+        return obj
+    return str(obj)
 
 
 def _mean(a) -> float:
