@@ -113,7 +113,8 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
         f.theta_m_from_width = true;
     }
     if (L.found || R.found) {
-        f.floor_end_v = detect_floor_end(det.non_vertical, f.vp_u, f.vp_v, det.boundaries, camera_, params_.floor_end);
+        f.floor_end_v =
+            detect_floor_end(det.non_vertical, f.vp_u, f.vp_v, det.boundaries, camera_, params_.floor_end, &gray);
         f.theta_m = std::atan(0.5 * (tl + tr));                             // eq (5)
         f.rho_m = f.x_f * std::cos(f.theta_m) + f.y_f * std::sin(f.theta_m);  // eq (4)
     }

@@ -16,6 +16,8 @@ void FloorEndParams::validate() const {
     require_in_range("floor_end margin_px", margin_px, 0.0, 1000.0);
     require_in_range("floor_end min_below_vp_px", min_below_vp_px, 0.0, 1e4);
     require_in_range("floor_end min_wedge_px", min_wedge_px, 0.0, 1e4);
+    require_finite("floor_end contrast", contrast);
+    require_in_range("floor_end band_px", band_px, 1.0, 100.0);
 }
 
 namespace {
@@ -30,7 +32,7 @@ double u_at(const Boundary& b, double v) {
 }  // namespace
 
 double detect_floor_end(const std::vector<LineSegment>& segments, double vp_u, double vp_v, const Boundaries& b,
-                        const CameraModel& camera, const FloorEndParams& p) {
+                        const CameraModel& camera, const FloorEndParams& p, const cv::Mat* gray) {
     p.validate();
     (void)vp_u;
     const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -78,7 +80,28 @@ double detect_floor_end(const std::vector<LineSegment>& segments, double vp_u, d
         covered += cur_hi - cur_lo;
         const double v = vsum / static_cast<double>(iv.size());
         const auto [wl, wr] = wedge(v);
-        if (wr - wl >= p.min_wedge_px && covered >= p.min_coverage * (wr - wl)) return v;
+        if (wr - wl < p.min_wedge_px || covered < p.min_coverage * (wr - wl)) continue;
+        if (gray && !gray->empty() && gray->type() == CV_8UC1) {
+            // Mean intensity of the bands above and below, over the middle 80 % of the wedge.
+            auto band_mean = [&](double v0, double v1) {
+                double sum = 0.0;
+                int n = 0;
+                for (int r = static_cast<int>(std::ceil(v0)); r <= static_cast<int>(std::floor(v1)); ++r) {
+                    if (r < 0 || r >= gray->rows) continue;
+                    const auto [l, h] = wedge(r);
+                    const int c0 = std::max(0, static_cast<int>(l + 0.1 * (h - l)));
+                    const int c1 = std::min(gray->cols - 1, static_cast<int>(h - 0.1 * (h - l)));
+                    const uint8_t* row = gray->ptr<uint8_t>(r);
+                    for (int c = c0; c <= c1; ++c) sum += row[c];
+                    n += std::max(0, c1 - c0 + 1);
+                }
+                return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
+            };
+            const double above = band_mean(v - 3.0 - p.band_px, v - 3.0);
+            const double below = band_mean(v + 3.0, v + 3.0 + p.band_px);
+            if (!(std::abs(above - below) > p.contrast)) continue;  // floor on both sides (or unknown)
+        }
+        return v;
     }
     return nan;
 }

@@ -54,8 +54,16 @@ void draw_overlay(cv::Mat& bgr, const OverlayInput& in, const Rectifier& rectifi
     if (bgr.empty() || bgr.type() != CV_8UC3) throw Error("overlay: image must be a non-empty 8-bit BGR image");
     const CorridorFeatures& f = in.features;
     const CameraModel& c = rectifier.camera();
+    // Boundaries are straight in the rectified image: sample them there, draw them bent by the lens.
     auto boundary = [&](const std::array<double, 4>& s) {
-        cv::line(bgr, cv::Point2d(s[0], s[1]), cv::Point2d(s[2], s[3]), kMagenta, 2, cv::LINE_AA);
+        const cv::Point2d a = rectifier.to_rectified({s[0], s[1]}), b = rectifier.to_rectified({s[2], s[3]});
+        std::vector<cv::Point> pts;
+        const int samples = rectifier.is_identity() ? 1 : 24;
+        for (int k = 0; k <= samples; ++k) {
+            const cv::Point2d p = rectifier.to_input(a + (b - a) * (static_cast<double>(k) / samples));
+            pts.emplace_back(cvRound(p.x), cvRound(p.y));
+        }
+        cv::polylines(bgr, pts, false, kMagenta, 2, cv::LINE_AA);
     };
     if (f.valid_left) boundary(f.left_boundary);
     if (f.valid_right) boundary(f.right_boundary);

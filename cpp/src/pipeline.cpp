@@ -1,5 +1,6 @@
 #include "wheelchair_vs/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -76,8 +77,30 @@ PipelineResult Pipeline::step(const cv::Mat& image, double t, double u_op, doubl
         f.vp_u = p.x;
         f.vp_v = p.y;
     }
+    // A boundary runs from the vanishing point to the rectified image border; in the input image (barrel
+    // distortion) that border lies inside the frame, so the ray is followed on until its input image
+    // leaves the frame (or the lens model stops being monotonic).
     auto map_segment = [&](std::array<double, 4>& s) {
-        const cv::Point2d a = rectifier_.to_input({s[0], s[1]}), b = rectifier_.to_input({s[2], s[3]});
+        const cv::Point2d a = rectifier_.to_input({s[0], s[1]});
+        cv::Point2d end(s[2], s[3]);
+        cv::Point2d b = rectifier_.to_input(end);
+        if (!rectifier_.is_identity()) {
+            const cv::Point2d d = (end - cv::Point2d(s[0], s[1])) / std::max(1e-9, cv::norm(end - cv::Point2d(s[0], s[1])));
+            const cv::Point2d c(cam.cx, cam.cy);
+            auto inside = [&](const cv::Point2d& p) {
+                return p.x >= 0 && p.y >= 0 && p.x <= cam.width - 1 && p.y <= cam.height - 1;
+            };
+            for (int k = 1; k <= 400 && inside(b); ++k) {
+                const cv::Point2d nb = rectifier_.to_input(end + 2.0 * k * d);
+                if (cv::norm(nb - c) < cv::norm(b - c)) break;  // folding back: outside the model's range
+                if (!inside(nb)) {
+                    b.x = std::clamp(nb.x, 0.0, cam.width - 1.0);
+                    b.y = std::clamp(nb.y, 0.0, cam.height - 1.0);
+                    break;
+                }
+                b = nb;
+            }
+        }
         s = {a.x, a.y, b.x, b.y};
     };
     if (std::isfinite(f.floor_end_v)) {

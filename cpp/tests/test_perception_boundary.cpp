@@ -5,6 +5,7 @@
 #include "perception_scene.hpp"
 #include "wheelchair_vs/boundary_detector.hpp"
 #include "wheelchair_vs/feature_extractor.hpp"
+#include "wheelchair_vs/floor_end_detector.hpp"
 
 namespace {
 
@@ -124,4 +125,18 @@ TEST(FloorEnd, IsAbsentInAnOpenCorridor) {
     const auto f = features_of(s);
     ASSERT_TRUE(f.valid());
     EXPECT_TRUE(std::isnan(f.floor_end_v));
+}
+
+TEST(FloorEnd, ALineAcrossTheFloorWithFloorOnBothSidesIsNotTheEnd) {
+    // Two boundaries through (320, 200); a horizontal joint across the floor at v = 400, uniform floor around.
+    cv::Mat gray(480, 640, CV_8UC1, cv::Scalar(90));
+    wvs::Boundaries b;
+    b.left.found = b.right.found = true;
+    b.left.segment = {320, 200, 40, 479};
+    b.right.segment = {320, 200, 600, 479};
+    const std::vector<wvs::LineSegment> joint{{130, 400, 510, 400}};
+    EXPECT_TRUE(std::isnan(wvs::detect_floor_end(joint, 320, 200, b, kCam, {}, &gray)));
+    // A wall standing above it (darker) makes it the end of the floor.
+    gray(cv::Rect(0, 0, 640, 400)).setTo(30);
+    EXPECT_NEAR(wvs::detect_floor_end(joint, 320, 200, b, kCam, {}, &gray), 400.0, 1e-9);
 }

@@ -8,6 +8,8 @@
 #pragma once
 #include <vector>
 
+#include <opencv2/core.hpp>
+
 #include "wheelchair_vs/boundary_detector.hpp"
 #include "wheelchair_vs/camera_model.hpp"
 #include "wheelchair_vs/line_segment.hpp"
@@ -21,12 +23,14 @@ struct FloorEndParams {
     double margin_px = 12.0;        // how far a segment may stick out of the wedge, in [px]
     double min_below_vp_px = 8.0;   // rows just under the vanishing point are ignored, in [px]
     double min_wedge_px = 24.0;     // narrower wedges are ignored, in [px]
+    double contrast = 15.0;         // above vs below mean intensity, in gray levels
+    double band_px = 8.0;           // height of the bands compared above and below, in [px]
 
     void validate() const;  // throws wvs::Error naming the first bad field
 };
 
 // Row (rectified [px]) where the floor ends, or NaN. (vp_u, vp_v): vanishing point, rectified [px].
 double detect_floor_end(const std::vector<LineSegment>& segments, double vp_u, double vp_v, const Boundaries& b,
-                        const CameraModel& camera, const FloorEndParams& params = {});
+                        const CameraModel& camera, const FloorEndParams& params = {}, const cv::Mat* gray = nullptr);
 
 }  // namespace wvs

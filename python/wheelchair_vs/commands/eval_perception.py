@@ -82,6 +82,8 @@ def run(args) -> int:
         ps = out["peer_lu2017"]
         print(f"  Lu2017: median {ps['median_deg']:.2f}, p90 {ps['p90_deg']:.2f}, max {ps['max_deg']:.2f} deg, "
               f"median {ps['median_ms']:.1f} ms/image (closest of its 3 directions)")
+    elif args.no_peer:
+        print("  Lu2017: skipped (--no-peer)")
     else:
         print("  Lu2017: not installed (pip install lu-vp-detect to run it side by side)")
     print(f"CMU corridor ({len(crows)} images): floor IoU below the vanishing point "
