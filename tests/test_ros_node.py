@@ -219,6 +219,7 @@ def test_cmd_vel_is_the_pipeline_command_for_the_stick_at_the_camera_rate(joy_no
     values = {kv.key: kv.value for kv in diag.msgs[-1][1].status[0].values}
     assert {"camera_rate_hz", "cmd_vel_rate_hz", "latency_ms_mean", "confidence", "watchdog"} <= set(values)
     assert RATE * 0.6 <= float(values["camera_rate_hz"]) <= RATE * 1.4
+    assert RATE * 0.6 <= float(values["device_rate_hz"]) <= RATE * 1.4  # Joy published with each frame
     assert float(values["latency_ms_mean"]) > 0
     assert float(values["camera_timeout_s"]) == pytest.approx(3 / RATE, abs=0.05)  # 3 frame periods
     assert values["watchdog"] == "ok" and values["safety_state"] == "active"

@@ -21,7 +21,8 @@ import logging
 import math
 import threading
 import time
-from dataclasses import dataclass, field
+from collections import deque
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Optional, Sequence
 
@@ -190,11 +191,21 @@ class InputDevice:
         self._cmd = UserCommand()        # last decoded command
         self._received = None            # wall time of the last message, in [s]
         self.faults = 0                  # count of non-finite / malformed messages
+        self.message_times = deque(maxlen=500)  # wall times of the recent messages, in [s]
+
+    def message_rate(self, now: Optional[float] = None, window: float = 2.0) -> float:
+        """Messages per second over the last ``window`` seconds, in [Hz]."""
+        now = time.time() if now is None else now
+        recent = [t for t in list(self.message_times) if now - t <= window]
+        if len(recent) < 2:
+            return 0.0
+        return (len(recent) - 1) / max(now - recent[0], recent[-1] - recent[0])
 
     def _set(self, u: float, omega: float, stamp: float, buttons: tuple = ()) -> None:
         with self._lock:
             self._cmd = UserCommand(u, omega, stamp, OK, buttons)
             self._received = time.time()
+            self.message_times.append(self._received)
 
     def _fault(self, detail: str, stamp: float = 0.0) -> None:
         self.faults += 1
@@ -202,6 +213,7 @@ class InputDevice:
         with self._lock:
             self._cmd = UserCommand(0.0, 0.0, stamp, FAULT, self._cmd.buttons, detail)
             self._received = time.time()
+            self.message_times.append(self._received)
 
     def read(self, now: Optional[float] = None) -> UserCommand:
         """The current command; neutral with state "stale" when the last message is older than the timeout."""

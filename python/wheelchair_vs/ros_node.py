@@ -321,6 +321,7 @@ class AssistanceNode:
         values = {
             "watchdog": self.watchdog_state, "watchdog_trips": self.watchdog_trips,
             "camera_rate_hz": self.frame_rate.hz(now), "cmd_vel_rate_hz": self.cmd_rate.hz(now),
+            "device_rate_hz": self.device.message_rate(now),
             "latency_ms_mean": sum(lat) / len(lat) if lat else math.nan,
             "latency_ms_max": max(lat) if lat else math.nan,
             "capture_age_ms_mean": sum(self.ages) / len(self.ages) if self.ages else math.nan,
