@@ -63,6 +63,7 @@ def test_every_example_field_is_read_into_the_config(tmp_path):
     ("camera", "width", 640.5, "camera.width: must be an integer"),
     ("camera", "timeout", 0.5, "camera.timeout: must be <= 0.3"),
     ("camera", "colour", True, "camera.colour: unknown field"),
+    ("camera", "fourcc", "MJPEG", "camera.fourcc: must be 4 characters"),
     ("mount", "h", 0.0, "mount.h: must be > 0"),
     ("mount", "w", float("nan"), "mount.w: must be finite"),
     ("control", "mode", "turbo", "control.mode: must be one of assist, passive, autonomous"),

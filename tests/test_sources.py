@@ -118,9 +118,11 @@ def test_video_of_the_real_photographs_keeps_their_content(tmp_path):
 def test_capture_reports_requested_and_granted_size_and_times_out_when_the_stream_stops(tmp_path):
     path = tmp_path / "stream.avi"
     write_video(path, [marked_frame(i) for i in range(5)], fps=30.0)
-    cap = src.CaptureSource(str(path), width=160, height=120, fps=60, timeout=0.2, api=cv2.CAP_FFMPEG)
+    cap = src.CaptureSource(str(path), width=160, height=120, fps=60, timeout=0.2, api=cv2.CAP_FFMPEG,
+                            fourcc="YUYV")
     try:
-        assert cap.info.requested == {"width": 160, "height": 120, "fps": 60.0}
+        assert cap.info.requested == {"fourcc": "YUYV", "width": 160, "height": 120, "fps": 60.0}
+        assert cap.info.granted["fourcc"] == "MJPG" and cap.info.granted["fps"] == 30.0  # the file, not the request
         assert (cap.info.granted["width"], cap.info.granted["height"]) == (320, 240)  # what the "driver" gave
         assert "requested 160x120" in cap.info.summary() and "granted 320x240" in cap.info.summary()
         first = cap.read()

@@ -26,6 +26,7 @@ camera:
   width: 640          # requested image width [px]
   height: 480         # requested image height [px]
   fps: 90             # requested frame rate [Hz] (also the rate of an image folder)
+  fourcc: ""          # requested pixel format of a device, e.g. MJPG for high rates on USB cameras; "" = driver's
   timeout: 0.25       # no frame for this long -> stop the chair [s], 0 < timeout <= 0.3
 
 mount:                # camera on the chair, paper eq (1)-(2)
@@ -126,6 +127,7 @@ class CameraConfig:
     width: int = 640
     height: int = 480
     fps: float = 30.0
+    fourcc: str = ""
     timeout: float = 0.25
 
 
@@ -243,6 +245,13 @@ def _fill(obj, data: Any, path: str, spec: dict) -> None:
         setattr(obj, names[key], spec[key](f"{path}.{key}", value))
 
 
+def _fourcc(path: str, value: Any) -> str:
+    v = _string(path, value)
+    if v and len(v) != 4:
+        raise ConfigError(f"{path}: must be 4 characters (e.g. MJPG) or empty, got {value!r}")
+    return v
+
+
 def _axis(path: str, value: Any) -> str:
     return _choice(path, value, ("x", "-x", "y", "-y", "z", "-z", "+x", "+y", "+z"))
 
@@ -270,6 +279,7 @@ def config_from_dict(data: Any, base_dir: Optional[Path] = None) -> ChairConfig:
         "width": lambda p, v: _number(p, v, integer=True, **pos),
         "height": lambda p, v: _number(p, v, integer=True, **pos),
         "fps": lambda p, v: _number(p, v, **pos),
+        "fourcc": _fourcc,
         "timeout": lambda p, v: _number(p, v, maximum=0.3, **pos)})
     _fill(cfg.mount, data.get("mount"), "mount", {
         "h": lambda p, v: _number(p, v, **pos), "w": _number, "l": _number})

@@ -206,7 +206,8 @@ class CaptureSource(_ThreadedCapture):
     """
 
     def __init__(self, device, width: Optional[int] = None, height: Optional[int] = None,
-                 fps: Optional[float] = None, timeout: float = 1.0, api: Optional[int] = None) -> None:
+                 fps: Optional[float] = None, timeout: float = 1.0, api: Optional[int] = None,
+                 fourcc: Optional[str] = None) -> None:
         import cv2
 
         if isinstance(device, str) and device.isdigit():
@@ -217,6 +218,11 @@ class CaptureSource(_ThreadedCapture):
         if not cap.isOpened():
             raise SourceError(f"camera {device!r}: could not be opened")
         requested = {}
+        if fourcc:  # e.g. "MJPG": many USB cameras reach their highest rates only compressed
+            if len(fourcc) != 4:
+                raise ValueError(f"fourcc must be 4 characters, got {fourcc!r}")
+            cap.set(cv2.CAP_PROP_FOURCC, cv2.VideoWriter_fourcc(*fourcc))
+            requested["fourcc"] = fourcc
         if width:
             cap.set(cv2.CAP_PROP_FRAME_WIDTH, int(width))
             requested["width"] = int(width)
@@ -229,6 +235,9 @@ class CaptureSource(_ThreadedCapture):
         granted = {"width": int(cap.get(cv2.CAP_PROP_FRAME_WIDTH)),
                    "height": int(cap.get(cv2.CAP_PROP_FRAME_HEIGHT)),
                    "fps": float(cap.get(cv2.CAP_PROP_FPS))}
+        code = int(cap.get(cv2.CAP_PROP_FOURCC))
+        if code > 0:
+            granted["fourcc"] = "".join(chr((code >> (8 * i)) & 0xFF) for i in range(4))
         super().__init__(cap, timeout)
         self.info = SourceInfo(kind="capture", description=f"camera {device}", requested=requested,
                                granted=granted, fps=granted["fps"] or None)
@@ -546,7 +555,7 @@ class RosbagSource(FrameSource):
 # --------------------------------------------------------------------------------------------------------------
 def open_source(spec, fps: Optional[float] = None, width: Optional[int] = None, height: Optional[int] = None,
                 timeout: float = 1.0, realtime: bool = False, topic: Optional[str] = None,
-                pattern: str = "*") -> FrameSource:
+                pattern: str = "*", fourcc: Optional[str] = None) -> FrameSource:
     """A source from a string:
 
     ``0`` / ``/dev/video0`` → :class:`CaptureSource`; a string with ``!`` → :class:`GStreamerSource`;
@@ -554,10 +563,10 @@ def open_source(spec, fps: Optional[float] = None, width: Optional[int] = None, 
     :class:`ImageFolderSource`; any other file → :class:`VideoFileSource`.
     """
     if isinstance(spec, int):
-        return CaptureSource(spec, width, height, fps, timeout)
+        return CaptureSource(spec, width, height, fps, timeout, fourcc=fourcc)
     spec = str(spec)
     if spec.isdigit() or spec.startswith("/dev/video"):
-        return CaptureSource(spec, width, height, fps, timeout)
+        return CaptureSource(spec, width, height, fps, timeout, fourcc=fourcc)
     if "!" in spec:
         return GStreamerSource(spec, timeout)
     if spec.startswith("ros:"):

@@ -58,7 +58,7 @@ def run(cfg, max_frames=None, duration=None, realtime=False) -> int:
 
     c = cfg.camera
     source = open_source(c.source, fps=c.fps, width=c.width, height=c.height, timeout=c.timeout,
-                         realtime=realtime)
+                         realtime=realtime, fourcc=c.fourcc or None)
     print(f"run: {source.info.summary()}; device {d.backend}; ros {'on' if ros else 'off'}", file=sys.stderr)
     calibration = cfg.path(c.calibration)
 
