@@ -186,7 +186,14 @@ TEST(SimRenderer, RendersFasterThanRealTimeAt640x480) {
         if (threads == 1) single_mean = total / n;
     }
     cv::setNumThreads(before);
-    EXPECT_LT(single_mean, 66.7);  // one thread keeps up with the paper's 15 fps camera
+    // One thread keeps up with the paper's 15 fps camera in an optimized build; AddressSanitizer builds
+    // are several times slower, so there the bound only guards against a gross slowdown.
+#if defined(__SANITIZE_ADDRESS__)
+    const double slowdown = 5.0;
+#else
+    const double slowdown = 1.0;
+#endif
+    EXPECT_LT(single_mean, 66.7 * slowdown);
 }
 
 TEST(SimRenderer, TheFrameDoesNotDependOnTheThreadCount) {
