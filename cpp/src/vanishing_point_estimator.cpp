@@ -92,6 +92,10 @@ VanishingPointEstimator::VanishingPointEstimator(const CameraModel& camera, cons
     const double b_max = std::atan(camera_.y_of_v(camera_.height + mh));
     n_a_ = static_cast<int>((a_max - a_min_) / params_.bin_rad) + 1;
     n_b_ = static_cast<int>((b_max - b_min_) / params_.bin_rad) + 1;
+    for (int j = 0; j < n_a_; ++j) col_tan_.push_back(std::tan(a_min_ + j * params_.bin_rad));
+    for (int i = 0; i < n_b_; ++i) row_tan_.push_back(std::tan(b_min_ + i * params_.bin_rad));
+    for (int j = 0; j <= n_a_; ++j) col_edges_.push_back(std::tan(a_min_ + (j - 0.5) * params_.bin_rad));
+    for (int i = 0; i <= n_b_; ++i) row_edges_.push_back(std::tan(b_min_ + (i - 0.5) * params_.bin_rad));
     bin_dirs_.resize(static_cast<size_t>(n_a_) * n_b_);
     for (int i = 0; i < n_b_; ++i)
         for (int j = 0; j < n_a_; ++j)
@@ -119,21 +123,24 @@ VanishingPointMeasurement VanishingPointEstimator::measure(const std::vector<Lin
     // column, whichever is denser, so that each circle leaves a connected trail.
     cv::Mat acc = cv::Mat::zeros(n_b_, n_a_, CV_32F);
     const double bs = params_.bin_rad;
+    // Bin of a value: edges[k] = tan(min + (k - ½) bin), so lround((atan(v) - min) / bin) is the k with
+    // edges[k] <= v < edges[k + 1], found by bisection (no transcendental per vote).
+    auto bin_of = [](const std::vector<double>& edges, double v) {
+        return static_cast<int>(std::upper_bound(edges.begin(), edges.end(), v) - edges.begin()) - 1;
+    };
     for (const auto& c : circles) {
         const double a = c.n.x(), b = c.n.y(), cc = c.n.z();  // a x + b y + c = 0 (z = 1)
         const float w = static_cast<float>(c.w);
         if (std::abs(b) >= std::abs(a)) {
             for (int j = 0; j < n_a_; ++j) {
-                const double x = std::tan(a_min_ + j * bs);
-                const double y = -(a * x + cc) / b;
-                const int i = static_cast<int>(std::lround((std::atan(y) - b_min_) / bs));
+                const double y = -(a * col_tan_[j] + cc) / b;
+                const int i = bin_of(row_edges_, y);
                 if (i >= 0 && i < n_b_) acc.at<float>(i, j) += w;
             }
         } else {
             for (int i = 0; i < n_b_; ++i) {
-                const double y = std::tan(b_min_ + i * bs);
-                const double x = -(b * y + cc) / a;
-                const int j = static_cast<int>(std::lround((std::atan(x) - a_min_) / bs));
+                const double x = -(b * row_tan_[i] + cc) / a;
+                const int j = bin_of(col_edges_, x);
                 if (j >= 0 && j < n_a_) acc.at<float>(i, j) += w;
             }
         }

@@ -85,6 +85,8 @@ private:
     double a_min_ = 0, b_min_ = 0;  // window lower corner, atan(x), atan(y), in [rad]
     int n_a_ = 0, n_b_ = 0;         // accumulator columns (x) and rows (y)
     std::vector<Eigen::Vector3d> bin_dirs_;  // unit direction at each bin centre, row-major
+    std::vector<double> col_tan_, row_tan_;      // x = tan(atan x) at column centres, y at row centres
+    std::vector<double> col_edges_, row_edges_;  // x, y at the bin edges (n + 1 each)
 };
 
 }  // namespace wvs

@@ -22,6 +22,9 @@ def register(subparsers) -> None:
     p.add_argument("--data", type=Path, default=Path("../shared/data"), help="shared data folder")
     p.add_argument("--repeat", type=int, default=5, help="steps per frame (default 5)")
     p.add_argument("--scale", type=float, default=None, help="LSD processing scale (default: the pipeline's)")
+    p.add_argument("--k1", type=float, default=-0.05,
+                   help="radial distortion given to the cameras so that rectification really remaps, as on the "
+                        "chair's lens (default -0.05; 0 keeps the files' undistorted cameras: rectify is a no-op)")
     p.add_argument("--json", action="store_true", help="print the figures as one JSON document")
     p.set_defaults(func=run)
 
@@ -71,7 +74,7 @@ def _frames(data: Path):
 def run(args) -> int:
     import cv2
 
-    from .. import ControlParams, PerceptionParams, Pipeline, _core
+    from .. import Camera, ControlParams, PerceptionParams, Pipeline, _core
 
     _core.set_num_threads(1)
     cv2.setNumThreads(1)
@@ -81,6 +84,9 @@ def run(args) -> int:
         frames = _synthetic_frames()
         source = f"{len(frames)} synthetic frames ({args.data} not found)"
     perception = PerceptionParams(processing_scale=args.scale) if args.scale is not None else PerceptionParams()
+    if args.k1 != 0.0:
+        frames = [(Camera(c.width, c.height, c.fx, c.fy, c.cx, c.cy, [args.k1, 0.0, 0.0, 0.0, 0.0]), img)
+                  for c, img in frames]
     pipes = {}
     stages: dict[str, list[float]] = {}
     lsd_full = _core.LineSegmentDetector(processing_scale=1.0)  # OpenCV's LSD, default parameters
@@ -104,7 +110,7 @@ def run(args) -> int:
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     summary = {
         "frames": source, "steps": len(stages.get("total", [])), "threads": 1,
-        "processing_scale": perception.processing_scale, "load_average_1min": load,
+        "processing_scale": perception.processing_scale, "load_average_1min": load, "k1": args.k1,
         "stages": table,
         "total_over_lsd_alone": table["total"]["median_ms"] / table["opencv_lsd_alone"]["median_ms"],
         "target_total_median_ms": 11.0,
@@ -114,7 +120,7 @@ def run(args) -> int:
         print()
         return 0
     print(f"bench: {source}, {summary['steps']} steps, 1 thread, LSD at scale {perception.processing_scale:g}, "
-          f"load average {load:.2f}")
+          f"k1 {args.k1:g} ({'remap' if args.k1 else 'no remap'}), load average {load:.2f}")
     print(f"  {'stage':<18} {'median ms':>10} {'worst ms':>10}")
     for k, v in table.items():
         print(f"  {k:<18} {v['median_ms']:10.2f} {v['worst_ms']:10.2f}")
