@@ -196,7 +196,7 @@ def offline(photo, camera_file, u_op, omega_op, frames=5):
 def joy_node(ros, tmp_path_factory, camera_file):
     out = tmp_path_factory.mktemp("joy_node")
     node = NodeUnderTest(ros, "/joytest", ["--camera", str(camera_file), f"_rosbag:={out / 'run.bag'}",
-                                           f"_log_csv:={out / 'run.csv'}"], out)
+                                           "_rosbag_images:=true", f"_log_csv:={out / 'run.csv'}"], out)
     node.out = out
     yield node
     node.stop()
@@ -374,12 +374,22 @@ def test_rosbag_and_csv_written_by_the_run_read_back(joy_node, photo):
         cmd = [(m.linear.x, m.angular.z) for _, m, _ in bag.read_messages(topics=["cmd_vel"])]
         feats = [m for _, m, _ in bag.read_messages(topics=["features"])]
         forces = [m for _, m, _ in bag.read_messages(topics=["force"])]
-    assert len(cmd) == len(feats) == len(forces) == len(log["t"]) > 20     # one entry per processed frame
+        images = bag.get_message_count(topic_filters=["camera/image_raw"])
+    assert len(cmd) == len(feats) == len(forces) == images == len(log["t"]) > 20  # one entry per processed frame
     assert np.allclose([c[0] for c in cmd], log["u"]) and np.allclose([c[1] for c in cmd], log["omega"])
     assert feats[0].layout.dim[0].label.split(",") == FEATURE_FIELDS
     assert np.allclose([f.vector.x for f in forces], log["f_x"])
     moving = {round(c[0], 6) for c in cmd if c[0] != 0.0}
     assert moving and moving <= {round(m.linear.x, 6) for m in received}  # what the chair got is what was logged
+    # The recorded ride replays offline: same frames, same features.
+    res = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "replay", str(joy_node.out / "run.bag"),
+                          "--camera", str(yud() / "ground_truth.json"), "--out", str(joy_node.out / "replay"),
+                          "--no-video", "--no-plots"], capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    again = read_log(joy_node.out / "replay" / "log.csv")
+    assert len(again["t"]) == len(log["t"])
+    ok = log["valid_vp"] == 1
+    assert np.allclose(again["x_f"][ok], log["x_f"][ok], atol=1e-9)
 
 
 @pytest.fixture(scope="module")

@@ -15,7 +15,8 @@ backend, speeds, dead zone, timeout and Omni mapping; the parameters below overr
 ``~device_timeout`` (0.5 s joy / 0.2 s omni), ``~omni_name`` ("phantom"), ``~camera_timeout`` (default: 3 periods
 of the measured camera rate, within [0.1, 0.3] s, 0.3 s until the rate is known; 0 means that default; an
 explicit value is capped at 0.3), ``~watchdog_rate`` (20 Hz), ``~diagnostics_rate`` (1 Hz), ``~publish_overlay`` (true), ``~overlay_every``
-(1), ``~allow_neutral_motion`` (false), ``~safety`` (true: the core's SafetySupervisor between the law and
+(1), ``~allow_neutral_motion`` (false), ``~rosbag_images`` (false: also record the input images in ``~rosbag``,
+so that ``wheelchair-vs replay`` can rerun the ride), ``~safety`` (true: the core's SafetySupervisor between the law and
 ``cmd_vel`` — start-up interlock, speed/acceleration/force limits, feature hold, no reversal), ``~log_csv`` (""),
 ``~rosbag`` ("").
 
@@ -117,6 +118,7 @@ class AssistanceNode:
         self.use_safety = bool(rospy.get_param("~safety", d["safety"]))
         log_csv = rospy.get_param("~log_csv", "")
         bag_path = rospy.get_param("~rosbag", "")
+        bag_images = bool(rospy.get_param("~rosbag_images", False))
         for name, value in (("max_u", self.max_u), ("max_omega", self.max_omega),
                             ("device_timeout", self.device_timeout), ("camera_timeout", self.camera_timeout),
                             ("watchdog_rate", watchdog_rate), ("diagnostics_rate", diagnostics_rate)):
@@ -141,7 +143,7 @@ class AssistanceNode:
             raise ValueError(f"~device must be 'joy' or 'omni', got {self.device_kind!r}")
 
         self.logger = FrameLogger(log_csv) if log_csv else None
-        self.bag = BagRecorder(bag_path) if bag_path else None
+        self.bag = BagRecorder(bag_path, images=bag_images) if bag_path else None
         self._io_lock = threading.Lock()
 
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
@@ -245,7 +247,7 @@ class AssistanceNode:
             if self.logger:
                 self.logger.write(rec)
             if self.bag:
-                self.bag.write(rec)
+                self.bag.write(rec, image)
 
     def _overlay(self, image, out):
         process = self.loop.process if self.loop else None
