@@ -152,6 +152,9 @@ void bind_perception(py::module_& m) {
             "outside_gate_weight", [](const FeatureParams& p) { return p.vp.outside_gate_weight; },
             [](FeatureParams& p, double v) { p.vp.outside_gate_weight = v; })
         .def_property(
+            "outside_image_weight", [](const FeatureParams& p) { return p.vp.outside_image_weight; },
+            [](FeatureParams& p, double v) { p.vp.outside_image_weight = v; })
+        .def_property(
             "max_held_frames", [](const FeatureParams& p) { return p.vp.max_held_frames; },
             [](FeatureParams& p, int v) { p.vp.max_held_frames = v; })
         .def_property(

@@ -22,6 +22,7 @@ void VanishingPointParams::validate() const {
     require_in_range("vp alpha_f", alpha_f, 0.0, 0.999);
     require_in_range("vp gate_rad", gate_rad, 0.0, M_PI);
     require_in_range("vp outside_gate_weight", outside_gate_weight, 1e-6, 1.0);
+    require_in_range("vp outside_image_weight", outside_image_weight, 1e-6, 1.0);
     require_in_range("vp max_held_frames", max_held_frames, 0, 1e6);
 }
 
@@ -97,6 +98,12 @@ VanishingPointEstimator::VanishingPointEstimator(const CameraModel& camera, cons
     for (int j = 0; j <= n_a_; ++j) col_edges_.push_back(std::tan(a_min_ + (j - 0.5) * params_.bin_rad));
     for (int i = 0; i <= n_b_; ++i) row_edges_.push_back(std::tan(b_min_ + (i - 0.5) * params_.bin_rad));
     bin_dirs_.resize(static_cast<size_t>(n_a_) * n_b_);
+    in_image_.resize(bin_dirs_.size());
+    for (int i = 0; i < n_b_; ++i)
+        for (int j = 0; j < n_a_; ++j) {
+            const double u = camera_.u_of_x(col_tan_[j]), v = camera_.v_of_y(row_tan_[i]);
+            in_image_[static_cast<size_t>(i) * n_a_ + j] = u >= 0 && u <= camera_.width && v >= 0 && v <= camera_.height;
+        }
     for (int i = 0; i < n_b_; ++i)
         for (int j = 0; j < n_a_; ++j)
             bin_dirs_[static_cast<size_t>(i) * n_a_ + j] =
@@ -165,6 +172,7 @@ VanishingPointMeasurement VanishingPointEstimator::measure(const std::vector<Lin
                 v *= std::exp(-0.5 * dev * dev);
             }
             if (tracking && d.dot(held) < cos_gate) v *= params_.outside_gate_weight;
+            if (!in_image_[static_cast<size_t>(i) * n_a_ + j]) v *= params_.outside_image_weight;
             if (v > best) {
                 best = static_cast<float>(v);
                 bi = i;

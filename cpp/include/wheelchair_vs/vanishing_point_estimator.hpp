@@ -9,6 +9,8 @@
 //  - the Manhattan prior: d is perpendicular to the vertical direction v (least squares over the vertical
 //    segments, n_i·v = 0), so bins are weighted by exp(-½ (asin|d·v| / horizon_sigma)²) — without it the
 //    ceiling/floor tiles of 3 of the 14 YUD photographs win the vote (errors 26-39°);
+//  - the image: a corridor-following camera looks down the corridor, so bins projecting outside the image
+//    (inside the margin) are weighted by `outside_image_weight`;
 //  - tracking: once a point is held, bins farther than `gate_rad` from it are weighted by
 //    `outside_gate_weight`, so clutter (a person walking through, paper Fig. 5) must clearly outvote the
 //    corridor to move it.
@@ -38,6 +40,7 @@ struct VanishingPointParams {
     double alpha_f = 0.1;                            // temporal filter α_f of §4.1, in [0, 1)
     double gate_rad = 4.0 * M_PI / 180.0;            // tracking gate around the held point, in [rad]
     double outside_gate_weight = 0.4;                // vote weight beyond the gate while tracking, in (0, 1]
+    double outside_image_weight = 0.6;               // vote weight of directions projecting outside the image
     int max_held_frames = 0;  // frames the filtered point is held when a frame has none (0: never — a
                               // lost frame must not become motion)
 
@@ -87,6 +90,7 @@ private:
     std::vector<Eigen::Vector3d> bin_dirs_;  // unit direction at each bin centre, row-major
     std::vector<double> col_tan_, row_tan_;      // x = tan(atan x) at column centres, y at row centres
     std::vector<double> col_edges_, row_edges_;  // x, y at the bin edges (n + 1 each)
+    std::vector<bool> in_image_;                 // bin centre projects inside the image
 };
 
 }  // namespace wvs
