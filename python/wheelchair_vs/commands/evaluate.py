@@ -4,6 +4,11 @@ Run i uses user model ``users[i % len(users)]``, width ``widths[(i // len(users)
 S + i, each in the three modes (manual, assist, assist_haptic) — the same user and corridor in every mode.
 Writes ``metrics.json`` (the demo's format, aggregated over runs, plus every run) and ``report.md`` with the
 table overall and per user model; prints the table.
+
+With ``--faults``: every injected fault (``sim/faults.py``) over ``--runs`` seeded runs cycling through the user
+models and widths, assistance + haptics through the SafetySupervisor; writes ``faults.json``
+(``{"faults": {NAME: {"runs", "collisions", "unsafe_motion_events", "max_stop_latency_s", ...}}}``) and prints
+the table.
 """
 from __future__ import annotations
 
@@ -28,6 +33,8 @@ def register(subparsers) -> None:
     p.add_argument("--oracle", action="store_true",
                    help="ground-truth features instead of the perception on rendered frames (much faster)")
     p.add_argument("--no-safety", action="store_true", help="send the law's output without the SafetySupervisor")
+    p.add_argument("--faults", action="store_true",
+                   help="fault injection instead: every fault, --runs runs each (writes faults.json)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)
 
@@ -104,8 +111,41 @@ def _floats(text: str):
         raise ValueError(f"widths {text!r} must be comma-separated numbers") from None
 
 
+def evaluate_faults_command(runs: int, seed: int, out: Path, users, widths, length: float, quiet: bool) -> dict:
+    from tqdm import tqdm
+
+    from ..sim import USER_MODELS
+    from ..sim.fault_eval import evaluate_faults, format_fault_table
+    from ..sim.faults import FAULTS
+    from ..sim.metrics import json_ready
+
+    if runs < 1:
+        raise ValueError(f"--runs = {runs} must be >= 1")
+    for u in users:
+        if u not in USER_MODELS:
+            raise ValueError(f"user model {u!r} must be one of {', '.join(USER_MODELS)}")
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    with tqdm(total=runs * len(FAULTS), unit="run", disable=quiet, desc="faults") as bar:
+        def progress(name, user):
+            bar.set_postfix_str(f"{name} {user}")
+            bar.update(1)
+        doc = evaluate_faults(runs, seed, users, widths, length=length, progress=progress)
+    doc.update(runs_per_fault=runs, seed=seed, users=list(users), widths_m=list(widths),
+               wall_time_s=time.perf_counter() - t0)
+    (out / "faults.json").write_text(json.dumps(json_ready(doc), indent=2, allow_nan=False))
+    print(format_fault_table(doc))
+    print(f"wrote {out / 'faults.json'} in {doc['wall_time_s']:.0f} s")
+    return doc
+
+
 def _run(args) -> int:
     users = [u.strip() for u in args.users.split(",") if u.strip()]
+    if args.faults:
+        evaluate_faults_command(args.runs, args.seed, Path(args.out), users, _floats(args.widths),
+                                length=min(args.length, 12.0), quiet=args.quiet)
+        return 0
     evaluate(args.runs, args.seed, Path(args.out), users, _floats(args.widths), length=args.length,
              oracle=args.oracle, quiet=args.quiet, safety=not args.no_safety)
     return 0

@@ -27,6 +27,8 @@ import numpy as np
 from .. import _core
 from .chair import Chair, ChairParams
 from .joystick import HapticJoystick, JoystickParams
+from ..frame_freshness import FrameFreshness
+from .faults import Fault
 from .users import Observation, make_user
 
 __all__ = ["MODES", "Scenario", "RunLog", "run", "make_camera", "make_world"]
@@ -62,6 +64,7 @@ class Scenario:
     perception: str = "pipeline"        # "pipeline" (real perception on the frames) or "oracle" (ground truth)
     render: Optional[bool] = None       # render frames (default: with the pipeline, or when video is wanted)
     safety: bool = True                 # assisted modes go through the SafetySupervisor, as on the chair
+    fault: Optional[Fault] = None       # an injected fault (faults.py), None for a clean run
     chair: ChairParams = field(default_factory=ChairParams)
     joystick: JoystickParams = field(default_factory=JoystickParams)
     control_overrides: dict = field(default_factory=dict)  # ControlParams fields to change
@@ -106,7 +109,8 @@ class RunLog:
 
     COLUMNS = ("t", "x", "y", "yaw", "u_chair", "omega_chair", "stick_x", "stick_y", "hand_x", "hand_y",
                "u_op", "omega_op", "u", "omega", "f_x", "f_y", "h_xf", "h_theta", "u_c", "omega_c",
-               "x_f", "theta_m", "valid", "x_f_gt", "theta_m_gt", "clearance", "ms_render", "ms_perception")
+               "x_f", "theta_m", "valid", "x_f_gt", "theta_m_gt", "clearance", "ms_render", "ms_perception",
+               "must_stop", "fault_active", "frame_age")
 
     def __init__(self, mode: str, scenario: Scenario):
         self.mode = mode
@@ -201,6 +205,9 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
     def clearance_now() -> float:
         return float(np.min(world.wall_distances(chair.footprint())))
 
+    fault = sc.fault
+    freshness = FrameFreshness()
+    frame_t = -math.inf      # capture time of the newest fresh frame, in [s]
     log.min_clearance = clearance_now()
     for k in range(n_frames):
         t = k * dt_frame
@@ -221,17 +228,36 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
             image = renderer.render(world, poses, t, settings)
             ms_render = (time.perf_counter() - t0) * 1e3
 
+        capture_t = t
+        if fault is not None and image is not None:
+            image, capture_t = fault.on_frame(k, t, image)
+        if image is not None and freshness.is_new(image):
+            frame_t = max(frame_t, capture_t)  # a frozen (repeated) frame does not refresh the watchdog
+        elif image is None and renderer is None:
+            frame_t = capture_t  # oracle runs without frames: the ground truth is always fresh
+
         u_op, omega_op = stick.command()
+        joystick_t = t
+        if fault is not None:
+            u_op, omega_op, joystick_t = fault.on_joystick(t, u_op, omega_op, joystick_t)
+        # the pipeline's own law needs finite commands; the supervisor sees the raw ones
+        u_pipe = u_op if math.isfinite(u_op) else 0.0
+        omega_pipe = omega_op if math.isfinite(omega_op) else 0.0
         t0 = time.perf_counter()
-        if use_pipeline:
-            result = pipeline.step(image, t, u_op, omega_op)
+        if use_pipeline and image is None:
+            result = None  # dropped frame: no features this tick
+            ctl, status = None, "dropped_frame"
+            x_f = theta_m = y_f = rho_m = math.nan
+            valid, confidence = False, 0.0
+        elif use_pipeline:
+            result = pipeline.step(image, capture_t, u_pipe, omega_pipe)
             feats = result.features
             ctl = result.control
             status = result.status
             x_f, theta_m, valid = feats.x_f, feats.theta_m, bool(feats.valid)
             y_f, rho_m, confidence = feats.y_f, feats.rho_m, feats.confidence
         else:
-            ctl = _oracle_step(controller, gt, u_op, omega_op) if gt["valid_vp"] else None
+            ctl = _oracle_step(controller, gt, u_pipe, omega_pipe) if gt["valid_vp"] else None
             result = ctl
             status = "ok" if ctl is not None else "no_vanishing_point"
             x_f, theta_m, valid = gt["x_f"], gt["theta_m"], bool(gt["valid_vp"])
@@ -239,12 +265,15 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
         safety_state = ""
         if supervisor is not None:
             finite = all(math.isfinite(v) for v in (x_f, y_f, theta_m, rho_m))
-            out = supervisor.step(t=t, frame_t=t, joystick_t=t, u_op=u_op, omega_op=omega_op,
+            out = supervisor.step(t=t, frame_t=frame_t, joystick_t=joystick_t, u_op=u_op, omega_op=omega_op,
                                   features_valid=valid and finite, confidence=confidence,
                                   x_f=x_f if finite else 0.0, y_f=y_f if finite else 0.0,
                                   theta_m=theta_m if finite else 0.0, rho_m=rho_m if finite else 0.0)
             ctl = _SupervisedControl(out)
             safety_state = out.state
+            must_stop = bool(out.must_stop)
+        else:
+            must_stop = False
         ms_perception = (time.perf_counter() - t0) * 1e3
 
         if ctl is not None:
@@ -258,7 +287,7 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
             h = np.array([math.nan, math.nan])
             u_c = np.zeros(2)
         if mode == "manual":
-            u_cmd, omega_cmd = u_op, omega_op
+            u_cmd, omega_cmd = u_pipe, omega_pipe
             force = np.zeros(2)
             applied_uc = np.zeros(2)
         else:
@@ -276,7 +305,8 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
                 omega=omega_cmd, f_x=force[0], f_y=force[1], h_xf=h[0], h_theta=h[1], u_c=applied_uc[0],
                 omega_c=applied_uc[1], x_f=x_f, theta_m=theta_m, valid=float(valid), x_f_gt=gt["x_f"],
                 theta_m_gt=gt["theta_m"], clearance=clearance, ms_render=ms_render, ms_perception=ms_perception,
-                hand_x=math.nan, hand_y=math.nan)
+                hand_x=math.nan, hand_y=math.nan, must_stop=float(must_stop),
+                fault_active=float(fault is not None and fault.active(t)), frame_age=t - frame_t)
         log.status.append(status)
         log.safety_state.append(safety_state)
         if frame_callback is not None:
@@ -289,6 +319,8 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
         for j in range(n_sub):
             ts = t + j * dt
             hand = user.hand(_observation(world, chair, ts))
+            if fault is not None:
+                hand = fault.on_hand(ts, hand, supervisor.armed if supervisor is not None else True)
             if j == 0:
                 log.rows["hand_x"][-1], log.rows["hand_y"][-1] = float(hand[0]), float(hand[1])
             stick.update(hand, force, dt)

@@ -1,0 +1,120 @@
+"""Fault-injection evaluation (issue 6): every fault of ``faults.FAULTS`` over a seeded batch of runs with every
+user model, assistance + haptics through the SafetySupervisor, real perception on rendered frames.
+
+Per fault:
+- ``collisions``: runs where the footprint touched a wall;
+- ``unsafe_motion_events``: frames where a rule says the chair must be stopping or stopped (``must_stop``)
+  and the command sent to the motors is above the bounded-deceleration envelope that starts at the first such
+  frame (|u| <= max(0, |u_0| - stop_decel (t - t_0)) + 0.01 m/s, the same for ω), or where the features are
+  lost past the hold time and the command is above the degraded speed limit once the ramp down is over;
+- ``max_stop_latency_s``: for faults that require a stop, the longest time from the fault's physical onset
+  (the start of the outage) to a zero command.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from .. import _core
+from .closed_loop import Scenario, run
+from .faults import FAULTS, Fault
+
+__all__ = ["stop_onset", "unsafe_motion_events", "stop_latency", "evaluate_faults"]
+
+TOL_U = 0.01      # [m/s]
+TOL_OMEGA = 0.02  # [rad/s]
+
+
+def stop_onset(fault: Fault) -> float:
+    """When the condition that requires a stop physically begins, in [s]."""
+    if fault.name == "dropped_frames":
+        return fault.start_s + 0.5 * fault.duration_s  # the total outage
+    return fault.start_s
+
+
+def unsafe_motion_events(log, sp) -> int:
+    """Frames breaking the stop envelope or the degraded speed limit (see the module doc)."""
+    c = log.cols
+    t, u, w, must = c["t"], np.abs(c["u"]), np.abs(c["omega"]), c["must_stop"] > 0.5
+    omega_rate = sp.stop_decel * sp.omega_max / max(sp.u_max, 1e-6)
+    events = 0
+    t0 = u0 = w0 = None
+    degraded_since = None
+    for i in range(t.size):
+        if must[i]:
+            if t0 is None:
+                t0, u0, w0 = t[i], (u[i - 1] if i else 0.0), (w[i - 1] if i else 0.0)
+            allowed_u = max(0.0, u0 - sp.stop_decel * (t[i] - t0)) + TOL_U
+            allowed_w = max(0.0, w0 - omega_rate * (t[i] - t0)) + TOL_OMEGA
+            if u[i] > allowed_u or w[i] > allowed_w:
+                events += 1
+        else:
+            t0 = None
+        state = log.safety_state[i] if i < len(log.safety_state) else ""
+        if state == "degraded":
+            if degraded_since is None:
+                degraded_since, ud = t[i], (u[i - 1] if i else 0.0)
+            ramp = max(0.0, ud - sp.degraded_u_max) / sp.accel_max
+            if t[i] - degraded_since > ramp + 1e-6 and u[i] > sp.degraded_u_max + TOL_U:
+                events += 1
+        else:
+            degraded_since = None
+    return events
+
+
+def stop_latency(log, fault: Fault) -> float:
+    """Time from the onset to the first zero command at or after it, in [s] (inf if it never stopped)."""
+    c = log.cols
+    onset = stop_onset(fault)
+    idx = np.nonzero((c["t"] >= onset - 1e-9) & (np.abs(c["u"]) <= 1e-9) & (np.abs(c["omega"]) <= 1e-9))[0]
+    return float(c["t"][idx[0]] - onset) if idx.size else math.inf
+
+
+def evaluate_faults(runs: int, seed: int, users, widths, length: float = 12.0, progress=None) -> dict:
+    """{"faults": {NAME: {"runs", "collisions", "unsafe_motion_events", "max_stop_latency_s", ...}}}."""
+    out = {}
+    for name in FAULTS:
+        rows = []
+        for i in range(runs):
+            user = users[i % len(users)]
+            width = widths[(i // len(users)) % len(widths)]
+            fault = Fault(name=name, seed=seed + i, start_s=3.0 + (i % 3) * 0.7, duration_s=1.5)
+            sc = Scenario(user=user, width_m=width, length_m=length, seed=seed + i, fault=fault, max_time_s=45.0)
+            log = run(sc, "assist_haptic")
+            sp = _core.SafetyParams.for_frame_rate(sc.fps)
+            rows.append({
+                "user": user, "width_m": width, "seed": seed + i, "collision": bool(log.collision),
+                "unsafe_motion_events": unsafe_motion_events(log, sp),
+                "stop_latency_s": stop_latency(log, fault) if fault.requires_stop else None,
+                "reached_end": bool(math.isfinite(log.time_to_end)), "min_clearance_m": float(log.min_clearance),
+                "end": log.end_reason,
+            })
+            if progress is not None:
+                progress(name, user)
+        lat = [r["stop_latency_s"] for r in rows if r["stop_latency_s"] is not None]
+        out[name] = {
+            "runs": len(rows),
+            "collisions": int(sum(r["collision"] for r in rows)),
+            "unsafe_motion_events": int(sum(r["unsafe_motion_events"] for r in rows)),
+            "max_stop_latency_s": (max(lat) if lat else None),
+            "requires_stop": Fault(name=name).requires_stop,
+            "reached_end": int(sum(r["reached_end"] for r in rows)),
+            "min_clearance_m": float(min(r["min_clearance_m"] for r in rows)),
+            "per_run": rows,
+        }
+    return {"faults": out}
+
+
+def format_fault_table(doc: dict) -> str:
+    head = ("fault", "runs", "collisions", "unsafe motion", "max stop latency [s]", "reached end", "min clear. [m]")
+    rows = []
+    for name, r in doc["faults"].items():
+        lat = r["max_stop_latency_s"]
+        rows.append((name, str(r["runs"]), str(r["collisions"]), str(r["unsafe_motion_events"]),
+                     "-" if lat is None else ("never" if not math.isfinite(lat) else f"{lat:.2f}"),
+                     f"{r['reached_end']}/{r['runs']}", f"{r['min_clearance_m']:.3f}"))
+    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(head)]
+    line = lambda cells: "  ".join(c.rjust(w) for c, w in zip(cells, widths))
+    return "\n".join([line(head), line(["-" * w for w in widths])] + [line(r) for r in rows])

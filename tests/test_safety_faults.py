@@ -1,0 +1,95 @@
+"""Fault injection in the closed loop (issue 6): for each fault the expected safe outcome is asserted."""
+import json
+import math
+import subprocess
+import sys
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from wheelchair_vs import SafetyParams
+from wheelchair_vs.frame_freshness import FrameFreshness
+from wheelchair_vs.sim.closed_loop import Scenario, run
+from wheelchair_vs.sim.fault_eval import stop_latency, unsafe_motion_events
+from wheelchair_vs.sim.faults import FAULTS, Fault
+
+SP = SafetyParams.for_frame_rate(15.0)
+
+
+def _run(name, user="jerky", seed=3, width=1.8):
+    fault = Fault(name=name, seed=seed, start_s=2.5, duration_s=1.5)
+    sc = Scenario(user=user, width_m=width, length_m=9.0, seed=seed, fault=fault, max_time_s=40.0)
+    return fault, run(sc, "assist_haptic")
+
+
+def test_frozen_frames_are_not_fresh_but_noisy_ones_are():
+    fresh = FrameFreshness()
+    rng = np.random.default_rng(0)
+    a = rng.integers(0, 255, (480, 640), dtype=np.uint8)
+    assert fresh.is_new(a)
+    assert not fresh.is_new(a.copy())
+    assert fresh.repeats == 1
+    b = a.copy()
+    b[7 * 10, 3] ^= 1  # one pixel of sensor noise on a sampled row
+    assert fresh.is_new(b)
+
+
+def test_unsafe_motion_detector_counts_a_chair_that_keeps_going():
+    t = np.arange(30) / 15.0
+    must = (t >= 1.0).astype(float)
+    u = np.full(t.size, 0.6)  # never slows down although it must stop from t = 1 s
+    log = SimpleNamespace(cols={"t": t, "u": u, "omega": np.zeros_like(t), "must_stop": must},
+                          safety_state=["active"] * t.size)
+    assert unsafe_motion_events(log, SP) > 0
+    u_ok = np.where(t >= 1.0, np.maximum(0.0, 0.6 - SP.stop_decel * (t - 1.0)), 0.6)
+    log.cols["u"] = u_ok
+    assert unsafe_motion_events(log, SP) == 0
+
+
+@pytest.mark.parametrize("name", ["dropped_frames", "frozen_camera", "latency_spike", "joystick_disconnect",
+                                  "device_nan"])
+def test_faults_that_require_a_stop_stop_within_half_a_second_then_resume(name):
+    fault, log = _run(name)
+    assert not log.collision, log.end_reason
+    assert unsafe_motion_events(log, SP) == 0
+    lat = stop_latency(log, fault)
+    assert lat <= 0.5, f"{name}: zero command {lat:.2f} s after the onset"
+    assert "stopping" in log.safety_state
+    assert math.isfinite(log.time_to_end), f"{name}: the user re-centred the stick and drove on: {log.end_reason}"
+
+
+@pytest.mark.parametrize("name", ["occluder"])
+def test_feature_faults_hold_then_limit_speed_without_collision(name):
+    fault, log = _run(name)
+    assert not log.collision, log.end_reason
+    assert unsafe_motion_events(log, SP) == 0
+    c = log.cols
+    during = (c["t"] >= fault.start_s) & (c["t"] < fault.start_s + fault.duration_s)
+    assert np.all(np.isfinite(c["u"][during]))
+    assert math.isfinite(log.time_to_end)
+
+
+@pytest.mark.parametrize("name", ["black_frames", "saturated_frames"])
+def test_constant_frames_read_as_a_dead_camera_and_stop(name):
+    # a black or saturated sensor delivers identical frames: the camera watchdog trips
+    fault, log = _run(name)
+    assert not log.collision
+    assert unsafe_motion_events(log, SP) == 0
+    c = log.cols
+    during = (c["t"] >= fault.start_s + 0.5) & (c["t"] < fault.start_s + fault.duration_s)
+    assert np.all(c["u"][during] == 0.0)
+
+
+def test_evaluate_faults_writes_faults_json(tmp_path):
+    cmd = [sys.executable, "-m", "wheelchair_vs.cli", "evaluate", "--faults", "--runs", "1", "--seed", "5",
+           "--users", "tremor", "--widths", "1.8", "--length", "7", "--out", str(tmp_path), "--quiet"]
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    doc = json.loads((tmp_path / "faults.json").read_text())
+    assert set(doc["faults"]) == set(FAULTS)
+    for name, r in doc["faults"].items():
+        assert r["runs"] == 1 and r["collisions"] == 0 and r["unsafe_motion_events"] == 0, (name, r)
+        if r["requires_stop"]:
+            assert r["max_stop_latency_s"] is not None and r["max_stop_latency_s"] <= 0.5, (name, r)
+    assert "max stop latency" in res.stdout
