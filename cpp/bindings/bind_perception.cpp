@@ -155,6 +155,9 @@ void bind_perception(py::module_& m) {
             "outside_image_weight", [](const FeatureParams& p) { return p.vp.outside_image_weight; },
             [](FeatureParams& p, double v) { p.vp.outside_image_weight = v; })
         .def_property(
+            "min_distinct_directions", [](const FeatureParams& p) { return p.vp.min_distinct_directions; },
+            [](FeatureParams& p, int v) { p.vp.min_distinct_directions = v; })
+        .def_property(
             "max_held_frames", [](const FeatureParams& p) { return p.vp.max_held_frames; },
             [](FeatureParams& p, int v) { p.vp.max_held_frames = v; })
         .def_property(
@@ -193,6 +196,9 @@ void bind_perception(py::module_& m) {
         .def_readonly("valid_right", &CorridorFeatures::valid_right)
         .def_property_readonly("valid", &CorridorFeatures::valid, "x_f and θ_m both usable")
         .def_readonly("confidence", &CorridorFeatures::confidence, "in [0, 1]")
+        .def_readonly("vp_lines", &CorridorFeatures::vp_lines, "non-vertical segments that voted")
+        .def_readonly("vp_inliers", &CorridorFeatures::vp_inliers, "of which through the vanishing point")
+        .def_readonly("vp_directions", &CorridorFeatures::vp_directions, "distinct lines among the inliers")
         .def_readonly("theta_m_from_width", &CorridorFeatures::theta_m_from_width,
                       "one boundary only: θ_m used the known corridor width")
         .def("__repr__", [](const CorridorFeatures& f) {

@@ -66,6 +66,9 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
     record("vanishing_point");
 
     CorridorFeatures f;
+    f.vp_lines = static_cast<int>(det.non_vertical.size());
+    f.vp_inliers = det.measurement.inliers;
+    f.vp_directions = det.measurement.directions;
     f.valid_vp = st.valid;
     f.confidence = st.valid ? st.confidence : det.measurement.confidence;
     if (!st.valid) {

@@ -19,6 +19,8 @@ void VanishingPointParams::validate() const {
     require_in_range("vp refine_iterations", refine_iterations, 0, 100);
     require_in_range("vp min_inliers", min_inliers, 2, 1e6);
     require_in_range("vp min_confidence", min_confidence, 0.0, 1.0);
+    require_in_range("vp min_distinct_directions", min_distinct_directions, 0, 1e6);
+    require_in_range("vp distinct_direction_rad", distinct_direction_rad, 0.0, 0.5);
     require_in_range("vp alpha_f", alpha_f, 0.0, 0.999);
     require_in_range("vp gate_rad", gate_rad, 0.0, M_PI);
     require_in_range("vp outside_gate_weight", outside_gate_weight, 1e-6, 1.0);
@@ -194,12 +196,29 @@ VanishingPointMeasurement VanishingPointEstimator::measure(const std::vector<Lin
     }
     // great_circles() drops degenerate segments; map the flags back to the input order.
     for (size_t k = 0; k < circles.size(); ++k) m.inlier[circles[k].index] = inl[k];
+    // Distinct lines among the inliers: orientations in [0, π), sorted, split at gaps.
+    std::vector<double> orient;
+    for (size_t k = 0; k < circles.size(); ++k) {
+        if (!inl[k]) continue;
+        const LineSegment& sg = non_vertical[circles[k].index];
+        double o = std::atan2(sg.v2 - sg.v1, sg.u2 - sg.u1);
+        if (o < 0) o += M_PI;
+        if (o >= M_PI) o -= M_PI;
+        orient.push_back(o);
+    }
+    std::sort(orient.begin(), orient.end());
+    int directions = orient.empty() ? 0 : 1;
+    for (size_t k = 1; k < orient.size(); ++k)
+        if (orient[k] - orient[k - 1] > params_.distinct_direction_rad) ++directions;
+    if (directions > 1 && orient.front() + M_PI - orient.back() <= params_.distinct_direction_rad) --directions;
+    m.directions = directions;
     m.direction = d;
     m.x = d.x() / d.z();
     m.y = d.y() / d.z();
     m.inliers = count;
     m.confidence = total > 0 ? support / total : 0.0;
-    m.found = count >= params_.min_inliers && m.confidence >= params_.min_confidence;
+    m.found = count >= params_.min_inliers && m.confidence >= params_.min_confidence &&
+              directions >= params_.min_distinct_directions;
     return m;
 }
 

@@ -155,3 +155,15 @@ TEST(VanishingPoint, RejectsABadAlphaByName) {
         EXPECT_NE(std::string(e.what()).find("alpha_f"), std::string::npos);
     }
 }
+
+TEST(VanishingPoint, TwoLinesCrossingAreNotAVanishingPoint) {
+    // Two thick lines crossing: LSD gives several pieces each (both edges, split at the crossing), enough
+    // inliers, but only two distinct directions.
+    cv::Mat img(480, 640, CV_8UC1, cv::Scalar(128));
+    cv::line(img, {40, 60}, {600, 420}, cv::Scalar(20), 4, cv::LINE_AA);
+    cv::line(img, {60, 420}, {580, 80}, cv::Scalar(230), 4, cv::LINE_AA);
+    wvs::VanishingPointEstimator est(kCam);
+    const auto m = measure(img, est);
+    EXPECT_LE(m.directions, 2);
+    EXPECT_FALSE(m.found);
+}

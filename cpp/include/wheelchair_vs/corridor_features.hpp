@@ -28,6 +28,9 @@ struct CorridorFeatures {
     bool valid_left = false;    // the left boundary was found
     bool valid_right = false;   // the right boundary was found
     double confidence = 0.0;    // in [0, 1]: share of non-vertical line support behind the vanishing point
+    int vp_lines = 0;           // non-vertical segments that voted for the vanishing point this frame
+    int vp_inliers = 0;         // of which passing through it (within the inlier band)
+    int vp_directions = 0;      // distinct lines (orientations) among those inliers
     bool theta_m_from_width = false;  // one boundary only: the other inferred from the known corridor width
     double floor_end_v = nan;   // input-image row where the floor ends (far wall or obstacle), in [px]; NaN: none
 

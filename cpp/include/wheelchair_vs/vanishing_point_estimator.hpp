@@ -17,6 +17,11 @@
 // Refinement on the inliers (|n_i·d| < sin inlier_rad): d minimizes Σ w_i (n_i·d)², the smallest
 // eigenvector of Σ w_i n_i n_iᵀ (w_i = length), repeated `refine_iterations` times.
 // Confidence = inlier length / non-vertical length, in [0, 1].
+// Distinct directions: the inliers grouped by image orientation (gaps > `distinct_direction_rad`); the
+// pieces of one line (LSD splits it at every crossing, and sees both edges of a thick one) count once.
+// Fewer than `min_distinct_directions` is no vanishing point. Measured: YUD corridors 8-29, CMU 14 and 4
+// (a plain wall with its skirting), but a frame of 5-40 random long lines also reaches 2-11, so this only
+// removes the poorest chance meetings: clutter can still look like a vanishing point to this method.
 // Temporal filter (§4.1): f_t = α_f f_{t-1} + (1 - α_f) f_measured, on normalized (x_f, y_f).
 #pragma once
 #include <vector>
@@ -36,6 +41,8 @@ struct VanishingPointParams {
     double inlier_rad = 1.5 * M_PI / 180.0;          // inlier band of the refinement, in [rad]
     int refine_iterations = 5;
     int min_inliers = 4;                             // fewer inliers: no vanishing point this frame
+    int min_distinct_directions = 3;                 // fewer distinct inlier lines: no vanishing point
+    double distinct_direction_rad = 1.5 * M_PI / 180.0;  // orientation gap separating two lines, in [rad]
     double min_confidence = 0.08;                    // lower confidence: no vanishing point this frame
     double alpha_f = 0.1;                            // temporal filter α_f of §4.1, in [0, 1)
     double gate_rad = 4.0 * M_PI / 180.0;            // tracking gate around the held point, in [rad]
@@ -54,6 +61,7 @@ struct VanishingPointMeasurement {
     double x = 0.0, y = 0.0;             // its normalized image coordinates
     double confidence = 0.0;             // in [0, 1]
     int inliers = 0;                     // number of inlier segments
+    int directions = 0;                  // distinct inlier lines (by orientation)
     std::vector<bool> inlier;            // per non-vertical segment
     bool vertical_found = false;
     Eigen::Vector3d vertical{0, 1, 0};   // unit vertical direction, camera frame (y down)
