@@ -34,6 +34,14 @@ def test_features_match_the_exact_corridor_geometry(d_left, yaw):
     assert res.status == "ok"
 
 
+def test_a_corridor_has_many_distinct_lines_through_its_vanishing_point():
+    f = _pipe().step(render(CAM, Scene(d_left=0.7, d_right=1.1))).features
+    assert f.vp_directions >= 5
+    assert f.vp_inliers >= f.vp_directions
+    assert f.vp_lines >= f.vp_inliers
+    assert 0.0 < f.confidence <= 1.0
+
+
 def test_a_lost_frame_commands_no_motion_and_says_why():
     pipe = _pipe()
     blank = np.full((480, 640), 90, np.uint8)
@@ -60,7 +68,8 @@ def test_gray_and_bgr_give_the_same_features():
     bgr = np.ascontiguousarray(np.repeat(gray[..., None], 3, axis=2))
     a = _pipe().step(gray).features
     b = _pipe().step(bgr).features
-    assert a.x_f == pytest.approx(b.x_f, abs=1e-9)
+    c = _pipe().step(gray[..., None]).features  # HxWx1 is gray too
+    assert a.x_f == pytest.approx(b.x_f, abs=1e-9) and a.x_f == pytest.approx(c.x_f, abs=1e-12)
     assert a.theta_m == pytest.approx(b.theta_m, abs=1e-9)
 
 

@@ -32,14 +32,14 @@ cv::Mat mat_view(const py::object& obj, const char* name) {
     std::string shape = "(";
     for (py::ssize_t i = 0; i < a.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a.shape(i));
     shape += a.ndim() == 1 ? ",)" : ")";
-    if (a.ndim() != 2 && !(a.ndim() == 3 && a.shape(2) == 3))
-        throw Error(std::string(name) + " shape " + shape + " must be HxW (gray) or HxWx3 (BGR)");
+    if (a.ndim() != 2 && !(a.ndim() == 3 && (a.shape(2) == 3 || a.shape(2) == 1)))
+        throw Error(std::string(name) + " shape " + shape + " must be HxW or HxWx1 (gray) or HxWx3 (BGR)");
     if (a.size() == 0) throw Error(std::string(name) + " shape " + shape + " is empty");
     if (!(a.flags() & py::array::c_style))
         throw Error(std::string(name) + " of shape " + shape +
                     " is not C-contiguous (pass numpy.ascontiguousarray(image); no silent copy is made)");
     const int rows = static_cast<int>(a.shape(0)), cols = static_cast<int>(a.shape(1));
-    const int type = a.ndim() == 2 ? CV_8UC1 : CV_8UC3;
+    const int type = (a.ndim() == 2 || a.shape(2) == 1) ? CV_8UC1 : CV_8UC3;
     return cv::Mat(rows, cols, type, const_cast<void*>(a.data()), static_cast<size_t>(a.strides(0)));
 }
 
