@@ -166,3 +166,24 @@ def test_perception_params_reject_unknown_and_bad_fields():
         PerceptionParams(processing_scale=2.0)
     with pytest.raises(WheelchairVsError, match="alpha_f"):
         PerceptionParams(alpha_f=1.0)
+
+
+def test_a_person_walking_across_does_not_move_the_vanishing_point():
+    """Paper Fig. 5: a person (a dark body with striped clothes) crosses the image over 12 frames at 90 fps;
+    the filtered vanishing point stays on the corridor's."""
+    s = Scene(d_left=0.7, d_right=1.1)
+    base = render(CAM, s)
+    x, y = exact_vp(s)
+    u0, v0 = CAM.cx + CAM.fx * x, CAM.cy + CAM.fy * y
+    pipe = _pipe()
+    for k in range(12):
+        img = base.copy()
+        left = 40 + 45 * k
+        img[90:470, left:left + 110] = 55
+        for r in range(100, 460, 18):  # stripes, slanted: lines that meet nowhere near the corridor's point
+            img[r:r + 6, left:left + 110] = 200
+            img[r:r + 6, left + (r % 50):left + (r % 50) + 20] = 20
+        res = pipe.step(img, t=k / 90.0, u_op=0.4)
+        assert res.features.valid_vp, f"frame {k}: {res.message}"
+        u, v = res.features.vp_px
+        assert abs(u - u0) < 4.0 and abs(v - v0) < 4.0, f"frame {k}: ({u:.1f}, {v:.1f}) vs ({u0:.1f}, {v0:.1f})"
