@@ -187,3 +187,22 @@ def test_a_person_walking_across_does_not_move_the_vanishing_point():
         assert res.features.valid_vp, f"frame {k}: {res.message}"
         u, v = res.features.vp_px
         assert abs(u - u0) < 4.0 and abs(v - v0) < 4.0, f"frame {k}: ({u:.1f}, {v:.1f}) vs ({u0:.1f}, {v0:.1f})"
+
+
+def test_a_vanishing_point_without_any_boundary_commands_no_motion():
+    # Only ceiling-like lines (above the point): a vanishing point, but no wall/floor boundary below it.
+    import cv2
+
+    img = np.full((480, 640), 140, np.uint8)
+    for k, a in enumerate(np.linspace(-2.9, -0.25, 12)):
+        p1 = (int(320 + 40 * math.cos(a)), int(240 + 40 * math.sin(a)))
+        p2 = (int(320 + 500 * math.cos(a)), int(240 + 500 * math.sin(a)))
+        cv2.line(img, p1, p2, 20 if k % 2 else 250, 3, cv2.LINE_AA)
+    pipe = _pipe()
+    res = pipe.step(img, t=0.0, u_op=0.6, omega_op=0.1)
+    assert res.features.valid_vp
+    assert not res.features.valid_left and not res.features.valid_right
+    assert res.status == "no_boundary"
+    assert res.u == 0.0 and res.omega == 0.0 and list(res.force) == [0.0, 0.0]
+    ov = pipe.overlay(img, res)
+    assert (ov[440:480, :, 1] > 150).any()  # the status line is written at the bottom
