@@ -122,12 +122,14 @@ def test_the_gil_is_released_during_the_step():
     th.start()
     try:
         inside = 0
-        for _ in range(3):
+        for _ in range(10):  # up to 10 steps: on a loaded machine the other thread may wait for a core
             t0 = time.perf_counter()
             pipe.step(img)
             t1 = time.perf_counter()
             lo, hi = t0 + 0.2 * (t1 - t0), t1 - 0.2 * (t1 - t0)
             inside += sum(lo < t < hi for t in ticks[-100000:])
+            if inside:
+                break
     finally:
         stop.set()
         th.join()
