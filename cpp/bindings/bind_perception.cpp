@@ -288,11 +288,9 @@ void bind_perception(py::module_& m) {
             [](const LineSegmentDetector& d, const py::object& image) {
                 const cv::Mat view = mat_view(image, "image");
                 if (view.channels() != 1) throw Error("image must be gray (HxW) for the line segment detector");
-                std::vector<LineSegment> segs;
-                {
-                    py::gil_scoped_release release;
-                    segs = d.detect(view);
-                }
+                // The GIL stays held: OpenCV's LSD object keeps per-call state, so one detector must not run
+                // in two threads at once (the Pipeline, which has its own lock, releases it).
+                const std::vector<LineSegment> segs = d.detect(view);
                 py::array_t<double> out({static_cast<py::ssize_t>(segs.size()), py::ssize_t{4}});
                 auto o = out.mutable_unchecked<2>();
                 for (size_t i = 0; i < segs.size(); ++i) {

@@ -44,15 +44,16 @@ struct Candidate {
 };
 
 // Mean intensity along the ray from (u0, v0) at angle phi from the v axis on `side` (-1 left, +1 right),
-// between distances r0 and r1; NaN when no sample falls inside the image.
-double ray_mean(const cv::Mat& gray, double u0, double v0, double phi, int side, double r0, double r1) {
+// between distances r0 and r1 (full-resolution [px]; the image may be a downscaled copy, `scale` = its
+// size / the camera's); NaN when no sample falls inside the image.
+double ray_mean(const cv::Mat& gray, double scale, double u0, double v0, double phi, int side, double r0, double r1) {
     double sum = 0.0;
     int n = 0;
     const int samples = 24;
     for (int k = 0; k < samples; ++k) {
         const double r = r0 + (r1 - r0) * (k + 0.5) / samples;
-        const int u = static_cast<int>(std::lround(u0 + side * r * std::sin(phi)));
-        const int v = static_cast<int>(std::lround(v0 + r * std::cos(phi)));
+        const int u = static_cast<int>(std::lround(scale * (u0 + side * r * std::sin(phi) + 0.5) - 0.5));
+        const int v = static_cast<int>(std::lround(scale * (v0 + r * std::cos(phi) + 0.5) - 0.5));
         if (u < 0 || v < 0 || u >= gray.cols || v >= gray.rows) continue;
         sum += gray.at<uint8_t>(v, u);
         ++n;
@@ -138,9 +139,10 @@ Boundaries detect_boundaries(const std::vector<LineSegment>& segments, const std
                 const int sgn = k == 0 ? -1 : 1;
                 const double gap = best->phi - steeper->phi;
                 const double r0 = std::max(best->r_near, steeper->r_near), r1 = std::max(best->r_far, steeper->r_far);
-                const double band = ray_mean(*gray, vp_u, vp_v, steeper->phi + 0.5 * gap, sgn, r0, r1);
+                const double sc = static_cast<double>(gray->cols) / camera.width;
+                const double band = ray_mean(*gray, sc, vp_u, vp_v, steeper->phi + 0.5 * gap, sgn, r0, r1);
                 // The floor beyond, one and a half gaps away: past a narrow painted stripe, if that is what it is.
-                const double floor = ray_mean(*gray, vp_u, vp_v, steeper->phi - 1.5 * gap, sgn, r0, r1);
+                const double floor = ray_mean(*gray, sc, vp_u, vp_v, steeper->phi - 1.5 * gap, sgn, r0, r1);
                 if (std::isfinite(band) && std::isfinite(floor) && std::abs(band - floor) > p.floor_edge_contrast) {
                     best = steeper;
                     corrected = true;

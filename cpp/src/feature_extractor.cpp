@@ -38,11 +38,19 @@ FeatureExtractor::FeatureExtractor(const CameraModel& camera, const FeatureParam
     params_.validate();
 }
 
+cv::Size FeatureExtractor::processing_size() const {
+    const double s = params_.lsd.processing_scale;
+    return {cvRound(camera_.width * s), cvRound(camera_.height * s)};
+}
+
 CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* timings, FeatureDetails* details) {
-    if (gray.cols != camera_.width || gray.rows != camera_.height)
+    const cv::Size full(camera_.width, camera_.height), small = processing_size();
+    const bool downscaled = gray.size() == small && small != full;
+    if (gray.size() != full && !downscaled)
         throw Error("feature extractor: image size " + std::to_string(gray.cols) + "x" + std::to_string(gray.rows) +
-                    " does not match the camera's " + std::to_string(camera_.width) + "x" +
-                    std::to_string(camera_.height));
+                    " is neither the camera's " + std::to_string(camera_.width) + "x" +
+                    std::to_string(camera_.height) + " nor its processing size " + std::to_string(small.width) + "x" +
+                    std::to_string(small.height));
     FeatureDetails local;
     FeatureDetails& det = details ? *details : local;
     auto t0 = Clock::now();
@@ -51,7 +59,7 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
         if (timings) timings->emplace_back(stage, ms);
     };
 
-    const auto raw = lsd_.detect(gray);
+    const auto raw = downscaled ? lsd_.detect_downscaled(gray, full) : lsd_.detect(gray);
     det.raw_segments = static_cast<int>(raw.size());
     record("lsd");
     det.segments = merge_segments(raw, params_.merger);

@@ -83,17 +83,23 @@ double detect_floor_end(const std::vector<LineSegment>& segments, double vp_u, d
         if (wr - wl < p.min_wedge_px || covered < p.min_coverage * (wr - wl)) continue;
         if (gray && !gray->empty() && gray->type() == CV_8UC1) {
             // Mean intensity of the bands above and below, over the middle 80 % of the wedge.
+            // Rows and columns in full-resolution pixels, read from the (possibly downscaled) image.
+            const double sc = static_cast<double>(gray->cols) / camera.width;
             auto band_mean = [&](double v0, double v1) {
                 double sum = 0.0;
                 int n = 0;
                 for (int r = static_cast<int>(std::ceil(v0)); r <= static_cast<int>(std::floor(v1)); ++r) {
-                    if (r < 0 || r >= gray->rows) continue;
+                    const int gr = static_cast<int>(std::lround(sc * (r + 0.5) - 0.5));
+                    if (r < 0 || r >= camera.height || gr < 0 || gr >= gray->rows) continue;
                     const auto [l, h] = wedge(r);
                     const int c0 = std::max(0, static_cast<int>(l + 0.1 * (h - l)));
-                    const int c1 = std::min(gray->cols - 1, static_cast<int>(h - 0.1 * (h - l)));
-                    const uint8_t* row = gray->ptr<uint8_t>(r);
-                    for (int c = c0; c <= c1; ++c) sum += row[c];
-                    n += std::max(0, c1 - c0 + 1);
+                    const int c1 = std::min(camera.width - 1, static_cast<int>(h - 0.1 * (h - l)));
+                    const uint8_t* row = gray->ptr<uint8_t>(gr);
+                    for (int c = c0; c <= c1; ++c) {
+                        const int gc = std::min(gray->cols - 1, static_cast<int>(std::lround(sc * (c + 0.5) - 0.5)));
+                        sum += row[std::max(0, gc)];
+                        ++n;
+                    }
                 }
                 return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
             };

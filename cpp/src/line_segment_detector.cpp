@@ -22,19 +22,25 @@ std::vector<LineSegment> LineSegmentDetector::detect(const cv::Mat& gray) const 
     if (gray.type() != CV_8UC1) throw Error("line segment detector: image type " + std::to_string(gray.type()) +
                                             " is not 8-bit single channel (CV_8UC1)");
     const double s = params_.processing_scale;
-    const cv::Mat* img = &gray;
-    if (s < 1.0) {
-        cv::resize(gray, small_, cv::Size(), s, s, cv::INTER_AREA);
-        img = &small_;
-    }
+    if (s >= 1.0) return detect_downscaled(gray, gray.size());
+    cv::Mat small;
+    cv::resize(gray, small, cv::Size(), s, s, cv::INTER_AREA);
+    return detect_downscaled(small, gray.size());
+}
+
+std::vector<LineSegment> LineSegmentDetector::detect_downscaled(const cv::Mat& small, const cv::Size& full) const {
+    if (small.empty()) throw Error("line segment detector: image is empty");
+    if (small.type() != CV_8UC1) throw Error("line segment detector: image type " + std::to_string(small.type()) +
+                                             " is not 8-bit single channel (CV_8UC1)");
     std::vector<cv::Vec4f> raw;
-    lsd_->detect(*img, raw);
-    // Pixel centres: full-resolution u = (u_small + 0.5) / s - 0.5.
+    lsd_->detect(small, raw);
+    // Pixel centres: full-resolution u = (u_small + 0.5) / s - 0.5, s the actual size ratio.
+    const double sx = static_cast<double>(small.cols) / full.width, sy = static_cast<double>(small.rows) / full.height;
     std::vector<LineSegment> out;
     out.reserve(raw.size());
     for (const auto& r : raw) {
-        LineSegment seg{(r[0] + 0.5) / s - 0.5, (r[1] + 0.5) / s - 0.5, (r[2] + 0.5) / s - 0.5,
-                        (r[3] + 0.5) / s - 0.5};
+        LineSegment seg{(r[0] + 0.5) / sx - 0.5, (r[1] + 0.5) / sy - 0.5, (r[2] + 0.5) / sx - 0.5,
+                        (r[3] + 0.5) / sy - 0.5};
         if (seg.length() >= params_.min_length_px) out.push_back(seg);
     }
     return out;

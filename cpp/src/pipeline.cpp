@@ -33,7 +33,12 @@ using Clock = std::chrono::steady_clock;
 }  // namespace
 
 Pipeline::Pipeline(const CameraModel& camera, const ControlParams& control, const FeatureParams& features)
-    : rectifier_(camera), extractor_(camera, with_control(features, control)), controller_(control) {}
+    : rectifier_(camera), extractor_(camera, with_control(features, control)), controller_(control) {
+    // Speed: rectify straight to the processing scale (one remap of a quarter of the pixels at 1/2).
+    const cv::Size small = extractor_.processing_size();
+    downscaled_ = small != cv::Size(camera.width, camera.height);
+    if (downscaled_) rectifier_.prepare_downscaled(small);
+}
 
 void Pipeline::reset() {
     extractor_.reset();
@@ -66,7 +71,10 @@ PipelineResult Pipeline::step(const cv::Mat& image, double t, double u_op, doubl
         cv::cvtColor(image, gray_, cv::COLOR_BGR2GRAY);
         gray = &gray_;
     }
-    rectifier_.rectify(*gray, rectified_);
+    if (downscaled_)
+        rectifier_.rectify_downscaled(*gray, rectified_);
+    else
+        rectifier_.rectify(*gray, rectified_);
     auto t1 = Clock::now();
     r.timings_ms.emplace_back("rectify", std::chrono::duration<double, std::milli>(t1 - t0).count());
 

@@ -35,6 +35,38 @@ void Rectifier::rectify(const cv::Mat& input, cv::Mat& output) const {
     cv::remap(input, output, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
 }
 
+void Rectifier::prepare_downscaled(const cv::Size& size) {
+    if (size.width <= 0 || size.height <= 0 || size.width > camera_.width || size.height > camera_.height)
+        throw Error("downscaled size " + std::to_string(size.width) + "x" + std::to_string(size.height) +
+                    " must be positive and at most the camera's");
+    small_size_ = size;
+    if (identity_) return;
+    const double sx = static_cast<double>(size.width) / camera_.width;
+    const double sy = static_cast<double>(size.height) / camera_.height;
+    cv::Mat map(size, CV_32FC2);
+    for (int i = 0; i < size.height; ++i) {
+        for (int j = 0; j < size.width; ++j) {
+            const cv::Point2d p = to_input({(j + 0.5) / sx - 0.5, (i + 0.5) / sy - 0.5});
+            map.at<cv::Vec2f>(i, j) = cv::Vec2f(static_cast<float>(p.x), static_cast<float>(p.y));
+        }
+    }
+    cv::convertMaps(map, cv::noArray(), small_map1_, small_map2_, CV_16SC2);
+}
+
+void Rectifier::rectify_downscaled(const cv::Mat& input, cv::Mat& output) const {
+    if (small_size_.area() == 0) throw Error("rectify_downscaled: prepare_downscaled() was not called");
+    if (input.empty()) throw Error("image is empty");
+    if (input.cols != camera_.width || input.rows != camera_.height)
+        throw Error("image size " + std::to_string(input.cols) + "x" + std::to_string(input.rows) +
+                    " does not match the camera's " + std::to_string(camera_.width) + "x" +
+                    std::to_string(camera_.height));
+    if (identity_) {
+        cv::resize(input, output, small_size_, 0, 0, cv::INTER_AREA);
+        return;
+    }
+    cv::remap(input, output, small_map1_, small_map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+}
+
 cv::Point2d Rectifier::to_input(const cv::Point2d& p) const {
     if (identity_) return p;
     // Normalized undistorted point -> OpenCV's distortion model -> input pixel.

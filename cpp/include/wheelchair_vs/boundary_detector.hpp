@@ -52,7 +52,8 @@ struct Boundaries {
 };
 
 // segments: all candidates, vertical: the vertical ones; (vp_u, vp_v) the vanishing point in rectified
-// pixels; gray: the rectified 8-bit image (optional: without it no skirting correction).
+// pixels; gray: the rectified 8-bit image, full size or downscaled (optional: without it no skirting
+// correction).
 Boundaries detect_boundaries(const std::vector<LineSegment>& segments, const std::vector<LineSegment>& vertical,
                              double vp_u, double vp_v, const CameraModel& camera, const BoundaryParams& params = {},
                              const cv::Mat* gray = nullptr);

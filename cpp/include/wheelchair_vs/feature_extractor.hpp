@@ -53,11 +53,14 @@ class FeatureExtractor {
 public:
     FeatureExtractor(const CameraModel& camera, const FeatureParams& params = {});
 
-    // Features of an 8-bit gray rectified image of the camera's size. Pixel outputs (vp_u, boundaries)
-    // are in rectified pixels here; the Pipeline maps them to input pixels. Appends stage times.
+    // Features of an 8-bit gray rectified image of the camera's size, or already at the processing size
+    // (processing_size(): rectified and downscaled in one remap). Pixel outputs (vp_u, boundaries) are in
+    // full-size rectified pixels here; the Pipeline maps them to input pixels. Appends stage times.
     CorridorFeatures extract(const cv::Mat& gray, StageTimings* timings = nullptr, FeatureDetails* details = nullptr);
 
     void reset() { vp_.reset(); }
+    // Size of the image LSD runs on: the camera's times lsd.processing_scale, rounded like cv::resize.
+    cv::Size processing_size() const;
     const FeatureParams& params() const { return params_; }
     const CameraModel& camera() const { return camera_; }
 

@@ -29,7 +29,8 @@ struct FloorEndParams {
     void validate() const;  // throws wvs::Error naming the first bad field
 };
 
-// Row (rectified [px]) where the floor ends, or NaN. (vp_u, vp_v): vanishing point, rectified [px].
+// Row (rectified [px]) where the floor ends, or NaN. (vp_u, vp_v): vanishing point, rectified [px]; gray:
+// the rectified image, full size or downscaled.
 double detect_floor_end(const std::vector<LineSegment>& segments, double vp_u, double vp_v, const Boundaries& b,
                         const CameraModel& camera, const FloorEndParams& params = {}, const cv::Mat* gray = nullptr);
 

@@ -28,15 +28,17 @@ public:
     explicit LineSegmentDetector(const LineSegmentDetectorParams& params = {});
 
     // Segments of an 8-bit single-channel image, in its full-resolution pixels. Throws wvs::Error for an
-    // empty or non-CV_8UC1 image.
+    // empty or non-CV_8UC1 image. Not thread-safe on one object (OpenCV's LSD and the buffer keep state).
     std::vector<LineSegment> detect(const cv::Mat& gray) const;
+    // Segments of an image already downscaled from one of size `full` (e.g. rectified straight to the
+    // processing scale), in the pixels of `full`.
+    std::vector<LineSegment> detect_downscaled(const cv::Mat& small, const cv::Size& full) const;
 
     const LineSegmentDetectorParams& params() const { return params_; }
 
 private:
     LineSegmentDetectorParams params_;
     cv::Ptr<cv::LineSegmentDetector> lsd_;
-    mutable cv::Mat small_;  // reused downscaled image buffer
 };
 
 }  // namespace wvs

@@ -1,4 +1,5 @@
 // One camera frame, end to end: rectify -> features (§4) -> AssistanceController::step (§5).
+// Rectification and the processing-scale downscaling are one remap (Rectifier::rectify_downscaled).
 // Safety rule: when the features are not valid (no vanishing point, or no boundary at all) the pipeline
 // does NOT call the controller and commands no motion: u = ω = 0, force = 0, h = 0, with `status` saying why.
 #pragma once
@@ -52,6 +53,7 @@ private:
     Rectifier rectifier_;
     FeatureExtractor extractor_;
     AssistanceController controller_;
+    bool downscaled_ = false;  // rectification writes the processing-scale image directly
     bool has_last_t_ = false;
     double last_t_ = 0.0;
     cv::Mat gray_, rectified_;  // reused buffers
