@@ -88,3 +88,29 @@ TEST(Rectifier, WithoutDistortionSharesThePixels) {
     r.rectify(in, out);
     EXPECT_EQ(out.data, in.data);
 }
+
+TEST(Rectifier, RectifiesAndDownscalesInOneRemap) {
+    wvs::CameraModel c = kCam;
+    c.dist = {-0.25, 0.07, 0.0, 0.0, 0.0};
+    wvs::Rectifier r(c);
+    r.prepare_downscaled({320, 240});
+    cv::Mat in(480, 640, CV_8UC1, cv::Scalar(0)), out;
+    const cv::Point2d p(150, 360);  // rectified full-size pixel
+    cv::circle(in, r.to_input(p), 4, cv::Scalar(255), cv::FILLED);
+    r.rectify_downscaled(in, out);
+    ASSERT_EQ(out.size(), cv::Size(320, 240));
+    const cv::Moments mo = cv::moments(out);
+    ASSERT_GT(mo.m00, 0.0);
+    EXPECT_NEAR(mo.m10 / mo.m00, (p.x + 0.5) * 0.5 - 0.5, 0.75);
+    EXPECT_NEAR(mo.m01 / mo.m00, (p.y + 0.5) * 0.5 - 0.5, 0.75);
+}
+
+TEST(Rectifier, WithoutDistortionDownscalingIsAnAreaResize) {
+    wvs::Rectifier r(kCam);
+    r.prepare_downscaled({320, 240});
+    cv::Mat in(480, 640, CV_8UC1), out, expected;
+    cv::randu(in, 0, 255);
+    r.rectify_downscaled(in, out);
+    cv::resize(in, expected, {320, 240}, 0, 0, cv::INTER_AREA);
+    EXPECT_EQ(cv::norm(out, expected, cv::NORM_INF), 0.0);
+}
