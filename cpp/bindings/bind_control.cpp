@@ -43,6 +43,9 @@ void bind_control(py::module_& m) {
            "ControlParams(**fields): the paper's defaults overridden by the given fields, validated.")
         .def_static("paper_defaults", &ControlParams::paper_defaults, "The paper's experimental values (§6.1).")
         .def("validate", &ControlParams::validate)
+        .def("set_margins_from_footprint", &ControlParams::set_margins_from_footprint, py::arg("chair_width_m"),
+             py::arg("wall_clearance_m"),
+             "margin_l/margin_r so the chair's side, not the camera, is wall_clearance from the wall at the limits")
         .def("__repr__", &ControlParams::to_string)
         .def_property(
             "force_sign", [](const ControlParams& p) { return std::string(to_string(p.force_sign)); },

@@ -1,5 +1,6 @@
 #include "wheelchair_vs/control_params.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 #include "wheelchair_vs/error.hpp"
@@ -22,6 +23,15 @@ void ControlParams::validate() const {
     require_in_range("u_star", u_star, -5.0, 5.0);
     require_in_range("passive_gain_u", passive_gain_u, 0.0, 1e3);
     require_in_range("passive_gain_omega", passive_gain_omega, 0.0, 1e3);
+}
+
+void ControlParams::set_margins_from_footprint(double chair_width_m, double wall_clearance_m) {
+    require_in_range("chair_width", chair_width_m, 0.0, 5.0);
+    require_in_range("wall_clearance", wall_clearance_m, 0.0, 5.0);
+    require_finite("w", w);
+    const double half = chair_width_m / 2.0;
+    margin_l = std::max(0.0, half - w) + wall_clearance_m;
+    margin_r = std::max(0.0, half + w) + wall_clearance_m;
 }
 
 ControlParams ControlParams::paper_defaults() {

@@ -55,6 +55,12 @@ struct ControlParams {
     // α outside [0, 1], unordered x_f intervals, or θ_m intervals that the width and margins cannot order.
     void validate() const;
 
+    // Sets margin_l and margin_r (camera-to-wall distances) so that at the tolerated θ_m limits the chair's
+    // side, not the camera, is wall_clearance from the wall: with the camera w to the left of the centre of
+    // a chair chair_width wide, margin_l = max(0, chair_width/2 - w) + clearance and
+    // margin_r = chair_width/2 + w + clearance, in [m]. The paper's 0.15/0.60 m were for its own chair.
+    void set_margins_from_footprint(double chair_width_m, double wall_clearance_m);
+
     // The paper's experimental values (§6.1), corridor width 1.8 m.
     static ControlParams paper_defaults();
 

@@ -65,6 +65,11 @@ class Scenario:
     render: Optional[bool] = None       # render frames (default: with the pipeline, or when video is wanted)
     safety: bool = True                 # assisted modes go through the SafetySupervisor, as on the chair
     fault: Optional[Fault] = None       # an injected fault (faults.py), None for a clean run
+    # θ_m margins: "footprint" sets them from the simulated chair (its side wall_clearance_m from the wall at the
+    # tolerated limits, ControlParams.set_margins_from_footprint); "paper" keeps the paper's 0.15/0.60 m, which
+    # on this 0.65 m chair put its right side at the wall at θ_m⁺ (SAFETY.md).
+    margins: str = "footprint"
+    wall_clearance_m: float = 0.05
     chair: ChairParams = field(default_factory=ChairParams)
     joystick: JoystickParams = field(default_factory=JoystickParams)
     control_overrides: dict = field(default_factory=dict)  # ControlParams fields to change
@@ -98,6 +103,10 @@ def make_world(sc: Scenario):
 def make_control_params(sc: Scenario):
     params = _core.ControlParams.paper_defaults()
     params.corridor_width = sc.width_m  # W_cor "estimated once at start": the simulator knows it exactly
+    if sc.margins == "footprint":
+        params.set_margins_from_footprint(sc.chair.width_m, sc.wall_clearance_m)
+    elif sc.margins != "paper":
+        raise ValueError(f"margins {sc.margins!r} must be 'footprint' or 'paper'")
     for k, v in sc.control_overrides.items():
         setattr(params, k, v)
     params.validate()
