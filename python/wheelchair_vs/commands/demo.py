@@ -20,6 +20,7 @@ def register(subparsers) -> None:
     p.add_argument("--length", type=float, default=20.0, help="corridor length [m] (default: %(default)s)")
     p.add_argument("--seed", type=int, default=7, help="user and corridor seed (default: %(default)s)")
     p.add_argument("--fps", type=float, default=15.0, help="camera frame rate (default: %(default)s)")
+    p.add_argument("--size", default="640x480", help="camera image WxH, e.g. 808x480 (default: %(default)s)")
     p.add_argument("--oracle", action="store_true", help="drive the controller with ground-truth features")
     p.add_argument("--no-safety", action="store_true",
                    help="send the law's output as is (default: through the SafetySupervisor, as on the chair)")
@@ -78,7 +79,7 @@ def _core_camera_xy(chair):
 
 def run_demo(out: Path, user: str = "jerky", width: float = 1.5, length: float = 20.0, seed: int = 7,
              fps: float = 15.0, oracle: bool = False, video: bool = True, quiet: bool = False,
-             safety: bool = True) -> dict:
+             safety: bool = True, size: str = "640x480") -> dict:
     from tqdm import tqdm
 
     from ..sim import MODES, Scenario, aggregate, format_table, make_world, run, run_metrics
@@ -87,7 +88,11 @@ def run_demo(out: Path, user: str = "jerky", width: float = 1.5, length: float =
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    sc = Scenario(user=user, width_m=width, length_m=length, seed=seed, fps=fps,
+    try:
+        iw, ih = (int(v) for v in size.lower().split("x"))
+    except ValueError:
+        raise ValueError(f"--size {size!r} must be WIDTHxHEIGHT, e.g. 640x480") from None
+    sc = Scenario(user=user, width_m=width, length_m=length, seed=seed, fps=fps, image_width=iw, image_height=ih,
                   perception="oracle" if oracle else "pipeline", render=True if video else None, safety=safety)
     world = make_world(sc)
     goal = world.first_leg().end - sc.goal_margin_m
@@ -204,5 +209,6 @@ def _write_report(out, sc, logs, modes, figures, video, wall):
 
 def _run(args) -> int:
     run_demo(Path(args.out), user=args.user, width=args.width, length=args.length, seed=args.seed, fps=args.fps,
-             oracle=args.oracle, video=not args.no_video, quiet=args.quiet, safety=not args.no_safety)
+             oracle=args.oracle, video=not args.no_video, quiet=args.quiet, safety=not args.no_safety,
+             size=args.size)
     return 0
