@@ -208,3 +208,10 @@ def test_a_vanishing_point_without_any_boundary_commands_no_motion():
     assert res.u == 0.0 and res.omega == 0.0 and list(res.force) == [0.0, 0.0]
     ov = pipe.overlay(img, res)
     assert (ov[440:480, :, 1] > 150).any()  # the status line is written at the bottom
+
+
+def test_overlay_refuses_an_image_of_another_size():
+    pipe = _pipe()
+    res = pipe.step(render(CAM, Scene()))
+    with pytest.raises(WheelchairVsError, match="320x240"):
+        pipe.overlay(np.zeros((240, 320, 3), np.uint8), res)

@@ -146,6 +146,11 @@ PipelineResult Pipeline::step(const cv::Mat& image, double t, double u_op, doubl
 
 cv::Mat Pipeline::overlay(const cv::Mat& image, const PipelineResult& result) const {
     if (image.empty()) throw Error("image is empty");
+    if (image.depth() != CV_8U) throw Error("overlay: image type " + std::to_string(image.type()) + " is not 8-bit");
+    const CameraModel& cam = rectifier_.camera();
+    if (image.cols != cam.width || image.rows != cam.height)
+        throw Error("overlay: image size " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                    " does not match the camera's " + std::to_string(cam.width) + "x" + std::to_string(cam.height));
     cv::Mat bgr;
     if (image.channels() == 1)
         cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
