@@ -215,3 +215,15 @@ def test_overlay_refuses_an_image_of_another_size():
     res = pipe.step(render(CAM, Scene()))
     with pytest.raises(WheelchairVsError, match="320x240"):
         pipe.overlay(np.zeros((240, 320, 3), np.uint8), res)
+
+
+def test_the_corridor_width_measured_at_start_can_be_set():
+    pipe = _pipe()
+    f = pipe.step(render(CAM, Scene(d_left=0.6, d_right=1.0))).features
+    assert f.width_m == pytest.approx(1.6, abs=0.06)
+    before = pipe.theta_interval.max
+    pipe.set_corridor_width(f.width_m)
+    assert pipe.corridor_width == pytest.approx(f.width_m)
+    assert pipe.theta_interval.max != before
+    with pytest.raises(WheelchairVsError, match="width"):
+        pipe.set_corridor_width(-1.0)

@@ -266,6 +266,15 @@ void bind_perception(py::module_& m) {
             std::lock_guard<std::mutex> lock(p.mu);
             p.pipe.reset();
         }, "Forget the temporal filter (a new sequence).")
+        .def(
+            "set_corridor_width",
+            [](PyPipeline& p, double width_m) {
+                std::lock_guard<std::mutex> lock(p.mu);
+                p.pipe.set_corridor_width(width_m);
+            },
+            py::arg("width_m"), "W_cor [m] (e.g. features.width_m measured at start): θ_m intervals + hidden boundary.")
+        .def_property_readonly("corridor_width",
+                               [](const PyPipeline& p) { return p.pipe.feature_params().corridor_width; }, "[m]")
         .def_property_readonly("camera", [](const PyPipeline& p) { return p.pipe.camera(); })
         .def_property_readonly("theta_star", [](const PyPipeline& p) { return p.pipe.controller().theta_star(); })
         .def_property_readonly("xf_interval", [](const PyPipeline& p) { return p.pipe.controller().xf_interval(); })

@@ -38,6 +38,11 @@ FeatureExtractor::FeatureExtractor(const CameraModel& camera, const FeatureParam
     params_.validate();
 }
 
+void FeatureExtractor::set_corridor_width(double width_m) {
+    require_positive("corridor_width", width_m);
+    params_.corridor_width = width_m;
+}
+
 cv::Size FeatureExtractor::processing_size() const {
     const double s = params_.lsd.processing_scale;
     return {cvRound(camera_.width * s), cvRound(camera_.height * s)};

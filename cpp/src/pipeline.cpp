@@ -40,6 +40,11 @@ Pipeline::Pipeline(const CameraModel& camera, const ControlParams& control, cons
     if (downscaled_) rectifier_.prepare_downscaled(small);
 }
 
+void Pipeline::set_corridor_width(double width_m) {
+    controller_.set_corridor_width(width_m);  // validates (throws wvs::Error) before anything changes
+    extractor_.set_corridor_width(width_m);
+}
+
 void Pipeline::reset() {
     extractor_.reset();
     has_last_t_ = false;

@@ -59,6 +59,8 @@ public:
     CorridorFeatures extract(const cv::Mat& gray, StageTimings* timings = nullptr, FeatureDetails* details = nullptr);
 
     void reset() { vp_.reset(); }
+    // W_cor used to infer a missing boundary, in [m] (> 0, finite).
+    void set_corridor_width(double width_m);
     // Size of the image LSD runs on: the camera's times lsd.processing_scale, rounded like cv::resize.
     cv::Size processing_size() const;
     const FeatureParams& params() const { return params_; }

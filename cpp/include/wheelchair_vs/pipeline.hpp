@@ -45,6 +45,9 @@ public:
     cv::Mat overlay(const cv::Mat& image, const PipelineResult& result) const;
 
     void reset();
+    // W_cor "estimated once at start" (§6.1), e.g. from features.width_m: re-derives the controller's θ_m
+    // intervals and the width used to infer a hidden boundary. In [m].
+    void set_corridor_width(double width_m);
     const CameraModel& camera() const { return rectifier_.camera(); }
     const AssistanceController& controller() const { return controller_; }
     const FeatureParams& feature_params() const { return extractor_.params(); }
