@@ -219,3 +219,14 @@ TEST(SimRenderer, TheFrameDoesNotDependOnTheThreadCount) {
     cv::setNumThreads(before);
     EXPECT_EQ(cv::norm(one, two, cv::NORM_L1), 0.0);
 }
+
+TEST(SimWorld, PeopleWalkOutOfTheCorridorInsteadOfTurningBack) {
+    CorridorSpec spec;
+    spec.length = 10.0;
+    spec.walkers = {Walker{6.0, 0.0, 1.0, 0.0, 0.5, 1.75, 0.3}};
+    const CorridorWorld world(spec);
+    ASSERT_EQ(world.people_at(2.0).size(), 1u);
+    EXPECT_NEAR(world.people_at(2.0)[0].c, 8.0, 1e-12);
+    EXPECT_TRUE(world.people_at(5.0).empty());   // x = 11: through the end wall, gone
+    EXPECT_TRUE(world.people_at(50.0).empty());  // and never back
+}

@@ -196,9 +196,13 @@ std::vector<Quad> CorridorWorld::people_at(double t) const {
     const double hw = spec_.width / 2;
     for (std::size_t i = 0; i < spec_.walkers.size(); ++i) {
         const Walker& w = spec_.walkers[i];
+        // Walk along x and leave the corridor at its ends (through a door at the end wall, say):
+        // bouncing back would walk them through the chair.
+        const double x = w.x + w.vx * t;
+        if (x < spec_.start + 0.3 || x > spec_.length - 0.05) continue;
         Quad q;
         q.axis = 0;
-        q.c = reflect(w.x + w.vx * t, 0.0, spec_.length);
+        q.c = x;
         const double half = std::min(w.width / 2, hw - 0.05);
         const double y = reflect(w.y + w.vy * t, -hw + half, hw - half);
         q.a0 = y - half; q.a1 = y + half; q.b0 = 0; q.b1 = w.height;

@@ -20,6 +20,8 @@ def register(subparsers) -> None:
     p.add_argument("--length", type=float, default=20.0, help="corridor length [m] (default: %(default)s)")
     p.add_argument("--seed", type=int, default=7, help="user and corridor seed (default: %(default)s)")
     p.add_argument("--fps", type=float, default=15.0, help="camera frame rate (default: %(default)s)")
+    p.add_argument("--lighting", type=float, default=1.0,
+                   help="corridor light level, 1 = nominal (the paper's dim corridor: about 0.4)")
     p.add_argument("--size", default="640x480", help="camera image WxH, e.g. 808x480 (default: %(default)s)")
     p.add_argument("--oracle", action="store_true", help="drive the controller with ground-truth features")
     p.add_argument("--no-safety", action="store_true",
@@ -79,7 +81,7 @@ def _core_camera_xy(chair):
 
 def run_demo(out: Path, user: str = "jerky", width: float = 1.5, length: float = 20.0, seed: int = 7,
              fps: float = 15.0, oracle: bool = False, video: bool = True, quiet: bool = False,
-             safety: bool = True, size: str = "640x480") -> dict:
+             safety: bool = True, size: str = "640x480", lighting: float = 1.0) -> dict:
     from tqdm import tqdm
 
     from ..sim import MODES, Scenario, aggregate, format_table, make_world, run, run_metrics
@@ -92,7 +94,7 @@ def run_demo(out: Path, user: str = "jerky", width: float = 1.5, length: float =
         iw, ih = (int(v) for v in size.lower().split("x"))
     except ValueError:
         raise ValueError(f"--size {size!r} must be WIDTHxHEIGHT, e.g. 640x480") from None
-    sc = Scenario(user=user, width_m=width, length_m=length, seed=seed, fps=fps, image_width=iw, image_height=ih,
+    sc = Scenario(user=user, width_m=width, length_m=length, seed=seed, fps=fps, image_width=iw, image_height=ih, lighting=lighting,
                   perception="oracle" if oracle else "pipeline", render=True if video else None, safety=safety)
     world = make_world(sc)
     goal = world.first_leg().end - sc.goal_margin_m
@@ -154,6 +156,7 @@ def _write_report(out, sc, logs, modes, figures, video, wall):
         "",
         f"User **{sc.user}** (seed {sc.seed}) in a **{sc.width_m:.2f} m** corridor of {sc.length_m:.0f} m; camera "
         f"{sc.image_width}x{sc.image_height} at {sc.fps:.0f} fps, {sc.hfov_deg:.0f}° fov, lens k1 = {sc.distortion[0]}; "
+        f"lighting {sc.lighting:g}; "
         f"perception: **{sc.perception}**; safety supervisor: **{'on' if sc.safety else 'off'}**. "
         "Same user, same jerks, same corridor in every mode.",
         "",
@@ -210,5 +213,5 @@ def _write_report(out, sc, logs, modes, figures, video, wall):
 def _run(args) -> int:
     run_demo(Path(args.out), user=args.user, width=args.width, length=args.length, seed=args.seed, fps=args.fps,
              oracle=args.oracle, video=not args.no_video, quiet=args.quiet, safety=not args.no_safety,
-             size=args.size)
+             size=args.size, lighting=args.lighting)
     return 0

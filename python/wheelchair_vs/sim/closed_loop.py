@@ -118,7 +118,7 @@ class RunLog:
 
     COLUMNS = ("t", "x", "y", "yaw", "u_chair", "omega_chair", "stick_x", "stick_y", "hand_x", "hand_y",
                "u_op", "omega_op", "u", "omega", "f_x", "f_y", "h_xf", "h_theta", "u_c", "omega_c",
-               "x_f", "theta_m", "valid", "x_f_gt", "theta_m_gt", "clearance", "ms_render", "ms_perception",
+               "x_f", "theta_m", "valid", "confidence", "x_f_gt", "theta_m_gt", "clearance", "ms_render", "ms_perception",
                "must_stop", "fault_active", "frame_age")
 
     def __init__(self, mode: str, scenario: Scenario):
@@ -312,7 +312,8 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
         log.add(t=t, x=chair.x, y=chair.y, yaw=chair.yaw, u_chair=chair.u, omega_chair=chair.omega,
                 stick_x=stick.position[0], stick_y=stick.position[1], u_op=u_op, omega_op=omega_op, u=u_cmd,
                 omega=omega_cmd, f_x=force[0], f_y=force[1], h_xf=h[0], h_theta=h[1], u_c=applied_uc[0],
-                omega_c=applied_uc[1], x_f=x_f, theta_m=theta_m, valid=float(valid), x_f_gt=gt["x_f"],
+                omega_c=applied_uc[1], x_f=x_f, theta_m=theta_m, valid=float(valid), confidence=confidence,
+                x_f_gt=gt["x_f"],
                 theta_m_gt=gt["theta_m"], clearance=clearance, ms_render=ms_render, ms_perception=ms_perception,
                 hand_x=math.nan, hand_y=math.nan, must_stop=float(must_stop),
                 fault_active=float(fault is not None and fault.active(t)), frame_age=t - frame_t)

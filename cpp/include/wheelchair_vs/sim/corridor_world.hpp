@@ -47,7 +47,8 @@ struct Quad {
     std::vector<Decal> decals;   // doors and posters (walls only)
 };
 
-// One person walking; bounces between the first leg's walls (y) and [0, length] (x).
+// One person walking in the first leg: bounces between its walls (y); along x walks on and is gone once
+// past the end wall or the back wall (never turns back through the chair).
 struct Walker {
     double x = 5.0;        // initial position along the first leg, in [m]
     double y = 0.0;        // initial lateral position, in [m]
