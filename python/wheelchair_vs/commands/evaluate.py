@@ -39,13 +39,9 @@ def register(subparsers) -> None:
     p.set_defaults(func=_run)
 
 
-def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.0, oracle: bool = False,
-             quiet: bool = False, safety: bool = True) -> dict:
-    from tqdm import tqdm
-
-    from .. import WheelchairVsError
-    from ..sim import MODES, USER_MODELS, Scenario, aggregate, format_table, make_world, run, run_metrics
-    from ..sim.metrics import json_ready
+def _prepare(runs: int, users, out) -> Path:
+    """Checks the run count and user models; creates and returns the output folder."""
+    from ..sim import USER_MODELS
 
     if runs < 1:
         raise ValueError(f"--runs = {runs} must be >= 1")
@@ -54,6 +50,18 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
             raise ValueError(f"user model {u!r} must be one of {', '.join(USER_MODELS)}")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    return out
+
+
+def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.0, oracle: bool = False,
+             quiet: bool = False, safety: bool = True) -> dict:
+    from tqdm import tqdm
+
+    from .. import WheelchairVsError
+    from ..sim import MODES, Scenario, aggregate, format_table, make_world, run, run_metrics
+    from ..sim.metrics import json_ready
+
+    out = _prepare(runs, users, out)
     per_mode = {m: [] for m in MODES}
     skipped = []
     t0 = time.perf_counter()
@@ -114,18 +122,11 @@ def _floats(text: str):
 def evaluate_faults_command(runs: int, seed: int, out: Path, users, widths, length: float, quiet: bool) -> dict:
     from tqdm import tqdm
 
-    from ..sim import USER_MODELS
     from ..sim.fault_eval import evaluate_faults, format_fault_table
     from ..sim.faults import FAULTS
     from ..sim.metrics import json_ready
 
-    if runs < 1:
-        raise ValueError(f"--runs = {runs} must be >= 1")
-    for u in users:
-        if u not in USER_MODELS:
-            raise ValueError(f"user model {u!r} must be one of {', '.join(USER_MODELS)}")
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = _prepare(runs, users, out)
     t0 = time.perf_counter()
     with tqdm(total=runs * len(FAULTS), unit="run", disable=quiet, desc="faults") as bar:
         def progress(name, user):
