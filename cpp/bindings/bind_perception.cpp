@@ -158,6 +158,9 @@ void bind_perception(py::module_& m) {
             "min_distinct_directions", [](const FeatureParams& p) { return p.vp.min_distinct_directions; },
             [](FeatureParams& p, int v) { p.vp.min_distinct_directions = v; })
         .def_property(
+            "min_confirmed_frames", [](const FeatureParams& p) { return p.vp.min_confirmed_frames; },
+            [](FeatureParams& p, int v) { p.vp.min_confirmed_frames = v; })
+        .def_property(
             "max_held_frames", [](const FeatureParams& p) { return p.vp.max_held_frames; },
             [](FeatureParams& p, int v) { p.vp.max_held_frames = v; })
         .def_property(

@@ -26,6 +26,7 @@ void VanishingPointParams::validate() const {
     require_in_range("vp outside_gate_weight", outside_gate_weight, 1e-6, 1.0);
     require_in_range("vp outside_image_weight", outside_image_weight, 1e-6, 1.0);
     require_in_range("vp max_held_frames", max_held_frames, 0, 1e6);
+    require_in_range("vp min_confirmed_frames", min_confirmed_frames, 1, 1e6);
 }
 
 namespace {
@@ -223,6 +224,19 @@ VanishingPointMeasurement VanishingPointEstimator::measure(const std::vector<Lin
 }
 
 const VanishingPointState& VanishingPointEstimator::update(const VanishingPointMeasurement& m) {
+    if (m.found && !state_.valid && params_.min_confirmed_frames > 1) {
+        // Not yet valid: count consecutive measurements that agree (within the gate) before trusting one.
+        const Eigen::Vector3d a = Eigen::Vector3d(m.x, m.y, 1.0).normalized();
+        const Eigen::Vector3d b = Eigen::Vector3d(state_.cand_x, state_.cand_y, 1.0).normalized();
+        const bool agrees = state_.confirmations > 0 && a.dot(b) >= std::cos(params_.gate_rad);
+        state_.confirmations = agrees ? state_.confirmations + 1 : 1;
+        state_.cand_x = m.x;
+        state_.cand_y = m.y;
+        if (state_.confirmations < params_.min_confirmed_frames) {
+            state_.confidence = m.confidence;
+            return state_;
+        }
+    }
     if (m.found) {
         if (state_.valid) {
             // §4.1: f_t = α_f f_{t-1} + (1 - α_f) f_measured

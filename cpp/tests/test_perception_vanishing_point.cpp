@@ -167,3 +167,25 @@ TEST(VanishingPoint, TwoLinesCrossingAreNotAVanishingPoint) {
     EXPECT_LE(m.directions, 2);
     EXPECT_FALSE(m.found);
 }
+
+TEST(VanishingPoint, ConfirmationNeedsConsecutiveAgreeingMeasurements) {
+    wvs::VanishingPointParams p;
+    p.min_confirmed_frames = 2;
+    wvs::VanishingPointEstimator est(kCam, p);
+    wvs::VanishingPointMeasurement m;
+    m.found = true;
+    m.x = 0.1;
+    est.update(m);
+    EXPECT_FALSE(est.state().valid);  // one frame is not enough
+    m.x = 0.4;                        // elsewhere: starts over
+    est.update(m);
+    EXPECT_FALSE(est.state().valid);
+    m.x = 0.405;                      // agrees with the previous one (within the gate)
+    est.update(m);
+    EXPECT_TRUE(est.state().valid);
+    EXPECT_DOUBLE_EQ(est.state().x, 0.405);
+    est.update({});                   // lost: invalid, and the count starts again
+    m.x = 0.4;
+    est.update(m);
+    EXPECT_FALSE(est.state().valid);
+}

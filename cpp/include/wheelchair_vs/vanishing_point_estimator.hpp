@@ -50,6 +50,9 @@ struct VanishingPointParams {
     double outside_image_weight = 0.6;               // vote weight of directions projecting outside the image
     int max_held_frames = 0;  // frames the filtered point is held when a frame has none (0: never — a
                               // lost frame must not become motion)
+    int min_confirmed_frames = 1;  // consecutive measurements within gate_rad of each other needed before a
+                                   // new point is valid (1: at once; 2+ guards against clutter that meets
+                                   // by chance in one frame, at the cost of that many frames of latency)
 
     void validate() const;  // throws wvs::Error naming the first bad field
 };
@@ -73,6 +76,8 @@ struct VanishingPointState {
     double x = 0.0, y = 0.0;   // filtered normalized coordinates
     double confidence = 0.0;   // of the last measurement, halved for every held frame
     int held_frames = 0;       // consecutive frames without a measurement
+    int confirmations = 0;     // consecutive consistent measurements while not yet valid
+    double cand_x = 0.0, cand_y = 0.0;  // the measurement being confirmed
 };
 
 class VanishingPointEstimator {
