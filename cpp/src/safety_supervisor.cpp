@@ -33,6 +33,10 @@ void SafetyParams::validate() const {
     require_in_range("cue_force", cue_force, 0.0, force_max);
     require_in_range("cue_hz", cue_hz, 0.1, 100.0);
     require_positive("absurd_command", absurd_command);
+    require_in_range("max_abs_theta_m", max_abs_theta_m, 0.0, M_PI / 2);
+    require_positive("max_abs_x_f", max_abs_x_f);
+    require_in_range("feature_jump", feature_jump, 0.0, 10.0);
+    require_in_range("feature_rate", feature_rate, 0.0, 100.0);
 }
 
 SafetyParams SafetyParams::for_frame_rate(double fps) {
@@ -95,7 +99,14 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
     const bool finite_features = std::isfinite(in.x_f) && std::isfinite(in.y_f) && std::isfinite(in.theta_m) &&
                                  std::isfinite(in.rho_m) && std::isfinite(in.confidence);
     if (in.features_valid && !finite_features) why |= kBadFeatures;
-    if (!stale_frame && in.features_valid && finite_features && in.confidence >= p.min_confidence) {
+    bool plausible = finite_features && std::abs(in.theta_m) <= p.max_abs_theta_m && std::abs(in.x_f) <= p.max_abs_x_f;
+    if (plausible && have_features_ && now - features_t_ <= p.feature_hold_time) {
+        // Continuity with the held features: the chair cannot move them faster than this.
+        const double allowed = p.feature_jump + p.feature_rate * (now - features_t_);
+        plausible = std::abs(in.x_f - held_.x_f) <= allowed && std::abs(in.theta_m - held_.theta_m) <= allowed;
+    }
+    if (in.features_valid && finite_features && !plausible) why |= kFeatureOutlier;
+    if (!stale_frame && in.features_valid && plausible && in.confidence >= p.min_confidence) {
         held_ = ControlInput{in.x_f, in.y_f, in.theta_m, in.rho_m, 0, 0, 0, 0};
         have_features_ = true;
         features_t_ = now;
@@ -192,7 +203,8 @@ const char* to_string(SafetyState s) {
 std::string SafetyOutput::reasons_string() const {
     static const char* names[] = {"stale_frame",    "stale_joystick",  "bad_user_input", "bad_time",
                                   "bad_features",   "features_held",   "features_lost",  "neutral_stick",
-                                  "reversal_blocked", "limited",       "controller_error", "not_armed"};
+                                  "reversal_blocked", "limited",       "controller_error", "not_armed",
+                                  "feature_outlier"};
     std::string s;
     for (unsigned i = 0; i < sizeof(names) / sizeof(names[0]); ++i)
         if (reasons & (1u << i)) s += (s.empty() ? "" : ",") + std::string(names[i]);

@@ -244,6 +244,46 @@ TEST(Safety, LowConfidenceAndNonFiniteFeaturesCountAsLost) {
     EXPECT_LE(o.u, r.sp.degraded_u_max + 1e-12);
 }
 
+TEST(Safety, AnOutlierFrameIsNeverHeldAndGoodFeaturesAreReacquired) {
+    Rig r;
+    r.arm_and_drive(0.5, 30);
+    const SafetyInput good = r.in();
+    // One frame marked valid but far off (the simulator saw θ_m = -1.34 for a true -0.58), then lost frames.
+    SafetyInput bad = r.in();
+    bad.u_op = 0.5;
+    bad.theta_m = good.theta_m - 0.9;
+    bad.rho_m = bad.y_f * std::sin(bad.theta_m);
+    SafetyOutput o = r.tick(bad);
+    EXPECT_TRUE(o.reasons & kFeatureOutlier);
+    ASSERT_TRUE(o.law_ran);
+    EXPECT_NEAR(o.control.error(1), good.theta_m - r.ctl.theta_star(), 1e-12) << "the held features are the good ones";
+    for (int k = 0; k < 5; ++k) {
+        SafetyInput lost = r.in();
+        lost.u_op = 0.5;
+        lost.features_valid = false;
+        o = r.tick(lost);
+        ASSERT_TRUE(o.law_ran);
+        EXPECT_NEAR(o.control.error(1), good.theta_m - r.ctl.theta_star(), 1e-12);
+    }
+    // Implausible values are rejected even without earlier features; after the hold time a new, consistent
+    // reading is accepted again.
+    Rig fresh;
+    SafetyInput wild = fresh.in();
+    wild.theta_m = 1.44;
+    fresh.tick(0.0, 0.0);
+    EXPECT_TRUE(fresh.tick(wild).reasons & kFeatureOutlier);
+    SafetyInput moved = r.in();
+    moved.u_op = 0.5;
+    moved.theta_m = good.theta_m - 0.5;
+    moved.rho_m = moved.y_f * std::sin(moved.theta_m);
+    for (int k = 0; k < 30; ++k) {
+        moved.frame_t = moved.joystick_t = r.t;
+        o = r.tick(moved);
+    }
+    EXPECT_FALSE(o.reasons & kFeatureOutlier);
+    EXPECT_NEAR(o.control.error(1), moved.theta_m - r.ctl.theta_star(), 1e-12);
+}
+
 TEST(Safety, FuzzedInputsGiveFiniteBoundedOutputsAndNeverThrow) {
     Rig r;
     std::mt19937 rng(99);

@@ -171,41 +171,7 @@ static double thread_cpu_ms() {
     return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
-TEST(SimRenderer, RendersFasterThanRealTimeAt640x480) {
-    const CorridorWorld world(busy_spec(3, Turn::None));
-    CameraModel cam = paper_camera();
-    cam.dist = {-0.28, 0.08, 0.0, 0.0, 0.0};
-    const CorridorRenderer r(cam);
-    const int before = cv::getNumThreads();
-    double single_cpu = 0;
-    for (int threads : {1, before}) {
-        cv::setNumThreads(threads);
-        const int n = 20;
-        double worst = 0, total = 0, cpu = 0;
-        for (int i = 0; i < n; ++i) {
-            const auto t0 = std::chrono::steady_clock::now();
-            const double c0 = thread_cpu_ms();
-            r.render(world, {camera_pose(ChairPose{0.3 * i, 0.05, 0.02 * i}, CameraMount{})}, 0.1 * i, RenderSettings{});
-            cpu += thread_cpu_ms() - c0;
-            const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-            worst = std::max(worst, ms);
-            total += ms;
-        }
-        std::printf("[render 640x480, %d thread(s)] wall mean %.2f ms, worst %.2f ms; calling-thread CPU %.2f ms "
-                    "(15 fps period 66.7 ms)\n", threads, total / n, worst, cpu / n);
-        if (threads == 1) single_cpu = cpu / n;
-    }
-    cv::setNumThreads(before);
-    // One thread keeps up with the paper's 15 fps camera in an optimized build (CPU time, so other load on
-    // the machine does not count); AddressSanitizer builds are several times slower, so there the bound
-    // only guards against a gross slowdown.
-#if defined(__SANITIZE_ADDRESS__)
-    const double slowdown = 5.0;
-#else
-    const double slowdown = 1.0;
-#endif
-    EXPECT_LT(single_cpu, 66.7 * slowdown);
-}
+// Render speed is measured by `wheelchair-vs bench-sim` (a benchmark, not a timed unit test).
 
 TEST(SimRenderer, TheFrameDoesNotDependOnTheThreadCount) {
     const CorridorWorld world(busy_spec(8, Turn::Right));

@@ -12,6 +12,9 @@
 //     unless allow_correction_at_standstill.
 //  5. Feature loss: the last good features are held for feature_hold_time; after that the speed is
 //     limited to degraded_u_max, the correction is off, and a distinct force cue (a pulse on f_x) is sent.
+//     Good means valid, finite, confident, physically plausible (|θ_m| <= max_abs_theta_m) and, while
+//     earlier good features are fresh, not further from them than the chair can move the features in the
+//     elapsed time (feature_jump + feature_rate * age): a single outlier frame is never held.
 //  6. No surprise reversal: the command's u never has the opposite sign of the user's u_op.
 //  7. Limits: |u| <= u_max (u_reverse_max backwards), |ω| <= omega_max, acceleration limits, force
 //     norm <= force_max, force rise rate <= force_rate_max (it may always drop at once).
@@ -44,6 +47,10 @@ struct SafetyParams {
     double cue_force = 0.8;           // amplitude of the feature-loss cue on f_x, in [N]
     double cue_hz = 4.0;              // its pulse rate, in [Hz]
     double absurd_command = 10.0;     // |u_op| or |ω_op| above this is a device fault, in SI units
+    double max_abs_theta_m = 1.25;    // |θ_m| above this is not a corridor median line, in [rad]
+    double max_abs_x_f = 2.0;         // |x_f| above this is not a usable vanishing point, normalized
+    double feature_jump = 0.15;       // change of x_f or θ_m always accepted between frames (normalized, rad)
+    double feature_rate = 2.0;        // plus this per second since the last good features, in [1/s], [rad/s]
 
     // Throws wvs::Error naming the first bad field.
     void validate() const;
@@ -72,6 +79,7 @@ enum SafetyReason : std::uint32_t {
     kLimited = 1u << 9,
     kControllerError = 1u << 10,
     kNotArmed = 1u << 11,
+    kFeatureOutlier = 1u << 12,
 };
 
 struct SafetyInput {

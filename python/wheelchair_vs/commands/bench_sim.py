@@ -1,0 +1,56 @@
+"""``wheelchair-vs bench-sim``: the simulator's rendering cost per frame against the camera's frame period.
+
+Renders --frames frames of the default demo corridor (1.5 m, doors, posters, a walker, the simulated lens's
+distortion, sensor noise) along a straight drive with a slow weave, at 640x480 (or --size), with the core's
+OpenCV worker threads set to 1 and then to the machine's core count; prints median and worst wall-clock milliseconds and
+the frame period of 15, 30 and 90 fps for comparison. Run it on a quiet machine: other load shows up here.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("bench-sim", help="rendering cost per simulated camera frame", description=__doc__)
+    p.add_argument("--frames", type=int, default=60, help="frames per thread setting (default: %(default)s)")
+    p.add_argument("--size", default="640x480", help="WxH (default: %(default)s)")
+    p.set_defaults(func=_run)
+
+
+def _run(args) -> int:
+    import numpy as np
+
+    from .. import _core
+    from ..sim.closed_loop import Scenario, make_camera, make_world
+
+    try:
+        w, h = (int(v) for v in args.size.lower().split("x"))
+    except ValueError:
+        raise ValueError(f"--size {args.size!r} must be WxH, e.g. 640x480") from None
+    if args.frames < 1:
+        raise ValueError(f"--frames = {args.frames} must be >= 1")
+    sc = Scenario(image_width=w, image_height=h)
+    cam, world = make_camera(sc), make_world(sc)
+    renderer = _core.CorridorRenderer(cam)
+    mount = _core.CameraMount()
+    import os
+
+    before = os.cpu_count() or 1
+    print(f"render {w}x{h}, {args.frames} frames per setting (frame period: 15 fps 66.7 ms, 30 fps 33.3 ms, "
+          f"90 fps 11.1 ms)")
+    for threads in sorted({1, max(1, before)}):
+        _core.set_num_threads(threads)  # the core's OpenCV (Debian's), not the cv2 module's
+        ms = []
+        for k in range(args.frames):
+            t = k / sc.fps
+            pose = _core.camera_pose(_core.ChairPose(0.5 * t, 0.1 * math.sin(t), 0.1 * math.cos(t)), mount)
+            settings = _core.RenderSettings(exposure=1.0, noise_sigma=sc.noise_sigma, noise_seed=k)
+            t0 = time.perf_counter()
+            renderer.render(world, [pose], t, settings)
+            ms.append((time.perf_counter() - t0) * 1e3)
+        a = np.asarray(ms)
+        print(f"  {threads} thread(s): median {np.median(a):.1f} ms, worst {a.max():.1f} ms, "
+              f"{1000.0 / np.median(a):.0f} frames/s")
+    _core.set_num_threads(-1)  # OpenCV's default
+    return 0
