@@ -132,7 +132,6 @@ VanishingPointMeasurement VanishingPointEstimator::measure(const std::vector<Lin
     // Voting along each great circle: for every column (atan x) the row it crosses, or for every row the
     // column, whichever is denser, so that each circle leaves a connected trail.
     cv::Mat acc = cv::Mat::zeros(n_b_, n_a_, CV_32F);
-    const double bs = params_.bin_rad;
     // Bin of a value: edges[k] = tan(min + (k - ½) bin), so lround((atan(v) - min) / bin) is the k with
     // edges[k] <= v < edges[k + 1], found by bisection (no transcendental per vote).
     auto bin_of = [](const std::vector<double>& edges, double v) {

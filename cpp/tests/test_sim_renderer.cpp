@@ -164,13 +164,6 @@ TEST(SimWorld, WallDistanceIsSignedAndFollowsTheTurn) {
     EXPECT_NEAR(world.axis_at(5.0, 0.0).heading, 0.0, 1e-12);
 }
 
-// CPU time of the calling thread, in [ms]: what one frame costs, whatever else the machine is doing.
-static double thread_cpu_ms() {
-    timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
-}
-
 // Render speed is measured by `wheelchair-vs bench-sim` (a benchmark, not a timed unit test).
 
 TEST(SimRenderer, TheFrameDoesNotDependOnTheThreadCount) {
