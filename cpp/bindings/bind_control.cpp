@@ -28,18 +28,7 @@ void bind_control(py::module_& m) {
 
     py::class_<ControlParams> cp(m, "ControlParams",
                                  "Parameters of the assistance law; units in metres, radians, newtons, seconds.");
-    cp.def(py::init([](const py::kwargs& kw) {
-               auto p = std::make_unique<ControlParams>();
-               py::object self = py::cast(p.get(), py::return_value_policy::reference);
-               for (auto item : kw) {
-                   const std::string key = py::str(item.first);
-                   if (!py::hasattr(self, key.c_str()) || key.rfind("_", 0) == 0)
-                       throw Error("unknown ControlParams field '" + key + "'");
-                   py::setattr(self, key.c_str(), item.second);
-               }
-               p->validate();
-               return p;
-           }),
+    cp.def(py::init([](const py::kwargs& kw) { return from_kwargs<ControlParams>(kw, "ControlParams"); }),
            "ControlParams(**fields): the paper's defaults overridden by the given fields, validated.")
         .def_static("paper_defaults", &ControlParams::paper_defaults, "The paper's experimental values (§6.1).")
         .def("validate", &ControlParams::validate)

@@ -113,18 +113,7 @@ void bind_perception(py::module_& m) {
         .def("__repr__", &CameraModel::to_string);
 
     py::class_<FeatureParams>(m, "PerceptionParams", "Knobs of the feature extraction (§4); units in the names.")
-        .def(py::init([](const py::kwargs& kw) {
-                 auto p = std::make_unique<FeatureParams>();
-                 py::object self = py::cast(p.get(), py::return_value_policy::reference);
-                 for (auto item : kw) {
-                     const std::string key = py::str(item.first);
-                     if (!py::hasattr(self, key.c_str()) || key.rfind("_", 0) == 0)
-                         throw Error("unknown PerceptionParams field '" + key + "'");
-                     py::setattr(self, key.c_str(), item.second);
-                 }
-                 p->validate();
-                 return p;
-             }),
+        .def(py::init([](const py::kwargs& kw) { return from_kwargs<FeatureParams>(kw, "PerceptionParams"); }),
              "PerceptionParams(**fields): defaults overridden by the given fields, validated.")
         .def_readwrite("vertical_tolerance_rad", &FeatureParams::vertical_tolerance_rad)
         .def_property(

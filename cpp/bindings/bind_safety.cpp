@@ -7,18 +7,7 @@ using namespace wvs;
 
 void bind_safety(py::module_& m) {
     py::class_<SafetyParams> sp(m, "SafetyParams", "Limits and timeouts of the safety layer (safety_supervisor.hpp).");
-    sp.def(py::init([](const py::kwargs& kw) {
-               auto p = std::make_unique<SafetyParams>();
-               py::object self = py::cast(p.get(), py::return_value_policy::reference);
-               for (auto item : kw) {
-                   const std::string key = py::str(item.first);
-                   if (!py::hasattr(self, key.c_str()) || key.rfind("_", 0) == 0)
-                       throw Error("unknown SafetyParams field '" + key + "'");
-                   py::setattr(self, key.c_str(), item.second);
-               }
-               p->validate();
-               return p;
-           }))
+    sp.def(py::init([](const py::kwargs& kw) { return from_kwargs<SafetyParams>(kw, "SafetyParams"); }))
         .def_static("for_frame_rate", &SafetyParams::for_frame_rate, py::arg("fps"))
         .def("validate", &SafetyParams::validate);
 #define WVS_FIELD(name) sp.def_readwrite(#name, &SafetyParams::name)

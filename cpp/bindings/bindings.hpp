@@ -5,7 +5,28 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <memory>
+#include <string>
+
+#include "wheelchair_vs/error.hpp"
+
 namespace py = pybind11;
+
+// T(**fields): a default T with the given bound attributes set, then T::validate(). An unknown or private
+// field is a wvs::Error naming it, e.g. "unknown ControlParams field 'gain'".
+template <class T>
+std::unique_ptr<T> from_kwargs(const py::kwargs& kw, const char* type_name) {
+    auto p = std::make_unique<T>();
+    py::object self = py::cast(p.get(), py::return_value_policy::reference);
+    for (auto item : kw) {
+        const std::string key = py::str(item.first);
+        if (!py::hasattr(self, key.c_str()) || key.rfind("_", 0) == 0)
+            throw wvs::Error(std::string("unknown ") + type_name + " field '" + key + "'");
+        py::setattr(self, key.c_str(), item.second);
+    }
+    p->validate();
+    return p;
+}
 
 void bind_errors(py::module_& m);
 void bind_control(py::module_& m);
