@@ -313,7 +313,8 @@ def config_from_dict(data: Any, base_dir: Optional[Path] = None) -> ChairConfig:
         "deadzone": lambda p, v: _number(p, v, minimum=0.0),
         "max_force": lambda p, v: _number(p, v, **pos), "require_button": _boolean})
     _fill(cfg.output, data.get("output"), "output", {
-        "ros": lambda p, v: _choice(p, {True: "true", False: "false"}.get(v, v), ("true", "false", "auto")),
+        "ros": lambda p, v: _choice(p, {True: "true", False: "false"}.get(v, v) if isinstance(v, bool) else v,
+                                    ("true", "false", "auto")),
         "cmd_vel_topic": _string, "log_csv": _string, "rosbag": _string})
     _check(cfg)
     return cfg
