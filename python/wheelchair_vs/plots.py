@@ -39,6 +39,17 @@ def plot_log(log_path, out_dir, bounds: Optional[dict] = None) -> List[Path]:
     return plot_records(log, out_dir, bounds=bounds, title=Path(log_path).name)
 
 
+def _save(plt, fig, axes, path: Path, paths: List[Path]) -> None:
+    """Grid and legend on each of `axes`, then write `path` (100 dpi), close the figure, record the path."""
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    paths.append(path)
+
+
 def plot_records(log: Dict[str, np.ndarray], out_dir, bounds: Optional[dict] = None,
                  title: str = "") -> List[Path]:
     plt = _plt()
@@ -75,12 +86,7 @@ def plot_records(log: Dict[str, np.ndarray], out_dir, bounds: Optional[dict] = N
     ax.set_xlabel("t [s]")
     ax.set_ylabel("force [N]")
     ax.set_title("Force on the haptic device (Fig. 19)")
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    paths.append(out / "force.png")
-    fig.savefig(paths[-1], dpi=100)
-    plt.close(fig)
+    _save(plt, fig, [ax], out / "force.png", paths)
 
     fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     axes[0].plot(t, _col(log, "u_op", n), "k--", label="$u_{op}$")
@@ -91,13 +97,7 @@ def plot_records(log: Dict[str, np.ndarray], out_dir, bounds: Optional[dict] = N
     axes[1].set_ylabel("[rad/s]")
     axes[1].set_xlabel("t [s]")
     axes[0].set_title("User and system velocities (Fig. 20)")
-    for ax in axes:
-        ax.grid(True, alpha=0.3)
-        ax.legend()
-    fig.tight_layout()
-    paths.append(out / "velocities.png")
-    fig.savefig(paths[-1], dpi=100)
-    plt.close(fig)
+    _save(plt, fig, axes, out / "velocities.png", paths)
 
     fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
     axes[0].plot(t, _col(log, "u_c", n), "g-", label="$u_c$")
@@ -106,11 +106,5 @@ def plot_records(log: Dict[str, np.ndarray], out_dir, bounds: Optional[dict] = N
     axes[1].set_ylabel("[rad/s]")
     axes[1].set_xlabel("t [s]")
     axes[0].set_title("Automatic correction $u_c = -\\lambda J^{\\oplus H} e$ (Fig. 21)")
-    for ax in axes:
-        ax.grid(True, alpha=0.3)
-        ax.legend()
-    fig.tight_layout()
-    paths.append(out / "correction.png")
-    fig.savefig(paths[-1], dpi=100)
-    plt.close(fig)
+    _save(plt, fig, axes, out / "correction.png", paths)
     return paths

@@ -13,6 +13,17 @@ __all__ = ["plot_runs", "write_log_csv", "draw_gt_overlay", "MODE_COLOURS"]
 MODE_COLOURS = {"manual": "tab:red", "assist": "tab:blue", "assist_haptic": "tab:green"}
 
 
+def _save_pair(plt, fig, axes, path, paths) -> None:
+    """The time axis and legends of a two-row figure, then write `path` (110 dpi), close it, record it."""
+    axes[1].set_xlabel("t [s]")
+    for a in axes:
+        a.legend(loc="upper right", fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    paths.append(path)
+
+
 def _plt():
     import matplotlib
 
@@ -103,14 +114,7 @@ def plot_runs(logs, world, out: Path) -> list[Path]:
         axes[0].set_ylabel("f_x [N] (forward)")
         axes[1].set_ylabel("f_y [N] (right)")
         axes[0].set_title("Force applied on the joystick (Fig. 19); zero without a haptic device")
-        axes[1].set_xlabel("t [s]")
-        for a in axes:
-            a.legend(loc="upper right", fontsize=7)
-        fig.tight_layout()
-        p = out / "fig_forces.png"
-        fig.savefig(p, dpi=110)
-        plt.close(fig)
-        paths.append(p)
+        _save_pair(plt, fig, axes, out / "fig_forces.png", paths)
 
         fig, axes = plt.subplots(2, 1, figsize=(10, 5), sharex=True)
         for log in assisted:
@@ -121,14 +125,7 @@ def plot_runs(logs, world, out: Path) -> list[Path]:
         axes[0].set_ylabel("ω_c [rad/s]")
         axes[1].set_ylabel("u_c [m/s]")
         axes[0].set_title("Corrective velocities u_c = -λ J^⊕H e (Fig. 21)")
-        axes[1].set_xlabel("t [s]")
-        for a in axes:
-            a.legend(loc="upper right", fontsize=7)
-        fig.tight_layout()
-        p = out / "fig_corrections.png"
-        fig.savefig(p, dpi=110)
-        plt.close(fig)
-        paths.append(p)
+        _save_pair(plt, fig, axes, out / "fig_corrections.png", paths)
 
     # Top-down map of the trajectories.
     fig, ax = plt.subplots(figsize=(14, 3.4))
