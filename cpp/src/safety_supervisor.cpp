@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "wheelchair_vs/error.hpp"
+#include "wheelchair_vs/feature_jacobian.hpp"
 
 namespace wvs {
 
@@ -11,6 +12,21 @@ namespace {
 // Moves `value` toward `target` by at most `max_step`.
 double ramp(double value, double target, double max_step) {
     return value + std::clamp(target - value, -max_step, max_step);
+}
+
+// Dead reckoning of held features over dt [s] under the chair velocity (u [m/s], ω [rad/s]):
+// s += J_s(s) (u, ω) dt, eq (7)-(8); y_f stays (level camera), ρ_m = x_f cos θ_m + y_f sin θ_m (eq 4).
+// Returns false when the prediction is not finite.
+bool predict_features(ControlInput& s, double u, double omega, double dt, const ControlParams& c) {
+    const FeatureState fs{s.x_f, s.y_f, s.theta_m, s.rho_m};
+    const Eigen::Vector2d sdot = feature_jacobian_closed_form(fs, c.w, c.h, c.l) * Eigen::Vector2d(u, omega);
+    const double x_f = s.x_f + sdot(0) * dt, theta_m = s.theta_m + sdot(1) * dt;
+    const double rho_m = x_f * std::cos(theta_m) + s.y_f * std::sin(theta_m);
+    if (!std::isfinite(x_f) || !std::isfinite(theta_m) || !std::isfinite(rho_m)) return false;
+    s.x_f = x_f;
+    s.theta_m = theta_m;
+    s.rho_m = rho_m;
+    return true;
 }
 }  // namespace
 
@@ -95,7 +111,11 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
     else if (!armed_ && neutral) armed_ = true;
     if (!armed_) why |= kNotArmed;
 
-    // Features: good ones are remembered for the hold time (rule 5).
+    // Features: good ones are remembered for the hold time (rule 5), and follow the chair's motion
+    // commanded over the last tick until a good frame replaces them.
+    if (have_features_ && p.predict_held_features && dt > 0.0 &&
+        !predict_features(held_, u_, omega_, dt, controller_.params()))
+        have_features_ = false;
     const bool finite_features = std::isfinite(in.x_f) && std::isfinite(in.y_f) && std::isfinite(in.theta_m) &&
                                  std::isfinite(in.rho_m) && std::isfinite(in.confidence);
     if (in.features_valid && !finite_features) why |= kBadFeatures;
@@ -170,7 +190,9 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
     target(1) = std::clamp(target(1), -p.omega_max, p.omega_max);
     if (target != unclamped) why |= kLimited;
     const double omega_rate = stopping ? p.stop_decel * p.omega_max / std::max(p.u_max, 1e-6) : p.omega_accel_max;
-    u_ = ramp(u_, target(0), (stopping ? p.stop_decel : p.accel_max) * dt);
+    // Slowing to the degraded speed is a safety reaction too: the stop deceleration.
+    const bool brake = stopping || (out.state == SafetyState::Degraded && std::abs(target(0)) < std::abs(u_));
+    u_ = ramp(u_, target(0), (brake ? p.stop_decel : p.accel_max) * dt);
     omega_ = ramp(omega_, target(1), omega_rate * dt);
     if (std::abs(u_) < 1e-12) u_ = 0.0;
     if (std::abs(omega_) < 1e-12) omega_ = 0.0;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "corridor_projection.hpp"
 #include "wheelchair_vs/safety_supervisor.hpp"
 
 using namespace wvs;
@@ -246,6 +247,8 @@ TEST(Safety, LowConfidenceAndNonFiniteFeaturesCountAsLost) {
 
 TEST(Safety, AnOutlierFrameIsNeverHeldAndGoodFeaturesAreReacquired) {
     Rig r;
+    r.sp.predict_held_features = false;  // frozen hold: the held features must be exactly the good ones
+    r.sup = SafetySupervisor(r.ctl, r.sp);
     r.arm_and_drive(0.5, 30);
     const SafetyInput good = r.in();
     // One frame marked valid but far off (the simulator saw θ_m = -1.34 for a true -0.58), then lost frames.
@@ -282,6 +285,60 @@ TEST(Safety, AnOutlierFrameIsNeverHeldAndGoodFeaturesAreReacquired) {
     }
     EXPECT_FALSE(o.reasons & kFeatureOutlier);
     EXPECT_NEAR(o.control.error(1), moved.theta_m - r.ctl.theta_star(), 1e-12);
+}
+
+// Rule 5, prediction: while features are lost, the held ones follow the commanded motion. Checked against
+// an independent projection of the corridor (corridor_projection.hpp) for the pose the chair reaches
+// under the supervisor's own commands: a turning chair must not look as if it were still where it was.
+TEST(Safety, HeldFeaturesFollowTheCommandedMotionLikeTheReprojectedCorridor) {
+    const ControlParams cp = ControlParams::paper_defaults();
+    const wvs_test::Mount m{cp.w, cp.h, cp.l};
+    auto features_of = [&](const wvs_test::Pose& q) {
+        const Eigen::Vector2d vp = wvs_test::vanishing_point(q);
+        const Eigen::Vector2d line = wvs_test::floor_line(q, m, 0.0);  // the corridor's centre line
+        return Eigen::Vector4d(vp.x(), vp.y(), line.y(), line.x());    // x_f, y_f, θ_m, ρ_m
+    };
+    for (const double omega_op : {0.5, -0.5, 0.0}) {
+        Rig r;
+        wvs_test::Pose pose{0.0, 0.0, 0.0};  // on the centre line: both features start in their safe intervals
+        auto input = [&](double u_op, double w_op, bool valid) {
+            const Eigen::Vector4d s = features_of(pose);
+            SafetyInput i;
+            i.frame_t = i.joystick_t = r.t;
+            i.u_op = u_op;
+            i.omega_op = w_op;
+            i.features_valid = valid;
+            i.confidence = 1.0;
+            i.x_f = s(0), i.y_f = s(1), i.theta_m = s(2), i.rho_m = s(3);
+            return i;
+        };
+        auto advance = [&](const SafetyOutput& o) {  // unicycle, the command held over the tick
+            pose = {pose.x + o.u * std::cos(pose.psi) * kDt, pose.y + o.u * std::sin(pose.psi) * kDt,
+                    pose.psi + o.omega * kDt};
+        };
+        advance(r.tick(input(0.0, 0.0, true)));
+        for (int k = 0; k < 10; ++k) advance(r.tick(input(0.6, omega_op, true)));
+        const Eigen::Vector4d at_loss = features_of(pose);
+        SafetyOutput o;
+        for (int k = 0; k < 9; ++k) {  // 0.3 s without features, inside the 0.4 s hold
+            o = r.tick(input(0.6, omega_op, false));
+            advance(o);
+        }
+        ASSERT_TRUE(o.law_ran);
+        ASSERT_TRUE(o.reasons & kFeaturesHeld);
+        // o.control ran on the features predicted up to this tick, i.e. for the pose before advance(o).
+        const wvs_test::Pose before{pose.x - o.u * std::cos(pose.psi - o.omega * kDt) * kDt,
+                                    pose.y - o.u * std::sin(pose.psi - o.omega * kDt) * kDt,
+                                    pose.psi - o.omega * kDt};
+        const Eigen::Vector4d truth = features_of(before);
+        const double x_f_held = o.control.error(0) + 0.0;  // x_f* = 0
+        const double theta_held = o.control.error(1) + r.ctl.theta_star();
+        EXPECT_NEAR(x_f_held, truth(0), 0.01) << "omega_op " << omega_op;
+        EXPECT_NEAR(theta_held, truth(2), 0.01) << "omega_op " << omega_op;
+        if (omega_op != 0.0) {  // the frozen value would be far off
+            EXPECT_GT(std::abs(at_loss(0) - truth(0)), 0.1) << "omega_op " << omega_op;
+        }
+    }
 }
 
 TEST(Safety, FuzzedInputsGiveFiniteBoundedOutputsAndNeverThrow) {

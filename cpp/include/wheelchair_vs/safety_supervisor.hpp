@@ -11,7 +11,11 @@
 //  4. Neutral stick -> stop, and no force (a pushed, released stick would otherwise move itself),
 //     unless allow_correction_at_standstill.
 //  5. Feature loss: the last good features are held for feature_hold_time; after that the speed is
-//     limited to degraded_u_max, the correction is off, and a distinct force cue (a pulse on f_x) is sent.
+//     limited to degraded_u_max (reached with the stop deceleration), the correction is off, and a
+//     distinct force cue (a pulse on f_x) is sent. While held, the features are predicted from the
+//     commanded motion, ṡ = J_s (u, ω) of eq (7)-(8) (ρ_m from eq 4), unless predict_held_features is off:
+//     a chair turning at 0.7 rad/s moves x_f by 0.3 in 0.4 s, and the law must see that, not a frozen
+//     safe-looking value (measured: SAFETY.md, "Feature loss while turning").
 //     Good means valid, finite, confident, physically plausible (|θ_m| <= max_abs_theta_m) and, while
 //     earlier good features are fresh, not further from them than the chair can move the features in the
 //     elapsed time (feature_jump + feature_rate * age): a single outlier frame is never held.
@@ -42,6 +46,7 @@ struct SafetyParams {
     double force_max = 2.31;          // force norm cap, in [N] (α f_max of the paper: 0.7 * 3.3)
     double force_rate_max = 30.0;     // force rise rate, in [N/s]
     double feature_hold_time = 0.4;   // how long lost features are held, in [s]
+    bool predict_held_features = true;  // held features follow the commanded motion (eq 7), else frozen
     double min_confidence = 0.2;      // features below this confidence count as lost, in [0, 1]
     double degraded_u_max = 0.15;     // speed limit once features are lost, in [m/s]
     double cue_force = 0.8;           // amplitude of the feature-loss cue on f_x, in [N]
