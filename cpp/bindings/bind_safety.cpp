@@ -14,10 +14,10 @@ void bind_safety(py::module_& m) {
     WVS_FIELD(frame_timeout); WVS_FIELD(joystick_timeout); WVS_FIELD(neutral_u); WVS_FIELD(neutral_omega);
     WVS_FIELD(allow_correction_at_standstill); WVS_FIELD(u_max); WVS_FIELD(u_reverse_max); WVS_FIELD(omega_max);
     WVS_FIELD(accel_max); WVS_FIELD(stop_decel); WVS_FIELD(omega_accel_max); WVS_FIELD(force_max);
-    WVS_FIELD(force_rate_max); WVS_FIELD(feature_hold_time); WVS_FIELD(predict_held_features);
+    WVS_FIELD(force_rate_max); WVS_FIELD(feature_hold_time); WVS_FIELD(predict_held_features); WVS_FIELD(feature_predict_time);
     WVS_FIELD(min_confidence); WVS_FIELD(degraded_u_max);
     WVS_FIELD(cue_force); WVS_FIELD(cue_hz); WVS_FIELD(absurd_command); WVS_FIELD(max_abs_theta_m);
-    WVS_FIELD(max_abs_x_f); WVS_FIELD(feature_jump); WVS_FIELD(feature_rate);
+    WVS_FIELD(max_abs_x_f); WVS_FIELD(feature_jump); WVS_FIELD(feature_rate); WVS_FIELD(prediction_rate);
 #undef WVS_FIELD
 
     py::class_<SafetyOutput>(m, "SafetyOutput", "One tick of the safety layer: what goes to the motors and device.")

@@ -44,6 +44,7 @@ void SafetyParams::validate() const {
     require_in_range("force_max", force_max, 0.0, 100.0);
     require_positive("force_rate_max", force_rate_max);
     require_in_range("feature_hold_time", feature_hold_time, 0.0, 10.0);
+    require_in_range("feature_predict_time", feature_predict_time, 0.0, 60.0);
     require_in_range("min_confidence", min_confidence, 0.0, 1.0);
     require_in_range("degraded_u_max", degraded_u_max, 0.0, u_max);
     require_in_range("cue_force", cue_force, 0.0, force_max);
@@ -53,6 +54,7 @@ void SafetyParams::validate() const {
     require_positive("max_abs_x_f", max_abs_x_f);
     require_in_range("feature_jump", feature_jump, 0.0, 10.0);
     require_in_range("feature_rate", feature_rate, 0.0, 100.0);
+    require_in_range("prediction_rate", prediction_rate, 0.0, 100.0);
 }
 
 SafetyParams SafetyParams::for_frame_rate(double fps) {
@@ -74,6 +76,7 @@ void SafetySupervisor::reset() {
     u_ = omega_ = 0.0;
     force_.setZero();
     have_features_ = false;
+    last_h_ = 0.0;
 }
 
 SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
@@ -120,9 +123,12 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
                                  std::isfinite(in.rho_m) && std::isfinite(in.confidence);
     if (in.features_valid && !finite_features) why |= kBadFeatures;
     bool plausible = finite_features && std::abs(in.theta_m) <= p.max_abs_theta_m && std::abs(in.x_f) <= p.max_abs_x_f;
-    if (plausible && have_features_ && now - features_t_ <= p.feature_hold_time) {
-        // Continuity with the held features: the chair cannot move them faster than this.
-        const double allowed = p.feature_jump + p.feature_rate * (now - features_t_);
+    const double in_use_for = p.predict_held_features ? std::max(p.feature_hold_time, p.feature_predict_time)
+                                                      : p.feature_hold_time;
+    if (plausible && have_features_ && now - features_t_ <= in_use_for) {
+        // Continuity with the held (predicted) features: the chair cannot move them faster than this.
+        const double rate = p.predict_held_features ? p.prediction_rate : p.feature_rate;
+        const double allowed = p.feature_jump + rate * (now - features_t_);
         plausible = std::abs(in.x_f - held_.x_f) <= allowed && std::abs(in.theta_m - held_.theta_m) <= allowed;
     }
     if (in.features_valid && finite_features && !plausible) why |= kFeatureOutlier;
@@ -133,13 +139,16 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
     }
     out.feature_age = have_features_ ? now - features_t_ : INFINITY;
     const bool features_usable = have_features_ && out.feature_age <= p.feature_hold_time;
+    const bool features_predicted =
+        have_features_ && p.predict_held_features && out.feature_age <= p.feature_predict_time;
     if (have_features_ && out.feature_age > 0.0 && features_usable) why |= kFeaturesHeld;
 
     Eigen::Vector2d target(0.0, 0.0);
     Eigen::Vector2d force_target(0.0, 0.0);
     bool stopping = !armed_;
     if (armed_) {
-        if (features_usable) {
+        const bool run_law = features_usable || features_predicted;
+        if (run_law) {
             ControlInput ci = held_;
             ci.u_op = u_op;
             ci.omega_op = omega_op;
@@ -148,18 +157,22 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
                 out.law_ran = true;
                 target = Eigen::Vector2d(out.control.u, out.control.omega);
                 force_target = out.control.force;
+                last_h_ = std::clamp(std::max(out.control.h(0), out.control.h(1)), 0.0, 1.0);
             } catch (const std::exception&) {
                 why |= kControllerError;
                 stopping = true;
             }
-            out.state = SafetyState::Active;
-        } else {
-            // Rule 5: no features: the user drives slowly, without correction, and feels a pulse cue.
+        }
+        out.state = features_usable ? SafetyState::Active : SafetyState::Degraded;
+        if (!features_usable) {
+            // Rule 5: features lost past the hold: slow (the law on predicted features, or without
+            // correction and slower the nearer the wall was), and a pulse cue instead of the guidance force.
             why |= kFeaturesLost;
-            target = Eigen::Vector2d(std::clamp(u_op, -p.degraded_u_max, p.degraded_u_max), omega_op);
+            const double limit = features_predicted ? p.degraded_u_max : p.degraded_u_max * (1.0 - last_h_);
+            if (!features_predicted) target = Eigen::Vector2d(u_op, omega_op);
+            target(0) = std::clamp(target(0), -limit, limit);
             const double phase = std::fmod(now * p.cue_hz, 1.0);
             force_target = Eigen::Vector2d(phase < 0.5 ? -p.cue_force : 0.0, 0.0);
-            out.state = SafetyState::Degraded;
         }
         // Rule 4: neutral stick -> stop, no force.
         if (neutral && !p.allow_correction_at_standstill) {

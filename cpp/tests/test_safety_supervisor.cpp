@@ -187,11 +187,11 @@ TEST(Safety, ForceIsCappedAndRisesAtBoundedRate) {
     Rig r;
     r.sp.force_max = 1.0;
     r.sup = SafetySupervisor(r.ctl, r.sp);
-    r.tick(0.0, 0.0);
     SafetyInput i = r.in();
     i.x_f = 0.95;
     i.theta_m = r.ctl.theta_interval().min - 0.2;  // law force (-2.31, 2.31) N, norm 3.27 N
     i.rho_m = i.x_f * std::cos(i.theta_m) + i.y_f * std::sin(i.theta_m);
+    r.tick(i);  // neutral, the same features: arms
     i.u_op = 0.3;
     double prev = 0.0;
     for (int k = 0; k < 30; ++k) {
@@ -228,6 +228,101 @@ TEST(Safety, LostFeaturesAreHeldBrieflyThenSpeedIsLimitedWithACue) {
     EXPECT_TRUE(held_seen);
     EXPECT_TRUE(cue_seen);
     EXPECT_TRUE(o.reasons & kFeaturesLost);
+}
+
+// Rule 5, degraded: the law keeps running on predicted features for feature_predict_time, under the
+// degraded speed limit and with the cue; then the correction is off and the speed limit shrinks with the
+// last activation h: degraded_u_max (1 - h). Mid-corridor (h = 0) the chair crawls; blind at the wall with a
+// frozen hold (h = 1 to the end) it stops.
+TEST(Safety, DegradedRunsTheLawOnPredictionsThenSlowsByTheLastActivation) {
+    struct Case {
+        double theta_frac;  // θ_m between safe_max (0) and the tolerated max (1); < 0: mid-corridor
+        bool predict;
+    };
+    for (const Case c : {Case{-1.0, true}, Case{0.5, true}, Case{1.2, false}}) {
+        Rig r;
+        r.sp.feature_predict_time = 1.0;
+        r.sp.predict_held_features = c.predict;
+        r.sup = SafetySupervisor(r.ctl, r.sp);
+        const Interval& th = r.ctl.theta_interval();
+        auto at = [&](bool valid) {
+            SafetyInput i = r.in();
+            i.theta_m = c.theta_frac < 0 ? 0.5 * (th.safe_min + th.safe_max)
+                                         : th.safe_max + c.theta_frac * (th.max - th.safe_max);
+            i.rho_m = i.y_f * std::sin(i.theta_m);
+            i.u_op = 0.6;
+            i.features_valid = valid;
+            return i;
+        };
+        r.tick(0.0, 0.0);
+        SafetyOutput o;
+        for (int k = 0; k < 30; ++k) o = r.tick(at(true));
+        const double t_lost = r.t;
+        double h_last = 0.0;
+        bool predicted_seen = false, blind_seen = false;
+        for (int k = 0; k < 75; ++k) {
+            o = r.tick(at(false));
+            const double age = r.t - t_lost;  // the supervisor's feature_age: since the last good tick
+            if (o.law_ran) h_last = std::max(o.control.h(0), o.control.h(1));
+            if (c.predict && age > r.sp.feature_hold_time + 0.2 && age < r.sp.feature_predict_time - 1e-9) {
+                ASSERT_EQ(o.state, SafetyState::Degraded);
+                ASSERT_TRUE(o.law_ran) << "the correction runs on the prediction, age " << age;
+                ASSERT_TRUE(o.reasons & kFeaturesLost);
+                ASSERT_LE(std::abs(o.u), r.sp.degraded_u_max + 1e-12);
+                ASSERT_LE(o.force(0), 0.0) << "the cue, not the guidance force";
+                ASSERT_EQ(o.force(1), 0.0);
+                predicted_seen = true;
+            } else if (age > r.sp.feature_predict_time + 0.3) {
+                ASSERT_FALSE(o.law_ran);
+                ASSERT_EQ(o.state, SafetyState::Degraded);
+                ASSERT_LE(std::abs(o.u), r.sp.degraded_u_max * (1.0 - h_last) + 1e-9) << "h " << h_last;
+                blind_seen = true;
+            }
+        }
+        EXPECT_EQ(predicted_seen, c.predict);
+        EXPECT_TRUE(blind_seen);
+        if (c.theta_frac < 0) {
+            EXPECT_EQ(h_last, 0.0);
+            EXPECT_NEAR(o.u, r.sp.degraded_u_max, 1e-9) << "mid-corridor: crawl";
+        } else if (c.theta_frac > 1) {
+            EXPECT_EQ(h_last, 1.0);
+            EXPECT_EQ(o.u, 0.0) << "blind at the wall: stop";
+        } else {
+            EXPECT_GT(h_last, 0.0);
+            EXPECT_LT(o.u, r.sp.degraded_u_max);
+        }
+    }
+}
+
+// The continuity gate holds for as long as predicted features are in use, not only for the hold time: in
+// the simulator a frame 0.5 s into a loss (θ_m -1.14 for a true -0.64) was accepted and re-armed the law on it.
+TEST(Safety, AnOutlierIsRejectedWhileFeaturesArePredictedAndAConsistentOneAccepted) {
+    Rig r;
+    r.arm_and_drive(0.5, 30);
+    SafetyOutput o;
+    for (int k = 0; k < 15; ++k) {  // 0.5 s lost: past the 0.4 s hold, inside the prediction time
+        SafetyInput lost = r.in();
+        lost.u_op = 0.5;
+        lost.features_valid = false;
+        o = r.tick(lost);
+    }
+    ASSERT_EQ(o.state, SafetyState::Degraded);
+    ASSERT_TRUE(o.law_ran);
+    const double predicted = o.control.error(1) + r.ctl.theta_star();
+    SafetyInput bad = r.in();
+    bad.u_op = 0.5;
+    bad.theta_m = predicted - 0.5;
+    bad.rho_m = bad.y_f * std::sin(bad.theta_m);
+    o = r.tick(bad);
+    EXPECT_TRUE(o.reasons & kFeatureOutlier);
+    EXPECT_EQ(o.state, SafetyState::Degraded) << "an outlier does not re-arm the law";
+    SafetyInput near = bad;
+    near.theta_m = predicted + 0.05;
+    near.rho_m = near.y_f * std::sin(near.theta_m);
+    near.frame_t = near.joystick_t = r.t;
+    o = r.tick(near);
+    EXPECT_FALSE(o.reasons & kFeatureOutlier);
+    EXPECT_EQ(o.state, SafetyState::Active);
 }
 
 TEST(Safety, LowConfidenceAndNonFiniteFeaturesCountAsLost) {

@@ -10,15 +10,19 @@
 //  3. Interlock: after start-up or a disarm, no motion until fresh inputs AND a neutral stick are seen.
 //  4. Neutral stick -> stop, and no force (a pushed, released stick would otherwise move itself),
 //     unless allow_correction_at_standstill.
-//  5. Feature loss: the last good features are held for feature_hold_time; after that the speed is
-//     limited to degraded_u_max (reached with the stop deceleration), the correction is off, and a
-//     distinct force cue (a pulse on f_x) is sent. While held, the features are predicted from the
-//     commanded motion, ṡ = J_s (u, ω) of eq (7)-(8) (ρ_m from eq 4), unless predict_held_features is off:
-//     a chair turning at 0.7 rad/s moves x_f by 0.3 in 0.4 s, and the law must see that, not a frozen
-//     safe-looking value (measured: SAFETY.md, "Feature loss while turning").
+//  5. Feature loss: the last good features are held for feature_hold_time, then the chair is Degraded:
+//     speed <= degraded_u_max (reached with the stop deceleration) and a distinct force cue (a pulse on
+//     f_x) instead of the guidance force. Held features are predicted from the commanded motion,
+//     ṡ = J_s (u, ω) of eq (7)-(8) (ρ_m from eq 4), unless predict_held_features is off: a chair turning
+//     at 0.7 rad/s moves x_f by 0.3 in 0.4 s, and the law must see that, not a frozen safe-looking value.
+//     While Degraded and the prediction is younger than feature_predict_time, the law keeps running on
+//     it (the correction still stops a turn into the wall); beyond that the correction is off and the
+//     speed limit is degraded_u_max (1 - h), h the largest activation the law last saw: a chair that
+//     went blind next to a wall stops, one that went blind mid-corridor crawls. (SAFETY.md, measured.)
 //     Good means valid, finite, confident, physically plausible (|θ_m| <= max_abs_theta_m) and, while
-//     earlier good features are fresh, not further from them than the chair can move the features in the
-//     elapsed time (feature_jump + feature_rate * age): a single outlier frame is never held.
+//     earlier good features are in use (held, or predicted), not further from them than
+//     feature_jump + rate * age, rate = prediction_rate for predicted features (what the prediction can
+//     miss), feature_rate for frozen ones (what the chair can move them): an outlier is never held.
 //  6. No surprise reversal: the command's u never has the opposite sign of the user's u_op.
 //  7. Limits: |u| <= u_max (u_reverse_max backwards), |ω| <= omega_max, acceleration limits, force
 //     norm <= force_max, force rise rate <= force_rate_max (it may always drop at once).
@@ -47,6 +51,7 @@ struct SafetyParams {
     double force_rate_max = 30.0;     // force rise rate, in [N/s]
     double feature_hold_time = 0.4;   // how long lost features are held, in [s]
     bool predict_held_features = true;  // held features follow the commanded motion (eq 7), else frozen
+    double feature_predict_time = 3.0;  // Degraded: the law runs on predicted features this long, in [s]
     double min_confidence = 0.2;      // features below this confidence count as lost, in [0, 1]
     double degraded_u_max = 0.15;     // speed limit once features are lost, in [m/s]
     double cue_force = 0.8;           // amplitude of the feature-loss cue on f_x, in [N]
@@ -56,6 +61,7 @@ struct SafetyParams {
     double max_abs_x_f = 2.0;         // |x_f| above this is not a usable vanishing point, normalized
     double feature_jump = 0.15;       // change of x_f or θ_m always accepted between frames (normalized, rad)
     double feature_rate = 2.0;        // plus this per second since the last good features, in [1/s], [rad/s]
+    double prediction_rate = 0.5;     // the same for predicted held features, in [1/s], [rad/s]
 
     // Throws wvs::Error naming the first bad field.
     void validate() const;
@@ -137,6 +143,7 @@ private:
     bool have_features_ = false;
     double features_t_ = 0.0;
     ControlInput held_;
+    double last_h_ = 0.0;  // largest activation max(h_xf, h_θm) of the law's last run, in [0, 1]
 };
 
 const char* to_string(SafetyState s);
