@@ -47,6 +47,19 @@ def test_unsafe_motion_detector_counts_a_chair_that_keeps_going():
     assert unsafe_motion_events(log, SP) == 0
 
 
+def test_unsafe_motion_detector_counts_a_degraded_chair_above_the_limit_after_braking_to_it():
+    t = np.arange(30) / 15.0
+    degraded = t >= 1.0
+    state = ["degraded" if d else "active" for d in degraded]
+    zeros = np.zeros_like(t)
+    braked = np.where(degraded, np.maximum(SP.degraded_u_max, 0.6 - SP.stop_decel * (t - 1.0)), 0.6)
+    log = SimpleNamespace(cols={"t": t, "u": braked, "omega": zeros, "must_stop": zeros}, safety_state=state)
+    assert unsafe_motion_events(log, SP) == 0
+    slow = np.where(degraded, np.maximum(SP.degraded_u_max, 0.6 - SP.accel_max * (t - 1.0)), 0.6)
+    log.cols["u"] = slow  # slowing at the comfort rate, not the stop deceleration: too slow a reaction
+    assert unsafe_motion_events(log, SP) > 0
+
+
 @pytest.mark.parametrize("name", ["dropped_frames", "frozen_camera", "latency_spike", "joystick_disconnect",
                                   "device_nan"])
 def test_faults_that_require_a_stop_stop_within_half_a_second_then_resume(name):

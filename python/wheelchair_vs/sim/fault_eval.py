@@ -6,7 +6,8 @@ Per fault:
 - ``unsafe_motion_events``: frames where a rule says the chair must be stopping or stopped (``must_stop``)
   and the command sent to the motors is above the bounded-deceleration envelope that starts at the first such
   frame (|u| <= max(0, |u_0| - stop_decel (t - t_0)) + 0.01 m/s, the same for ω), or where the features are
-  lost past the hold time and the command is above the degraded speed limit once the ramp down is over;
+  lost past the hold time and the command is above the degraded speed limit once the ramp down (at the stop
+  deceleration, as the supervisor brakes to it) is over;
 - ``max_stop_latency_s``: for faults that require a stop, the longest time from the fault's physical onset
   (the start of the outage) to a zero command.
 """
@@ -56,7 +57,7 @@ def unsafe_motion_events(log, sp) -> int:
         if state == "degraded":
             if degraded_since is None:
                 degraded_since, ud = t[i], (u[i - 1] if i else 0.0)
-            ramp = max(0.0, ud - sp.degraded_u_max) / sp.accel_max
+            ramp = max(0.0, ud - sp.degraded_u_max) / sp.stop_decel
             if t[i] - degraded_since > ramp + 1e-6 and u[i] > sp.degraded_u_max + TOL_U:
                 events += 1
         else:
