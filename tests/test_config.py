@@ -57,6 +57,28 @@ def test_every_example_field_is_read_into_the_config(tmp_path):
             assert got == value, f"{section}.{key}"
 
 
+def test_the_chair_width_sets_the_margins_from_the_footprint(tmp_path):
+    data = example(tmp_path)
+    assert data["mount"]["chair_width"] == 0.65 and "margin_l" not in data["control"]
+    params = config_from_dict(data).control_params()
+    w, clearance = data["mount"]["w"], data["control"]["wall_clearance"]
+    # camera 0.32 m left of centre on a 0.65 m chair: the left side is 0.005 m beyond the camera, the right 0.645 m
+    assert params.margin_l == pytest.approx(max(0.0, 0.65 / 2 - w) + clearance)
+    assert params.margin_r == pytest.approx(0.65 / 2 + w + clearance)
+    assert params.force_sign == "correction"
+
+
+def test_explicit_margins_are_used_without_a_chair_width_and_refused_with_one(tmp_path):
+    data = example(tmp_path)
+    data["mount"]["chair_width"] = 0
+    data["control"].update(margin_l=0.2, margin_r=0.5)
+    params = config_from_dict(data).control_params()
+    assert (params.margin_l, params.margin_r) == (0.2, 0.5)
+    data["mount"]["chair_width"] = 0.7
+    with pytest.raises(ConfigError, match=r"control\.margin_l/margin_r: not used with mount\.chair_width = 0\.7"):
+        config_from_dict(data)
+
+
 @pytest.mark.parametrize("section,key,value,message", [
     ("camera", "fps", "fast", "camera.fps: must be a number"),
     ("camera", "fps", -5, "camera.fps: must be > 0"),

@@ -33,12 +33,19 @@ mount:                # camera on the chair, paper eq (1)-(2)
   h: 0.8              # camera height above the floor [m]
   w: 0.32             # camera offset to the LEFT of the chair's centre [m]
   l: 0.4              # camera ahead of the wheel axle [m]
+  # Overall width of the chair [m]. > 0: the hard margins are set from the footprint, so that at the
+  # tolerated θ_m limits the chair's SIDE is control.wall_clearance from the wall (margin_l = max(0, width/2 - w)
+  # + clearance, margin_r = width/2 + w + clearance); then control.margin_l/margin_r must not be given.
+  # 0: use control.margin_l/margin_r as camera-to-wall distances (the paper's 0.15/0.60 m were for its chair;
+  # on a 0.65 m chair they put the right side at the wall, SAFETY.md).
+  chair_width: 0.65
 
 control:
   mode: assist        # assist (eq 13) | passive (eq 16) | autonomous (corridor following)
   corridor_width: 1.8 # W_cor [m]
-  margin_l: 0.15      # hard camera-to-left-wall margin [m]
-  margin_r: 0.60      # hard camera-to-right-wall margin [m]
+  wall_clearance: 0.05  # chair side to wall at the tolerated limits, with mount.chair_width > 0 [m]
+  # margin_l: 0.15    # hard camera-to-left-wall margin [m], only with mount.chair_width: 0
+  # margin_r: 0.60    # hard camera-to-right-wall margin [m], only with mount.chair_width: 0
   margin_act: 0.30    # activation band inside the hard margins [m]
   xf_min: -0.9        # x_f tolerated limits and safe interval (normalized image x)
   xf_safe_min: -0.3
@@ -47,7 +54,8 @@ control:
   lambda: 0.3         # servo gain [1/s]
   alpha: 0.7          # force normalization, in [0, 1]
   f_max: 3.3          # device maximum force [N]
-  force_sign: paper   # paper (eq 15) | correction (signs of the correction)
+  force_sign: correction  # correction (signs of the correction, continuous) | paper (eq 15 as printed: the force
+                      # jumps by 2 alpha h f_max where theta_m crosses theta_m*, haptic_force.hpp)
   u_star: 0.4         # forward speed of the autonomous mode [m/s]
   allow_neutral_motion: false   # true: the assistance may move the chair with the stick released
   safety: true        # the safety layer between the law and the motors (interlock, limits, feature hold)
@@ -136,12 +144,14 @@ class MountConfig:
     h: float = 0.8
     w: float = 0.32
     l: float = 0.4
+    chair_width: float = 0.0   # > 0: margins from the footprint (ControlParams.set_margins_from_footprint)
 
 
 @dataclass
 class ControlConfig:
     mode: str = "assist"
     corridor_width: float = 1.8
+    wall_clearance: float = 0.05
     margin_l: float = 0.15
     margin_r: float = 0.60
     margin_act: float = 0.30
@@ -152,7 +162,7 @@ class ControlConfig:
     lambda_: float = 0.3
     alpha: float = 0.7
     f_max: float = 3.3
-    force_sign: str = "paper"
+    force_sign: str = "correction"
     u_star: float = 0.4
     allow_neutral_motion: bool = False
     safety: bool = True
@@ -226,7 +236,11 @@ class ChairConfig:
                   "xf_safe_max": c.xf_safe_max, "xf_max": c.xf_max, "lambda": c.lambda_, "alpha": c.alpha,
                   "f_max": c.f_max, "force_sign": c.force_sign, "u_star": c.u_star}
         try:
-            return ControlParams(**kwargs)
+            params = ControlParams(**kwargs)
+            if self.mount.chair_width > 0:
+                params.set_margins_from_footprint(self.mount.chair_width, c.wall_clearance)
+                params.validate()
+            return params
         except ValueError as exc:
             raise ConfigError(f"control: {exc}") from exc
 
@@ -282,10 +296,18 @@ def config_from_dict(data: Any, base_dir: Optional[Path] = None) -> ChairConfig:
         "fourcc": _fourcc,
         "timeout": lambda p, v: _number(p, v, maximum=0.3, **pos)})
     _fill(cfg.mount, data.get("mount"), "mount", {
-        "h": lambda p, v: _number(p, v, **pos), "w": _number, "l": _number})
+        "h": lambda p, v: _number(p, v, **pos), "w": _number, "l": _number,
+        "chair_width": lambda p, v: _number(p, v, minimum=0.0, maximum=5.0)})
+    control = data.get("control")
+    if cfg.mount.chair_width > 0 and isinstance(control, dict):
+        given = [k for k in ("margin_l", "margin_r") if k in control]
+        if given:
+            raise ConfigError(f"control.{'/'.join(given)}: not used with mount.chair_width = "
+                              f"{cfg.mount.chair_width} (the margins come from the footprint); give one or the other")
     _fill(cfg.control, data.get("control"), "control", {
         "mode": lambda p, v: _choice(p, v, ("assist", "passive", "autonomous")),
         "corridor_width": lambda p, v: _number(p, v, **pos),
+        "wall_clearance": lambda p, v: _number(p, v, minimum=0.0, maximum=1.0),
         "margin_l": lambda p, v: _number(p, v, minimum=0.0), "margin_r": lambda p, v: _number(p, v, minimum=0.0),
         "margin_act": lambda p, v: _number(p, v, **pos),
         "xf_min": _number, "xf_safe_min": _number, "xf_safe_max": _number, "xf_max": _number,
