@@ -135,6 +135,13 @@ void bind_perception(py::module_& m) {
             "horizon_sigma_rad", [](const FeatureParams& p) { return p.vp.horizon_sigma_rad; },
             [](FeatureParams& p, double v) { p.vp.horizon_sigma_rad = v; }, "Manhattan prior; 0 disables it")
         .def_property(
+            "level_camera_prior", [](const FeatureParams& p) { return p.vp.level_camera_prior; },
+            [](FeatureParams& p, bool v) { p.vp.level_camera_prior = v; },
+            "the Manhattan prior uses a level camera's vertical (0, 1, 0) unless one is measured near it")
+        .def_property(
+            "max_tilt_rad", [](const FeatureParams& p) { return p.vp.max_tilt_rad; },
+            [](FeatureParams& p, double v) { p.vp.max_tilt_rad = v; }, "in [rad]")
+        .def_property(
             "gate_rad", [](const FeatureParams& p) { return p.vp.gate_rad; },
             [](FeatureParams& p, double v) { p.vp.gate_rad = v; })
         .def_property(

@@ -15,6 +15,7 @@ void VanishingPointParams::validate() const {
     require_in_range("vp search_margin", search_margin, 0.0, 5.0);
     require_in_range("vp horizon_sigma_rad", horizon_sigma_rad, 0.0, M_PI);
     require_in_range("vp vertical_inlier_rad", vertical_inlier_rad, 1e-5, 0.5);
+    require_in_range("vp max_tilt_rad", max_tilt_rad, 0.0, M_PI / 2);
     require_in_range("vp inlier_rad", inlier_rad, 1e-5, 0.5);
     require_in_range("vp refine_iterations", refine_iterations, 0, 100);
     require_in_range("vp min_inliers", min_inliers, 2, 1e6);
@@ -157,7 +158,11 @@ VanishingPointMeasurement VanishingPointEstimator::measure(const std::vector<Lin
     cv::GaussianBlur(acc, acc, cv::Size(5, 5), 1.0);
 
     // Priors: perpendicular to the vertical; near the held point when tracking.
-    const bool manhattan = m.vertical_found && params_.horizon_sigma_rad > 0;
+    const bool level_prior =
+        params_.level_camera_prior &&
+        (!m.vertical_found || std::acos(std::min(1.0, std::abs(m.vertical.y()))) > params_.max_tilt_rad);
+    const Eigen::Vector3d up_down = level_prior ? Eigen::Vector3d(0, 1, 0) : m.vertical;
+    const bool manhattan = (m.vertical_found || level_prior) && params_.horizon_sigma_rad > 0;
     const bool tracking = state_.valid;
     const Eigen::Vector3d held = Eigen::Vector3d(state_.x, state_.y, 1.0).normalized();
     const double cos_gate = std::cos(params_.gate_rad);
@@ -170,7 +175,7 @@ VanishingPointMeasurement VanishingPointEstimator::measure(const std::vector<Lin
             if (v <= best) continue;  // priors only lower a bin
             const Eigen::Vector3d& d = bin_dirs_[static_cast<size_t>(i) * n_a_ + j];
             if (manhattan) {
-                const double dev = std::asin(std::min(1.0, std::abs(d.dot(m.vertical)))) / params_.horizon_sigma_rad;
+                const double dev = std::asin(std::min(1.0, std::abs(d.dot(up_down)))) / params_.horizon_sigma_rad;
                 v *= std::exp(-0.5 * dev * dev);
             }
             if (tracking && d.dot(held) < cos_gate) v *= params_.outside_gate_weight;

@@ -189,3 +189,38 @@ TEST(VanishingPoint, ConfirmationNeedsConsecutiveAgreeingMeasurements) {
     est.update(m);
     EXPECT_FALSE(est.state().valid);
 }
+
+// Level-camera prior: with no vertical edges (a turning chair's blur erases them first) a denser bundle of
+// lines 16° below the horizon (the floor corner of an end wall) outvotes the corridor's point on the
+// horizon; the prior (v = (0, 1, 0), the level mount of eq 1-2) keeps the vote on the horizon.
+TEST(VanishingPoint, TheLevelCameraPriorKeepsTheVoteOnTheHorizonWithoutVerticals) {
+    auto bundle = [](cv::Mat& img, double vu, double vv, int n, double phase) {
+        for (int k = 0; k < n; ++k) {
+            const double a = 2 * M_PI * k / n + phase;
+            if (std::abs(std::cos(a)) < std::sin(20.0 * M_PI / 180.0)) continue;  // no vertical edges at all
+            const cv::Point2d p1(vu + 50 * std::cos(a), vv + 50 * std::sin(a));
+            const cv::Point2d p2(vu + 400 * std::cos(a), vv + 400 * std::sin(a));
+            cv::line(img, p1, p2, cv::Scalar(k % 2 ? 30 : 230), 3, cv::LINE_AA);
+        }
+    };
+    cv::Mat img(480, 640, CV_8UC1, cv::Scalar(128));
+    const double horizon_v = kCam.v_of_y(0.0), true_u = 430.0, corner_u = 200.0, corner_v = horizon_v + 100.0;
+    bundle(img, true_u, horizon_v, 8, 0.2);
+    bundle(img, corner_u, corner_v, 20, 0.05);
+    for (const bool prior : {false, true}) {
+        wvs::VanishingPointParams p;
+        p.level_camera_prior = prior;
+        wvs::VanishingPointEstimator est(kCam, p);
+        const auto m = measure(img, est);
+        ASSERT_TRUE(m.found) << "prior " << prior;
+        EXPECT_FALSE(m.vertical_found);
+        const double u = kCam.u_of_x(m.x), v = kCam.v_of_y(m.y);
+        if (prior) {
+            EXPECT_NEAR(u, true_u, 3.0);
+            EXPECT_NEAR(v, horizon_v, 3.0);
+        } else {
+            EXPECT_NEAR(u, corner_u, 3.0) << "without the prior the denser corner wins";
+            EXPECT_NEAR(v, corner_v, 3.0);
+        }
+    }
+}

@@ -39,6 +39,10 @@ mount:                # camera on the chair, paper eq (1)-(2)
   # 0: use control.margin_l/margin_r as camera-to-wall distances (the paper's 0.15/0.60 m were for its chair;
   # on a 0.65 m chair they put the right side at the wall, SAFETY.md).
   chair_width: 0.65
+  # true: the camera's optical axis is level, as eq (1)-(2) assume; the vanishing-point search then uses the
+  # floor's normal (0, 1, 0) whenever the measured vertical is more than 5 deg off it (turning blur skews it).
+  # Leave false for a pitched camera.
+  level_camera: false
 
 control:
   mode: assist        # assist (eq 13) | passive (eq 16) | autonomous (corridor following)
@@ -145,6 +149,7 @@ class MountConfig:
     w: float = 0.32
     l: float = 0.4
     chair_width: float = 0.0   # > 0: margins from the footprint (ControlParams.set_margins_from_footprint)
+    level_camera: bool = False  # PerceptionParams.level_camera_prior
 
 
 @dataclass
@@ -225,6 +230,14 @@ class ChairConfig:
             return False
         return self.camera.source.startswith("ros:") or self.device.backend in ("joy", "omni")
 
+    def perception_params(self):
+        """The core's PerceptionParams for this mount."""
+        from . import PerceptionParams
+
+        p = PerceptionParams()
+        p.level_camera_prior = bool(self.mount.level_camera)
+        return p
+
     def control_params(self):
         """The core's ControlParams (validated by the core; its error is re-raised naming ``control``)."""
         from . import ControlParams
@@ -297,7 +310,7 @@ def config_from_dict(data: Any, base_dir: Optional[Path] = None) -> ChairConfig:
         "timeout": lambda p, v: _number(p, v, maximum=0.3, **pos)})
     _fill(cfg.mount, data.get("mount"), "mount", {
         "h": lambda p, v: _number(p, v, **pos), "w": _number, "l": _number,
-        "chair_width": lambda p, v: _number(p, v, minimum=0.0, maximum=5.0)})
+        "chair_width": lambda p, v: _number(p, v, minimum=0.0, maximum=5.0), "level_camera": _boolean})
     control = data.get("control")
     if cfg.mount.chair_width > 0 and isinstance(control, dict):
         given = [k for k in ("margin_l", "margin_r") if k in control]

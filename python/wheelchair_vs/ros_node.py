@@ -26,6 +26,7 @@ with ``~safety`` the chair then resumes only after fresh inputs and a neutral st
 """
 from __future__ import annotations
 
+import functools
 import math
 import threading
 import time
@@ -125,7 +126,9 @@ class AssistanceNode:
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"~{name} must be finite and > 0, got {value}")
 
-        self._make_process = make_process or default_process_factory
+        perception = self.config.perception_params() if self.config is not None else None
+        self._make_process = make_process or functools.partial(default_process_factory,
+                                                                perception_params=perception)
         self._process_lock = threading.Lock()
         self.loop: Optional[AssistanceLoop] = None
         self.allow_neutral = allow_neutral
@@ -356,10 +359,11 @@ class AssistanceNode:
                 self.bag = None
 
 
-def default_process_factory(camera_file, camera_info, control_params):
+def default_process_factory(camera_file, camera_info, control_params, perception_params=None):
     from .runner import make_pipeline_process
 
-    return make_pipeline_process(camera_file=camera_file, camera_info=camera_info, control_params=control_params)
+    return make_pipeline_process(camera_file=camera_file, camera_info=camera_info, control_params=control_params,
+                                 perception_params=perception_params)
 
 
 def main(camera_file: Optional[str] = None, device: Optional[str] = None, config_file: Optional[str] = None,

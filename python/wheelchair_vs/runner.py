@@ -244,13 +244,13 @@ def make_camera(camera_file=None, camera_info=None):
         os.unlink(path)
 
 
-def make_pipeline_process(camera_file=None, camera_info=None, control_params=None):
-    """``Pipeline(camera, params).step`` (bound method, so ``.__self__.overlay`` is reachable)."""
+def make_pipeline_process(camera_file=None, camera_info=None, control_params=None, perception_params=None):
+    """``Pipeline(camera, params, perception).step`` (bound method, so ``.__self__.overlay`` is reachable)."""
     from . import ControlParams, Pipeline
 
     camera = make_camera(camera_file, camera_info)
     params = control_params if control_params is not None else ControlParams.paper_defaults()
-    pipe = Pipeline(camera, params)
+    pipe = Pipeline(camera, params, perception_params)
     return pipe.step
 
 

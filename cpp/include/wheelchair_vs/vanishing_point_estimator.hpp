@@ -8,7 +8,11 @@
 // Two priors keep the vote on the corridor's forward direction:
 //  - the Manhattan prior: d is perpendicular to the vertical direction v (least squares over the vertical
 //    segments, n_i·v = 0), so bins are weighted by exp(-½ (asin|d·v| / horizon_sigma)²) — without it the
-//    ceiling/floor tiles of 3 of the 14 YUD photographs win the vote (errors 26-39°);
+//    ceiling/floor tiles of 3 of the 14 YUD photographs win the vote (errors 26-39°). With
+//    `level_camera_prior` (the mount of eq (1)-(2) is level), v = (0, 1, 0) unless the measured vertical is
+//    within `max_tilt_rad` of it: a turning chair's motion blur erases or skews the vertical edges first, and
+//    then a wall/floor corner of the end wall, 10° below the horizon, won the vote (simulator, 0.7 rad/s).
+//    Off by default: on pitched cameras (YUD's handheld P1020912, CMU's rgb_0185) it costs 15° and a frame;
 //  - the image: a corridor-following camera looks down the corridor, so bins projecting outside the image
 //    (inside the margin) are weighted by `outside_image_weight`;
 //  - tracking: once a point is held, bins farther than `gate_rad` from it are weighted by
@@ -37,6 +41,8 @@ struct VanishingPointParams {
     double bin_rad = 0.5 * M_PI / 180.0;            // accumulator bin size, in [rad]
     double search_margin = 0.25;                     // search window beyond the image, fraction of its size
     double horizon_sigma_rad = 3.0 * M_PI / 180.0;   // Manhattan prior width, in [rad]; 0 disables it
+    bool level_camera_prior = false;                 // the vertical is (0, 1, 0) unless measured near it
+    double max_tilt_rad = 5.0 * M_PI / 180.0;        // a measured vertical further from (0, 1, 0) is not used
     double vertical_inlier_rad = 3.0 * M_PI / 180.0; // inlier band of the vertical direction, in [rad]
     double inlier_rad = 1.5 * M_PI / 180.0;          // inlier band of the refinement, in [rad]
     int refine_iterations = 5;

@@ -48,12 +48,13 @@ def _run(args) -> int:
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    control = None
+    control = perception = None
     if args.config:
         from ..config import load_config
 
         cfg = load_config(args.config)
         control = cfg.control_params()
+        perception = cfg.perception_params()
         if args.camera is None and cfg.camera.calibration:
             args.camera = cfg.path(cfg.camera.calibration)
     source = open_source(args.source, fps=args.fps, topic=args.topic, pattern=args.pattern)
@@ -61,7 +62,7 @@ def _run(args) -> int:
     if args.camera is None and camera_info is None:
         raise ValueError("no calibration: give --camera FILE (the source has no camera_info)")
     process = make_pipeline_process(camera_file=args.camera, camera_info=None if args.camera else camera_info,
-                                    control_params=control)
+                                    control_params=control, perception_params=perception)
     pipe = getattr(process, "__self__", None)
     fps = source.info.fps or args.fps or 15.0
     loop = AssistanceLoop(process, safety=make_safety(control, fps=fps) if args.safety else None)

@@ -67,7 +67,8 @@ def run(cfg, max_frames=None, duration=None, realtime=False) -> int:
         if cfg.control.safety:
             safety = make_safety(cfg.control_params(), fps=c.fps,
                                  allow_neutral_motion=cfg.control.allow_neutral_motion)
-        return AssistanceLoop(make_pipeline_process(control_params=cfg.control_params(), **camera),
+        return AssistanceLoop(make_pipeline_process(control_params=cfg.control_params(),
+                                                    perception_params=cfg.perception_params(), **camera),
                               allow_neutral_motion=cfg.control.allow_neutral_motion, safety=safety)
 
     loop = make_loop(camera_file=calibration) if calibration else None

@@ -100,6 +100,14 @@ def make_world(sc: Scenario):
     return _core.CorridorWorld(spec)
 
 
+def make_perception_params():
+    """The perception of the simulated chair: its camera is mounted level (camera_pose has no pitch), so the
+    vanishing-point search may use the level camera's vertical when blur skews the measured one."""
+    perception = _core.PerceptionParams()
+    perception.level_camera_prior = True
+    return perception
+
+
 def make_control_params(sc: Scenario):
     params = _core.ControlParams.paper_defaults()
     params.corridor_width = sc.width_m  # W_cor "estimated once at start": the simulator knows it exactly
@@ -189,7 +197,7 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
     params = make_control_params(sc)
     controller = _core.AssistanceController(params)
     use_pipeline = sc.perception == "pipeline"
-    pipeline = _core.Pipeline(cam, params) if use_pipeline else None
+    pipeline = _core.Pipeline(cam, params, make_perception_params()) if use_pipeline else None
     supervisor = (_core.SafetySupervisor(controller, _core.SafetyParams.for_frame_rate(sc.fps))
                   if sc.safety and mode != "manual" else None)
     do_render = use_pipeline or (sc.render if sc.render is not None else frame_callback is not None)
