@@ -68,6 +68,17 @@ def test_the_chair_width_sets_the_margins_from_the_footprint(tmp_path):
     assert params.force_sign == "correction"
 
 
+def test_level_camera_turns_on_the_level_camera_prior_of_the_perception(tmp_path):
+    data = example(tmp_path)
+    assert data["mount"]["level_camera"] is False
+    assert config_from_dict(data).perception_params().level_camera_prior is False
+    data["mount"]["level_camera"] = True
+    assert config_from_dict(data).perception_params().level_camera_prior is True
+    data["mount"]["level_camera"] = "yes please"
+    with pytest.raises(ConfigError, match=r"mount\.level_camera"):
+        config_from_dict(data)
+
+
 def test_explicit_margins_are_used_without_a_chair_width_and_refused_with_one(tmp_path):
     data = example(tmp_path)
     data["mount"]["chair_width"] = 0
