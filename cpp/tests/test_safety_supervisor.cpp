@@ -148,13 +148,13 @@ TEST(Safety, NonFiniteAndAbsurdUserCommandsAreFaultsNotMotion) {
 
 TEST(Safety, CorrectionNeverTurnsForwardIntoReverse) {
     Rig r;
-    r.tick(0.0, 0.0);
     // Both features far out, near the left wall and heading into it: the law's u is the correction
     // alone and negative (it backs away).
     SafetyInput i = r.in();
     i.x_f = 0.95;
     i.theta_m = r.ctl.theta_interval().min - 0.2;
     i.rho_m = i.x_f * std::cos(i.theta_m) + i.y_f * std::sin(i.theta_m);
+    r.tick(i);  // neutral, the same features: arms
     i.u_op = 0.3;
     SafetyOutput o;
     bool law_reversed = false;

@@ -61,7 +61,7 @@ struct SafetyParams {
     double max_abs_x_f = 2.0;         // |x_f| above this is not a usable vanishing point, normalized
     double feature_jump = 0.15;       // change of x_f or θ_m always accepted between frames (normalized, rad)
     double feature_rate = 2.0;        // plus this per second since the last good features, in [1/s], [rad/s]
-    double prediction_rate = 0.5;     // the same for predicted held features, in [1/s], [rad/s]
+    double prediction_rate = 0.25;    // the same for predicted held features, in [1/s], [rad/s]
 
     // Throws wvs::Error naming the first bad field.
     void validate() const;
