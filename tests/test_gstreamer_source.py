@@ -38,7 +38,7 @@ def test_test_source_delivers_every_frame_as_bgr_with_rising_wall_clock_stamps()
         assert s.appended and s.text.endswith("appsink name=wvs_sink")
         assert s.info.kind == "gstreamer" and s.info.description == f"videotestsrc num-buffers={n} ! {TEST_CAPS}"
         assert s.info.granted == {"width": 320, "height": 240, "fps": 30.0}
-        assert s.info.fps == 30.0 and "@ 30 fps" in s.info.summary()
+        assert s.info.fps == 30.0 and "(320x240 @ 30 fps)" in s.info.summary()
         frames = read_all(s)
         assert s.dropped == 0
     assert len(frames) == n

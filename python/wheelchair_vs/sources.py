@@ -92,6 +92,9 @@ class SourceInfo:
             gr = "x".join(str(self.granted.get(k, "?")) for k in ("width", "height"))
             text += (f" (requested {req} @ {self.requested.get('fps', '?')} fps,"
                      f" granted {gr} @ {self.granted.get('fps', '?')} fps)")
+        elif self.granted.get("width") and self.granted.get("height"):
+            fps = self.granted.get("fps")
+            text += f" ({self.granted['width']}x{self.granted['height']} @ {f'{fps:g}' if fps else '?'} fps)"
         elif self.fps:
             text += f" @ {self.fps:g} fps"
         if self.frame_count is not None:
