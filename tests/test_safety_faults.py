@@ -94,6 +94,22 @@ def test_constant_frames_read_as_a_dead_camera_and_stop(name):
     assert np.all(c["u"][during] == 0.0)
 
 
+# Runs of `evaluate --faults --seed 31` that collided before held features were predicted, the prediction
+# gate kept and the level-camera prior used (SAFETY.md): the inattentive user turning at 0.7-0.8 rad/s
+# while the perception loses or misreads the corridor. Each must lose its features (degraded) and still
+# reach the goal without touching a wall.
+@pytest.mark.parametrize("name,seed,width", [("occluder", 40, 1.8), ("frozen_camera", 35, 1.5)])
+def test_a_fast_turning_user_losing_the_features_does_not_reach_the_wall(name, seed, width):
+    i = seed - 31
+    fault = Fault(name=name, seed=seed, start_s=3.0 + (i % 3) * 0.7, duration_s=1.5)
+    sc = Scenario(user="inattentive", width_m=width, length_m=12.0, seed=seed, fault=fault, max_time_s=45.0)
+    log = run(sc, "assist_haptic")
+    assert not log.collision, log.end_reason
+    assert math.isfinite(log.time_to_end), log.end_reason
+    assert "degraded" in log.safety_state, "the run must exercise a feature loss"
+    assert unsafe_motion_events(log, SP) == 0
+
+
 def test_evaluate_faults_writes_faults_json(tmp_path):
     cmd = [sys.executable, "-m", "wheelchair_vs.cli", "evaluate", "--faults", "--runs", "1", "--seed", "5",
            "--users", "tremor", "--widths", "1.8", "--length", "7", "--out", str(tmp_path), "--quiet"]
