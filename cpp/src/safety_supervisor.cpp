@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "wheelchair_vs/error.hpp"
-#include "wheelchair_vs/feature_jacobian.hpp"
+#include "wheelchair_vs/feature_prediction.hpp"
 
 namespace wvs {
 
@@ -12,21 +12,6 @@ namespace {
 // Moves `value` toward `target` by at most `max_step`.
 double ramp(double value, double target, double max_step) {
     return value + std::clamp(target - value, -max_step, max_step);
-}
-
-// Dead reckoning of held features over dt [s] under the chair velocity (u [m/s], ω [rad/s]):
-// s += J_s(s) (u, ω) dt, eq (7)-(8); y_f stays (level camera), ρ_m = x_f cos θ_m + y_f sin θ_m (eq 4).
-// Returns false when the prediction is not finite.
-bool predict_features(ControlInput& s, double u, double omega, double dt, const ControlParams& c) {
-    const FeatureState fs{s.x_f, s.y_f, s.theta_m, s.rho_m};
-    const Eigen::Vector2d sdot = feature_jacobian_closed_form(fs, c.w, c.h, c.l) * Eigen::Vector2d(u, omega);
-    const double x_f = s.x_f + sdot(0) * dt, theta_m = s.theta_m + sdot(1) * dt;
-    const double rho_m = x_f * std::cos(theta_m) + s.y_f * std::sin(theta_m);
-    if (!std::isfinite(x_f) || !std::isfinite(theta_m) || !std::isfinite(rho_m)) return false;
-    s.x_f = x_f;
-    s.theta_m = theta_m;
-    s.rho_m = rho_m;
-    return true;
 }
 }  // namespace
 
@@ -157,7 +142,8 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
                 out.law_ran = true;
                 target = Eigen::Vector2d(out.control.u, out.control.omega);
                 force_target = out.control.force;
-                last_h_ = std::clamp(std::max(out.control.h(0), out.control.h(1)), 0.0, 1.0);
+                const double h = std::max(out.control.h(0), out.control.h(1));
+                last_h_ = std::isfinite(h) ? std::clamp(h, 0.0, 1.0) : 1.0;  // unknown: as if at the wall
             } catch (const std::exception&) {
                 why |= kControllerError;
                 stopping = true;
