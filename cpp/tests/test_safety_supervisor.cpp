@@ -325,6 +325,32 @@ TEST(Safety, AnOutlierIsRejectedWhileFeaturesArePredictedAndAConsistentOneAccept
     EXPECT_EQ(o.state, SafetyState::Active);
 }
 
+// Rule 4 over rule 5: a released stick stops the chair in the Degraded state too, although the law keeps
+// running on predicted features there (near the wall it would turn the chair on its own).
+TEST(Safety, ANeutralStickStopsTheChairWhileTheLawRunsOnPredictions) {
+    Rig r;
+    r.arm_and_drive(0.6, 30);
+    SafetyOutput o;
+    for (int k = 0; k < 20; ++k) {  // 0.67 s without features: Degraded, law on the prediction
+        SafetyInput lost = r.in();
+        lost.u_op = 0.6;
+        lost.features_valid = false;
+        o = r.tick(lost);
+    }
+    ASSERT_EQ(o.state, SafetyState::Degraded);
+    ASSERT_TRUE(o.law_ran);
+    for (int k = 0; k < 30; ++k) {
+        SafetyInput lost = r.in();
+        lost.features_valid = false;  // u_op = omega_op = 0: released
+        o = r.tick(lost);
+        ASSERT_EQ(o.force.norm(), 0.0) << "tick " << k;
+        ASSERT_TRUE(o.must_stop);
+    }
+    EXPECT_EQ(o.u, 0.0);
+    EXPECT_EQ(o.omega, 0.0);
+    EXPECT_TRUE(o.reasons & kNeutralStick);
+}
+
 TEST(Safety, LowConfidenceAndNonFiniteFeaturesCountAsLost) {
     Rig r;
     r.arm_and_drive(0.6);
