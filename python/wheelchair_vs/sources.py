@@ -153,18 +153,77 @@ def _check_image(image, what: str) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------------------------------------------
-# Live OpenCV captures (device, V4L2 path): a grabber thread so that a stalled driver cannot block us.
+# Live sources: a thread of theirs delivers into a newest-frame mailbox, so that a stalled driver cannot block us.
 # --------------------------------------------------------------------------------------------------------------
-class _ThreadedCapture(FrameSource):
-    def __init__(self, cap, timeout: float) -> None:
+class _NewestItem:
+    """A one-item mailbox between a producer thread and ``take``: a newer item replaces an unread one."""
+
+    def __init__(self) -> None:
+        self._cond = threading.Condition()
+        self._item = None
+        self._ended = False
+        self.dropped = 0  # items replaced before they were read
+
+    def put(self, item) -> None:
+        with self._cond:
+            if self._item is not None:
+                self.dropped += 1
+            self._item = item
+            self._cond.notify_all()
+
+    def end(self) -> None:
+        """No more items: ``take`` returns the last unread item, then None at once."""
+        with self._cond:
+            self._ended = True
+            self._cond.notify_all()
+
+    def take(self, timeout: float):
+        """The newest item; None once ended and empty; :class:`queue.Empty` after ``timeout`` [s] of neither."""
+        with self._cond:
+            if not self._cond.wait_for(lambda: self._item is not None or self._ended, timeout):
+                raise queue.Empty
+            item, self._item = self._item, None
+            return item
+
+
+class _GrabberSource(FrameSource):
+    """A live source whose own thread puts ``(image, stamp)`` into ``self._frames`` (newest only) and sets
+    ``self._error`` when it stops; ``read`` takes the newest, None once the mailbox ended (end of stream)."""
+
+    def __init__(self, timeout: float) -> None:
         super().__init__()
         if timeout <= 0:
             raise ValueError(f"timeout must be > 0 s, got {timeout}")
         self.timeout = float(timeout)
-        self._cap = cap
-        self._frames: "queue.Queue[tuple]" = queue.Queue(maxsize=1)  # latest frame only
-        self._stop = threading.Event()
+        self._frames = _NewestItem()
         self._error: Optional[str] = None
+
+    @property
+    def dropped(self) -> int:
+        """Frames that a newer one replaced before ``read`` took them."""
+        return self._frames.dropped
+
+    def read(self, timeout: Optional[float] = None) -> Optional[Frame]:
+        wait = self.timeout if timeout is None else float(timeout)
+        try:
+            item = self._frames.take(wait)
+        except queue.Empty:
+            why = f" ({self._error})" if self._error else ""
+            raise SourceTimeout(f"{self.info.description}: no frame within {wait:.3f} s{why}") from None
+        if item is None:  # end of stream
+            return None
+        image, stamp = item
+        return Frame(image=_check_image(image, self.info.description), stamp=stamp, index=self._next_index(),
+                     received=time.time())
+
+
+class _ThreadedCapture(_GrabberSource):
+    """OpenCV capture read by a grabber thread."""
+
+    def __init__(self, cap, timeout: float) -> None:
+        super().__init__(timeout)
+        self._cap = cap
+        self._stop = threading.Event()
         self._thread = threading.Thread(target=self._grab_loop, name="wvs-capture", daemon=True)
         self._thread.start()
 
@@ -176,25 +235,7 @@ class _ThreadedCapture(FrameSource):
                 # End of a file-like stream or a dead device: stop delivering; read() reports the timeout.
                 self._error = "capture returned no frame"
                 return
-            item = (image, stamp)
-            try:
-                self._frames.put_nowait(item)
-            except queue.Full:  # drop the stale frame, keep the newest
-                try:
-                    self._frames.get_nowait()
-                except queue.Empty:
-                    pass
-                self._frames.put_nowait(item)
-
-    def read(self, timeout: Optional[float] = None) -> Optional[Frame]:
-        wait = self.timeout if timeout is None else float(timeout)
-        try:
-            image, stamp = self._frames.get(timeout=wait)
-        except queue.Empty:
-            why = f" ({self._error})" if self._error else ""
-            raise SourceTimeout(f"{self.info.description}: no frame within {wait:.3f} s{why}") from None
-        image = _check_image(image, self.info.description)
-        return Frame(image=image, stamp=stamp, index=self._next_index(), received=time.time())
+            self._frames.put((image, stamp))
 
     def close(self) -> None:
         self._stop.set()
@@ -337,38 +378,7 @@ def image_from_sample(sample) -> np.ndarray:
     return np.lib.stride_tricks.as_strided(rows, shape=(h, w, 3), strides=(stride, 3, 1), writeable=False).copy()
 
 
-class _NewestItem:
-    """A one-item mailbox between a producer thread and ``take``: a newer item replaces an unread one."""
-
-    def __init__(self) -> None:
-        self._cond = threading.Condition()
-        self._item = None
-        self._ended = False
-        self.dropped = 0  # items replaced before they were read
-
-    def put(self, item) -> None:
-        with self._cond:
-            if self._item is not None:
-                self.dropped += 1
-            self._item = item
-            self._cond.notify_all()
-
-    def end(self) -> None:
-        """No more items: ``take`` returns the last unread item, then None at once."""
-        with self._cond:
-            self._ended = True
-            self._cond.notify_all()
-
-    def take(self, timeout: float):
-        """The newest item; None once ended and empty; :class:`queue.Empty` after ``timeout`` [s] of neither."""
-        with self._cond:
-            if not self._cond.wait_for(lambda: self._item is not None or self._ended, timeout):
-                raise queue.Empty
-            item, self._item = self._item, None
-            return item
-
-
-class GStreamerSource(FrameSource):
+class GStreamerSource(_GrabberSource):
     """A GStreamer pipeline (PyGObject) whose appsink gives HxWx3 uint8 BGR frames.
 
     The sink rule, so that frames are always BGR:
@@ -393,15 +403,11 @@ class GStreamerSource(FrameSource):
     """
 
     def __init__(self, pipeline: str, timeout: float = 1.0, open_timeout: float = 5.0) -> None:
-        super().__init__()
-        if timeout <= 0:
-            raise ValueError(f"timeout must be > 0 s, got {timeout}")
+        super().__init__(timeout)
         if open_timeout <= 0:
             raise ValueError(f"open_timeout must be > 0 s, got {open_timeout}")
         Gst, GstApp, _ = gst_modules()
-        self.timeout = float(timeout)
         self._closed = True  # until the pipeline is built
-        self._error: Optional[str] = None
         self.text = str(pipeline).strip()
         self.appended = False  # whether the sink rule appended GST_BGR_TAIL
         self.live = False
@@ -417,7 +423,6 @@ class GStreamerSource(FrameSource):
             raise
         self.info = SourceInfo(kind="gstreamer", description=str(pipeline), granted=self._granted(caps))
         self.info.fps = self.info.granted["fps"] or None
-        self._frames = _NewestItem()
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._grab_loop, name="wvs-gstreamer", daemon=True)
         self._thread.start()
@@ -546,24 +551,6 @@ class GStreamerSource(FrameSource):
                     return
         except Exception as exc:  # an unusable buffer: stop delivering, read() names it in its timeouts
             self._error = f"grabber stopped: {exc}"
-
-    @property
-    def dropped(self) -> int:
-        """Frames that a newer one replaced before ``read`` took them."""
-        return self._frames.dropped
-
-    def read(self, timeout: Optional[float] = None) -> Optional[Frame]:
-        wait = self.timeout if timeout is None else float(timeout)
-        try:
-            item = self._frames.take(wait)
-        except queue.Empty:
-            why = f" ({self._error})" if self._error else ""
-            raise SourceTimeout(f"{self.info.description}: no frame within {wait:.3f} s{why}") from None
-        if item is None:  # end of stream
-            return None
-        image, stamp = item
-        return Frame(image=_check_image(image, self.info.description), stamp=stamp, index=self._next_index(),
-                     received=time.time())
 
     def close(self) -> None:
         """Stops the grabber and sets the pipeline to NULL (releases the device). Safe to call twice."""
@@ -747,7 +734,7 @@ class RosImageSource(FrameSource):
             raise ValueError(f"timeout must be > 0 s, got {timeout}")
         self.timeout = float(timeout)
         self.camera_info: Optional[CameraInfoData] = None
-        self._frames: "queue.Queue[Frame]" = queue.Queue(maxsize=1)
+        self._frames = _NewestItem()
         self._subs = [rospy.Subscriber(topic, Image, self._on_image, queue_size=1, buff_size=2 ** 24)]
         if info_topic:
             self._subs.append(rospy.Subscriber(info_topic, CameraInfo, self._on_info, queue_size=1))
@@ -766,19 +753,12 @@ class RosImageSource(FrameSource):
         except Exception as exc:  # a bad message must not kill the subscriber thread
             rospy.logerr_throttle(1.0, f"{self.info.description}: dropped image: {exc}")
             return
-        try:
-            self._frames.put_nowait(frame)
-        except queue.Full:
-            try:
-                self._frames.get_nowait()
-            except queue.Empty:
-                pass
-            self._frames.put_nowait(frame)
+        self._frames.put(frame)
 
     def read(self, timeout: Optional[float] = None) -> Optional[Frame]:
         wait = self.timeout if timeout is None else float(timeout)
         try:
-            frame = self._frames.get(timeout=wait)
+            frame = self._frames.take(wait)
         except queue.Empty:
             raise SourceTimeout(f"{self.info.description}: no image within {wait:.3f} s") from None
         frame.index = self._next_index()
