@@ -43,6 +43,19 @@ struct Rig {
         i.omega_op = omega_op;
         return tick(i);
     }
+    // One tick of a frame without features, the user commanding u_op forward.
+    SafetyOutput tick_without_features(double u_op) {
+        SafetyInput i = in();
+        i.u_op = u_op;
+        i.features_valid = false;
+        return tick(i);
+    }
+    // n such ticks; the last output.
+    SafetyOutput lose_features(double u_op, int n) {
+        SafetyOutput o;
+        for (int k = 0; k < n; ++k) o = tick_without_features(u_op);
+        return o;
+    }
     // Neutral, then drive for n ticks.
     SafetyOutput arm_and_drive(double u_op, int n = 60) {
         tick(0.0, 0.0);
@@ -211,10 +224,7 @@ TEST(Safety, LostFeaturesAreHeldBrieflyThenSpeedIsLimitedWithACue) {
     double t_lost = r.t;
     SafetyOutput o;
     for (int k = 0; k < 90; ++k) {
-        SafetyInput i = r.in();
-        i.u_op = 0.6;
-        i.features_valid = false;
-        o = r.tick(i);
+        o = r.tick_without_features(0.6);
         const double age = r.t - kDt - t_lost;
         if (age < r.sp.feature_hold_time - 1e-9) {
             ASSERT_TRUE(o.law_ran) << "held features keep the assistance running";
@@ -299,13 +309,7 @@ TEST(Safety, DegradedRunsTheLawOnPredictionsThenSlowsByTheLastActivation) {
 TEST(Safety, AnOutlierIsRejectedWhileFeaturesArePredictedAndAConsistentOneAccepted) {
     Rig r;
     r.arm_and_drive(0.5, 30);
-    SafetyOutput o;
-    for (int k = 0; k < 15; ++k) {  // 0.5 s lost: past the 0.4 s hold, inside the prediction time
-        SafetyInput lost = r.in();
-        lost.u_op = 0.5;
-        lost.features_valid = false;
-        o = r.tick(lost);
-    }
+    SafetyOutput o = r.lose_features(0.5, 15);  // 0.5 s lost: past the 0.4 s hold, inside the prediction time
     ASSERT_EQ(o.state, SafetyState::Degraded);
     ASSERT_TRUE(o.law_ran);
     const double predicted = o.control.error(1) + r.ctl.theta_star();
@@ -330,19 +334,11 @@ TEST(Safety, AnOutlierIsRejectedWhileFeaturesArePredictedAndAConsistentOneAccept
 TEST(Safety, ANeutralStickStopsTheChairWhileTheLawRunsOnPredictions) {
     Rig r;
     r.arm_and_drive(0.6, 30);
-    SafetyOutput o;
-    for (int k = 0; k < 20; ++k) {  // 0.67 s without features: Degraded, law on the prediction
-        SafetyInput lost = r.in();
-        lost.u_op = 0.6;
-        lost.features_valid = false;
-        o = r.tick(lost);
-    }
+    SafetyOutput o = r.lose_features(0.6, 20);  // 0.67 s without features: Degraded, law on the prediction
     ASSERT_EQ(o.state, SafetyState::Degraded);
     ASSERT_TRUE(o.law_ran);
     for (int k = 0; k < 30; ++k) {
-        SafetyInput lost = r.in();
-        lost.features_valid = false;  // u_op = omega_op = 0: released
-        o = r.tick(lost);
+        o = r.tick_without_features(0.0);  // released: u_op = omega_op = 0
         ASSERT_EQ(o.force.norm(), 0.0) << "tick " << k;
         ASSERT_TRUE(o.must_stop);
     }
@@ -382,10 +378,7 @@ TEST(Safety, AnOutlierFrameIsNeverHeldAndGoodFeaturesAreReacquired) {
     ASSERT_TRUE(o.law_ran);
     EXPECT_NEAR(o.control.error(1), good.theta_m - r.ctl.theta_star(), 1e-12) << "the held features are the good ones";
     for (int k = 0; k < 5; ++k) {
-        SafetyInput lost = r.in();
-        lost.u_op = 0.5;
-        lost.features_valid = false;
-        o = r.tick(lost);
+        o = r.tick_without_features(0.5);
         ASSERT_TRUE(o.law_ran);
         EXPECT_NEAR(o.control.error(1), good.theta_m - r.ctl.theta_star(), 1e-12);
     }
