@@ -1,6 +1,7 @@
 // Thin bindings of the safety layer.
 #include "bindings.hpp"
 #include "wheelchair_vs/error.hpp"
+#include "wheelchair_vs/input_clock.hpp"
 #include "wheelchair_vs/safety_supervisor.hpp"
 
 using namespace wvs;
@@ -18,7 +19,43 @@ void bind_safety(py::module_& m) {
     WVS_FIELD(min_confidence); WVS_FIELD(degraded_u_max);
     WVS_FIELD(cue_force); WVS_FIELD(cue_hz); WVS_FIELD(absurd_command); WVS_FIELD(max_abs_theta_m);
     WVS_FIELD(max_abs_x_f); WVS_FIELD(feature_jump); WVS_FIELD(feature_rate); WVS_FIELD(prediction_rate);
+    WVS_FIELD(reanchor_time); WVS_FIELD(bad_clock_dt);
 #undef WVS_FIELD
+
+    // The bounds no configuration can loosen, as a dict {field: bound} (stop_decel_min is a lower bound).
+    m.attr("SAFETY_CAPS") = py::dict(
+        py::arg("frame_timeout") = SafetyCaps::frame_timeout, py::arg("joystick_timeout") = SafetyCaps::joystick_timeout,
+        py::arg("u_max") = SafetyCaps::u_max, py::arg("u_reverse_max") = SafetyCaps::u_reverse_max,
+        py::arg("omega_max") = SafetyCaps::omega_max, py::arg("accel_max") = SafetyCaps::accel_max,
+        py::arg("stop_decel_min") = SafetyCaps::stop_decel_min, py::arg("omega_accel_max") = SafetyCaps::omega_accel_max,
+        py::arg("force_max") = SafetyCaps::force_max, py::arg("force_rate_max") = SafetyCaps::force_rate_max,
+        py::arg("degraded_u_max") = SafetyCaps::degraded_u_max, py::arg("absurd_command") = SafetyCaps::absurd_command);
+
+    py::class_<InputClock>(m, "InputClock", "Freshness of one input stream on the loop's clock (input_clock.hpp).")
+        .def(py::init<double, double>(), py::arg("timeout"), py::arg("reanchor_time"))
+        .def(
+            "update",
+            [](InputClock& c, double now, double received, std::optional<double> stamp) {
+                return std::string(to_string(c.update(now, received, stamp)));
+            },
+            py::arg("now"), py::arg("received"), py::arg("stamp") = py::none(),
+            "One tick; returns the verdict: fresh, no_message, old, bad_stamp, stamp_backwards, stamp_ahead, "
+            "stamp_behind.")
+        .def_property_readonly("fresh", &InputClock::fresh)
+        .def_property_readonly("offset", &InputClock::offset)
+        .def("reset", &InputClock::reset);
+
+    py::class_<SafetyInput>(m, "SafetyInput", "One tick's inputs of the safety layer (safety_supervisor.hpp).")
+        .def(py::init<>())
+        .def_readwrite("t", &SafetyInput::t).def_readwrite("frame_t", &SafetyInput::frame_t)
+        .def_readwrite("joystick_t", &SafetyInput::joystick_t).def_readwrite("frame_stamp", &SafetyInput::frame_stamp)
+        .def_readwrite("joystick_stamp", &SafetyInput::joystick_stamp)
+        .def_readwrite("frame_digest", &SafetyInput::frame_digest).def_readwrite("enabled", &SafetyInput::enabled)
+        .def_readwrite("u_op", &SafetyInput::u_op).def_readwrite("omega_op", &SafetyInput::omega_op)
+        .def_readwrite("features_valid", &SafetyInput::features_valid)
+        .def_readwrite("confidence", &SafetyInput::confidence).def_readwrite("x_f", &SafetyInput::x_f)
+        .def_readwrite("y_f", &SafetyInput::y_f).def_readwrite("theta_m", &SafetyInput::theta_m)
+        .def_readwrite("rho_m", &SafetyInput::rho_m);
 
     py::class_<SafetyOutput>(m, "SafetyOutput", "One tick of the safety layer: what goes to the motors and device.")
         .def_readonly("u", &SafetyOutput::u, "[m/s]")
@@ -30,25 +67,38 @@ void bind_safety(py::module_& m) {
         .def_readonly("must_stop", &SafetyOutput::must_stop)
         .def_readonly("law_ran", &SafetyOutput::law_ran)
         .def_readonly("control", &SafetyOutput::control, "the paper's law before the safety rules")
-        .def_readonly("feature_age", &SafetyOutput::feature_age, "[s]");
+        .def_readonly("feature_age", &SafetyOutput::feature_age, "[s]")
+        .def_property_readonly("frame_freshness",
+                               [](const SafetyOutput& o) { return std::string(to_string(o.frame_freshness)); })
+        .def_property_readonly("joystick_freshness",
+                               [](const SafetyOutput& o) { return std::string(to_string(o.joystick_freshness)); });
 
     py::class_<SafetySupervisor>(m, "SafetySupervisor", "Wraps an AssistanceController with the safety rules.")
         .def(py::init<const AssistanceController&, const SafetyParams&>(), py::arg("controller"),
              py::arg("params") = SafetyParams{})
+        .def("step", &SafetySupervisor::step, py::arg("input"),
+             "One tick from a SafetyInput; never raises for bad values, outputs always finite and within the limits.")
         .def(
             "step",
             [](SafetySupervisor& s, double t, double frame_t, double joystick_t, double u_op, double omega_op,
-               bool features_valid, double confidence, double x_f, double y_f, double theta_m, double rho_m) {
+               bool features_valid, double confidence, double x_f, double y_f, double theta_m, double rho_m,
+               std::optional<double> frame_stamp, std::optional<double> joystick_stamp, std::uint64_t frame_digest,
+               bool enabled) {
                 SafetyInput in;
                 in.t = t; in.frame_t = frame_t; in.joystick_t = joystick_t; in.u_op = u_op; in.omega_op = omega_op;
                 in.features_valid = features_valid; in.confidence = confidence;
                 in.x_f = x_f; in.y_f = y_f; in.theta_m = theta_m; in.rho_m = rho_m;
+                in.frame_stamp = frame_stamp; in.joystick_stamp = joystick_stamp;
+                in.frame_digest = frame_digest; in.enabled = enabled;
                 return s.step(in);
             },
             py::arg("t"), py::arg("frame_t"), py::arg("joystick_t"), py::arg("u_op"), py::arg("omega_op"),
             py::arg("features_valid") = false, py::arg("confidence") = 0.0, py::arg("x_f") = 0.0,
             py::arg("y_f") = 0.0, py::arg("theta_m") = 0.0, py::arg("rho_m") = 0.0,
-            "One tick; never raises for bad values, outputs always finite and within the limits.")
+            py::arg("frame_stamp") = py::none(), py::arg("joystick_stamp") = py::none(),
+            py::arg("frame_digest") = 0, py::arg("enabled") = true,
+            "One tick (t, frame_t, joystick_t on the loop's clock; stamps on the sources' clocks); never raises "
+            "for bad values, outputs always finite and within the limits.")
         .def("reset", &SafetySupervisor::reset)
         .def_property_readonly("armed", &SafetySupervisor::armed)
         .def_property_readonly("params", &SafetySupervisor::params)

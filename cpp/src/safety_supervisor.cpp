@@ -16,30 +16,33 @@ double ramp(double value, double target, double max_step) {
 }  // namespace
 
 void SafetyParams::validate() const {
-    require_in_range("frame_timeout", frame_timeout, 1e-3, 10.0);
-    require_in_range("joystick_timeout", joystick_timeout, 1e-3, 10.0);
+    using C = SafetyCaps;
+    require_in_range("frame_timeout", frame_timeout, 1e-3, C::frame_timeout);
+    require_in_range("joystick_timeout", joystick_timeout, 1e-3, C::joystick_timeout);
     require_in_range("neutral_u", neutral_u, 0.0, 1.0);
     require_in_range("neutral_omega", neutral_omega, 0.0, 1.0);
-    require_in_range("u_max", u_max, 0.0, 5.0);
-    require_in_range("u_reverse_max", u_reverse_max, 0.0, 5.0);
-    require_in_range("omega_max", omega_max, 0.0, 10.0);
-    require_positive("accel_max", accel_max);
-    require_positive("stop_decel", stop_decel);
-    require_positive("omega_accel_max", omega_accel_max);
-    require_in_range("force_max", force_max, 0.0, 100.0);
-    require_positive("force_rate_max", force_rate_max);
+    require_in_range("u_max", u_max, 0.0, C::u_max);
+    require_in_range("u_reverse_max", u_reverse_max, 0.0, C::u_reverse_max);
+    require_in_range("omega_max", omega_max, 0.0, C::omega_max);
+    require_in_range("accel_max", accel_max, 1e-3, C::accel_max);
+    require_in_range("stop_decel", stop_decel, C::stop_decel_min, 20.0);
+    require_in_range("omega_accel_max", omega_accel_max, 1e-3, C::omega_accel_max);
+    require_in_range("force_max", force_max, 0.0, C::force_max);
+    require_in_range("force_rate_max", force_rate_max, 1e-3, C::force_rate_max);
     require_in_range("feature_hold_time", feature_hold_time, 0.0, 10.0);
     require_in_range("feature_predict_time", feature_predict_time, 0.0, 60.0);
     require_in_range("min_confidence", min_confidence, 0.0, 1.0);
-    require_in_range("degraded_u_max", degraded_u_max, 0.0, u_max);
+    require_in_range("degraded_u_max", degraded_u_max, 0.0, std::min(u_max, C::degraded_u_max));
     require_in_range("cue_force", cue_force, 0.0, force_max);
     require_in_range("cue_hz", cue_hz, 0.1, 100.0);
-    require_positive("absurd_command", absurd_command);
+    require_in_range("absurd_command", absurd_command, 1e-3, C::absurd_command);
     require_in_range("max_abs_theta_m", max_abs_theta_m, 0.0, M_PI / 2);
     require_positive("max_abs_x_f", max_abs_x_f);
     require_in_range("feature_jump", feature_jump, 0.0, 10.0);
     require_in_range("feature_rate", feature_rate, 0.0, 100.0);
     require_in_range("prediction_rate", prediction_rate, 0.0, 100.0);
+    require_in_range("reanchor_time", reanchor_time, 0.1, 60.0);
+    require_in_range("bad_clock_dt", bad_clock_dt, 0.01, 0.5);
 }
 
 SafetyParams SafetyParams::for_frame_rate(double fps) {
@@ -50,10 +53,18 @@ SafetyParams SafetyParams::for_frame_rate(double fps) {
     return p;
 }
 
-SafetySupervisor::SafetySupervisor(const AssistanceController& controller, const SafetyParams& params)
-    : controller_(controller), params_(params) {
-    params_.validate();
+namespace {
+const SafetyParams& validated(const SafetyParams& p) {
+    p.validate();
+    return p;
 }
+}  // namespace
+
+SafetySupervisor::SafetySupervisor(const AssistanceController& controller, const SafetyParams& params)
+    : controller_(controller),
+      params_(validated(params)),
+      frame_clock_(params.frame_timeout, params.reanchor_time),
+      joystick_clock_(params.joystick_timeout, params.reanchor_time) {}
 
 void SafetySupervisor::reset() {
     armed_ = false;
@@ -62,6 +73,11 @@ void SafetySupervisor::reset() {
     force_.setZero();
     have_features_ = false;
     last_h_ = 0.0;
+    frame_clock_.reset();
+    joystick_clock_.reset();
+    have_frame_ = false;
+    fresh_frame_t_ = -1e300;
+    last_digest_ = 0;
 }
 
 SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
@@ -69,10 +85,13 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
     SafetyOutput out;
     std::uint32_t why = 0;
 
-    // Time: a non-finite or backwards clock is a fault; dt = 0 then (nothing may ramp up).
+    // Time: the loop's monotonic clock. A non-finite or backwards clock is a fault; braking then advances
+    // by bad_clock_dt per tick (nothing may ramp up, and no clock can freeze a command).
     double dt = 0.0;
-    if (!std::isfinite(in.t) || (have_time_ && in.t < last_t_)) {
+    const bool bad_time = !std::isfinite(in.t) || (have_time_ && in.t < last_t_);
+    if (bad_time) {
         why |= kBadTime;
+        dt = p.bad_clock_dt;
     } else {
         dt = have_time_ ? std::min(in.t - last_t_, 0.5) : 0.0;
         last_t_ = in.t;
@@ -86,12 +105,35 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
     if (bad_user) why |= kBadUserInput;
     const double u_op = bad_user ? 0.0 : in.u_op, omega_op = bad_user ? 0.0 : in.omega_op;
 
-    // Rule 2: stale inputs.
-    const bool stale_frame = !std::isfinite(in.frame_t) || now - in.frame_t > p.frame_timeout;
-    const bool stale_joy = !std::isfinite(in.joystick_t) || now - in.joystick_t > p.joystick_timeout;
+    // Rule 2: stale inputs, on the loop's clock. A new frame identical to the one before is not received.
+    const bool frame_is_new = std::isfinite(in.frame_t) && (!have_frame_ || in.frame_t > last_frame_t_);
+    bool new_frame = frame_is_new;
+    if (frame_is_new) {
+        have_frame_ = true;
+        last_frame_t_ = in.frame_t;
+        if (in.frame_digest != 0 && in.frame_digest == last_digest_) {
+            why |= kFrozenFrame;
+            new_frame = false;
+        } else {
+            fresh_frame_t_ = in.frame_t;
+        }
+        last_digest_ = in.frame_digest;
+    }
+    out.frame_freshness =
+        frame_clock_.update(now, fresh_frame_t_, new_frame ? in.frame_stamp : std::optional<double>{});
+    out.joystick_freshness = joystick_clock_.update(now, in.joystick_t, in.joystick_stamp);
+    auto stamp_fault = [](InputFreshness f) {
+        return f == InputFreshness::BadStamp || f == InputFreshness::StampBackwards ||
+               f == InputFreshness::StampAhead || f == InputFreshness::StampBehind;
+    };
+    if (stamp_fault(out.frame_freshness)) why |= kFrameStampFault;
+    if (stamp_fault(out.joystick_freshness)) why |= kJoystickStampFault;
+    const bool stale_frame = bad_time || !frame_clock_.fresh();
+    const bool stale_joy = bad_time || !joystick_clock_.fresh();
     if (stale_frame) why |= kStaleFrame;
     if (stale_joy) why |= kStaleJoystick;
-    const bool fault = bad_user || stale_frame || stale_joy || (why & kBadTime);
+    if (!in.enabled) why |= kDeadman;
+    const bool fault = bad_user || stale_frame || stale_joy || bad_time || !in.enabled;
 
     // Rule 3: interlock.
     const bool neutral = std::abs(u_op) < p.neutral_u && std::abs(omega_op) < p.neutral_omega;
@@ -101,7 +143,7 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
 
     // Features: good ones are remembered for the hold time (rule 5), and follow the chair's motion
     // commanded over the last tick until a good frame replaces them.
-    if (have_features_ && p.predict_held_features && dt > 0.0 &&
+    if (have_features_ && p.predict_held_features && dt > 0.0 && !bad_time &&
         !predict_features(held_, u_, omega_, dt, controller_.params()))
         have_features_ = false;
     const bool finite_features = std::isfinite(in.x_f) && std::isfinite(in.y_f) && std::isfinite(in.theta_m) &&
@@ -117,7 +159,7 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
         plausible = std::abs(in.x_f - held_.x_f) <= allowed && std::abs(in.theta_m - held_.theta_m) <= allowed;
     }
     if (in.features_valid && finite_features && !plausible) why |= kFeatureOutlier;
-    if (!stale_frame && in.features_valid && plausible && in.confidence >= p.min_confidence) {
+    if (new_frame && !stale_frame && in.features_valid && plausible && in.confidence >= p.min_confidence) {
         held_ = ControlInput{in.x_f, in.y_f, in.theta_m, in.rho_m, 0, 0, 0, 0};
         have_features_ = true;
         features_t_ = now;
@@ -177,6 +219,14 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
         why |= kReversalBlocked;
         target(0) = 0.0;
     }
+    // An opposite stick brakes through zero at the stop deceleration, like a release; u may follow the
+    // stick's sign only from standstill.
+    const bool against = (u_ > 0.0 && target(0) < 0.0) || (u_ < 0.0 && target(0) > 0.0) ||
+                         (u_ > 0.0 && u_op < -p.neutral_u) || (u_ < 0.0 && u_op > p.neutral_u);
+    if (against) {
+        why |= kReversalBlocked;
+        target(0) = 0.0;
+    }
     if (!target.allFinite()) {
         why |= kControllerError;
         target.setZero();
@@ -190,7 +240,8 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
     if (target != unclamped) why |= kLimited;
     const double omega_rate = stopping ? p.stop_decel * p.omega_max / std::max(p.u_max, 1e-6) : p.omega_accel_max;
     // Slowing to the degraded speed is a safety reaction too: the stop deceleration.
-    const bool brake = stopping || (out.state == SafetyState::Degraded && std::abs(target(0)) < std::abs(u_));
+    const bool brake =
+        stopping || against || (out.state == SafetyState::Degraded && std::abs(target(0)) < std::abs(u_));
     u_ = ramp(u_, target(0), (brake ? p.stop_decel : p.accel_max) * dt);
     omega_ = ramp(omega_, target(1), omega_rate * dt);
     if (std::abs(u_) < 1e-12) u_ = 0.0;
@@ -225,7 +276,8 @@ std::string SafetyOutput::reasons_string() const {
     static const char* names[] = {"stale_frame",    "stale_joystick",  "bad_user_input", "bad_time",
                                   "bad_features",   "features_held",   "features_lost",  "neutral_stick",
                                   "reversal_blocked", "limited",       "controller_error", "not_armed",
-                                  "feature_outlier"};
+                                  "feature_outlier", "frozen_frame", "frame_stamp_fault",
+                                  "joystick_stamp_fault", "deadman_released"};
     std::string s;
     for (unsigned i = 0; i < sizeof(names) / sizeof(names[0]); ++i)
         if (reasons & (1u << i)) s += (s.empty() ? "" : ",") + std::string(names[i]);

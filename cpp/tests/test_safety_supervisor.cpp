@@ -2,9 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <random>
 
 #include "corridor_projection.hpp"
+#include "wheelchair_vs/error.hpp"
 #include "wheelchair_vs/safety_supervisor.hpp"
 
 using namespace wvs;
@@ -484,4 +487,181 @@ TEST(Safety, FuzzedInputsGiveFiniteBoundedOutputsAndNeverThrow) {
         ASSERT_LE(std::abs(o.omega), r.sp.omega_max + 1e-12);
         ASSERT_LE(o.force.norm(), r.sp.force_max + 1e-12);
     }
+}
+
+// ---- Time the supervisor owns (issue 10): the loop's clock, receipts, stamps that lie --------------------
+namespace {
+// Drives at 0.5 m/s on the loop clock with stamps = receipt + offset(k); returns the ticks until u = ω = 0
+// after tick `onset` (or -1), and checks that u stays 0 after that.
+int ticks_to_stop(const std::function<void(SafetyInput&, int)>& lie, int onset, int total = 200) {
+    Rig r;
+    r.tick(0.0, 0.0);
+    int stopped_at = -1;
+    for (int k = 0; k < total; ++k) {
+        SafetyInput i = r.in();
+        i.u_op = 0.5;
+        i.frame_stamp = r.t;
+        i.joystick_stamp = r.t;
+        if (k >= onset) lie(i, k);
+        i.t = r.t;
+        const SafetyOutput o = r.sup.step(i);
+        r.t += kDt;
+        EXPECT_TRUE(std::isfinite(o.u) && std::isfinite(o.omega) && o.force.allFinite());
+        if (k >= onset && stopped_at < 0 && o.u == 0.0 && o.omega == 0.0) stopped_at = k;
+        if (stopped_at >= 0) EXPECT_EQ(o.u, 0.0) << "moved again at tick " << k;
+    }
+    return stopped_at < 0 ? -1 : stopped_at - onset;
+}
+}  // namespace
+
+TEST(Safety, CameraStampsThatJumpBackOrAheadStopTheChairAtTheStopDeceleration) {
+    const int onset = 60;
+    // 0.5 m/s at 4 m/s² is 0.125 s of braking: 4 ticks at 30 Hz, plus the tick that sees the lie.
+    for (double jump : {-10.0, 1e6}) {
+        const int n = ticks_to_stop([&](SafetyInput& i, int) { i.frame_stamp = *i.frame_stamp + jump; }, onset, 120);
+        ASSERT_GE(n, 0) << jump;
+        EXPECT_LE(n * kDt, 0.2) << jump;
+    }
+}
+
+TEST(Safety, NonFiniteStampsAndAJoystickSkewOfOneSecondStopTheChair) {
+    const int onset = 60;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_LE(ticks_to_stop([&](SafetyInput& i, int) { i.frame_stamp = nan; }, onset, 120) * kDt, 0.2);
+    EXPECT_LE(ticks_to_stop([&](SafetyInput& i, int) { i.joystick_stamp = nan; }, onset, 120) * kDt, 0.2);
+    for (double skew : {1.0, -1.0}) {
+        const int n = ticks_to_stop([&](SafetyInput& i, int) { i.joystick_stamp = *i.joystick_stamp + skew; }, onset, 120);
+        ASSERT_GE(n, 0);
+        EXPECT_LE(n * kDt, 0.2);
+    }
+}
+
+TEST(Safety, ALoopClockThatIsNaNOrGoesBackStillBrakesToZero) {
+    // The command must reach zero: braking advances by bad_clock_dt per tick when the clock is broken.
+    for (double bad : {std::numeric_limits<double>::quiet_NaN(), -10.0}) {
+        Rig r;
+        SafetyOutput o = r.arm_and_drive(0.5, 60);
+        ASSERT_GT(o.u, 0.45);
+        const double t_bad = std::isnan(bad) ? bad : r.t + bad;
+        int k = 0;
+        for (; k < 60 && o.u != 0.0; ++k) {
+            SafetyInput i = r.in();
+            i.u_op = 0.5;
+            i.t = t_bad;
+            o = r.sup.step(i);
+            EXPECT_NE(o.reasons & kBadTime, 0u);
+        }
+        EXPECT_EQ(o.u, 0.0);
+        EXPECT_LE(k, 3) << "ticks to zero with a broken clock";
+    }
+}
+
+TEST(Safety, AFutureJoystickReceiptFollowedBySilenceStopsAtTheTimeout) {
+    Rig r;
+    r.arm_and_drive(0.5, 30);
+    const double last = r.t;
+    SafetyOutput o;
+    double stopped = -1;
+    for (int k = 0; k < 60; ++k) {
+        SafetyInput i = r.in();
+        i.u_op = 0.5;
+        i.joystick_t = last;              // no new reading after `last`
+        i.joystick_stamp = last + 1e6;    // whose stamp says it is from the far future
+        o = r.tick(i);
+        if (stopped < 0 && o.u == 0.0) stopped = r.t - kDt - last;
+    }
+    ASSERT_GE(stopped, 0.0);
+    EXPECT_LE(stopped, r.sp.joystick_timeout + 0.5 / r.sp.stop_decel + 2 * kDt);
+}
+
+TEST(Safety, AFrozenFrameIsNotFreshWhateverItsReceiptTime) {
+    Rig r;
+    SafetyInput i = r.in();
+    i.u_op = 0.0;
+    i.frame_digest = 1;
+    r.tick(i);
+    SafetyOutput o;
+    for (int k = 0; k < 30; ++k) {
+        i = r.in();
+        i.u_op = 0.5;
+        i.frame_digest = 100 + static_cast<std::uint64_t>(k);
+        o = r.tick(i);
+    }
+    ASSERT_GT(o.u, 0.4);
+    double stopped = -1;
+    const double onset = r.t;
+    for (int k = 0; k < 30; ++k) {
+        i = r.in();
+        i.u_op = 0.5;
+        i.frame_digest = 7;  // the same image again and again, with new receipt times
+        o = r.tick(i);
+        if (k > 0) EXPECT_NE(o.reasons & kFrozenFrame, 0u);
+        if (stopped < 0 && o.u == 0.0) stopped = r.t - kDt - onset;
+    }
+    ASSERT_GE(stopped, 0.0);
+    EXPECT_LE(stopped, r.sp.frame_timeout + 0.5 / r.sp.stop_decel + 2 * kDt);
+}
+
+TEST(Safety, AnOppositeStickBrakesAtTheStopDecelerationAndNeverAcceleratesAgainstIt) {
+    Rig r;
+    SafetyOutput o = r.arm_and_drive(0.5, 60);
+    ASSERT_GT(o.u, 0.45);
+    double prev = o.u;
+    int ticks = 0;
+    while (o.u > 0.0 && ticks < 30) {
+        o = r.tick(-0.3, 0.0);
+        EXPECT_LE(o.u, prev);
+        EXPECT_NEAR(prev - o.u, std::min(prev, r.sp.stop_decel * kDt), 1e-9) << "brakes at the stop deceleration";
+        prev = o.u;
+        ++ticks;
+    }
+    EXPECT_EQ(o.u, 0.0);
+    EXPECT_LE(ticks, static_cast<int>(std::ceil(0.5 / (r.sp.stop_decel * kDt))));
+    for (int k = 0; k < 30; ++k) o = r.tick(-0.3, 0.0);
+    EXPECT_LT(o.u, 0.0) << "from standstill, the chair follows the stick backwards";
+}
+
+TEST(Safety, AReleasedDeadManSwitchStopsAndNeedsNeutralToResume) {
+    Rig r;
+    r.arm_and_drive(0.5, 30);
+    SafetyOutput o;
+    for (int k = 0; k < 10; ++k) {
+        SafetyInput i = r.in();
+        i.u_op = 0.5;
+        i.enabled = false;
+        o = r.tick(i);
+        EXPECT_NE(o.reasons & kDeadman, 0u);
+    }
+    EXPECT_EQ(o.u, 0.0);
+    for (int k = 0; k < 10; ++k) o = r.tick(0.5, 0.0);  // button held again, stick still deflected
+    EXPECT_EQ(o.u, 0.0) << "no motion without a neutral stick first";
+    o = r.arm_and_drive(0.5, 30);
+    EXPECT_GT(o.u, 0.4);
+}
+
+TEST(Safety, NoParameterLoosensTheCaps) {
+    const std::pair<const char*, std::function<void(SafetyParams&)>> loose[] = {
+        {"joystick_timeout", [](SafetyParams& p) { p.joystick_timeout = 0.5; }},
+        {"frame_timeout", [](SafetyParams& p) { p.frame_timeout = 1e9; }},
+        {"u_max", [](SafetyParams& p) { p.u_max = 62.0; }},
+        {"omega_max", [](SafetyParams& p) { p.omega_max = 118.0; }},
+        {"force_max", [](SafetyParams& p) { p.force_max = 3.08; }},
+        {"accel_max", [](SafetyParams& p) { p.accel_max = 5.0; }},
+        {"stop_decel", [](SafetyParams& p) { p.stop_decel = 0.5; }},
+        {"force_rate_max", [](SafetyParams& p) { p.force_rate_max = 1e3; }},
+    };
+    for (const auto& [name, loosen] : loose) {
+        SafetyParams p;
+        loosen(p);
+        try {
+            p.validate();
+            ADD_FAILURE() << name << " loosened without an error";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+        }
+    }
+    SafetyParams tight;
+    tight.u_max = 0.5;
+    tight.joystick_timeout = 0.1;
+    EXPECT_NO_THROW(tight.validate());
 }

@@ -5,8 +5,13 @@
 // Rules, in the order they are applied each tick:
 //  1. Fault: a non-finite or absurd user command, time or feature -> treated as neutral, logged in
 //     `reasons`, and the supervisor disarms.
-//  2. Stale inputs: no camera frame for frame_timeout, no joystick reading for joystick_timeout ->
-//     disarm and stop with the bounded deceleration stop_decel.
+//  2. Stale inputs: judged on the loop's own monotonic clock (`t`, and the receipt times frame_t and
+//     joystick_t on it), never on the sources' stamps: no camera frame received for frame_timeout, no
+//     joystick reading for joystick_timeout, a frame identical to the one before (frame_digest: a frozen
+//     driver), or a source stamp that is non-finite, goes backwards, or moves against the receipt time by more
+//     than the timeout (input_clock.hpp) -> disarm and stop with the bounded deceleration stop_decel. A loop
+//     clock that is non-finite or goes backwards is a fault too, and braking then advances by bad_clock_dt per
+//     tick, so that no clock can freeze a command. A released dead-man switch (enabled = false) disarms.
 //  3. Interlock: after start-up or a disarm, no motion until fresh inputs AND a neutral stick are seen.
 //  4. Neutral stick -> stop, and no force (a pushed, released stick would otherwise move itself),
 //     unless allow_correction_at_standstill.
@@ -23,17 +28,38 @@
 //     earlier good features are in use (held, or predicted), not further from them than
 //     feature_jump + rate * age, rate = prediction_rate for predicted features (what the prediction can
 //     miss), feature_rate for frozen ones (what the chair can move them): an outlier is never held.
-//  6. No surprise reversal: the command's u never has the opposite sign of the user's u_op.
+//  6. No surprise reversal: the command never accelerates against the user's u_op; a stick pulled to the
+//     opposite side brakes to zero at stop_decel (like a release), and only then may u follow it.
 //  7. Limits: |u| <= u_max (u_reverse_max backwards), |ω| <= omega_max, acceleration limits, force
 //     norm <= force_max, force rise rate <= force_rate_max (it may always drop at once).
 #pragma once
 #include <Eigen/Dense>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "wheelchair_vs/assistance_controller.hpp"
+#include "wheelchair_vs/input_clock.hpp"
 
 namespace wvs {
+
+// Bounds that no configuration can loosen (SafetyParams::validate): a chair YAML or a ROS parameter may
+// tighten them only. Timeouts in [s], speeds in [m/s] and [rad/s], accelerations in [m/s²], [rad/s²], forces
+// in [N], rates in [N/s].
+struct SafetyCaps {
+    static constexpr double frame_timeout = 0.3;
+    static constexpr double joystick_timeout = 0.2;
+    static constexpr double u_max = 0.8;
+    static constexpr double u_reverse_max = 0.3;
+    static constexpr double omega_max = 1.0;
+    static constexpr double accel_max = 1.0;
+    static constexpr double stop_decel_min = 2.0;   // braking may be harder, never softer than this
+    static constexpr double omega_accel_max = 4.0;
+    static constexpr double force_max = 2.31;       // α f_max of the paper, 0.7 * 3.3
+    static constexpr double force_rate_max = 30.0;
+    static constexpr double degraded_u_max = 0.15;
+    static constexpr double absurd_command = 10.0;
+};
 
 struct SafetyParams {
     double frame_timeout = 0.3;       // oldest usable camera frame, in [s] (3 frame periods, at most 0.3)
@@ -62,8 +88,10 @@ struct SafetyParams {
     double feature_jump = 0.15;       // change of x_f or θ_m always accepted between frames (normalized, rad)
     double feature_rate = 2.0;        // plus this per second since the last good features, in [1/s], [rad/s]
     double prediction_rate = 0.25;    // the same for predicted held features, in [1/s], [rad/s]
+    double reanchor_time = 2.0;       // a new stamp-to-receipt offset must hold this long to be trusted, in [s]
+    double bad_clock_dt = 0.1;        // braking step per tick while the loop clock is broken, in [s]
 
-    // Throws wvs::Error naming the first bad field.
+    // Throws wvs::Error naming the first bad field (and the SafetyCaps bound it breaks).
     void validate() const;
     // frame_timeout = min(3 / fps, 0.3).
     static SafetyParams for_frame_rate(double fps);
@@ -91,12 +119,20 @@ enum SafetyReason : std::uint32_t {
     kControllerError = 1u << 10,
     kNotArmed = 1u << 11,
     kFeatureOutlier = 1u << 12,
+    kFrozenFrame = 1u << 13,        // a new frame identical to the one before: not fresh
+    kFrameStampFault = 1u << 14,    // the camera's stamps are non-finite, backwards or off the receipt clock
+    kJoystickStampFault = 1u << 15, // the same for the joystick's stamps
+    kDeadman = 1u << 16,            // the dead-man switch is released
 };
 
 struct SafetyInput {
-    double t = 0.0;            // time of this tick, in [s]
-    double frame_t = -1e300;   // capture time of the newest camera frame, in [s]
-    double joystick_t = -1e300;  // time of the newest joystick reading, in [s]
+    double t = 0.0;              // the loop's monotonic clock at this tick, in [s]
+    double frame_t = -1e300;     // when the loop received the frame these features come from, loop clock, in [s]
+    double joystick_t = -1e300;  // when the loop received the newest joystick reading, loop clock, in [s]
+    std::optional<double> frame_stamp;     // the camera's stamp of that frame (capture time), its clock, in [s]
+    std::optional<double> joystick_stamp;  // the device's stamp of that reading, its clock, in [s]
+    std::uint64_t frame_digest = 0;  // a hash of the frame's pixels (0: not computed); equal to the last: frozen
+    bool enabled = true;         // the dead-man switch is held (true for a device without one)
     double u_op = 0.0;         // user's forward command, in [m/s]
     double omega_op = 0.0;     // user's angular command, in [rad/s]
     bool features_valid = false;  // the newest frame gave both features
@@ -114,6 +150,8 @@ struct SafetyOutput {
     bool law_ran = false;           // `control` holds this tick's law output
     ControlOutput control;          // the paper's law, before the safety rules
     double feature_age = 0.0;       // time since the last good features, in [s]
+    InputFreshness frame_freshness = InputFreshness::NoMessage;     // the camera stream's verdict
+    InputFreshness joystick_freshness = InputFreshness::NoMessage;  // the joystick stream's verdict
 
     std::string reasons_string() const;
 };
@@ -144,6 +182,11 @@ private:
     double features_t_ = 0.0;
     ControlInput held_;
     double last_h_ = 0.0;  // largest activation max(h_xf, h_θm) of the law's last run, in [0, 1]
+    InputClock frame_clock_, joystick_clock_;
+    bool have_frame_ = false;
+    double last_frame_t_ = 0.0;       // receipt time of the newest frame seen (frozen or not)
+    double fresh_frame_t_ = -1e300;   // receipt time of the newest frame that was not frozen
+    std::uint64_t last_digest_ = 0;
 };
 
 const char* to_string(SafetyState s);
