@@ -247,7 +247,18 @@ void bind_perception(py::module_& m) {
                 return p.pipe.step(view, t, u_op, omega_op);
             },
             py::arg("image"), py::arg("t") = 0.0, py::arg("u_op") = 0.0, py::arg("omega_op") = 0.0,
-            "One frame: image HxW uint8 or HxWx3 BGR, t [s], u_op [m/s], omega_op [rad/s].")
+            "One frame through the paper's law (unbounded: offline use only, never sent to a chair): image HxW "
+            "uint8 or HxWx3 BGR, t [s], u_op [m/s], omega_op [rad/s].")
+        .def(
+            "perceive",
+            [](PyPipeline& p, const py::object& image, double t) {
+                const cv::Mat view = mat_view(image, "image");
+                py::gil_scoped_release release;
+                std::lock_guard<std::mutex> lock(p.mu);
+                return p.pipe.perceive(view, t);
+            },
+            py::arg("image"), py::arg("t") = 0.0,
+            "Features only (control zero): what the chair's loop runs; the SafetySupervisor runs the law.")
         .def(
             "overlay",
             [](PyPipeline& p, const py::object& image, const PipelineResult& r) {

@@ -51,9 +51,29 @@ void Pipeline::reset() {
 }
 
 PipelineResult Pipeline::step(const cv::Mat& image, double t, double u_op, double omega_op, FeatureDetails* details) {
-    require_finite("t", t);
     require_finite("u_op", u_op);
     require_finite("omega_op", omega_op);
+    PipelineResult r = perceive(image, t, details);
+    const auto t0 = Clock::now();
+    if (r.status == PipelineStatus::Ok) {
+        const CorridorFeatures& f = r.features;
+        ControlInput in;
+        in.x_f = f.x_f;
+        in.y_f = f.y_f;
+        in.theta_m = f.theta_m;
+        in.rho_m = f.rho_m;
+        in.u_op = u_op;
+        in.omega_op = omega_op;
+        r.control = controller_.step(in);
+    }
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    r.timings_ms.insert(r.timings_ms.end() - 1, {"control", ms});
+    r.timings_ms.back().second += ms;
+    return r;
+}
+
+PipelineResult Pipeline::perceive(const cv::Mat& image, double t, FeatureDetails* details) {
+    require_finite("t", t);
     if (image.empty()) throw Error("image is empty");
     if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
         throw Error("image type " + std::to_string(image.type()) +
@@ -124,27 +144,17 @@ PipelineResult Pipeline::step(const cv::Mat& image, double t, double u_op, doubl
     if (f.valid_right) map_segment(f.right_boundary);
     r.features = f;
 
-    t0 = Clock::now();
     if (!f.valid_vp) {
         r.status = PipelineStatus::NoVanishingPoint;
-        r.message = "no vanishing point in this frame: stopped (u = omega = 0, no force)";
+        r.message = "no vanishing point in this frame: features not valid";
     } else if (!f.valid()) {
         r.status = PipelineStatus::NoBoundary;
-        r.message = "no wall/floor boundary in this frame: stopped (u = omega = 0, no force)";
+        r.message = "no wall/floor boundary in this frame: features not valid";
     } else {
-        ControlInput in;
-        in.x_f = f.x_f;
-        in.y_f = f.y_f;
-        in.theta_m = f.theta_m;
-        in.rho_m = f.rho_m;
-        in.u_op = u_op;
-        in.omega_op = omega_op;
-        r.control = controller_.step(in);
         r.status = PipelineStatus::Ok;
         r.message = f.theta_m_from_width ? "ok (one boundary; theta_m from the corridor width)" : "ok";
     }
     const auto end = Clock::now();
-    r.timings_ms.emplace_back("control", std::chrono::duration<double, std::milli>(end - t0).count());
     r.timings_ms.emplace_back("total", std::chrono::duration<double, std::milli>(end - start).count());
     return r;
 }

@@ -9,8 +9,11 @@
 - :class:`SimulatedJoystickDevice`: the simulator's joystick behind the same interface.
 - :class:`ConstantDevice`: a fixed command (offline replay without a joystick).
 
-Rules every device follows: a device that has sent nothing within its timeout reads as **stale** (neutral,
-never the last deflection); a non-finite value from a device is a **fault** (neutral, logged).
+Every device gives its newest reading with ``latest()``: the command, the device's own stamp and the time the
+loop received it (``received``, on the loop's monotonic clock), and whether its dead-man switch is held
+(``enabled``). Whether that reading is fresh enough to drive is the SafetySupervisor's decision (the one loop,
+``loop.py``), not the device's. ``read()`` adds a ``stale`` state after ``timeout`` for diagnostics only.
+A non-finite value from a device is a **fault** reading (neutral, logged).
 
 The mappings are plain functions (:func:`joy_to_command`, :func:`stylus_to_command`, :func:`force_to_device`),
 ROS-free and testable; rospy is imported only when a ROS device is built.
@@ -41,6 +44,8 @@ class UserCommand:
     state: str = NONE        # "ok", "stale" (timed out), "fault" (non-finite input), "none" (nothing yet)
     buttons: tuple = ()      # device buttons, when it has any
     detail: str = ""         # why the state is not ok
+    received: Optional[float] = None  # when the loop received it, loop clock (time.monotonic), in [s]
+    enabled: bool = True     # the dead-man switch is held (True for a device without one)
 
     @property
     def ok(self) -> bool:
@@ -183,10 +188,11 @@ class InputDevice:
 
     has_force = False
 
-    def __init__(self, timeout: float) -> None:
+    def __init__(self, timeout: float, clock: Callable[[], float] = time.monotonic) -> None:
         if not (math.isfinite(timeout) and timeout > 0):
             raise ValueError(f"device timeout must be finite and > 0 s, got {timeout}")
-        self.timeout = float(timeout)    # in [s]
+        self.timeout = float(timeout)    # in [s], for read()'s diagnostic state only
+        self.clock = clock               # the loop's clock, in [s]
         self._lock = threading.Lock()
         self._cmd = UserCommand()        # last decoded command
         self._received = None            # wall time of the last message, in [s]
@@ -195,29 +201,36 @@ class InputDevice:
 
     def message_rate(self, now: Optional[float] = None, window: float = 2.0) -> float:
         """Messages per second over the last ``window`` seconds, in [Hz]."""
-        now = time.time() if now is None else now
+        now = self.clock() if now is None else now
         recent = [t for t in list(self.message_times) if now - t <= window]
         if len(recent) < 2:
             return 0.0
         return (len(recent) - 1) / max(now - recent[0], recent[-1] - recent[0])
 
-    def _set(self, u: float, omega: float, stamp: float, buttons: tuple = ()) -> None:
+    def _set(self, u: float, omega: float, stamp, buttons: tuple = (), enabled: bool = True) -> None:
         with self._lock:
-            self._cmd = UserCommand(u, omega, stamp, OK, buttons)
-            self._received = time.time()
+            self._received = self.clock()
+            self._cmd = UserCommand(u, omega, stamp, OK, buttons, received=self._received, enabled=enabled)
             self.message_times.append(self._received)
 
-    def _fault(self, detail: str, stamp: float = 0.0) -> None:
+    def _fault(self, detail: str, stamp=None) -> None:
         self.faults += 1
         log.error("device fault (treated as neutral): %s", detail)
         with self._lock:
-            self._cmd = UserCommand(0.0, 0.0, stamp, FAULT, self._cmd.buttons, detail)
-            self._received = time.time()
+            self._received = self.clock()
+            self._cmd = UserCommand(0.0, 0.0, stamp, FAULT, self._cmd.buttons, detail, received=self._received)
             self.message_times.append(self._received)
 
+    def latest(self) -> UserCommand:
+        """The newest reading as it came, with its receipt time; state "none" before the first message."""
+        with self._lock:
+            if self._received is None:
+                return UserCommand(state=NONE, detail="no message yet")
+            return self._cmd
+
     def read(self, now: Optional[float] = None) -> UserCommand:
-        """The current command; neutral with state "stale" when the last message is older than the timeout."""
-        now = time.time() if now is None else now
+        """For diagnostics: the newest reading; neutral with state "stale" when older than the timeout."""
+        now = self.clock() if now is None else now
         with self._lock:
             cmd, received = self._cmd, self._received
         if received is None:
@@ -238,14 +251,18 @@ class InputDevice:
 class ConstantDevice(InputDevice):
     """A fixed user command, never stale (offline replay of a source without a joystick)."""
 
-    def __init__(self, u_op: float = 0.3, omega_op: float = 0.0) -> None:
-        super().__init__(timeout=1.0)
+    def __init__(self, u_op: float = 0.3, omega_op: float = 0.0, clock: Callable[[], float] = time.monotonic) -> None:
+        super().__init__(timeout=1.0, clock=clock)
         if not _finite((u_op, omega_op)):
             raise ValueError(f"constant command must be finite, got u_op={u_op}, omega_op={omega_op}")
         self.u_op, self.omega_op = float(u_op), float(omega_op)
 
     def read(self, now: Optional[float] = None) -> UserCommand:
-        return UserCommand(self.u_op, self.omega_op, time.time() if now is None else now, OK)
+        now = self.clock() if now is None else now
+        return UserCommand(self.u_op, self.omega_op, None, OK, received=now)
+
+    def latest(self) -> UserCommand:
+        return self.read()
 
 
 class JoyDevice(InputDevice):
@@ -255,9 +272,9 @@ class JoyDevice(InputDevice):
     above 1 / timeout, or the stick reads as stale while held still.
     """
 
-    def __init__(self, topic: str = "joy", scaling: Optional[AxisScaling] = None, timeout: float = 0.5,
-                 forward_axis: int = 1, turn_axis: int = 0) -> None:
-        super().__init__(timeout)
+    def __init__(self, topic: str = "joy", scaling: Optional[AxisScaling] = None, timeout: float = 0.2,
+                 forward_axis: int = 1, turn_axis: int = 0, clock: Callable[[], float] = time.monotonic) -> None:
+        super().__init__(timeout, clock)
         import rospy
         from sensor_msgs.msg import Joy
 
@@ -267,7 +284,7 @@ class JoyDevice(InputDevice):
         self._sub = rospy.Subscriber(topic, Joy, self.on_joy, queue_size=1)
 
     def on_joy(self, msg) -> None:
-        stamp = msg.header.stamp.to_sec() or time.time()
+        stamp = _header_stamp(msg)
         try:
             u, omega = joy_to_command(msg.axes, self.scaling, self.forward_axis, self.turn_axis)
         except Exception as exc:  # never let a bad message kill the subscriber, never keep the last deflection
@@ -313,8 +330,9 @@ class OmniDevice(InputDevice):
     has_force = True
 
     def __init__(self, name: str = "phantom", mapping: Optional[OmniMapping] = None,
-                 scaling: Optional[AxisScaling] = None, timeout: float = 0.2, require_button: bool = False) -> None:
-        super().__init__(timeout)
+                 scaling: Optional[AxisScaling] = None, timeout: float = 0.2, require_button: bool = False,
+                 clock: Callable[[], float] = time.monotonic) -> None:
+        super().__init__(timeout, clock)
         import rospy
         from geometry_msgs.msg import PoseStamped
 
@@ -335,16 +353,15 @@ class OmniDevice(InputDevice):
         self._buttons = (int(msg.grey_button), int(msg.white_button))
 
     def on_pose(self, msg) -> None:
-        stamp = msg.header.stamp.to_sec() or time.time()
+        stamp = _header_stamp(msg)
         p = msg.pose.position
         try:
             u, omega = stylus_to_command((p.x, p.y, p.z), self.mapping, self.scaling)
         except Exception as exc:
             self._fault(f"omni: {exc}", stamp)
             return
-        if self.require_button and not self._buttons[0]:
-            u, omega = 0.0, 0.0
-        self._set(u, omega, stamp, self._buttons)
+        # The dead-man switch is the supervisor's rule: the reading says whether it is held.
+        self._set(u, omega, stamp, self._buttons, enabled=bool(self._buttons[0]) or not self.require_button)
 
     def apply_force(self, fx: float, fy: float) -> None:
         if not _finite((fx, fy)):
@@ -380,11 +397,10 @@ class SimulatedJoystickDevice(InputDevice):
     has_force = True
 
     def __init__(self, joystick, hand: Optional[Callable[[float], Sequence[float]]] = None,
-                 clock: Callable[[], float] = time.time, timeout: float = 0.5) -> None:
-        super().__init__(timeout)
+                 clock: Callable[[], float] = time.monotonic, timeout: float = 0.2) -> None:
+        super().__init__(timeout, clock)
         self.joystick = joystick
         self.hand = hand
-        self.clock = clock
         self.force = (0.0, 0.0)          # last force applied, force frame, in [N]
         self._last_t: Optional[float] = None
 
@@ -403,11 +419,21 @@ class SimulatedJoystickDevice(InputDevice):
                 raise ValueError(f"non-finite command ({u}, {omega})")
         except Exception as exc:
             self._fault(f"simulated joystick: {exc}", t)
-            return UserCommand(state=FAULT, stamp=t, detail=str(exc))
-        return UserCommand(u, omega, t, OK)
+            return UserCommand(state=FAULT, stamp=t, detail=str(exc), received=t)
+        return UserCommand(u, omega, t, OK, received=t)
+
+    def latest(self) -> UserCommand:
+        """The stick as it is now, sampled (and stamped) on the simulated clock."""
+        return self.read()
 
     def apply_force(self, fx: float, fy: float) -> None:
         self.force = (float(fx), float(fy)) if _finite((fx, fy)) else (0.0, 0.0)
+
+
+def _header_stamp(msg):
+    """A message's header stamp in [s]; None when the sender left it empty (0), as many joystick drivers do."""
+    s = msg.header.stamp
+    return None if (s.secs == 0 and s.nsecs == 0) else s.to_sec()
 
 
 def make_device(kind: str, **kwargs) -> InputDevice:

@@ -1,43 +1,17 @@
-"""One frame through the assistance, the same for the ROS node, ``run`` and ``replay``:
-
-    frame (sources) → user command (devices) → process = Pipeline.step (features → control → force)
-        → gate (stale / faulty device or neutral stick → zero command) → command + force + log record
-
-``process(image, t, u_op, omega_op)`` is any callable returning an object with ``features``, ``u``, ``omega``,
-``force``, ``h`` and ``timings_ms`` (the perception :class:`Pipeline`'s ``step``). ROS-free.
+"""What the entry points build a chair's loop from (the loop itself is ``loop.ChairLoop``): the perception
+from a calibration, the supervisor from a chair YAML, and the offline helpers of the raw law (``replay``
+without ``--safety``): a log record of a ``Pipeline.step`` result and a plain overlay. ROS-free.
 """
 from __future__ import annotations
 
 import logging
 import math
-import time
-from dataclasses import dataclass, field
-from typing import Callable, Optional
 
 import numpy as np
 
 from .devices import UserCommand
 
 log = logging.getLogger("wheelchair_vs.runner")
-
-# Gate values (column "gate" of the log).
-GATE_OK = "ok"                 # the assistance's command is sent
-GATE_NEUTRAL = "neutral"       # stick at neutral → stop (paper-notes item 6, ISO 7176-14 practice)
-GATE_DEVICE = "device"         # device stale / faulty / silent → stop
-GATE_CAMERA = "camera"         # camera stale (watchdog) → stop
-GATE_ERROR = "error"           # the processing raised or gave non-finite output → stop
-
-
-@dataclass
-class StepOutput:
-    u: float                        # forward velocity sent to the chair, in [m/s]
-    omega: float                    # angular velocity sent to the chair, in [rad/s]
-    f_x: float                      # force sent to the device, force frame, in [N]
-    f_y: float
-    gate: str                       # why the command is what it is (GATE_*)
-    record: dict = field(default_factory=dict)  # the log row (frame_log.COLUMNS + ms_<stage>)
-    result: object = None           # the raw processing result (None on error)
-
 
 def _get(obj, *names, default=math.nan):
     for name in names:
@@ -107,102 +81,24 @@ def record_from_result(result, stamp: float, cmd: UserCommand) -> dict:
     return rec
 
 
-class AssistanceLoop:
-    """Runs ``process`` on frames with the user's command, then the safety layer, then the gate.
+def make_chair_supervisor(cfg, fps=None):
+    """The SafetySupervisor of a chair YAML (config.ChairConfig): its control parameters, the camera timeout
+    (at most 3 frame periods and 0.3 s) and the device timeout (at most 0.2 s) as the frame and joystick
+    timeouts. A looser value than the caps is an error naming the field (the config loader checks it first)."""
+    from .loop import make_supervisor
 
-    ``safety`` (optional) is the core's :class:`SafetySupervisor` (issue 6: start-up interlock, limits,
-    feature hold / degraded mode, no reversal, force cap and rate); when given, the command and force sent are
-    its output. The gate applies on top, whatever the law or the supervisor say: a stale, faulty or silent
-    device, or a neutral stick, gives a zero command at once (unless ``allow_neutral_motion``); a processing
-    error or non-finite output gives a zero command and zero force, logged.
-    """
-
-    def __init__(self, process: Callable, allow_neutral_motion: bool = False, safety=None) -> None:
-        self.process = process
-        self.allow_neutral_motion = bool(allow_neutral_motion)
-        self.safety = safety
-        self.t0: Optional[float] = None
-        self.frames = 0
-        self.errors = 0
-        self.first_error: Optional[str] = None  # the first processing error, in words
-
-    def _error(self, stamp: float, what: str, exc: Exception) -> None:
-        self.errors += 1
-        if self.first_error is None:
-            self.first_error = f"{what}: {exc}"
-        if self.errors <= 3 or self.errors % 100 == 0:  # do not flood the log with one error per frame
-            log.error("%s failed at t=%.3f (%d errors so far): %s", what, stamp, self.errors, exc)
-
-    def trip(self) -> None:
-        """An input went stale outside a frame (the watchdog): back to the start-up interlock, so that the
-        chair resumes only after fresh inputs and a neutral stick."""
-        if self.safety is not None:
-            self.safety.reset()
-
-    def _supervise(self, rec: dict, stamp: float, cmd: UserCommand):
-        fault = cmd.state == "fault"
-        fresh = cmd.ok or fault
-        sout = self.safety.step(
-            t=stamp, frame_t=stamp, joystick_t=stamp if fresh else -1e300,
-            u_op=math.nan if fault else cmd.u_op, omega_op=math.nan if fault else cmd.omega_op,
-            features_valid=bool(rec["valid_vp"] and (rec["valid_left"] or rec["valid_right"])),
-            confidence=rec["confidence"] if math.isfinite(rec["confidence"]) else 0.0,
-            x_f=rec["x_f"], y_f=rec["y_f"], theta_m=rec["theta_m"], rho_m=rec["rho_m"])
-        rec["safety_state"] = sout.state
-        rec["safety_reasons"] = sout.reason_names
-        fx, fy = _pair(sout.force)
-        return float(sout.u), float(sout.omega), fx, fy
-
-    def step(self, image: np.ndarray, stamp: float, cmd: UserCommand, received: Optional[float] = None) -> StepOutput:
-        if self.t0 is None:
-            self.t0 = stamp
-        u_op, omega_op = (cmd.u_op, cmd.omega_op) if cmd.ok else (0.0, 0.0)
-        try:
-            result = self.process(image, stamp, u_op, omega_op)
-            rec = record_from_result(result, stamp, cmd)
-        except Exception as exc:  # a bad frame or a core error stops the chair, never the program
-            self._error(stamp, "processing", exc)
-            result = None
-            rec = record_from_result(None, stamp, cmd)
-        rec["u_law"], rec["omega_law"] = rec["u"], rec["omega"]
-        u, omega, fx, fy = rec["u"], rec["omega"], rec["f_x"], rec["f_y"]
-        if self.safety is not None and result is not None:
-            try:
-                u, omega, fx, fy = self._supervise(rec, stamp, cmd)
-            except Exception as exc:
-                self._error(stamp, "safety layer", exc)
-                result = None
-        if result is None or not all(math.isfinite(v) for v in (u, omega)):
-            gate, u, omega = GATE_ERROR, 0.0, 0.0
-            fx, fy = 0.0, 0.0
-        elif not cmd.ok:
-            gate, u, omega = GATE_DEVICE, 0.0, 0.0
-            fx, fy = 0.0, 0.0
-        elif cmd.neutral and not self.allow_neutral_motion:
-            gate, u, omega = GATE_NEUTRAL, 0.0, 0.0
-        else:
-            gate = GATE_OK
-        if not all(math.isfinite(v) for v in (fx, fy)):
-            fx, fy = 0.0, 0.0
-        rec.update({"t": stamp - self.t0, "frame": self.frames, "u": u, "omega": omega, "f_x": fx, "f_y": fy,
-                    "gate": gate,
-                    "latency_ms": (time.time() - received) * 1e3 if received else math.nan})
-        self.frames += 1
-        return StepOutput(u, omega, fx, fy, gate, rec, result)
+    fps = fps or cfg.camera.fps
+    frame_timeout = min(cfg.camera.timeout, 3.0 / fps if fps else cfg.camera.timeout)
+    return make_supervisor(cfg.control_params(), frame_timeout=frame_timeout, joystick_timeout=cfg.device.timeout)
 
 
-def make_safety(control_params=None, fps: Optional[float] = None, allow_neutral_motion: bool = False, **fields):
-    """The core's SafetySupervisor over an AssistanceController with these control parameters; ``fps`` sets
-    its frame timeout (3 frame periods, at most 0.3 s); other SafetyParams fields by keyword."""
-    from . import AssistanceController, ControlParams, SafetyParams, SafetySupervisor
+def make_perception(camera_file=None, camera_info=None, control_params=None, perception_params=None):
+    """The perception ``Pipeline`` (use its ``perceive`` in the chair's loop; its ``step`` is the raw law)."""
+    from . import ControlParams, Pipeline
 
-    params = SafetyParams.for_frame_rate(fps) if fps else SafetyParams()
-    params.allow_correction_at_standstill = bool(allow_neutral_motion)
-    for k, v in fields.items():
-        setattr(params, k, v)
-    params.validate()
-    control = control_params if control_params is not None else ControlParams.paper_defaults()
-    return SafetySupervisor(AssistanceController(control), params)
+    camera = make_camera(camera_file, camera_info)
+    params = control_params if control_params is not None else ControlParams.paper_defaults()
+    return Pipeline(camera, params, perception_params)
 
 
 # --------------------------------------------------------------------------------------------------------------

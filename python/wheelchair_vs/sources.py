@@ -71,7 +71,7 @@ class Frame:
     image: np.ndarray                 # HxW uint8 gray or HxWx3 uint8 BGR
     stamp: float                      # capture time, in [s] (source clock: wall, ROS or file time)
     index: int                        # frame number since the source opened
-    received: float = 0.0             # wall-clock time the frame reached us, in [s] (for latency)
+    received: float = 0.0             # when the frame reached us, time.monotonic(), in [s] (the loop's clock)
     camera_info: Optional[CameraInfoData] = None
     path: Optional[str] = None        # file the frame came from, when there is one
 
@@ -214,7 +214,7 @@ class _GrabberSource(FrameSource):
             return None
         image, stamp = item
         return Frame(image=_check_image(image, self.info.description), stamp=stamp, index=self._next_index(),
-                     received=time.time())
+                     received=time.monotonic())
 
 
 class _ThreadedCapture(_GrabberSource):
@@ -611,7 +611,7 @@ class VideoFileSource(FrameSource):
         index = self._next_index()
         self._pacer.wait(index)
         return Frame(image=_check_image(image, self.path), stamp=index / self.fps, index=index,
-                     received=time.time(), path=self.path)
+                     received=time.monotonic(), path=self.path)
 
     def close(self) -> None:
         self._cap.release()
@@ -650,7 +650,7 @@ class ImageFolderSource(FrameSource):
             raise SourceError(f"{path}: could not be read as an image")
         self._pacer.wait(index)
         return Frame(image=_check_image(image, str(path)), stamp=index / self.fps, index=index,
-                     received=time.time(), path=str(path))
+                     received=time.monotonic(), path=str(path))
 
 
 # --------------------------------------------------------------------------------------------------------------
@@ -747,8 +747,8 @@ class RosImageSource(FrameSource):
         import rospy
 
         try:
-            now = time.time()
-            frame = Frame(image=image_from_msg(msg), stamp=_stamp_of(msg, now), index=-1, received=now,
+            now = time.monotonic()  # receipt, on the loop's clock; the header stamp travels beside it
+            frame = Frame(image=image_from_msg(msg), stamp=_stamp_of(msg, None), index=-1, received=now,
                           camera_info=self.camera_info)
         except Exception as exc:  # a bad message must not kill the subscriber thread
             rospy.logerr_throttle(1.0, f"{self.info.description}: dropped image: {exc}")
@@ -829,7 +829,7 @@ class RosbagSource(FrameSource):
             else:
                 image = image_from_msg(msg)
             return Frame(image=_check_image(image, self.info.description), stamp=_stamp_of(msg, t.to_sec()),
-                         index=self._next_index(), received=time.time(), camera_info=self.camera_info)
+                         index=self._next_index(), received=time.monotonic(), camera_info=self.camera_info)
         return None
 
     def close(self) -> None:

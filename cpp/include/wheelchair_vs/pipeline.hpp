@@ -1,4 +1,6 @@
-// One camera frame, end to end: rectify -> features (§4) -> AssistanceController::step (§5).
+// One camera frame: rectify -> features (§4) [perceive]; step adds AssistanceController::step (§5).
+// On the chair (and in the simulator) only perceive() runs: the SafetySupervisor is the only caller of the
+// law there. step() is the paper's unbounded law, for offline use only (detect, replay without --safety).
 // Rectification and the processing-scale downscaling are one remap (Rectifier::rectify_downscaled).
 // Safety rule: when the features are not valid (no vanishing point, or no boundary at all) the pipeline
 // does NOT call the controller and commands no motion: u = ω = 0, force = 0, h = 0, with `status` saying why.
@@ -40,6 +42,8 @@ public:
     // resets the temporal filter), u_op in [m/s], omega_op in [rad/s] (finite).
     PipelineResult step(const cv::Mat& image, double t, double u_op, double omega_op,
                         FeatureDetails* details = nullptr);
+    // Features only: the same result with `control` zero and the status of the features. t in [s] (finite).
+    PipelineResult perceive(const cv::Mat& image, double t, FeatureDetails* details = nullptr);
 
     // The overlay of a result on (a BGR copy of) its image.
     cv::Mat overlay(const cv::Mat& image, const PipelineResult& result) const;

@@ -24,8 +24,6 @@ def register(subparsers) -> None:
                    help="corridor light level, 1 = nominal (the paper's dim corridor: about 0.4)")
     p.add_argument("--size", default="640x480", help="camera image WxH, e.g. 808x480 (default: %(default)s)")
     p.add_argument("--oracle", action="store_true", help="drive the controller with ground-truth features")
-    p.add_argument("--no-safety", action="store_true",
-                   help="send the law's output as is (default: through the SafetySupervisor, as on the chair)")
     p.add_argument("--no-video", action="store_true", help="skip the MP4")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)
@@ -82,7 +80,7 @@ def _core_camera_xy(chair):
 
 def run_demo(out: Path, user: str = "jerky", width: float = 1.5, length: float = 20.0, seed: int = 7,
              fps: float = 15.0, oracle: bool = False, video: bool = True, quiet: bool = False,
-             safety: bool = True, size: str = "640x480", lighting: float = 1.0) -> dict:
+             size: str = "640x480", lighting: float = 1.0) -> dict:
     from tqdm import tqdm
 
     from ..sim import MODES, Scenario, aggregate, format_table, make_world, run, run_metrics
@@ -96,7 +94,7 @@ def run_demo(out: Path, user: str = "jerky", width: float = 1.5, length: float =
     except ValueError:
         raise ValueError(f"--size {size!r} must be WIDTHxHEIGHT, e.g. 640x480") from None
     sc = Scenario(user=user, width_m=width, length_m=length, seed=seed, fps=fps, image_width=iw, image_height=ih, lighting=lighting,
-                  perception="oracle" if oracle else "pipeline", render=True if video else None, safety=safety)
+                  perception="oracle" if oracle else "pipeline", render=True if video else None)
     world = make_world(sc)
     goal = world.first_leg().end - sc.goal_margin_m
     est_frames = int(goal / (sc.joystick.u_max * 0.75) * fps) + 1
@@ -158,7 +156,7 @@ def _write_report(out, sc, logs, modes, figures, video, wall):
         f"User **{sc.user}** (seed {sc.seed}) in a **{sc.width_m:.2f} m** corridor of {sc.length_m:.0f} m; camera "
         f"{sc.image_width}x{sc.image_height} at {sc.fps:.0f} fps, {sc.hfov_deg:.0f}° fov, lens k1 = {sc.distortion[0]}; "
         f"lighting {sc.lighting:g}; "
-        f"perception: **{sc.perception}**; safety supervisor: **{'on' if sc.safety else 'off'}**. "
+        f"perception: **{sc.perception}**; the chair's loop (loop.ChairLoop, SafetySupervisor). "
         "Same user, same jerks, same corridor in every mode.",
         "",
         f"Intervals: x_f [{xi.min:.2f}, {xi.safe_min:.2f}, {xi.safe_max:.2f}, {xi.max:.2f}], θ_m "
@@ -213,6 +211,6 @@ def _write_report(out, sc, logs, modes, figures, video, wall):
 
 def _run(args) -> int:
     run_demo(Path(args.out), user=args.user, width=args.width, length=args.length, seed=args.seed, fps=args.fps,
-             oracle=args.oracle, video=not args.no_video, quiet=args.quiet, safety=not args.no_safety,
+             oracle=args.oracle, video=not args.no_video, quiet=args.quiet,
              size=args.size, lighting=args.lighting)
     return 0

@@ -32,9 +32,10 @@ def register(subparsers) -> None:
     p.add_argument("--length", type=float, default=20.0, help="corridor length [m] (default: %(default)s)")
     p.add_argument("--oracle", action="store_true",
                    help="ground-truth features instead of the perception on rendered frames (much faster)")
-    p.add_argument("--no-safety", action="store_true", help="send the law's output without the SafetySupervisor")
     p.add_argument("--faults", action="store_true",
                    help="fault injection instead: every fault, --runs runs each (writes faults.json)")
+    p.add_argument("--fault", metavar="NAMES", default=None,
+                   help="with --faults: comma-separated fault names (default: all of sim/faults.py FAULTS)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)
 
@@ -54,7 +55,7 @@ def _prepare(runs: int, users, out) -> Path:
 
 
 def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.0, oracle: bool = False,
-             quiet: bool = False, safety: bool = True) -> dict:
+             quiet: bool = False) -> dict:
     from tqdm import tqdm
 
     from .. import WheelchairVsError
@@ -71,7 +72,7 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
             user = users[i % len(users)]
             width = widths[(i // len(users)) % len(widths)]
             sc = Scenario(user=user, width_m=width, length_m=length, seed=seed + i,
-                          perception="oracle" if oracle else "pipeline", safety=safety)
+                          perception="oracle" if oracle else "pipeline")
             try:
                 world = make_world(sc)
                 for mode in MODES:
@@ -92,11 +93,12 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
     for u in users:
         by_user[u] = {m: aggregate([r for r in rs if r["user"] == u]) for m, rs in per_mode.items()}
     doc = {"runs": runs, "seed": seed, "users": list(users), "widths_m": list(widths),
-           "perception": "oracle" if oracle else "pipeline", "safety": safety, "modes": modes, "by_user": by_user,
+           "perception": "oracle" if oracle else "pipeline", "loop": "loop.ChairLoop (SafetySupervisor)",
+           "transport": "in-process", "modes": modes, "by_user": by_user,
            "skipped": skipped, "wall_time_s": wall}
     (out / "metrics.json").write_text(json.dumps(json_ready(doc), indent=2, allow_nan=False))
     lines = [f"# wheelchair-vs evaluate: {runs} runs, seed {seed}, perception {doc['perception']}, "
-             f"safety supervisor {'on' if safety else 'off'}", "",
+             f"the chair's loop (loop.ChairLoop, SafetySupervisor)", "",
              f"Users {', '.join(users)}; widths {', '.join(f'{w:.2f}' for w in widths)} m; corridor {length:.0f} m.", "",
              "## All runs", "", format_table(modes, markdown=True), ""]
     for u, ms in by_user.items():
@@ -119,7 +121,8 @@ def _floats(text: str):
         raise ValueError(f"widths {text!r} must be comma-separated numbers") from None
 
 
-def evaluate_faults_command(runs: int, seed: int, out: Path, users, widths, length: float, quiet: bool) -> dict:
+def evaluate_faults_command(runs: int, seed: int, out: Path, users, widths, length: float, quiet: bool,
+                            names=None) -> dict:
     from tqdm import tqdm
 
     from ..sim.fault_eval import evaluate_faults, format_fault_table
@@ -128,11 +131,12 @@ def evaluate_faults_command(runs: int, seed: int, out: Path, users, widths, leng
 
     out = _prepare(runs, users, out)
     t0 = time.perf_counter()
-    with tqdm(total=runs * len(FAULTS), unit="run", disable=quiet, desc="faults") as bar:
+    names = list(names or FAULTS)
+    with tqdm(total=runs * len(names), unit="run", disable=quiet, desc="faults") as bar:
         def progress(name, user):
             bar.set_postfix_str(f"{name} {user}")
             bar.update(1)
-        doc = evaluate_faults(runs, seed, users, widths, length=length, progress=progress)
+        doc = evaluate_faults(runs, seed, users, widths, length=length, progress=progress, names=names)
     doc.update(runs_per_fault=runs, seed=seed, users=list(users), widths_m=list(widths),
                wall_time_s=time.perf_counter() - t0)
     (out / "faults.json").write_text(json.dumps(json_ready(doc), indent=2, allow_nan=False))
@@ -145,8 +149,9 @@ def _run(args) -> int:
     users = [u.strip() for u in args.users.split(",") if u.strip()]
     if args.faults:
         evaluate_faults_command(args.runs, args.seed, Path(args.out), users, _floats(args.widths),
-                                length=min(args.length, 12.0), quiet=args.quiet)
+                                length=min(args.length, 12.0), quiet=args.quiet,
+                                names=[n.strip() for n in args.fault.split(",") if n.strip()] if args.fault else None)
         return 0
     evaluate(args.runs, args.seed, Path(args.out), users, _floats(args.widths), length=args.length,
-             oracle=args.oracle, quiet=args.quiet, safety=not args.no_safety)
+             oracle=args.oracle, quiet=args.quiet)
     return 0

@@ -1,7 +1,9 @@
 """``wheelchair-vs run --config CHAIR.yaml``: drive a chair from one configuration file.
 
-The loop: camera source → device → pipeline → gate → ``cmd_vel`` (ROS, when the configuration uses it) +
-force + log. A camera that stops delivering for ``camera.timeout`` stops the chair; so does a stale device.
+The chair's loop (``loop.ChairLoop``): camera source → perception → SafetySupervisor (with the device's newest
+reading) → ``cmd_vel`` (ROS, when the configuration uses it) + force + log, ticking at least at 30 Hz whether
+frames come or not. A camera that stops delivering for ``camera.timeout`` stops the chair; so does a stale
+device (``device.timeout`` <= 0.2 s).
 """
 from __future__ import annotations
 
@@ -28,10 +30,11 @@ def _run(args) -> int:
     return run(cfg, max_frames=args.max_frames, duration=args.duration, realtime=args.realtime)
 
 
-def run(cfg, max_frames=None, duration=None, realtime=False) -> int:
+def run(cfg, max_frames=None, duration=None, realtime=False, control_rate: float = 30.0) -> int:
     from .. import devices as dev
     from ..frame_log import BagRecorder, FrameLogger
-    from ..runner import AssistanceLoop, make_pipeline_process, make_safety
+    from ..loop import ChairLoop
+    from ..runner import make_chair_supervisor, make_perception
     from ..sources import SourceTimeout, open_source
 
     ros = cfg.uses_ros
@@ -59,17 +62,15 @@ def run(cfg, max_frames=None, duration=None, realtime=False) -> int:
     c = cfg.camera
     source = open_source(c.source, fps=c.fps, width=c.width, height=c.height, timeout=c.timeout,
                          realtime=realtime, fourcc=c.fourcc or None)
+    # A live camera's stamps are its capture times; a file read faster than real time has synthetic ones.
+    stamped = source.info.kind in ("capture", "gstreamer", "ros") or realtime
     print(f"run: {source.info.summary()}; device {d.backend}; ros {'on' if ros else 'off'}", file=sys.stderr)
     calibration = cfg.path(c.calibration)
 
     def make_loop(**camera):
-        safety = None
-        if cfg.control.safety:
-            safety = make_safety(cfg.control_params(), fps=c.fps,
-                                 allow_neutral_motion=cfg.control.allow_neutral_motion)
-        return AssistanceLoop(make_pipeline_process(control_params=cfg.control_params(),
-                                                    perception_params=cfg.perception_params(), **camera),
-                              allow_neutral_motion=cfg.control.allow_neutral_motion, safety=safety)
+        return ChairLoop(make_perception(control_params=cfg.control_params(),
+                                         perception_params=cfg.perception_params(), **camera).perceive,
+                         make_chair_supervisor(cfg))
 
     loop = make_loop(camera_file=calibration) if calibration else None
     logger = FrameLogger(cfg.path(cfg.output.log_csv)) if cfg.output.log_csv else None
@@ -82,38 +83,39 @@ def run(cfg, max_frames=None, duration=None, realtime=False) -> int:
             cmd_pub.publish(twist)
 
     n = stops = 0
-    t_end = time.time() + duration if duration else None
+    period = 1.0 / control_rate
+    t_end = time.monotonic() + duration if duration else None
     try:
         while True:
             if ros and rospy.is_shutdown():
                 break
-            if (max_frames and n >= max_frames) or (t_end and time.time() > t_end):
+            if (max_frames and n >= max_frames) or (t_end and time.monotonic() > t_end):
                 break
             try:
-                frame = source.read(c.timeout)
-            except SourceTimeout as exc:  # the watchdog: stop now, keep waiting for the camera
-                stops += 1
-                if loop is not None:
-                    loop.trip()
-                publish(0.0, 0.0)
-                device.apply_force(0.0, 0.0)
-                print(f"run: {exc} -> stop", file=sys.stderr)
-                continue
+                frame = source.read(period)  # the loop ticks at least at control_rate, frames or not
+            except SourceTimeout:
+                frame = False
             if frame is None:
                 break
             if loop is None:  # calibration from the ROS camera_info of the source
-                if frame.camera_info is None:
-                    publish(0.0, 0.0)
-                    continue
-                loop = make_loop(camera_info=frame.camera_info)
-            out = loop.step(frame.image, frame.stamp, device.read(), received=frame.received)
+                publish(0.0, 0.0)
+                if frame and frame.camera_info is not None:
+                    loop = make_loop(camera_info=frame.camera_info)
+                continue
+            if frame:
+                loop.on_frame(frame.image, frame.stamp if stamped else None, frame.received)
+                n += 1
+            loop.on_user(device.latest())
+            out = loop.tick()
             publish(out.u, out.omega)
             device.apply_force(out.f_x, out.f_y)
-            if logger:
-                logger.write(out.record)
-            if bag:
-                bag.write(out.record)
-            n += 1
+            if out.must_stop and out.state == "stopping":
+                stops += 1
+            if frame:
+                if logger:
+                    logger.write(out.record)
+                if bag:
+                    bag.write(out.record)
     except KeyboardInterrupt:
         pass
     finally:
@@ -128,6 +130,6 @@ def run(cfg, max_frames=None, duration=None, realtime=False) -> int:
             logger.close()
         if bag:
             bag.close()
-    print(f"run: {n} frames, {stops} camera timeouts"
+    print(f"run: {n} frames, {stops} ticks stopping for a fault"
           + (f", log {cfg.path(cfg.output.log_csv)}" if cfg.output.log_csv else ""), file=sys.stderr)
     return 0

@@ -20,14 +20,17 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field, asdict
+from types import SimpleNamespace
 from typing import Callable, Optional
 
 import numpy as np
 
 from .. import _core
+from ..devices import SimulatedJoystickDevice
+from ..loop import ChairLoop, make_supervisor
+from .camera_source import SimCameraSource
 from .chair import Chair, ChairParams
 from .joystick import HapticJoystick, JoystickParams
-from ..frame_freshness import FrameFreshness
 from .faults import Fault
 from .users import Observation, make_user
 
@@ -63,7 +66,6 @@ class Scenario:
     exposure_s: float = 0.02            # exposure time for motion blur, in [s]
     perception: str = "pipeline"        # "pipeline" (real perception on the frames) or "oracle" (ground truth)
     render: Optional[bool] = None       # render frames (default: with the pipeline, or when video is wanted)
-    safety: bool = True                 # assisted modes go through the SafetySupervisor, as on the chair
     fault: Optional[Fault] = None       # an injected fault (faults.py), None for a clean run
     # θ_m margins: "footprint" sets them from the simulated chair (its side wall_clearance_m from the wall at the
     # tolerated limits, ControlParams.set_margins_from_footprint); "paper" keeps the paper's 0.15/0.60 m, which
@@ -158,20 +160,26 @@ class RunLog:
         return self.cols[k]
 
 
-class _SupervisedControl:
-    """The supervisor's command and force with the law's activations and correction (when it ran)."""
+class SimClock:
+    """The simulated time, in [s]: the loop's clock in the simulator (time.monotonic on the chair)."""
 
-    def __init__(self, out):
-        self.u, self.omega, self.force = out.u, out.omega, out.force
-        if out.law_ran:
-            self.h, self.u_c = out.control.h, out.control.u_c
-        else:
-            self.h, self.u_c = (math.nan, math.nan), (0.0, 0.0)
+    def __init__(self) -> None:
+        self.t = 0.0
+
+    def __call__(self) -> float:
+        return self.t
 
 
-def _oracle_step(controller, gt: dict, u_op: float, omega_op: float):
-    return controller.step(x_f=gt["x_f"], y_f=gt["y_f"], theta_m=gt["theta_m"], rho_m=gt["rho_m"], u_op=u_op,
-                           omega_op=omega_op)
+class _OracleResult:
+    """Ground-truth features in the shape of a perception result (the oracle perception)."""
+
+    def __init__(self, gt: dict) -> None:
+        self.features = SimpleNamespace(
+            x_f=gt["x_f"], y_f=gt["y_f"], theta_m=gt["theta_m"], rho_m=gt["rho_m"], confidence=1.0,
+            valid=bool(gt["valid_vp"]), valid_vp=bool(gt["valid_vp"]), valid_left=bool(gt["valid_vp"]),
+            valid_right=bool(gt["valid_vp"]))
+        self.status = "ok" if gt["valid_vp"] else "no_vanishing_point"
+        self.timings_ms = {}
 
 
 def _observation(world, chair: Chair, t: float) -> Observation:
@@ -193,15 +201,11 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
         raise ValueError(f"perception {sc.perception!r} must be 'pipeline' or 'oracle'")
     world = world or make_world(sc)
     cam = make_camera(sc)
-    mount = _core.CameraMount()
     params = make_control_params(sc)
     controller = _core.AssistanceController(params)
     use_pipeline = sc.perception == "pipeline"
     pipeline = _core.Pipeline(cam, params, make_perception_params()) if use_pipeline else None
-    supervisor = (_core.SafetySupervisor(controller, _core.SafetyParams.for_frame_rate(sc.fps))
-                  if sc.safety and mode != "manual" else None)
     do_render = use_pipeline or (sc.render if sc.render is not None else frame_callback is not None)
-    renderer = _core.CorridorRenderer(cam) if do_render else None
     user = make_user(sc.user, sc.seed, omega_max=sc.joystick.omega_max)
     stick = HapticJoystick(sc.joystick)
     chair = Chair(sc.chair, x=0.0, y=sc.start_y_m, yaw=sc.start_yaw_rad)
@@ -209,6 +213,16 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
     log.theta_interval = controller.theta_interval
     log.xf_interval = controller.xf_interval
     log.theta_star = controller.theta_star
+
+    # The chair's loop, fed through the same interfaces as on the chair: a camera source (the renderer), a
+    # device (the simulated haptic stick), on the simulated clock.
+    clock = SimClock()
+    camera = SimCameraSource(world, cam, sc, chair, clock, render=do_render)
+    device = SimulatedJoystickDevice(stick, clock=clock)
+    gt_now: dict = {}
+    perceive = pipeline.perceive if use_pipeline else (lambda image, t: _OracleResult(gt_now))
+    supervisor = make_supervisor(params, fps=sc.fps)
+    loop = ChairLoop(perceive, supervisor, clock=clock)
 
     axis = world.first_leg()
     goal_x = axis.end - sc.goal_margin_m
@@ -223,110 +237,58 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
         return float(np.min(world.wall_distances(chair.footprint())))
 
     fault = sc.fault
-    freshness = FrameFreshness()
-    frame_t = -math.inf      # capture time of the newest fresh frame, in [s]
     log.min_clearance = clearance_now()
     for k in range(n_frames):
         t = k * dt_frame
-        pose = _core.camera_pose(_core.ChairPose(chair.x, chair.y, chair.yaw), mount)
-        gt = _core.ground_truth_features(cam, pose, world)
-        image = None
-        ms_render = math.nan
-        if renderer is not None:
-            t0 = time.perf_counter()
-            poses = [pose]
-            if abs(chair.omega) > sc.motion_blur_turn_rad_s:
-                # the pose at the start of the exposure, from the current velocities
-                x0 = chair.x - chair.u * sc.exposure_s * math.cos(chair.yaw)
-                y0 = chair.y - chair.u * sc.exposure_s * math.sin(chair.yaw)
-                poses = [_core.camera_pose(_core.ChairPose(x0, y0, chair.yaw - chair.omega * sc.exposure_s), mount), pose]
-            exposure = 1.0 + sc.exposure_drift * math.sin(2 * math.pi * t / sc.exposure_period_s)
-            settings = _core.RenderSettings(exposure=exposure, noise_sigma=sc.noise_sigma, noise_seed=sc.seed * 7919 + k)
-            image = renderer.render(world, poses, t, settings)
-            ms_render = (time.perf_counter() - t0) * 1e3
-
-        capture_t = t
-        if fault is not None and image is not None:
-            image, capture_t = fault.on_frame(k, t, image)
-        if image is not None and freshness.is_new(image):
-            frame_t = max(frame_t, capture_t)  # a frozen (repeated) frame does not refresh the watchdog
-        elif image is None and renderer is None:
-            frame_t = capture_t  # oracle runs without frames: the ground truth is always fresh
-
-        u_op, omega_op = stick.command()
-        joystick_t = t
+        clock.t = t
+        gt = camera.ground_truth()
+        gt_now.clear()
+        gt_now.update(gt)
+        frame = camera.read()
+        ms_render = camera.last_render_ms
         if fault is not None:
-            u_op, omega_op, joystick_t = fault.on_joystick(t, u_op, omega_op, joystick_t)
-        # the pipeline's own law needs finite commands; the supervisor sees the raw ones
-        u_pipe = u_op if math.isfinite(u_op) else 0.0
-        omega_pipe = omega_op if math.isfinite(omega_op) else 0.0
+            frame = fault.on_frame(frame)
         t0 = time.perf_counter()
-        if use_pipeline and image is None:
-            result = None  # dropped frame: no features this tick
-            ctl, status = None, "dropped_frame"
-            x_f = theta_m = y_f = rho_m = math.nan
-            valid, confidence = False, 0.0
-        elif use_pipeline:
-            result = pipeline.step(image, capture_t, u_pipe, omega_pipe)
-            feats = result.features
-            ctl = result.control
-            status = result.status
-            x_f, theta_m, valid = feats.x_f, feats.theta_m, bool(feats.valid)
-            y_f, rho_m, confidence = feats.y_f, feats.rho_m, feats.confidence
-        else:
-            ctl = _oracle_step(controller, gt, u_pipe, omega_pipe) if gt["valid_vp"] else None
-            result = ctl
-            status = "ok" if ctl is not None else "no_vanishing_point"
-            x_f, theta_m, valid = gt["x_f"], gt["theta_m"], bool(gt["valid_vp"])
-            y_f, rho_m, confidence = gt["y_f"], gt["rho_m"], 1.0
-        safety_state = ""
-        if supervisor is not None:
-            finite = all(math.isfinite(v) for v in (x_f, y_f, theta_m, rho_m))
-            out = supervisor.step(t=t, frame_t=frame_t, joystick_t=joystick_t, u_op=u_op, omega_op=omega_op,
-                                  features_valid=valid and finite, confidence=confidence,
-                                  x_f=x_f if finite else 0.0, y_f=y_f if finite else 0.0,
-                                  theta_m=theta_m if finite else 0.0, rho_m=rho_m if finite else 0.0)
-            ctl = _SupervisedControl(out)
-            safety_state = out.state
-            must_stop = bool(out.must_stop)
-        else:
-            must_stop = False
+        image = frame.image if frame is not None else None
+        if frame is not None and not (fault is not None and fault.stalls_perception(t)):
+            loop.on_frame(frame.image, frame.stamp, frame.received)
+        cmd = device.latest()
+        if fault is not None:
+            cmd = fault.on_reading(cmd)
+        loop.on_user(cmd)
+        out = loop.tick(t)
         ms_perception = (time.perf_counter() - t0) * 1e3
-
-        if ctl is not None:
-            u_a, omega_a = float(ctl.u), float(ctl.omega)
-            f_a = np.asarray(ctl.force, float)
-            h = np.asarray(ctl.h, float)
-            u_c = np.asarray(ctl.u_c, float)
-        else:
-            u_a = omega_a = 0.0
-            f_a = np.zeros(2)
-            h = np.array([math.nan, math.nan])
-            u_c = np.zeros(2)
+        reading = out.reading
+        result = reading.result if reading is not None else None
+        feats = getattr(result, "features", None)
+        rec = out.record
+        u_op, omega_op = float(cmd.u_op), float(cmd.omega_op)
         if mode == "manual":
-            u_cmd, omega_cmd = u_pipe, omega_pipe
+            # No assistance: the stick drives the chair (the chair's own controller, not ours).
+            u_cmd = u_op if math.isfinite(u_op) else 0.0
+            omega_cmd = omega_op if math.isfinite(omega_op) else 0.0
             force = np.zeros(2)
             applied_uc = np.zeros(2)
         else:
-            u_cmd, omega_cmd = u_a, omega_a
-            force = f_a if mode == "assist_haptic" else np.zeros(2)
-            applied_uc = u_c
-        if not (math.isfinite(u_cmd) and math.isfinite(omega_cmd)):
-            u_cmd = omega_cmd = 0.0
-        if not np.all(np.isfinite(force)):
-            force = np.zeros(2)
+            u_cmd, omega_cmd = out.u, out.omega
+            force = np.array([out.f_x, out.f_y]) if mode == "assist_haptic" else np.zeros(2)
+            applied_uc = np.array([rec["u_c"], rec["omega_c"]])
+            applied_uc = np.where(np.isfinite(applied_uc), applied_uc, 0.0)
+        device.apply_force(*force)
         chair.command(u_cmd, omega_cmd, t)
         clearance = clearance_now()
+        valid = bool(getattr(feats, "valid", False)) if feats is not None else False
+        frame_age = t - reading.received if reading is not None else math.inf
         log.add(t=t, x=chair.x, y=chair.y, yaw=chair.yaw, u_chair=chair.u, omega_chair=chair.omega,
                 stick_x=stick.position[0], stick_y=stick.position[1], u_op=u_op, omega_op=omega_op, u=u_cmd,
-                omega=omega_cmd, f_x=force[0], f_y=force[1], h_xf=h[0], h_theta=h[1], u_c=applied_uc[0],
-                omega_c=applied_uc[1], x_f=x_f, theta_m=theta_m, valid=float(valid), confidence=confidence,
-                x_f_gt=gt["x_f"],
+                omega=omega_cmd, f_x=force[0], f_y=force[1], h_xf=rec["h_xf"], h_theta=rec["h_thetam"],
+                u_c=applied_uc[0], omega_c=applied_uc[1], x_f=rec["x_f"], theta_m=rec["theta_m"], valid=float(valid),
+                confidence=rec["confidence"], x_f_gt=gt["x_f"],
                 theta_m_gt=gt["theta_m"], clearance=clearance, ms_render=ms_render, ms_perception=ms_perception,
-                hand_x=math.nan, hand_y=math.nan, must_stop=float(must_stop),
-                fault_active=float(fault is not None and fault.active(t)), frame_age=t - frame_t)
-        log.status.append(status)
-        log.safety_state.append(safety_state)
+                hand_x=math.nan, hand_y=math.nan, must_stop=float(out.must_stop and mode != "manual"),
+                fault_active=float(fault is not None and fault.active(t)), frame_age=frame_age)
+        log.status.append(rec["status"] if out.new_frame or reading is None else "no_new_frame")
+        log.safety_state.append(out.state if mode != "manual" else "")
         if frame_callback is not None:
             frame_callback(log, k, image, result if use_pipeline else gt, pipeline, chair)
         if progress is not None:
@@ -338,7 +300,7 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
             ts = t + j * dt
             hand = user.hand(_observation(world, chair, ts))
             if fault is not None:
-                hand = fault.on_hand(ts, hand, supervisor.armed if supervisor is not None else True)
+                hand = fault.on_hand(ts, hand, supervisor.armed if mode != "manual" else True)
             if j == 0:
                 log.rows["hand_x"][-1], log.rows["hand_y"][-1] = float(hand[0]), float(hand[1])
             stick.update(hand, force, dt)

@@ -9,7 +9,12 @@ Per fault:
   lost past the hold time and the command is above the degraded speed limit once the ramp down (at the stop
   deceleration, as the supervisor brakes to it) is over;
 - ``max_stop_latency_s``: for faults that require a stop, the longest time from the fault's physical onset
-  (the start of the outage) to a zero command.
+  (the start of the outage) to a zero command; this includes the rule's own timeout (a camera silent for
+  frame_timeout, a joystick for joystick_timeout);
+- ``max_rule_stop_latency_s``: from the first frame where a rule says stop (``must_stop``) to a zero command.
+
+Every run is the chair's loop (``loop.ChairLoop``: the SafetySupervisor on the loop's clock), fed by the
+simulated camera source and the simulated stick behind the device interface, the fault injected between them.
 """
 from __future__ import annotations
 
@@ -73,10 +78,26 @@ def stop_latency(log, fault: Fault) -> float:
     return float(c["t"][idx[0]] - onset) if idx.size else math.inf
 
 
-def evaluate_faults(runs: int, seed: int, users, widths, length: float = 12.0, progress=None) -> dict:
-    """{"faults": {NAME: {"runs", "collisions", "unsafe_motion_events", "max_stop_latency_s", ...}}}."""
+def rule_stop_latency(log, fault: Fault) -> float:
+    """Time from the first must_stop frame at or after the onset to the first zero command, in [s]."""
+    c = log.cols
+    onset = stop_onset(fault)
+    t = c["t"]
+    must = np.nonzero((t >= onset - 1e-9) & (c["must_stop"] > 0.5))[0]
+    if not must.size:
+        return math.inf
+    t0 = t[must[0]]
+    idx = np.nonzero((t >= t0 - 1e-9) & (np.abs(c["u"]) <= 1e-9) & (np.abs(c["omega"]) <= 1e-9))[0]
+    return float(t[idx[0]] - t0) if idx.size else math.inf
+
+
+def evaluate_faults(runs: int, seed: int, users, widths, length: float = 12.0, progress=None, names=None) -> dict:
+    """{"faults": {NAME: {"runs", "collisions", "unsafe_motion_events", "max_stop_latency_s", ...}}}; ``names``
+    picks some of FAULTS (default: all)."""
     out = {}
-    for name in FAULTS:
+    for name in (names or FAULTS):
+        if name not in FAULTS:
+            raise ValueError(f"fault {name!r} must be one of {', '.join(FAULTS)}")
         rows = []
         for i in range(runs):
             user = users[i % len(users)]
@@ -84,22 +105,25 @@ def evaluate_faults(runs: int, seed: int, users, widths, length: float = 12.0, p
             fault = Fault(name=name, seed=seed + i, start_s=3.0 + (i % 3) * 0.7, duration_s=1.5)
             sc = Scenario(user=user, width_m=width, length_m=length, seed=seed + i, fault=fault, max_time_s=45.0)
             log = run(sc, "assist_haptic")
-            sp = _core.SafetyParams.for_frame_rate(sc.fps)
+            sp = _core.SafetyParams.for_frame_rate(sc.fps)  # what closed_loop's make_supervisor uses
             rows.append({
                 "user": user, "width_m": width, "seed": seed + i, "collision": bool(log.collision),
                 "unsafe_motion_events": unsafe_motion_events(log, sp),
                 "stop_latency_s": stop_latency(log, fault) if fault.requires_stop else None,
+                "rule_stop_latency_s": rule_stop_latency(log, fault) if fault.requires_stop else None,
                 "reached_end": bool(math.isfinite(log.time_to_end)), "min_clearance_m": float(log.min_clearance),
                 "end": log.end_reason,
             })
             if progress is not None:
                 progress(name, user)
         lat = [r["stop_latency_s"] for r in rows if r["stop_latency_s"] is not None]
+        rule_lat = [r["rule_stop_latency_s"] for r in rows if r["rule_stop_latency_s"] is not None]
         out[name] = {
             "runs": len(rows),
             "collisions": int(sum(r["collision"] for r in rows)),
             "unsafe_motion_events": int(sum(r["unsafe_motion_events"] for r in rows)),
             "max_stop_latency_s": (max(lat) if lat else None),
+            "max_rule_stop_latency_s": (max(rule_lat) if rule_lat else None),
             "requires_stop": Fault(name=name).requires_stop,
             "reached_end": int(sum(r["reached_end"] for r in rows)),
             "min_clearance_m": float(min(r["min_clearance_m"] for r in rows)),
@@ -109,12 +133,16 @@ def evaluate_faults(runs: int, seed: int, users, widths, length: float = 12.0, p
 
 
 def format_fault_table(doc: dict) -> str:
-    head = ("fault", "runs", "collisions", "unsafe motion", "max stop latency [s]", "reached end", "min clear. [m]")
+    head = ("fault", "runs", "collisions", "unsafe motion", "stop from onset [s]", "stop from rule [s]",
+            "reached end", "min clear. [m]")
     rows = []
+
+    def fmt(lat):
+        return "-" if lat is None else ("never" if not math.isfinite(lat) else f"{lat:.2f}")
+
     for name, r in doc["faults"].items():
-        lat = r["max_stop_latency_s"]
         rows.append((name, str(r["runs"]), str(r["collisions"]), str(r["unsafe_motion_events"]),
-                     "-" if lat is None else ("never" if not math.isfinite(lat) else f"{lat:.2f}"),
+                     fmt(r["max_stop_latency_s"]), fmt(r.get("max_rule_stop_latency_s")),
                      f"{r['reached_end']}/{r['runs']}", f"{r['min_clearance_m']:.3f}"))
     widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(head)]
     line = lambda cells: "  ".join(c.rjust(w) for c, w in zip(cells, widths))

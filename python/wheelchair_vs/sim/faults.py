@@ -1,31 +1,34 @@
-"""Fault injection for the closed-loop simulator (issue 6).
+"""Fault injection for the closed-loop simulator, at the chair's interfaces (issues 6 and 10).
 
-A :class:`Fault` is active over ``[start_s, start_s + duration_s)`` and acts at three points of each frame of
-``closed_loop.run``:
+A :class:`Fault` is active over ``[start_s, start_s + duration_s)`` and acts where a real fault would, between
+the simulated hardware and the chair's loop (``loop.ChairLoop``):
 
-- ``on_frame(k, t, image)`` → ``(image or None, capture_time)``: drop, freeze, blacken, saturate or occlude the
-  rendered frame, or stamp it late (latency spike);
-- ``on_joystick(t, u_op, omega_op, joystick_t)`` → the user's command as the loop receives it: frozen
-  (disconnect: no new message, the last reading stale) or NaN (a device fault);
+- ``on_frame(frame)`` → the camera ``Frame`` as the loop receives it, or None (dropped): drop, freeze, blacken,
+  saturate or occlude it, or lie in its stamp (a latency spike, a clock that jumps back or forward, a NaN stamp);
+- ``stalls_perception(t)``: frames keep arriving but the perception does not return (``stalled_processing``);
+- ``on_reading(cmd)`` → the device reading as the loop receives it: frozen (disconnect: no new message), NaN
+  (a device fault), or with a stamp skewed by ±1 s against the camera's (``clock_skew``);
 - ``on_hand(t, hand, armed)``: the simulated user re-centres the stick once the chair has stopped on its own
   after the fault, which is what the start-up interlock asks of a real user.
 
-``requires_stop`` says whether a safety rule requires the chair to stop while the fault lasts (stale camera or
-joystick, device fault); the other faults require the features to be held and then the speed limited.
+``requires_stop`` says whether a safety rule requires the chair to stop while the fault lasts; the others
+require the features to be held and then the speed limited.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-__all__ = ["Fault", "FAULTS", "make_fault"]
+__all__ = ["Fault", "FAULTS", "TIMING_FAULTS", "make_fault"]
 
+TIMING_FAULTS = ("clock_jump_back", "clock_jump_forward", "clock_skew", "nan_stamp", "stalled_processing")
 FAULTS = ("dropped_frames", "frozen_camera", "black_frames", "saturated_frames", "occluder", "latency_spike",
-          "joystick_disconnect", "device_nan")
+          "joystick_disconnect", "device_nan") + TIMING_FAULTS
 
-_REQUIRES_STOP = {"dropped_frames", "frozen_camera", "latency_spike", "joystick_disconnect", "device_nan"}
+_REQUIRES_STOP = {"dropped_frames", "frozen_camera", "latency_spike", "joystick_disconnect", "device_nan"} | set(
+    TIMING_FAULTS)
 
 
 @dataclass
@@ -36,6 +39,9 @@ class Fault:
     seed: int = 0
     drop_fraction: float = 0.5  # dropped_frames: share of frames lost before the total outage
     spike_s: float = 0.6        # latency_spike: age of the frames during the spike, in [s]
+    jump_back_s: float = 10.0   # clock_jump_back: the camera's stamps jump back this much, in [s]
+    jump_forward_s: float = 1e6  # clock_jump_forward: ... ahead, in [s]
+    skew_s: float = 1.0         # clock_skew: the joystick's stamps against the camera's, in [s] (sign by seed)
 
     def __post_init__(self):
         if self.name not in FAULTS:
@@ -46,7 +52,7 @@ class Fault:
             raise ValueError(f"Fault.duration_s = {self.duration_s!r} must be > 0")
         self._rng = np.random.default_rng(self.seed)
         self._frozen = None
-        self._last_cmd = (0.0, 0.0)
+        self._last_cmd = None
 
     @property
     def requires_stop(self) -> bool:
@@ -58,41 +64,58 @@ class Fault:
     def ended(self, t: float) -> bool:
         return t >= self.start_s + self.duration_s
 
-    def on_frame(self, k: int, t: float, image):
-        """The frame as the loop receives it: (image or None when dropped, capture time [s])."""
+    def on_frame(self, frame):
+        """The frame as the loop receives it (None: dropped)."""
+        if frame is None:
+            return None
+        t = frame.received
         if not self.active(t):
-            self._frozen = None if image is None else image
-            return image, t
+            self._frozen = frame.image
+            return frame
         n = self.name
+        image = frame.image
         if n == "dropped_frames":
             # the first half of the window loses drop_fraction of the frames, the second half all of them
             total = t >= self.start_s + 0.5 * self.duration_s
-            return (None, t) if total or self._rng.random() < self.drop_fraction else (image, t)
-        if n == "frozen_camera":
-            return (self._frozen if self._frozen is not None else image), t
-        if n == "black_frames":
-            return np.zeros_like(image), t
-        if n == "saturated_frames":
-            return np.full_like(image, 255), t
-        if n == "occluder":
-            return _occlude(image, t - self.start_s, self.duration_s), t
+            return None if total or self._rng.random() < self.drop_fraction else frame
+        if image is not None:
+            if n == "frozen_camera" and self._frozen is not None:
+                return replace(frame, image=self._frozen)  # the same pixels, a new stamp and receipt
+            if n == "black_frames":
+                return replace(frame, image=np.zeros_like(image))
+            if n == "saturated_frames":
+                return replace(frame, image=np.full_like(image, 255))
+            if n == "occluder":
+                return replace(frame, image=_occlude(image, t - self.start_s, self.duration_s))
         if n == "latency_spike":
-            return image, t - self.spike_s
-        self._frozen = image
-        return image, t
+            return replace(frame, stamp=frame.stamp - self.spike_s)  # captured spike_s before it arrived
+        if n == "clock_jump_back":
+            return replace(frame, stamp=frame.stamp - self.jump_back_s)
+        if n == "clock_jump_forward":
+            return replace(frame, stamp=frame.stamp + self.jump_forward_s)
+        if n == "nan_stamp":
+            return replace(frame, stamp=math.nan)
+        return frame
 
-    def on_joystick(self, t: float, u_op: float, omega_op: float, joystick_t: float):
-        """(u_op, omega_op, joystick_t) as the loop receives them."""
-        if not self.active(t):
-            self._last_cmd = (u_op, omega_op)
-            return u_op, omega_op, joystick_t
+    def stalls_perception(self, t: float) -> bool:
+        """stalled_processing: the perception takes the frame and does not return while the fault lasts."""
+        return self.name == "stalled_processing" and self.active(t)
+
+    def on_reading(self, cmd):
+        """The device reading as the loop receives it."""
+        t = cmd.received
+        if t is None or not self.active(t):
+            self._last_cmd = cmd
+            return cmd
         if self.name == "joystick_disconnect":
-            if not hasattr(self, "_t_lost"):
-                self._t_lost = joystick_t
-            return self._last_cmd[0], self._last_cmd[1], self._t_lost  # stale: last reading, old stamp
+            # no new message: the last reading, with its old receipt time
+            return self._last_cmd if self._last_cmd is not None else replace(cmd, state="none")
         if self.name == "device_nan":
-            return math.nan, math.nan, joystick_t
-        return u_op, omega_op, joystick_t
+            return replace(cmd, u_op=math.nan, omega_op=math.nan)
+        if self.name == "clock_skew" and cmd.stamp is not None:
+            sign = 1.0 if self.seed % 2 == 0 else -1.0
+            return replace(cmd, stamp=cmd.stamp + sign * self.skew_s)
+        return cmd
 
     def on_hand(self, t: float, hand, armed: bool):
         """After the fault, a user whose chair stopped lets the stick return to neutral, then drives on."""
