@@ -63,7 +63,7 @@ def test_joy_device_reads_the_last_message_then_stale_as_neutral_never_the_last_
     d.on_joy(joy([0.0, 1.0]))
     cmd = d.read()
     assert cmd.ok and cmd.u_op == pytest.approx(0.5) and not cmd.neutral
-    later = d.read(now=time.time() + 0.25)
+    later = d.read(now=time.monotonic() + 0.25)
     assert later.state == dev.STALE and later.neutral and (later.u_op, later.omega_op) == (0.0, 0.0)
     d.close()
 
@@ -113,20 +113,28 @@ def test_omni_device_maps_pose_messages_and_goes_stale_and_faults_to_neutral():
                        dev.AxisScaling(max_u=0.5, max_omega=0.8), timeout=0.1)
     d.on_pose(pose(0.0, 0.0, -0.04))
     assert d.read().ok and d.read().u_op == pytest.approx(0.5)
-    assert d.read(now=time.time() + 0.2).state == dev.STALE
+    assert d.read(now=time.monotonic() + 0.2).state == dev.STALE
     d.on_pose(pose(math.nan, 0.0, 0.0))
     assert d.read().state == dev.FAULT and d.read().neutral and d.faults == 1
     d.close()
 
 
-def test_omni_dead_man_button_holds_the_command_at_neutral_until_pressed():
+def test_omni_dead_man_button_is_reported_as_enabled_only_while_pressed():
+    # The rule (released -> stop) is the supervisor's (Safety.AReleasedDeadManSwitchStops...); the device
+    # reports the switch in every reading.
     classes = dev.omni_msg_classes()
     d = dev.OmniDevice("test_omni_btn", dev.OmniMapping(deadzone=0.0), require_button=True, timeout=1.0)
     d.on_pose(pose(0.0, 0.0, -0.04))
-    assert d.read().neutral
+    assert not d.latest().enabled
     d.on_button(classes["OmniButtonEvent"](grey_button=1, white_button=0))
     d.on_pose(pose(0.0, 0.0, -0.04))
-    assert not d.read().neutral and d.read().buttons == (1, 0)
+    assert d.latest().enabled and not d.read().neutral and d.read().buttons == (1, 0)
+    free = dev.OmniDevice("test_omni_nobtn", dev.OmniMapping(deadzone=0.0), require_button=False, timeout=1.0)
+    free.on_pose(pose(0.0, 0.0, -0.04))
+    assert free.latest().enabled
+    for x in (d, free):
+        x._subs[0].unregister()
+        x._subs[1].unregister()
     d._subs[0].unregister()
     d._subs[1].unregister()
 
@@ -151,7 +159,7 @@ def test_generated_omni_messages_match_the_driver_type_and_md5():
 
 def test_constant_device_is_never_stale():
     d = dev.ConstantDevice(0.3, 0.1)
-    cmd = d.read(now=time.time() + 1e6)
+    cmd = d.read(now=time.monotonic() + 1e6)
     assert cmd.ok and (cmd.u_op, cmd.omega_op) == (0.3, 0.1)
 
 

@@ -1,9 +1,16 @@
 """The ROS 1 node against a real master on loopback: a test publisher sends real photographs and joystick
-messages, and what arrives on cmd_vel, the force topic, ~features, ~overlay and /diagnostics is checked
-against the pipeline run offline on the same image. Also: camera_info as the calibration, the watchdogs,
-the rosbag written by a run, and the roslaunch file.
+messages, and what arrives on cmd_vel, the force topic, ~features, ~overlay and /diagnostics is checked against
+the core run offline on the same image. The node is an adapter around the one frame loop (loop.ChairLoop): it
+publishes the SafetySupervisor's output on every control tick (30 Hz), so a silent camera, a stalled
+perception thread and camera stamps that jump or run backwards all reach cmd_vel as the supervisor's stop.
+Also: parameters that would loosen safety are refused, camera_info as the calibration, the Omni's dead-man
+button, the rosbag and CSV written by a run, and the roslaunch file.
+
+A real sensor never delivers two bit-identical frames (the supervisor takes that for a frozen driver), so the
+publisher flips one bit of the top image row per frame (``frame``); the features do not change.
 
 The master is started on a free port and stopped by PID; each node runs in its own namespace."""
+import json
 import math
 import os
 import signal
@@ -18,12 +25,16 @@ import cv2
 import numpy as np
 import pytest
 
-from wheelchair_vs import Camera, ControlParams, Pipeline
+from wheelchair_vs import AssistanceController, Camera, ControlParams, Pipeline
 
 REPO = Path(__file__).resolve().parents[1]
 DATA = REPO.parent / "shared" / "data"
-RATE = 10.0  # camera rate of the test publisher, in [Hz]: 3 periods = the 0.3 s cap of the camera timeout
+RATE = 15.0          # camera (and joystick) rate of the test publisher, in [Hz]
+CONTROL_RATE = 30.0  # the node's default control rate: one cmd_vel per tick, in [Hz]
 MAX_U, MAX_OMEGA = 0.5, 0.8  # the node's default full-stick speeds
+U_CAP, OMEGA_CAP, FORCE_CAP = 0.8, 1.0, 2.31  # SafetyCaps
+DEGRADED_U = 0.15    # SafetyParams.degraded_u_max, in [m/s]
+STOP_WITHIN = 0.5    # every stop below must reach cmd_vel within this, in [s]
 
 
 def yud() -> Path:
@@ -48,6 +59,17 @@ def stop_process(proc: subprocess.Popen, sig=signal.SIGINT, timeout: float = 10.
         except subprocess.TimeoutExpired:
             os.kill(proc.pid, signal.SIGKILL)
             proc.wait(timeout=5)
+
+
+def frame(image: np.ndarray, i: int) -> np.ndarray:
+    """The image with one bit of its top row flipped at column i: never equal to the frame before."""
+    out = image.copy()
+    out[0, i % out.shape[1], 0] ^= 1
+    return out
+
+
+def is_zero(m) -> bool:
+    return m.linear.x == 0.0 and m.angular.z == 0.0
 
 
 @pytest.fixture(scope="module")
@@ -94,7 +116,10 @@ class Collector:
         self.msgs.append((time.time(), msg))
 
     def between(self, t0, t1=math.inf):
-        return [m for t, m in self.msgs if t0 <= t < t1]
+        return [m for t, m in list(self.msgs) if t0 <= t < t1]
+
+    def timed(self, t0, t1=math.inf):
+        return [(t, m) for t, m in list(self.msgs) if t0 <= t < t1]
 
     def wait(self, n=1, timeout=30.0):
         deadline = time.time() + timeout
@@ -103,25 +128,73 @@ class Collector:
         return len(self.msgs) >= n
 
 
-class NodeUnderTest:
-    """``wheelchair-vs ros`` in a subprocess, in namespace ``ns``, with a test publisher for its inputs."""
+def diag_values(msg) -> dict:
+    return {kv.key: kv.value for kv in msg.status[0].values}
 
-    def __init__(self, rospy, ns, args, log_dir):
+
+# A node with a fake perception (the make_process hook of ros_node.main): constant features from the JSON spec in
+# WVS_FAKE; with "block_after" N it blocks forever in the N+1-th call, after writing the wall time to "marker".
+FAKE_NODE = r'''
+import json, os, sys, threading, time
+from types import SimpleNamespace
+
+spec = json.loads(os.environ["WVS_FAKE"])
+
+
+def make_process(camera_file, camera_info, control_params):
+    calls = [0]
+
+    def perceive(image, t):
+        calls[0] += 1
+        if spec.get("block_after") and calls[0] > spec["block_after"]:
+            with open(spec["marker"], "w") as f:
+                f.write(repr(time.time()))
+            threading.Event().wait()          # a stalled perception: never returns
+        f = SimpleNamespace(valid=True, valid_vp=True, valid_left=True, valid_right=True, **spec["features"])
+        return SimpleNamespace(features=f, status="ok", timings_ms={"fake": 0.0})
+    return perceive
+
+
+from wheelchair_vs import ros_node
+
+sys.exit(ros_node.main(camera_file=spec.get("camera"), device=spec.get("device"), config_file=spec.get("config"),
+                       argv=["wheelchair_vs"] + sys.argv[1:], make_process=make_process))
+'''
+
+
+class NodeUnderTest:
+    """The node in a subprocess, in namespace ``ns``, with a test publisher for its inputs: ``wheelchair-vs ros``
+    (``args``), or with ``fake`` (a spec for FAKE_NODE) the same node with a fake perception."""
+
+    def __init__(self, rospy, ns, args, log_dir, fake=None):
         from geometry_msgs.msg import PoseStamped, Twist
         from sensor_msgs.msg import CameraInfo, Image, Joy
+
+        from wheelchair_vs.devices import omni_msg_classes
 
         self.rospy, self.ns = rospy, ns
         env = dict(os.environ, ROS_NAMESPACE=ns)
         self.log_path = Path(log_dir) / f"{ns.strip('/')}.log"
         self._log = open(self.log_path, "w")
-        self.proc = subprocess.Popen([sys.executable, "-m", "wheelchair_vs.cli", "ros", *args], env=env,
-                                     stdout=self._log, stderr=subprocess.STDOUT)
+        if fake is None:
+            cmd = [sys.executable, "-m", "wheelchair_vs.cli", "ros", *args]
+        else:
+            script = Path(log_dir) / "fake_node.py"
+            script.write_text(FAKE_NODE)
+            env["WVS_FAKE"] = json.dumps(fake)
+            cmd = [sys.executable, str(script), *args]
+        self.proc = subprocess.Popen(cmd, env=env, stdout=self._log, stderr=subprocess.STDOUT)
         self.cmd = Collector(rospy, f"{ns}/cmd_vel", Twist)
         self.image_pub = rospy.Publisher(f"{ns}/camera/image_raw", Image, queue_size=2)
         self.info_pub = rospy.Publisher(f"{ns}/camera/camera_info", CameraInfo, queue_size=2)
         self.joy_pub = rospy.Publisher(f"{ns}/joy", Joy, queue_size=2)
         self.pose_pub = rospy.Publisher(f"{ns}/phantom/pose", PoseStamped, queue_size=2)
-        # The watchdog publishes zero cmd_vel while waiting for the camera: that is the node being up.
+        self.button_pub = rospy.Publisher(f"{ns}/phantom/button", omni_msg_classes()["OmniButtonEvent"],
+                                          queue_size=2)
+        self.frames = 0              # frames published so far (the bit flipped in each)
+        self.stamp_offset = 0.0      # added to the image header stamps, in [s] (a camera clock that jumped)
+        self.last_publish = None     # wall time of the last publish, in [s]
+        # The control timer publishes zero cmd_vel until there are inputs: that is the node being up.
         if not self.cmd.wait(1, timeout=40):
             self.stop()
             pytest.fail(f"node {ns} published nothing on cmd_vel; log:\n{self.log_path.read_text()}")
@@ -129,8 +202,10 @@ class NodeUnderTest:
         while self.image_pub.get_num_connections() == 0 and time.time() < deadline:
             time.sleep(0.05)
 
-    def drive(self, seconds, image=None, axes=None, pose=None, info=None, rate=RATE):
-        """Publish the given inputs at ``rate`` for ``seconds``; returns (start, end) wall times."""
+    def drive(self, seconds, image=None, axes=None, pose=None, button=None, info=None, rate=RATE,
+              stamp=None, until=None):
+        """Publish the given inputs at ``rate`` for ``seconds`` (or until ``until()``); image header stamps are
+        ROS time + ``stamp_offset``, or ``stamp(now)``. Returns (start, end) wall times."""
         from geometry_msgs.msg import PoseStamped
         from sensor_msgs.msg import Joy
 
@@ -139,8 +214,12 @@ class NodeUnderTest:
         rospy = self.rospy
         t0 = time.time()
         i = 0
-        while time.time() - t0 < seconds:
+        while time.time() - t0 < seconds and not (until is not None and until()):
             now = rospy.Time.now()
+            if button is not None:
+                b = self.button_pub.data_class()
+                b.grey_button, b.white_button = int(button), 0
+                self.button_pub.publish(b)
             if axes is not None:
                 j = Joy()
                 j.header.stamp = now
@@ -155,16 +234,22 @@ class NodeUnderTest:
             if info is not None:
                 self.info_pub.publish(info)
             if image is not None:
-                self.image_pub.publish(image_to_msg(image, now.to_sec()))
+                s = stamp(now.to_sec()) if stamp is not None else now.to_sec() + self.stamp_offset
+                self.image_pub.publish(image_to_msg(frame(image, self.frames), s))
+                self.frames += 1
+            self.last_publish = time.time()
             i += 1
             time.sleep(max(0.0, t0 + i / rate - time.time()))
         return t0, time.time()
 
-    def arm(self, image, omni=False):
-        """Fresh inputs with the stick at neutral: the safety layer's start-up interlock releases."""
+    def arm(self, image, omni=False, button=None):
+        """Fresh inputs with the stick at neutral: the supervisor's start-up interlock releases."""
         if omni:
-            return self.drive(0.6, image=image, pose=(0.0, 0.0, 0.0))
+            return self.drive(0.6, image=image, pose=(0.0, 0.0, 0.0), button=button)
         return self.drive(0.6, image=image, axes=[0.0, 0.0])
+
+    def moving(self) -> bool:
+        return bool(self.cmd.msgs) and self.cmd.msgs[-1][1].linear.x > 0.0
 
     def alive(self):
         return self.proc.poll() is None
@@ -172,6 +257,22 @@ class NodeUnderTest:
     def stop(self):
         stop_process(self.proc)
         self._log.close()
+
+
+def assert_stops_and_stays_stopped(collector, t_onset, hold=2.0, within=STOP_WITHIN):
+    """cmd_vel reaches zero within ``within`` of ``t_onset`` and stays zero, published on every control tick,
+    for ``hold`` seconds after that. Returns the stop latency, in [s]."""
+    after = collector.timed(t_onset)
+    zeros = [t for t, m in after if is_zero(m)]
+    assert zeros, "cmd_vel never reached zero"
+    latency = zeros[0] - t_onset
+    assert latency <= within, f"cmd_vel reached zero {latency:.3f} s after the onset (allowed {within} s)"
+    held = [(t, m) for t, m in after if zeros[0] <= t <= zeros[0] + hold]
+    moving = [(round(t - t_onset, 3), m.linear.x, m.angular.z) for t, m in held if not is_zero(m)]
+    assert not moving, f"cmd_vel moved again after the stop: {moving[:5]}"
+    assert held[-1][0] >= zeros[0] + hold - 0.1, "the measurement does not cover the hold time"
+    assert len(held) >= CONTROL_RATE * hold * 0.7, f"only {len(held)} cmd_vel in {hold} s: not every tick"
+    return latency
 
 
 @pytest.fixture(scope="module")
@@ -184,12 +285,39 @@ def photo():
     return cv2.imread(str(yud() / "P1080062.jpg"))
 
 
-def offline(photo, camera_file, u_op, omega_op, frames=5):
-    """What the pipeline computes for this photo, run here without ROS."""
+def offline_features(photo, camera_file):
     pipe = Pipeline(Camera.from_file(str(camera_file)), ControlParams.paper_defaults())
-    for i in range(frames):
-        res = pipe.step(photo, t=1000.0 + i / RATE, u_op=u_op, omega_op=omega_op)
-    return res
+    res = pipe.perceive(photo, 0.0)
+    assert res.status == "ok"
+    return res.features
+
+
+def law(features, u_op, omega_op):
+    """The paper's law on these features (offline), as the supervisor runs it on a fresh frame, and what the
+    limits leave of it: (u, ω, force capped)."""
+    f = features
+    out = AssistanceController(ControlParams.paper_defaults()).step(
+        x_f=f.x_f, y_f=f.y_f, theta_m=f.theta_m, rho_m=f.rho_m, u_op=u_op, omega_op=omega_op)
+    force = np.asarray(out.force, float)
+    norm = np.linalg.norm(force)
+    return (min(max(out.u, -0.3), U_CAP), min(max(out.omega, -OMEGA_CAP), OMEGA_CAP),
+            force * (FORCE_CAP / norm) if norm > FORCE_CAP else force, out)
+
+
+def assert_commands_are_the_supervised_law(window, u, omega):
+    """Every tick with a new frame runs the law on that frame's features; the ticks between run it on the
+    features predicted from the commanded motion (eq 7-8), which move little in 1/15 s; the acceleration limit
+    (1 m/s², 0.033 m/s per tick) bounds the step between the two."""
+    assert window
+    us, ws = np.array([m.linear.x for m in window]), np.array([m.angular.z for m in window])
+    assert np.all(np.abs(us) <= U_CAP + 1e-9) and np.all(np.abs(ws) <= OMEGA_CAP + 1e-9)
+    assert np.max(np.abs(us - u)) <= 0.1 and np.max(np.abs(ws - omega)) <= 0.1, (us, ws, u, omega)
+    assert np.min(np.abs(us - u)) <= 0.01 and np.min(np.abs(ws - omega)) <= 0.01, (us, ws, u, omega)
+
+
+@pytest.fixture(scope="module")
+def features(photo, camera_file):
+    return offline_features(photo, camera_file)
 
 
 @pytest.fixture(scope="module")
@@ -202,145 +330,164 @@ def joy_node(ros, tmp_path_factory, camera_file):
     node.stop()
 
 
-def test_cmd_vel_is_the_pipeline_command_for_the_stick_at_the_camera_rate(joy_node, photo, camera_file):
+def test_cmd_vel_is_the_supervised_law_on_every_control_tick_not_every_frame(joy_node, photo, features):
     from diagnostic_msgs.msg import DiagnosticArray
 
     diag = Collector(joy_node.rospy, "/diagnostics", DiagnosticArray)
     joy_node.arm(photo)
     t0, t1 = joy_node.drive(3.0, image=photo, axes=[0.0, 1.0])        # full forward
-    expected = offline(photo, camera_file, u_op=MAX_U, omega_op=0.0)
-    assert expected.status == "ok" and abs(expected.u) > 0
-    window = joy_node.cmd.between(t0 + 1.2, t1)                          # after the acceleration ramp
-    assert RATE * 1.8 * 0.6 <= len(window) <= RATE * 1.8 * 1.4          # one cmd_vel per camera frame
-    for m in window:
-        assert m.linear.x == pytest.approx(expected.u, abs=1e-6)
-        assert m.angular.z == pytest.approx(expected.omega, abs=1e-6)
-    assert diag.wait(1, timeout=3)
-    values = {kv.key: kv.value for kv in diag.msgs[-1][1].status[0].values}
-    assert {"camera_rate_hz", "cmd_vel_rate_hz", "latency_ms_mean", "confidence", "watchdog"} <= set(values)
-    assert RATE * 0.6 <= float(values["camera_rate_hz"]) <= RATE * 1.4
-    assert RATE * 0.6 <= float(values["device_rate_hz"]) <= RATE * 1.4  # Joy published with each frame
-    assert float(values["latency_ms_mean"]) > 0
-    assert float(values["camera_timeout_s"]) == pytest.approx(3 / RATE, abs=0.05)  # 3 frame periods
-    assert values["watchdog"] == "ok" and values["safety_state"] == "active"
+    u, omega, _, raw = law(features, MAX_U, 0.0)
+    assert 0.0 < u < U_CAP and raw.u == pytest.approx(u)
+    window = joy_node.cmd.between(t0 + 1.2, t1)                        # after the acceleration ramp
+    span = t1 - (t0 + 1.2)
+    assert CONTROL_RATE * span * 0.7 <= len(window) <= CONTROL_RATE * span * 1.3  # one per tick, at 30 Hz
+    assert len(window) >= 1.5 * RATE * span                           # twice the camera rate
+    assert_commands_are_the_supervised_law(window, u, omega)
+    assert diag.wait(2, timeout=3)
+    values = diag_values(diag.msgs[-1][1])
+    assert RATE * 0.7 <= float(values["camera_rate_hz"]) <= RATE * 1.3
+    assert CONTROL_RATE * 0.7 <= float(values["cmd_vel_rate_hz"]) <= CONTROL_RATE * 1.3
+    assert RATE * 0.7 <= float(values["device_rate_hz"]) <= RATE * 1.3  # Joy published with each frame
+    assert RATE * 0.7 <= float(values["perception_rate_hz"]) <= RATE * 1.3
+    assert 0 < float(values["perception_ms_mean"]) < 1000 / RATE
+    assert float(values["camera_timeout_s"]) == pytest.approx(0.3)     # the supervisor's frame timeout
+    assert float(values["device_timeout_s"]) == pytest.approx(0.2)     # its joystick timeout
+    assert values["safety_state"] == "active"
+    assert values["frame_freshness"] == "fresh" and values["joystick_freshness"] == "fresh"
+    assert float(values["confidence"]) == pytest.approx(features.confidence, abs=1e-3)
+    assert diag.msgs[-1][1].status[0].level == 0                       # OK
     diag.sub.unregister()
 
 
-def test_turning_the_stick_left_gives_the_pipeline_command_for_a_left_turn(joy_node, photo, camera_file):
+def test_turning_the_stick_left_gives_the_supervised_law_for_a_left_turn(joy_node, photo, features):
     t0, t1 = joy_node.drive(2.0, image=photo, axes=[0.5, 0.5])
     su = (0.5 - 0.05) / 0.95  # the default dead zone rescales the deflection
-    expected = offline(photo, camera_file, u_op=su * MAX_U, omega_op=su * MAX_OMEGA)
-    window = joy_node.cmd.between(t0 + 1.2, t1)
-    assert window
-    for m in window:
-        assert (m.linear.x, m.angular.z) == pytest.approx((expected.u, expected.omega), abs=1e-6)
+    u, omega, _, _ = law(features, su * MAX_U, su * MAX_OMEGA)
+    assert_commands_are_the_supervised_law(joy_node.cmd.between(t0 + 1.2, t1), u, omega)
 
 
-def test_neutral_stick_gives_zero_cmd_vel_although_the_assistance_would_move(joy_node, photo, camera_file):
+def test_neutral_stick_gives_zero_cmd_vel_although_the_assistance_would_move(joy_node, photo, features):
     from std_msgs.msg import Float64MultiArray
 
     feats = Collector(joy_node.rospy, "/joytest/wheelchair_vs/features", Float64MultiArray)
     t0, t1 = joy_node.drive(1.5, image=photo, axes=[0.0, 0.0])
-    would = offline(photo, camera_file, u_op=0.0, omega_op=0.0)
+    _, _, _, would = law(features, 0.0, 0.0)
     assert abs(would.u) + abs(would.omega) > 1e-3      # eq (13) alone would move the chair here
     window = joy_node.cmd.between(t0 + 0.7, t1)
-    assert len(window) >= RATE * 0.5
-    assert all(m.linear.x == 0.0 and m.angular.z == 0.0 for m in window)
+    assert len(window) >= CONTROL_RATE * 0.5
+    assert all(is_zero(m) for m in window)
     assert feats.wait(3)
-    last = feats.msgs[-1][1]
-    names = last.layout.dim[0].label.split(",")
-    row = dict(zip(names, last.data))
-    assert row["valid_vp"] == 1.0 and row["u_op"] == 0.0
-    assert row["x_f"] == pytest.approx(would.features.x_f, abs=1e-9)
-    assert max(row["h_xf"], row["h_thetam"]) > 0
+    rows = [dict(zip(m.layout.dim[0].label.split(","), m.data)) for m in feats.between(t0 + 0.7, t1)]
+    assert len(rows) >= RATE * 0.5                      # one ~features per new frame
+    row = rows[-1]
+    assert row["valid_vp"] == 1.0 and row["u_op"] == 0.0 and row["u"] == 0.0
+    assert row["x_f"] == pytest.approx(features.x_f, abs=1e-9)
+    assert row["theta_m"] == pytest.approx(features.theta_m, abs=1e-9)
     feats.sub.unregister()
 
 
 def test_law_commands_beyond_the_limits_never_reach_cmd_vel(joy_node, camera_file):
-    """This photo gives the law a far-off θ_m with a low confidence: the law asks for tens of m/s; the safety
-    layer treats the features as lost and limits the speed."""
+    """On this photo the paper's law asks for tens of m/s (a far-off θ_m at a low confidence); the supervisor
+    treats those features as lost: the chair crawls at the degraded limit, it is not stopped by this rule."""
     wild = cv2.imread(str(yud() / "P1040795.jpg"))
-    assert abs(offline(wild, camera_file, u_op=MAX_U, omega_op=0.0).u) > 5.0
+    pipe = Pipeline(Camera.from_file(str(camera_file)), ControlParams.paper_defaults())
+    assert abs(pipe.step(wild, t=0.0, u_op=MAX_U, omega_op=0.0).u) > 5.0
     joy_node.arm(wild)
     t0, t1 = joy_node.drive(2.0, image=wild, axes=[0.0, 1.0])
     window = joy_node.cmd.between(t0, t1)
-    assert window and max(abs(m.linear.x) for m in window) <= 0.8 + 1e-9
-    assert max(abs(m.linear.x) for m in window) > 0.0                 # slowed, not stopped by this rule
+    assert window and max(abs(m.linear.x) for m in window) <= DEGRADED_U + 1e-9
+    assert max(abs(m.angular.z) for m in window) <= OMEGA_CAP + 1e-9
+    assert max(m.linear.x for m in window) > 0.0
 
 
-def test_camera_watchdog_stops_the_chair_within_half_a_second(joy_node, photo):
+def test_silent_camera_stops_the_chair_within_half_a_second(joy_node, photo):
     joy_node.arm(photo)
     joy_node.drive(1.0, image=photo, axes=[0.0, 1.0])
-    moving = joy_node.cmd.msgs[-1][1]
-    assert moving.linear.x != 0.0
-    t_last, t_end = joy_node.drive(1.5, axes=[0.0, 1.0])                # stick held, camera gone
-    after = [(t, m) for t, m in joy_node.cmd.msgs if t >= t_last]
-    zeros = [t for t, m in after if m.linear.x == 0.0 and m.angular.z == 0.0]
-    assert zeros and zeros[0] - t_last <= 0.5
-    assert all(m.linear.x == 0.0 and m.angular.z == 0.0 for t, m in after if t >= zeros[0])
-    assert len(zeros) >= 10                                              # it keeps commanding the stop
+    assert joy_node.moving()
+    t_last = joy_node.last_publish                                    # the last frame
+    joy_node.drive(2.5, axes=[0.0, 1.0])                              # stick held, camera gone
+    assert_stops_and_stays_stopped(joy_node.cmd, t_last)
     assert joy_node.alive()
 
 
-def test_after_a_watchdog_stop_the_chair_resumes_only_through_a_neutral_stick(joy_node, photo):
+def test_after_a_stop_the_chair_resumes_only_through_a_neutral_stick(joy_node, photo):
     t0, t1 = joy_node.drive(1.5, image=photo, axes=[0.0, 1.0])         # camera back, stick still pushed
-    assert all(m.linear.x == 0.0 for m in joy_node.cmd.between(t0, t1))
+    assert len(joy_node.cmd.between(t0, t1)) >= CONTROL_RATE
+    assert all(is_zero(m) for m in joy_node.cmd.between(t0, t1))
     joy_node.arm(photo)
     t0, t1 = joy_node.drive(1.5, image=photo, axes=[0.0, 1.0])
     assert joy_node.cmd.between(t1 - 0.3, t1)[-1].linear.x > 0.0
 
 
-def test_joystick_watchdog_stops_the_chair_after_its_timeout(joy_node, photo):
+def test_silent_joystick_stops_the_chair_within_its_timeout_and_braking(joy_node, photo):
     joy_node.arm(photo)
     joy_node.drive(1.0, image=photo, axes=[0.0, 1.0])
-    assert joy_node.cmd.msgs[-1][1].linear.x != 0.0
-    t_last, _ = joy_node.drive(2.0, image=photo)                         # camera on, joystick silent
-    after = [(t, m) for t, m in joy_node.cmd.msgs if t >= t_last]
-    zeros = [t for t, m in after if m.linear.x == 0.0 and m.angular.z == 0.0]
-    assert zeros and zeros[0] - t_last <= 0.5 + 0.5                      # device timeout 0.5 s + 0.5 s
-    assert all(m.linear.x == 0.0 for t, m in after if t >= zeros[0])
+    assert joy_node.moving()
+    t_last = joy_node.last_publish                                    # the last Joy message
+    joy_node.drive(2.5, image=photo)                                  # camera on, joystick silent
+    assert_stops_and_stays_stopped(joy_node.cmd, t_last)              # 0.2 s timeout + braking at 4 m/s²
 
 
 def test_non_finite_joystick_is_a_fault_neutral_and_the_node_survives(joy_node, photo):
     from diagnostic_msgs.msg import DiagnosticArray
 
-    t0, t1 = joy_node.drive(1.5, image=photo, axes=[float("nan"), 1.0])
-    window = joy_node.cmd.between(t0 + 0.3, t1)
-    assert window and all(m.linear.x == 0.0 and m.angular.z == 0.0 for m in window)
-    assert joy_node.alive()
+    joy_node.arm(photo)
+    joy_node.drive(1.0, image=photo, axes=[0.0, 1.0])
+    assert joy_node.moving()
     diag = Collector(joy_node.rospy, "/diagnostics", DiagnosticArray)
-    joy_node.drive(1.2, image=photo, axes=[float("nan"), 1.0])
+    t0, t1 = joy_node.drive(2.5, image=photo, axes=[float("nan"), 1.0])
+    assert_stops_and_stays_stopped(joy_node.cmd, t0, hold=1.8)
+    assert joy_node.alive()
     assert diag.wait(1, timeout=3)
-    values = {kv.key: kv.value for kv in diag.msgs[-1][1].status[0].values}
-    assert int(values["device_faults"]) >= 1 and values["device_state"] == "fault"
+    values = diag_values(diag.msgs[-1][1])
+    assert int(float(values["device_faults"])) >= 1 and values["device_state"] == "fault"
+    assert values["safety_state"] == "stopping" and "bad_user_input" in values["safety_reasons"]
     diag.sub.unregister()
 
 
-def test_corrupt_images_stop_the_chair_and_the_node_survives(joy_node, photo):
+def test_undecodable_image_messages_are_not_frames_the_chair_stops_and_the_node_survives(joy_node, photo):
     from diagnostic_msgs.msg import DiagnosticArray
+    from sensor_msgs.msg import Joy
 
     from wheelchair_vs.sources import image_to_msg
 
     joy_node.arm(photo)
     joy_node.drive(1.0, image=photo, axes=[0.0, 1.0])
-    assert joy_node.cmd.msgs[-1][1].linear.x > 0.0
+    assert joy_node.moving()
     bad = image_to_msg(photo)
-    bad.data = bad.data[: len(bad.data) // 2]         # truncated buffer
-    black = np.zeros((240, 320, 3), np.uint8)          # wrong size for the calibration
-    t0 = time.time()
+    bad.data = bad.data[: len(bad.data) // 2]         # truncated buffer: does not convert
     diag = Collector(joy_node.rospy, "/diagnostics", DiagnosticArray)
-    from sensor_msgs.msg import Joy
-
-    while time.time() - t0 < 1.5:
+    t0 = time.time()
+    while time.time() - t0 < 2.6:
         joy_node.joy_pub.publish(Joy(axes=[0.0, 1.0]))
-        joy_node.image_pub.publish(bad if int((time.time() - t0) * RATE) % 2 else image_to_msg(black))
+        joy_node.image_pub.publish(bad)
         time.sleep(1.0 / RATE)
-    late = joy_node.cmd.between(t0 + 0.5, time.time())
-    assert late and all(m.linear.x == 0.0 and m.angular.z == 0.0 for m in late)
+    assert_stops_and_stays_stopped(joy_node.cmd, t0)
     assert joy_node.alive()
     assert diag.wait(1, timeout=3)
-    values = {kv.key: kv.value for kv in diag.msgs[-1][1].status[0].values}
-    assert int(values["errors"]) >= 1
+    values = diag_values(diag.msgs[-1][1])
+    assert int(float(values["bad_images"])) >= 10 and int(float(values["errors"])) >= 10
+    assert values["frame_freshness"] == "old"
+    diag.sub.unregister()
+
+
+def test_frames_the_perception_rejects_slow_the_chair_to_the_degraded_crawl(joy_node, photo):
+    from diagnostic_msgs.msg import DiagnosticArray
+
+    joy_node.arm(photo)
+    joy_node.drive(1.0, image=photo, axes=[0.0, 1.0])
+    assert joy_node.moving()
+    small = np.random.default_rng(3).integers(0, 255, (240, 320, 3), dtype=np.uint8)  # not the calibrated size
+    diag = Collector(joy_node.rospy, "/diagnostics", DiagnosticArray)
+    t0, t1 = joy_node.drive(2.0, image=small, axes=[0.0, 1.0])
+    late = joy_node.cmd.between(t0 + 0.4 + 0.3, t1)                   # the 0.4 s hold, then the ramp down
+    assert len(late) >= CONTROL_RATE
+    assert all(abs(m.linear.x) <= DEGRADED_U + 1e-9 for m in late)
+    assert joy_node.alive()
+    assert diag.wait(1, timeout=3)
+    values = diag_values(diag.msgs[-1][1])
+    assert int(float(values["perception_errors"])) >= 10
+    assert values["safety_state"] == "degraded" and "features_lost" in values["safety_reasons"]
     diag.sub.unregister()
 
 
@@ -351,7 +498,7 @@ def test_overlay_image_is_published(joy_node, photo):
 
     ov = Collector(joy_node.rospy, "/joytest/wheelchair_vs/overlay", Image)
     time.sleep(0.5)
-    joy_node.drive(1.0, image=photo, axes=[0.0, 1.0])
+    joy_node.drive(1.0, image=photo, axes=[0.0, 0.0])
     assert ov.wait(1, timeout=3)
     img = image_from_msg(ov.msgs[-1][1])
     assert img.shape == photo.shape
@@ -359,8 +506,8 @@ def test_overlay_image_is_published(joy_node, photo):
     ov.sub.unregister()
 
 
-def test_rosbag_and_csv_written_by_the_run_read_back(joy_node, photo):
-    """Last test of the joy node: stop it and read what it recorded."""
+def test_rosbag_and_csv_written_by_the_run_read_back(joy_node, photo, features):
+    """Last test of the joy node: stop it and read what it recorded (one row per tick with a new frame)."""
     import rosbag
 
     from wheelchair_vs.frame_log import FEATURE_FIELDS, read_log
@@ -375,12 +522,19 @@ def test_rosbag_and_csv_written_by_the_run_read_back(joy_node, photo):
         feats = [m for _, m, _ in bag.read_messages(topics=["features"])]
         forces = [m for _, m, _ in bag.read_messages(topics=["force"])]
         images = bag.get_message_count(topic_filters=["camera/image_raw"])
-    assert len(cmd) == len(feats) == len(forces) == images == len(log["t"]) > 20  # one entry per processed frame
+    assert len(cmd) == len(feats) == len(forces) == images == len(log["t"]) > 20  # one entry per new frame
+    assert np.all(log["new_frame"] == 1)
     assert np.allclose([c[0] for c in cmd], log["u"]) and np.allclose([c[1] for c in cmd], log["omega"])
     assert feats[0].layout.dim[0].label.split(",") == FEATURE_FIELDS
     assert np.allclose([f.vector.x for f in forces], log["f_x"])
-    moving = {round(c[0], 6) for c in cmd if c[0] != 0.0}
-    assert moving and moving <= {round(m.linear.x, 6) for m in received}  # what the chair got is what was logged
+    moving = {round(c[0], 9) for c in cmd if c[0] != 0.0}
+    assert moving and moving <= {round(m.linear.x, 9) for m in received}  # what the chair got is what was logged
+    # On a tick with a new frame the supervisor ran the paper's law on that frame's features: exactly.
+    _, _, _, raw = law(features, MAX_U, 0.0)
+    fwd = (log["u_op"] == MAX_U) & (log["safety_state"] == "active") & (log["valid_vp"] == 1)
+    assert fwd.sum() >= 10
+    assert np.allclose(log["u_law"][fwd], raw.u, atol=1e-9) and np.allclose(log["omega_law"][fwd], raw.omega,
+                                                                            atol=1e-9)
     # The recorded ride replays offline: same frames, same features.
     res = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "replay", str(joy_node.out / "run.bag"),
                           "--camera", str(yud() / "ground_truth.json"), "--out", str(joy_node.out / "replay"),
@@ -392,6 +546,138 @@ def test_rosbag_and_csv_written_by_the_run_read_back(joy_node, photo):
     assert np.allclose(again["x_f"][ok], log["x_f"][ok], atol=1e-9)
 
 
+# -- camera stamps, perception stalls: a node with a fake perception ------------------------------------------------
+def fake_spec(features, camera_file, **extra):
+    spec = {"camera": str(camera_file), "features": {k: float(getattr(features, k)) for k in
+                                                     ("x_f", "y_f", "theta_m", "rho_m", "confidence")}}
+    spec.update(extra)
+    return spec
+
+
+@pytest.fixture(scope="module")
+def stamp_node(ros, tmp_path_factory, features, camera_file):
+    out = tmp_path_factory.mktemp("stamp_node")
+    node = NodeUnderTest(ros, "/stamptest", [], out, fake=fake_spec(features, camera_file))
+    yield node
+    node.stop()
+
+
+def _drive_then_jump(node, photo, jump):
+    """Arm, drive forward, then shift the camera's stamps by ``jump`` seconds for good; returns the jump time."""
+    from diagnostic_msgs.msg import DiagnosticArray
+
+    node.arm(photo)
+    node.drive(1.2, image=photo, axes=[0.0, 1.0])
+    assert node.moving()
+    diag = Collector(node.rospy, "/diagnostics", DiagnosticArray)
+    node.stamp_offset += jump
+    t_jump = time.time()
+    node.drive(2.7, image=photo, axes=[0.0, 1.0])                    # stick held at full forward
+    return t_jump, diag
+
+
+def test_camera_stamps_jumping_back_10_s_stop_the_chair_within_half_a_second_for_2_s(stamp_node, photo):
+    t_jump, diag = _drive_then_jump(stamp_node, photo, -10.0)
+    assert_stops_and_stays_stopped(stamp_node.cmd, t_jump, hold=2.0)
+    reasons = [diag_values(m)["safety_reasons"] for m in diag.between(t_jump)]
+    assert any("frame_stamp_fault" in r for r in reasons), reasons
+    diag.sub.unregister()
+
+
+def test_camera_stamps_jumping_1e6_s_ahead_stop_the_chair_within_half_a_second_for_2_s(stamp_node, photo):
+    t_jump, diag = _drive_then_jump(stamp_node, photo, 1e6)
+    assert_stops_and_stays_stopped(stamp_node.cmd, t_jump, hold=2.0)
+    values = [diag_values(m) for m in diag.between(t_jump)]
+    assert any(v["frame_freshness"] == "stamp_ahead" for v in values), values
+    diag.sub.unregister()
+
+
+def test_camera_stamps_going_backwards_frame_to_frame_stop_the_chair(stamp_node, photo):
+    """Last test of this node: a garbage clock that runs backwards never becomes fresh again."""
+    from diagnostic_msgs.msg import DiagnosticArray
+
+    stamp_node.drive(2.3, image=photo, axes=[0.0, 0.0])               # the re-anchored clock is trusted again
+    stamp_node.arm(photo)
+    stamp_node.drive(1.2, image=photo, axes=[0.0, 1.0])
+    assert stamp_node.moving()
+    diag = Collector(stamp_node.rospy, "/diagnostics", DiagnosticArray)
+    base = stamp_node.rospy.Time.now().to_sec() + stamp_node.stamp_offset
+    sent = []
+
+    def backwards(now):
+        sent.append(base - 0.05 * len(sent))
+        return sent[-1]
+
+    t_onset = time.time()
+    stamp_node.drive(2.7, image=photo, axes=[0.0, 1.0], stamp=backwards)
+    assert np.all(np.diff(sent) < 0)
+    assert_stops_and_stays_stopped(stamp_node.cmd, t_onset, hold=2.0)
+    values = [diag_values(m) for m in diag.between(t_onset)]
+    assert values and all(v["frame_freshness"] in ("stamp_backwards", "stamp_behind") for v in values[1:]), values
+    diag.sub.unregister()
+
+
+def test_stalled_perception_thread_stops_the_chair_within_half_a_second(ros, tmp_path, photo, features,
+                                                                        camera_file):
+    marker = tmp_path / "stalled_at"
+    node = NodeUnderTest(ros, "/stalltest", [], tmp_path,
+                         fake=fake_spec(features, camera_file, block_after=25, marker=str(marker)))
+    try:
+        node.arm(photo)
+        node.drive(8.0, image=photo, axes=[0.0, 1.0], until=marker.exists)
+        assert marker.exists(), "the fake perception did not reach its stall"
+        time.sleep(0.05)
+        t_stall = float(marker.read_text())
+        assert node.cmd.between(t_stall - 0.5, t_stall)[-1].linear.x > 0.0   # moving when it stalled
+        node.drive(2.6, image=photo, axes=[0.0, 1.0])                 # images keep arriving, the stick held
+        assert_stops_and_stays_stopped(node.cmd, t_stall, hold=2.0)
+        assert node.alive()
+    finally:
+        node.stop()
+
+
+# -- refused parameters ---------------------------------------------------------------------------------------------
+def run_refused(ns, args, timeout=60):
+    env = dict(os.environ, ROS_NAMESPACE=ns)
+    return subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "ros", *args], env=env,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def test_safety_false_is_refused_at_start_naming_the_parameter(ros, camera_file):
+    res = run_refused("/refuse_safety", ["--camera", str(camera_file), "_safety:=false"])
+    assert res.returncode == 2, (res.returncode, res.stderr)
+    assert "~safety" in res.stderr and "refused" in res.stderr, res.stderr
+
+
+def test_device_timeout_above_0_2_s_is_refused_naming_the_bound(ros, camera_file):
+    res = run_refused("/refuse_timeout", ["--camera", str(camera_file), "_device_timeout:=1.0"])
+    assert res.returncode == 2, (res.returncode, res.stderr)
+    assert "~device_timeout" in res.stderr and "0.2] s" in res.stderr, res.stderr
+
+
+@pytest.mark.parametrize("param, bound", [
+    ("_allow_neutral_motion:=true", "~allow_neutral_motion"),
+    ("_camera_timeout:=0.5", "(0, 0.3] s"),
+    ("_max_u:=1.2", "(0, 0.8] m/s"),
+    ("_max_omega:=1.5", "(0, 1] rad/s"),
+    ("_safety:=off", "~safety"),                      # not a boolean: refused too, never read as "true"
+])
+def test_other_loosening_parameters_are_refused_at_start(ros, camera_file, param, bound):
+    res = run_refused("/refuse_other", ["--camera", str(camera_file), param])
+    assert res.returncode == 2, (res.returncode, res.stderr)
+    assert bound in res.stderr and param.split(":=")[0].lstrip("_") in res.stderr, res.stderr
+
+
+def test_chair_yaml_that_loosens_safety_is_refused_naming_its_field(ros, tmp_path, camera_file):
+    chair = tmp_path / "chair.yaml"
+    chair.write_text(f"camera:\n  source: ros:camera/image_raw\n  calibration: {camera_file}\n"
+                     "device:\n  backend: joy\n  timeout: 0.5\n")
+    res = run_refused("/refuse_yaml", ["--config", str(chair)])
+    assert res.returncode == 2, (res.returncode, res.stderr)
+    assert "~device_timeout" in res.stderr and "device.timeout" in res.stderr and "0.2] s" in res.stderr
+
+
+# -- the Phantom Omni -----------------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def omni_node(ros, tmp_path_factory, camera_file):
     out = tmp_path_factory.mktemp("omni_node")
@@ -400,7 +686,7 @@ def omni_node(ros, tmp_path_factory, camera_file):
     node.stop()
 
 
-def test_omni_stylus_drives_and_the_force_goes_back_capped_on_force_feedback(omni_node, photo, camera_file):
+def test_omni_stylus_drives_and_the_force_goes_back_capped_on_force_feedback(omni_node, photo, features):
     from wheelchair_vs.devices import omni_msg_classes
 
     fb_cls = omni_msg_classes()["OmniFeedback"]
@@ -408,21 +694,20 @@ def test_omni_stylus_drives_and_the_force_goes_back_capped_on_force_feedback(omn
     time.sleep(0.5)
     # Start-up interlock: a stylus already pushed when the node starts does not move the chair.
     t0, t1 = omni_node.drive(1.0, image=photo, pose=(0.0, 0.0, -0.04))
-    assert all(m.linear.x == 0.0 for m in omni_node.cmd.between(t0, t1))
+    assert omni_node.cmd.between(t0, t1) and all(is_zero(m) for m in omni_node.cmd.between(t0, t1))
     omni_node.arm(photo, omni=True)
-    t0, t1 = omni_node.drive(2.5, image=photo, pose=(0.0, 0.0, -0.04), rate=RATE)  # stylus pushed fully forward
-    expected = offline(photo, camera_file, u_op=MAX_U, omega_op=0.0)
-    window = omni_node.cmd.between(t0 + 1.2, t1)
-    assert window and all(m.linear.x == pytest.approx(expected.u, abs=1e-6) for m in window)
-    fx, fy = expected.force
-    device = np.array([fy, 0.0, -fx])       # f_x forward (-z), f_y to the user's right (+x)
-    norm = np.linalg.norm(device)
-    assert norm > 2.31                      # this photo asks for more than the cap
-    device *= 2.31 / norm
+    t0, t1 = omni_node.drive(2.5, image=photo, pose=(0.0, 0.0, -0.04))  # stylus pushed fully forward
+    u, omega, force, raw = law(features, MAX_U, 0.0)
+    assert_commands_are_the_supervised_law(omni_node.cmd.between(t0 + 1.2, t1), u, omega)
+    assert np.linalg.norm(raw.force) > FORCE_CAP                     # this photo asks for more than the cap
+    fx, fy = force
+    device = np.array([fy, 0.0, -fx])        # f_x forward (-z), f_y to the user's right (+x)
     got = forces.between(t0 + 1.2, t1)
-    assert got
-    for m in got:
-        assert (m.force.x, m.force.y, m.force.z) == pytest.approx(tuple(device), abs=1e-6)
+    assert len(got) >= CONTROL_RATE                                 # one force per control tick
+    vecs = np.array([(m.force.x, m.force.y, m.force.z) for m in got])
+    assert np.all(np.linalg.norm(vecs, axis=1) <= FORCE_CAP + 1e-9)
+    assert np.max(np.linalg.norm(vecs - device, axis=1)) <= 0.3      # the law's direction, predicted between frames
+    assert np.min(np.linalg.norm(vecs - device, axis=1)) <= 0.05
     forces.sub.unregister()
 
 
@@ -433,17 +718,48 @@ def test_omni_stale_stylus_stops_the_chair_and_zeroes_the_force(omni_node, photo
     time.sleep(0.3)
     omni_node.arm(photo, omni=True)
     omni_node.drive(1.0, image=photo, pose=(0.0, 0.0, -0.04))
-    t_last, _ = omni_node.drive(1.5, image=photo)               # the driver stops publishing its pose
-    zeros = [t for t, m in omni_node.cmd.msgs if t >= t_last and m.linear.x == 0.0 and m.angular.z == 0.0]
-    assert zeros and zeros[0] - t_last <= 0.2 + 0.5
-    late = forces.between(t_last + 0.7)
+    assert omni_node.moving()
+    t_last = omni_node.last_publish
+    omni_node.drive(2.5, image=photo)                                # the driver stops publishing its pose
+    assert_stops_and_stays_stopped(omni_node.cmd, t_last)
+    late = forces.between(t_last + STOP_WITHIN)
     assert late and all(m.force.x == m.force.y == m.force.z == 0.0 for m in late)
     forces.sub.unregister()
 
 
-def camera_info_msg(camera_file):
-    import json
+def test_omni_with_require_button_released_gives_zero_cmd_vel_with_the_stylus_pushed(ros, tmp_path, photo,
+                                                                                      features, camera_file):
+    """device.omni.require_button in the chair YAML: the grey button is a dead-man switch."""
+    chair = tmp_path / "chair.yaml"
+    chair.write_text(f"camera:\n  source: ros:camera/image_raw\n  calibration: {camera_file}\n"
+                     "device:\n  backend: omni\n  timeout: 0.2\n  omni:\n    require_button: true\n")
+    spec = fake_spec(features, camera_file, config=str(chair))
+    spec.pop("camera")
+    node = NodeUnderTest(ros, "/buttontest", [], tmp_path, fake=spec)
+    try:
+        deadline = time.time() + 10
+        while (node.button_pub.get_num_connections() == 0 or node.pose_pub.get_num_connections() == 0) \
+                and time.time() < deadline:
+            time.sleep(0.05)
+        # Released from the start: neither a neutral stylus nor a pushed one moves the chair.
+        t0, _ = node.drive(0.6, image=photo, pose=(0.0, 0.0, 0.0), button=0)
+        _, t1 = node.drive(1.5, image=photo, pose=(0.0, 0.0, -0.04), button=0)
+        window = node.cmd.between(t0, t1)
+        assert len(window) >= CONTROL_RATE * 1.5 and all(is_zero(m) for m in window)
+        # Held: arm at neutral, then the stylus drives.
+        node.arm(photo, omni=True, button=1)
+        node.drive(1.5, image=photo, pose=(0.0, 0.0, -0.04), button=1)
+        assert node.moving()
+        # Released while pushed: stop, and stay stopped.
+        t_release = time.time()
+        node.drive(2.6, image=photo, pose=(0.0, 0.0, -0.04), button=0)
+        assert_stops_and_stays_stopped(node.cmd, t_release, hold=2.0)
+    finally:
+        node.stop()
 
+
+# -- calibration from camera_info, roslaunch, the run command, the ROS image source -------------------------------
+def camera_info_msg(camera_file):
     from sensor_msgs.msg import CameraInfo
 
     c = json.loads(Path(camera_file).read_text())["camera"]
@@ -457,21 +773,22 @@ def camera_info_msg(camera_file):
     return m
 
 
-def test_camera_info_topic_gives_the_calibration_when_no_file_is_given(ros, tmp_path, photo, camera_file):
+def test_camera_info_topic_gives_the_calibration_when_no_file_is_given(ros, tmp_path, photo, features):
     node = NodeUnderTest(ros, "/infotest", [], tmp_path)
     try:
-        t0, t1 = node.drive(1.0, image=photo, axes=[0.0, 1.0])         # no calibration yet: stopped
-        assert all(m.linear.x == 0.0 for m in node.cmd.between(t0, t1))
-        node.drive(0.6, image=photo, axes=[0.0, 0.0], info=camera_info_msg(camera_file))
-        t0, t1 = node.drive(2.5, image=photo, axes=[0.0, 1.0], info=camera_info_msg(camera_file))
-        expected = offline(photo, camera_file, u_op=MAX_U, omega_op=0.0)
-        window = node.cmd.between(t0 + 1.2, t1)
-        assert window and all(m.linear.x == pytest.approx(expected.u, abs=1e-6) for m in window)
+        t0, t1 = node.drive(1.0, image=photo, axes=[0.0, 1.0])         # no calibration yet: zero on every tick
+        assert len(node.cmd.between(t0, t1)) >= CONTROL_RATE * 0.7
+        assert all(is_zero(m) for m in node.cmd.between(t0, t1))
+        node.drive(0.6, image=photo, axes=[0.0, 0.0], info=camera_info_msg(yud() / "ground_truth.json"))
+        t0, t1 = node.drive(2.5, image=photo, axes=[0.0, 1.0], info=camera_info_msg(yud() / "ground_truth.json"))
+        u, omega, _, _ = law(features, MAX_U, 0.0)
+        assert_commands_are_the_supervised_law(node.cmd.between(t0 + 1.2, t1), u, omega)
     finally:
         node.stop()
 
 
-def test_roslaunch_file_starts_the_node_from_a_chair_config_with_remapped_topics(ros, tmp_path, photo, camera_file):
+def test_roslaunch_file_starts_the_node_from_a_chair_config_with_remapped_topics(ros, tmp_path, photo, camera_file,
+                                                                                 features):
     from geometry_msgs.msg import Twist
 
     chair = tmp_path / "chair.yaml"
@@ -500,13 +817,14 @@ def test_roslaunch_file_starts_the_node_from_a_chair_config_with_remapped_topics
         while img_pub.get_num_connections() == 0 and time.time() < deadline:
             time.sleep(0.05)
         t_arm = time.time()
+        i = 0
         while time.time() - t_arm < 3.0:
             joy_pub.publish(Joy(axes=[0.0, 0.0 if time.time() - t_arm < 0.6 else 1.0]))
-            img_pub.publish(image_to_msg(photo))
+            img_pub.publish(image_to_msg(frame(photo, i)))
+            i += 1
             time.sleep(1.0 / RATE)
-        expected = offline(photo, camera_file, u_op=0.4, omega_op=0.0)  # full stick = the config's max_u
-        window = cmd.between(t_arm + 2.0, time.time())
-        assert window and all(m.linear.x == pytest.approx(expected.u, abs=1e-6) for m in window)
+        u, omega, _, _ = law(features, 0.4, 0.0)                         # full stick = the config's max_u
+        assert_commands_are_the_supervised_law(cmd.between(t_arm + 2.0, time.time()), u, omega)
     finally:
         stop_process(launch, signal.SIGINT, timeout=15)
         log.close()
@@ -519,7 +837,7 @@ def test_run_command_with_a_ros_camera_and_joystick_publishes_cmd_vel_and_stops_
     chair = tmp_path / "chair.yaml"
     chair.write_text("camera:\n  source: ros:camera/image_raw\n"
                      f"  calibration: {camera_file}\n  timeout: 0.25\n"
-                     "device:\n  backend: joy\n  topic: joy\n  max_u: 0.5\n")
+                     "device:\n  backend: joy\n  topic: joy\n  max_u: 0.5\n  timeout: 0.2\n")
     env = dict(os.environ, ROS_NAMESPACE="/runtest")
     log = open(tmp_path / "run.log", "w")
     proc = subprocess.Popen([sys.executable, "-m", "wheelchair_vs.cli", "run", "--config", str(chair)], env=env,
@@ -534,17 +852,18 @@ def test_run_command_with_a_ros_camera_and_joystick_publishes_cmd_vel_and_stops_
         node.rospy = ros
         node.image_pub = ros.Publisher("/runtest/camera/image_raw", Image, queue_size=2)
         node.joy_pub = ros.Publisher("/runtest/joy", Joy, queue_size=2)
+        node.frames, node.stamp_offset, node.last_publish = 0, 0.0, None
         deadline = time.time() + 10
         while node.image_pub.get_num_connections() == 0 and time.time() < deadline:
             time.sleep(0.05)
         node.drive(0.6, image=photo, axes=[0.0, 0.0])
         t0, t1 = node.drive(2.5, image=photo, axes=[0.0, 1.0])
-        expected = offline(photo, camera_file, u_op=MAX_U, omega_op=0.0)
         window = cmd.between(t0 + 1.2, t1)
-        assert window and all(m.linear.x == pytest.approx(expected.u, abs=1e-6) for m in window)
-        t_last, _ = node.drive(1.0, axes=[0.0, 1.0])
-        zeros = [t for t, m in cmd.msgs if t >= t_last and m.linear.x == 0.0 and m.angular.z == 0.0]
-        assert zeros and zeros[0] - t_last <= 0.5
+        assert window and all(0.0 < m.linear.x <= U_CAP for m in window)
+        t_last = node.last_publish
+        node.drive(1.0, axes=[0.0, 1.0])
+        zeros = [t for t, m in cmd.msgs if t >= t_last and is_zero(m)]
+        assert zeros and zeros[0] - t_last <= STOP_WITHIN
     finally:
         stop_process(proc)
         log.close()
@@ -565,9 +884,9 @@ def test_ros_image_source_delivers_stamped_frames_with_camera_info_and_times_out
         info_pub.publish(camera_info_msg(camera_file))
         time.sleep(0.3)
         img_pub.publish(image_to_msg(photo, stamp=1234.5))
-        frame = src.read(timeout=5.0)
-        assert frame.stamp == pytest.approx(1234.5) and np.array_equal(frame.image, photo)
-        assert frame.camera_info is not None and frame.camera_info.fx == pytest.approx(camera_info_msg(camera_file).K[0])
+        frame_ = src.read(timeout=5.0)
+        assert frame_.stamp == pytest.approx(1234.5) and np.array_equal(frame_.image, photo)
+        assert frame_.camera_info is not None and frame_.camera_info.fx == pytest.approx(camera_info_msg(camera_file).K[0])
         t0 = time.monotonic()
         with pytest.raises(SourceTimeout, match="no image within"):
             src.read()                                    # nothing more published

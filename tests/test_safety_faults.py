@@ -1,4 +1,6 @@
-"""Fault injection in the closed loop (issue 6): for each fault the expected safe outcome is asserted."""
+"""Fault injection in the closed loop (issues 6 and 10): for each fault the expected safe outcome is asserted.
+Every run is the chair's loop (loop.ChairLoop, SafetySupervisor on the loop's clock), faults injected at the
+camera-source and device interfaces."""
 import json
 import math
 import subprocess
@@ -9,10 +11,10 @@ import numpy as np
 import pytest
 
 from wheelchair_vs import SafetyParams
-from wheelchair_vs.frame_freshness import FrameFreshness
+from wheelchair_vs.loop import frame_digest
 from wheelchair_vs.sim.closed_loop import Scenario, run
-from wheelchair_vs.sim.fault_eval import stop_latency, unsafe_motion_events
-from wheelchair_vs.sim.faults import FAULTS, Fault
+from wheelchair_vs.sim.fault_eval import rule_stop_latency, stop_latency, unsafe_motion_events
+from wheelchair_vs.sim.faults import FAULTS, TIMING_FAULTS, Fault
 
 SP = SafetyParams.for_frame_rate(15.0)
 
@@ -23,16 +25,14 @@ def _run(name, user="jerky", seed=3, width=1.8):
     return fault, run(sc, "assist_haptic")
 
 
-def test_frozen_frames_are_not_fresh_but_noisy_ones_are():
-    fresh = FrameFreshness()
+def test_frozen_frames_have_equal_digests_but_noisy_ones_do_not():
     rng = np.random.default_rng(0)
     a = rng.integers(0, 255, (480, 640), dtype=np.uint8)
-    assert fresh.is_new(a)
-    assert not fresh.is_new(a.copy())
-    assert fresh.repeats == 1
+    assert frame_digest(a) == frame_digest(a.copy()) != 0
     b = a.copy()
     b[7 * 10, 3] ^= 1  # one pixel of sensor noise on a sampled row
-    assert fresh.is_new(b)
+    assert frame_digest(b) != frame_digest(a)
+    assert frame_digest(np.zeros((480, 640), np.uint8)) != frame_digest(np.zeros((240, 1280), np.uint8))
 
 
 def test_unsafe_motion_detector_counts_a_chair_that_keeps_going():
@@ -121,4 +121,21 @@ def test_evaluate_faults_writes_faults_json(tmp_path):
         assert r["runs"] == 1 and r["collisions"] == 0 and r["unsafe_motion_events"] == 0, (name, r)
         if r["requires_stop"]:
             assert r["max_stop_latency_s"] is not None and r["max_stop_latency_s"] <= 0.5, (name, r)
-    assert "max stop latency" in res.stdout
+    assert "stop from onset" in res.stdout
+
+
+@pytest.mark.parametrize("name", TIMING_FAULTS)
+def test_timing_faults_stop_the_chair_within_0_3_s_of_the_rule_and_it_drives_on(name):
+    """Stamps 10 s back, 1e6 s ahead, a 1 s camera/joystick skew, NaN stamps, a perception that stops
+    returning: the supervisor sees the input as stale on its own clock and brakes at the stop deceleration."""
+    fault, log = _run(name)
+    assert not log.collision, log.end_reason
+    assert unsafe_motion_events(log, SP) == 0
+    assert "stopping" in log.safety_state
+    assert rule_stop_latency(log, fault) <= 0.3
+    assert stop_latency(log, fault) <= 0.5
+    c = log.cols
+    # stays stopped while the fault lasts (after the brake ramp)
+    during = (c["t"] >= fault.start_s + 0.35) & (c["t"] < fault.start_s + fault.duration_s)
+    assert np.all(c["u"][during] == 0.0) and np.all(c["omega"][during] == 0.0)
+    assert math.isfinite(log.time_to_end), f"{name}: the user re-centred the stick and drove on: {log.end_reason}"

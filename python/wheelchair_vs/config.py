@@ -61,16 +61,16 @@ control:
   force_sign: correction  # correction (signs of the correction, continuous) | paper (eq 15 as printed: the force
                       # jumps by 2 alpha h f_max where theta_m crosses theta_m*, haptic_force.hpp)
   u_star: 0.4         # forward speed of the autonomous mode [m/s]
-  allow_neutral_motion: false   # true: the assistance may move the chair with the stick released
-  safety: true        # the safety layer between the law and the motors (interlock, limits, feature hold)
+  # There is no switch for the safety layer: every chair runs the SafetySupervisor (SAFETY.md), and a released
+  # stick always stops the chair (allow_neutral_motion and safety: false are refused).
 
 device:
   backend: joy        # joy (sensor_msgs/Joy) | omni (Phantom Omni ROS driver) | constant (fixed command)
   topic: joy          # Joy topic, or the Omni driver's name (its topics: NAME/pose, NAME/button, NAME/force_feedback)
-  max_u: 0.5          # forward speed at full deflection [m/s]
-  max_omega: 0.8      # turn rate at full deflection [rad/s]
+  max_u: 0.5          # forward speed at full deflection [m/s], <= 0.8 (the supervisor's cap)
+  max_omega: 0.8      # turn rate at full deflection [rad/s], <= 1.0
   deadzone: 0.05      # joystick dead zone, fraction of full deflection
-  timeout: 0.5        # no device message for this long -> stale -> stop [s]
+  timeout: 0.2        # no device message for this long -> stale -> stop [s], 0 < timeout <= 0.2
   constant_u: 0.3     # backend constant: u_op [m/s]
   constant_omega: 0.0 # backend constant: omega_op [rad/s]
   omni:
@@ -124,6 +124,27 @@ def _string(path: str, value: Any) -> str:
     if not isinstance(value, (str, int)) or isinstance(value, bool):
         raise ConfigError(f"{path}: must be a string, got {value!r}")
     return str(value)
+
+
+def _caps() -> dict:
+    """The supervisor's bounds that no configuration can loosen (safety_supervisor.hpp SafetyCaps)."""
+    from . import _core
+
+    return dict(_core.SAFETY_CAPS)
+
+
+def _refused_false(path: str, value: Any) -> bool:
+    if _boolean(path, value) is not True:
+        raise ConfigError(f"{path}: false is refused: there is no switch that sends the raw law to a chair "
+                          "(the SafetySupervisor always runs; remove the field)")
+    return True
+
+
+def _refused_true(path: str, value: Any) -> bool:
+    if _boolean(path, value) is not False:
+        raise ConfigError(f"{path}: true is refused: a released stick must stop the chair (SAFETY.md, "
+                          "neutral stick -> stop); remove the field")
+    return False
 
 
 def _boolean(path: str, value: Any) -> bool:
@@ -192,7 +213,7 @@ class DeviceConfig:
     max_u: float = 0.5
     max_omega: float = 0.8
     deadzone: float = 0.05
-    timeout: float = 0.5
+    timeout: float = 0.2
     constant_u: float = 0.3
     constant_omega: float = 0.0
     omni: OmniConfig = field(default_factory=OmniConfig)
@@ -307,7 +328,7 @@ def config_from_dict(data: Any, base_dir: Optional[Path] = None) -> ChairConfig:
         "height": lambda p, v: _number(p, v, integer=True, **pos),
         "fps": lambda p, v: _number(p, v, **pos),
         "fourcc": _fourcc,
-        "timeout": lambda p, v: _number(p, v, maximum=0.3, **pos)})
+        "timeout": lambda p, v: _number(p, v, maximum=_caps()["frame_timeout"], **pos)})
     _fill(cfg.mount, data.get("mount"), "mount", {
         "h": lambda p, v: _number(p, v, **pos), "w": _number, "l": _number,
         "chair_width": lambda p, v: _number(p, v, minimum=0.0, maximum=5.0), "level_camera": _boolean})
@@ -329,7 +350,7 @@ def config_from_dict(data: Any, base_dir: Optional[Path] = None) -> ChairConfig:
         "f_max": lambda p, v: _number(p, v, **pos),
         "force_sign": lambda p, v: _choice(p, v, ("paper", "correction")),
         "u_star": lambda p, v: _number(p, v, minimum=0.0),
-        "allow_neutral_motion": _boolean, "safety": _boolean})
+        "allow_neutral_motion": _refused_true, "safety": _refused_false})
     device = data.get("device") or {}
     omni = None
     if isinstance(device, dict):
@@ -337,9 +358,10 @@ def config_from_dict(data: Any, base_dir: Optional[Path] = None) -> ChairConfig:
         omni = device.pop("omni", None)
     _fill(cfg.device, device, "device", {
         "backend": lambda p, v: _choice(p, v, ("joy", "omni", "constant")), "topic": _string,
-        "max_u": lambda p, v: _number(p, v, **pos), "max_omega": lambda p, v: _number(p, v, **pos),
+        "max_u": lambda p, v: _number(p, v, maximum=_caps()["u_max"], **pos),
+        "max_omega": lambda p, v: _number(p, v, maximum=_caps()["omega_max"], **pos),
         "deadzone": lambda p, v: _number(p, v, minimum=0.0, maximum=0.95),
-        "timeout": lambda p, v: _number(p, v, **pos),
+        "timeout": lambda p, v: _number(p, v, maximum=_caps()["joystick_timeout"], **pos),
         "constant_u": _number, "constant_omega": _number})
     _fill(cfg.device.omni, omni, "device.omni", {
         "forward_axis": _axis, "left_axis": _axis, "neutral": _triple,

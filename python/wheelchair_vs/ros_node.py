@@ -1,36 +1,54 @@
-"""The ROS 1 node: camera + joystick in, ``cmd_vel`` + force + features + diagnostics + overlay out.
+"""The ROS 1 node: an adapter around the one frame loop (``loop.ChairLoop``). It feeds the loop its inputs and
+publishes its outputs; it holds no safety rule of its own (the core's SafetySupervisor is the only place one
+lives: stale or inconsistent inputs, interlock, limits, feature hold, dead-man switch).
+
+    camera/image_raw ──callback (receipt = time.monotonic(), convert)──▶ newest-only mailbox
+                                                                              │ perception thread
+                                                                              ▼
+                                              loop.on_frame(image, header stamp, receipt)  (features only)
+    joy | phantom/* ──device.latest()──┐
+                                       ▼
+    control timer (~control_rate) ─▶ loop.on_user, loop.tick ─▶ cmd_vel, force, ~features, log row
+
+The control timer publishes ``cmd_vel`` on every tick, with or without a new frame, so a silent camera, a
+stalled perception thread or a broken stamp clock all reach the chair as the supervisor's stop (zero within
+the frame timeout + braking at 4 m/s²), never as silence. The image callback never waits for perception.
 
 Topics (relative, remap them):
-  in   ``camera/image_raw`` (sensor_msgs/Image), ``camera/camera_info`` (sensor_msgs/CameraInfo),
-       ``joy`` (sensor_msgs/Joy) with ``~device: joy``, or ``phantom/pose`` + ``phantom/button`` with ``omni``
-  out  ``cmd_vel`` (geometry_msgs/Twist, one per camera frame, zero from the watchdog),
+  in   ``camera/image_raw`` (sensor_msgs/Image), ``camera/camera_info`` (sensor_msgs/CameraInfo, the
+       calibration when no ``~camera_file``), ``joy`` (sensor_msgs/Joy) with ``~device: joy``, or
+       ``phantom/pose`` + ``phantom/button`` with ``omni``
+  out  ``cmd_vel`` (geometry_msgs/Twist, one per control tick; zero until a calibration is known),
        ``phantom/force_feedback`` (omni_msgs/OmniFeedback, ``omni`` only), ``~features``
-       (std_msgs/Float64MultiArray, fields in the layout label, see frame_log.FEATURE_FIELDS),
-       ``/diagnostics`` (diagnostic_msgs/DiagnosticArray), ``~overlay`` (sensor_msgs/Image, bgr8)
+       (std_msgs/Float64MultiArray, one per new frame, fields in the layout label, frame_log.FEATURE_FIELDS),
+       ``/diagnostics`` (diagnostic_msgs/DiagnosticArray), ``~overlay`` (sensor_msgs/Image bgr8, drawn only
+       while someone subscribes)
 
-Private parameters (defaults): ``~camera_file`` (""; else the camera_info topic gives the calibration),
-``~config`` ("" — a chair YAML, see ``wheelchair-vs config --example``: control parameters, calibration, device
-backend, speeds, dead zone, timeout and Omni mapping; the parameters below override it),
-``~device`` ("joy"), ``~max_u`` (0.5 m/s), ``~max_omega`` (0.8 rad/s), ``~deadzone`` (0.05),
-``~device_timeout`` (0.5 s joy / 0.2 s omni), ``~omni_name`` ("phantom"), ``~camera_timeout`` (default: 3 periods
-of the measured camera rate, within [0.1, 0.3] s, 0.3 s until the rate is known; 0 means that default; an
-explicit value is capped at 0.3), ``~watchdog_rate`` (20 Hz), ``~diagnostics_rate`` (1 Hz), ``~publish_overlay`` (true), ``~overlay_every``
-(1), ``~allow_neutral_motion`` (false), ``~rosbag_images`` (false: also record the input images in ``~rosbag``,
-so that ``wheelchair-vs replay`` can rerun the ride), ``~safety`` (true: the core's SafetySupervisor between the law and
-``cmd_vel`` — start-up interlock, speed/acceleration/force limits, feature hold, no reversal), ``~log_csv`` (""),
-``~rosbag`` ("").
+Private parameters (defaults; the chair YAML ``~config`` gives the defaults it has, explicit parameters win):
+``~camera_file`` ("": the camera_info topic), ``~config`` (""), ``~device`` ("joy"), ``~max_u`` (0.5 m/s,
+at most 0.8), ``~max_omega`` (0.8 rad/s, at most 1.0), ``~deadzone`` (0.05), ``~device_timeout`` (0.2 s, at
+most 0.2: the supervisor's joystick timeout), ``~camera_timeout`` (0.3 s, at most 0.3; 0 means 0.3: the
+supervisor's frame timeout), ``~omni_name`` ("phantom"), ``~require_button`` (false, or the YAML's
+``device.omni.require_button``: the Omni's grey button is a dead-man switch), ``~control_rate`` (30 Hz, at least
+10), ``~diagnostics_rate`` (1 Hz), ``~publish_overlay`` (true), ``~overlay_every`` (1), ``~log_csv`` (""),
+``~rosbag`` (""), ``~rosbag_images`` (false: also record the input images, so that ``wheelchair-vs replay``
+can rerun the ride).
 
-Watchdog: no camera frame for ``~camera_timeout`` or a stale / faulty joystick → zero ``cmd_vel`` (and zero
-force) every watchdog period, so the chair gets a stop within timeout + 1/rate (≤ 0.35 s with the defaults);
-with ``~safety`` the chair then resumes only after fresh inputs and a neutral stick.
+Refused at start (ValueError naming the parameter and its bound; ``main`` logs it with logfatal and returns
+2): ``~safety`` false (there is no switch that sends the raw law to a chair; true changes nothing),
+``~allow_neutral_motion`` true, a ``~device_timeout``, ``~camera_timeout``, ``~max_u`` or ``~max_omega`` above
+its cap (``_core.SAFETY_CAPS``), and the same values coming from the chair YAML.
 """
 from __future__ import annotations
 
 import functools
 import math
+import queue
 import threading
 import time
 from collections import deque
+from dataclasses import dataclass
+from pathlib import Path
 from typing import Callable, Optional
 
 import rospy
@@ -39,340 +57,562 @@ from geometry_msgs.msg import Twist
 from sensor_msgs.msg import CameraInfo, Image
 from std_msgs.msg import Float64MultiArray
 
+from . import _core
 from . import devices as dev
 from .frame_log import BagRecorder, FrameLogger, features_msg
-from .runner import AssistanceLoop, draw_overlay
-from .sources import SourceError, camera_info_from_msg, image_from_msg, image_to_msg
+from .loop import ChairLoop, make_supervisor
+from .sources import _NewestItem, camera_info_from_msg, image_from_msg, image_to_msg
 
-MAX_CAMERA_TIMEOUT = 0.3  # in [s]: the watchdog never waits longer than this for a frame
-MIN_AUTO_CAMERA_TIMEOUT = 0.1  # in [s]: floor of the rate-derived timeout (scheduling jitter of a Python node)
+CAPS = dict(_core.SAFETY_CAPS)
+DEVICE_TIMEOUT = CAPS["joystick_timeout"]   # default and cap of ~device_timeout, in [s]
+CAMERA_TIMEOUT = CAPS["frame_timeout"]      # default and cap of ~camera_timeout, in [s]
+MIN_CONTROL_RATE = 10.0                     # in [Hz]: a stop reaches cmd_vel within one period (0.1 s)
+DEFAULT_CONTROL_RATE = 30.0                 # in [Hz]
 
 
+# -- parameters -------------------------------------------------------------------------------------------------
+def _as_bool(name: str, value) -> bool:
+    """A parameter as a boolean, strictly: "false" (a string from a launch file) is false, not a truthy str."""
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, (int, float)) and value in (0, 1):
+        return bool(value)
+    if isinstance(value, str) and value.strip().lower() in ("true", "false", "1", "0", "yes", "no"):
+        return value.strip().lower() in ("true", "1", "yes")
+    raise ValueError(f"{name}: must be true or false, got {value!r}")
+
+
+def _as_float(name: str, value) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: must be a number, got {value!r}") from None
+    if not math.isfinite(v):
+        raise ValueError(f"{name}: must be finite, got {value!r}")
+    return v
+
+
+def _yaml_has(config_file: str, section: str, key: str) -> bool:
+    """Whether the chair YAML gives ``section.key`` itself (not the dataclass default)."""
+    import yaml
+
+    try:
+        data = yaml.safe_load(Path(config_file).read_text()) or {}
+    except Exception:  # load_config has already validated the file
+        return False
+    sec = data.get(section) if isinstance(data, dict) else None
+    return isinstance(sec, dict) and key in sec
+
+
+@dataclass
+class NodeSettings:
+    """What the node runs with, after the parameters are read and checked (``read_settings``)."""
+    camera_file: str = ""
+    device: str = "joy"
+    max_u: float = 0.5                      # in [m/s], at full stick
+    max_omega: float = 0.8                  # in [rad/s]
+    deadzone: float = 0.05
+    device_timeout: float = DEVICE_TIMEOUT  # → SafetyParams.joystick_timeout, in [s]
+    camera_timeout: float = CAMERA_TIMEOUT  # → SafetyParams.frame_timeout, in [s]
+    omni_name: str = "phantom"
+    require_button: bool = False
+    control_rate: float = DEFAULT_CONTROL_RATE
+    diagnostics_rate: float = 1.0
+    publish_overlay: bool = True
+    overlay_every: int = 1
+    log_csv: str = ""
+    rosbag: str = ""
+    rosbag_images: bool = False
+
+
+_MISSING = object()
+
+
+def read_settings(get_param: Callable, camera_file: Optional[str] = None, device: Optional[str] = None,
+                  config=None, config_file: str = "") -> NodeSettings:
+    """The node's settings from its private parameters (``get_param(name, default)``, names with ``~``) over
+    the chair YAML's values (``config``, a ChairConfig). Raises ValueError, one line naming the parameter and
+    its bound, for any value that would loosen safety."""
+    s = NodeSettings()
+    src = {}  # parameter -> where its value came from, for the error message
+
+    def yaml_default(name, value, where):
+        setattr(s, name, value)
+        src[name] = f"{where} in {config_file}"
+
+    if config is not None:
+        dc = config.device
+        if dc.backend in ("joy", "omni"):
+            s.device = dc.backend
+        s.max_u, s.max_omega, s.deadzone = float(dc.max_u), float(dc.max_omega), float(dc.deadzone)
+        src.update(max_u=f"device.max_u in {config_file}", max_omega=f"device.max_omega in {config_file}")
+        if _yaml_has(config_file, "device", "timeout"):
+            yaml_default("device_timeout", float(dc.timeout), "device.timeout")
+        if _yaml_has(config_file, "camera", "timeout"):
+            yaml_default("camera_timeout", float(config.camera.timeout), "camera.timeout")
+        s.camera_file = config.path(config.camera.calibration)
+        if dc.backend == "omni":
+            s.omni_name = dc.topic or "phantom"
+        s.require_button = bool(dc.omni.require_button)
+        if not config.control.safety:
+            raise ValueError(f"~safety: false (control.safety in {config_file}) is refused: there is no switch "
+                             "that sends the raw law to a chair; remove it (true is the only value)")
+        if config.control.allow_neutral_motion:
+            raise ValueError(f"~allow_neutral_motion: true (control.allow_neutral_motion in {config_file}) is "
+                             "refused: a neutral stick always stops the chair; remove it (false is the only value)")
+
+    def param(name):
+        """The explicit parameter, or _MISSING; an empty string (an unset launch argument) is missing."""
+        v = get_param(f"~{name}", _MISSING)
+        return _MISSING if (v is _MISSING or v == "" or v is None) else v
+
+    # Switches that would loosen safety: refused whatever else is set.
+    v = param("safety")
+    if v is not _MISSING and not _as_bool("~safety", v):
+        raise ValueError("~safety: false is refused: there is no switch that sends the raw law to a chair "
+                         "(the SafetySupervisor always runs; true is accepted and changes nothing)")
+    v = param("allow_neutral_motion")
+    if v is not _MISSING and _as_bool("~allow_neutral_motion", v):
+        raise ValueError("~allow_neutral_motion: true is refused: a neutral stick always stops the chair "
+                         "(ISO 7176-14 practice); only false is accepted")
+
+    given = camera_file or (param("camera_file") if param("camera_file") is not _MISSING else "")
+    if given:
+        s.camera_file = str(given)
+    given = device or (param("device") if param("device") is not _MISSING else "")
+    if given:
+        s.device = str(given)
+    if s.device not in ("joy", "omni"):
+        raise ValueError(f"~device: must be 'joy' or 'omni', got {s.device!r}")
+    for name in ("max_u", "max_omega", "deadzone", "device_timeout", "camera_timeout", "control_rate",
+                 "diagnostics_rate"):
+        v = param(name)
+        if v is not _MISSING:
+            setattr(s, name, _as_float(f"~{name}", v))
+            src[name] = f"~{name}"
+    for name in ("omni_name", "log_csv", "rosbag"):
+        v = param(name)
+        if v is not _MISSING:
+            setattr(s, name, str(v))
+    for name in ("require_button", "publish_overlay", "rosbag_images"):
+        v = param(name)
+        if v is not _MISSING:
+            setattr(s, name, _as_bool(f"~{name}", v))
+    v = param("overlay_every")
+    if v is not _MISSING:
+        s.overlay_every = max(1, int(_as_float("~overlay_every", v)))
+    if src.get("camera_timeout") == "~camera_timeout" and s.camera_timeout == 0.0:
+        s.camera_timeout = CAMERA_TIMEOUT  # 0: the default (what the launch file passes when unset)
+
+    def bound(name, value, cap, unit, cap_name):
+        where = src.get(name, f"~{name}")
+        origin = "" if where == f"~{name}" else f" (from {where})"
+        if not (value > 0 and value <= cap):
+            raise ValueError(f"~{name}: {value:g} {unit}{origin} is refused: it must be in (0, {cap:g}] {unit} "
+                             f"(SafetyCaps.{cap_name}; a smaller value tightens it)")
+
+    bound("device_timeout", s.device_timeout, DEVICE_TIMEOUT, "s", "joystick_timeout")
+    bound("camera_timeout", s.camera_timeout, CAMERA_TIMEOUT, "s", "frame_timeout")
+    bound("max_u", s.max_u, CAPS["u_max"], "m/s", "u_max")
+    bound("max_omega", s.max_omega, CAPS["omega_max"], "rad/s", "omega_max")
+    if not (0.0 <= s.deadzone < 1.0):
+        raise ValueError(f"~deadzone: must be in [0, 1), got {s.deadzone:g}")
+    if s.control_rate < MIN_CONTROL_RATE:
+        raise ValueError(f"~control_rate: {s.control_rate:g} Hz is refused: it must be >= {MIN_CONTROL_RATE:g} Hz "
+                         "(a stop reaches cmd_vel within one control period)")
+    if not s.diagnostics_rate > 0:
+        raise ValueError(f"~diagnostics_rate: must be > 0 Hz, got {s.diagnostics_rate:g}")
+    return s
+
+
+# -- the node -----------------------------------------------------------------------------------------------------
 class _Rate:
-    """Events per second over a sliding window."""
+    """Events per second over a sliding window (monotonic clock)."""
 
     def __init__(self, window: float = 2.0) -> None:
         self.window = window
-        self._times: deque = deque()
+        self._times: deque = deque(maxlen=2000)
+        self._lock = threading.Lock()
 
-    def tick(self, now: float) -> None:
-        self._times.append(now)
-        while self._times and now - self._times[0] > self.window:
-            self._times.popleft()
+    def tick(self, now: Optional[float] = None) -> None:
+        with self._lock:
+            self._times.append(time.monotonic() if now is None else now)
 
-    def hz(self, now: float) -> float:
-        while self._times and now - self._times[0] > self.window:
-            self._times.popleft()
-        if len(self._times) < 2:
+    def hz(self, now: Optional[float] = None) -> float:
+        now = time.monotonic() if now is None else now
+        with self._lock:
+            recent = [t for t in self._times if now - t <= self.window]
+        if len(recent) < 2:
             return 0.0
-        span = max(now - self._times[0], self._times[-1] - self._times[0])
-        return (len(self._times) - 1) / span if span > 0 else 0.0
+        span = max(now - recent[0], recent[-1] - recent[0])
+        return (len(recent) - 1) / span if span > 0 else 0.0
+
+
+def _stamp_of(msg) -> Optional[float]:
+    """The header stamp in [s]; None when the sender left it zero."""
+    s = msg.header.stamp
+    return None if (s.secs == 0 and s.nsecs == 0) else s.to_sec()
 
 
 class AssistanceNode:
-    """The node. ``make_process(camera_file, camera_info, control_params)`` builds the per-frame processing
-    (default: the perception Pipeline's ``step``); tests may pass their own."""
+    """The node. ``make_process(camera_file, camera_info, control_params)`` builds the perception, a callable
+    ``(image, t) -> result`` with ``.features`` (x_f, y_f, theta_m, rho_m, confidence, valid, valid_vp,
+    valid_left, valid_right), ``.status`` and ``.timings_ms`` (default: ``Pipeline.perceive``; tests inject a
+    fake). Raises ValueError from the constructor for a parameter that would loosen safety."""
 
     def __init__(self, camera_file: Optional[str] = None, device: Optional[str] = None,
                  config_file: Optional[str] = None, make_process: Optional[Callable] = None) -> None:
         config_file = config_file if config_file is not None else rospy.get_param("~config", "")
         self.config = None
         self.control_params = None
-        d = {"device": "joy", "max_u": 0.5, "max_omega": 0.8, "deadzone": 0.05, "device_timeout": None,
-             "omni_name": "phantom", "camera_file": "", "allow_neutral_motion": False, "safety": True}
-        mapping = None
         if config_file:  # the chair YAML gives the defaults; explicit private parameters still win
             from .config import load_config
 
-            self.config = cfg = load_config(config_file)
-            self.control_params = cfg.control_params()
-            dc = cfg.device
-            if dc.backend in ("joy", "omni"):
-                d["device"] = dc.backend
-            d.update(max_u=dc.max_u, max_omega=dc.max_omega, deadzone=dc.deadzone, device_timeout=dc.timeout,
-                     camera_file=cfg.path(cfg.camera.calibration),
-                     allow_neutral_motion=cfg.control.allow_neutral_motion, safety=cfg.control.safety)
-            if dc.backend == "omni":
-                d["omni_name"] = dc.topic or "phantom"
-            o = dc.omni
-            mapping = dev.OmniMapping(o.forward_axis, o.left_axis, o.neutral, o.position_scale,
-                                      o.full_deflection, o.deadzone, o.max_force)
-        self.omni_mapping = mapping
-        # Empty strings (what a launch file passes for an unset argument) mean "the default".
-        self.camera_file = camera_file or rospy.get_param("~camera_file", "") or d["camera_file"]
-        self.device_kind = device or rospy.get_param("~device", "") or d["device"]
-        self.max_u = float(rospy.get_param("~max_u", d["max_u"]))
-        self.max_omega = float(rospy.get_param("~max_omega", d["max_omega"]))
-        self.deadzone = float(rospy.get_param("~deadzone", d["deadzone"]))
-        default_dev_timeout = d["device_timeout"] or (0.2 if self.device_kind == "omni" else 0.5)
-        self.device_timeout = float(rospy.get_param("~device_timeout", default_dev_timeout))
-        self.omni_name = rospy.get_param("~omni_name", "") or d["omni_name"]
-        explicit = rospy.get_param("~camera_timeout", None)
-        self.camera_timeout_auto = explicit is None or explicit == "" or float(explicit) <= 0
-        self.camera_timeout = MAX_CAMERA_TIMEOUT if self.camera_timeout_auto else min(float(explicit),
-                                                                                        MAX_CAMERA_TIMEOUT)
-        watchdog_rate = float(rospy.get_param("~watchdog_rate", 20.0))
-        diagnostics_rate = float(rospy.get_param("~diagnostics_rate", 1.0))
-        self.publish_overlay = bool(rospy.get_param("~publish_overlay", True))
-        self.overlay_every = max(1, int(rospy.get_param("~overlay_every", 1)))
-        allow_neutral = bool(rospy.get_param("~allow_neutral_motion", d["allow_neutral_motion"]))
-        self.use_safety = bool(rospy.get_param("~safety", d["safety"]))
-        log_csv = rospy.get_param("~log_csv", "")
-        bag_path = rospy.get_param("~rosbag", "")
-        bag_images = bool(rospy.get_param("~rosbag_images", False))
-        for name, value in (("max_u", self.max_u), ("max_omega", self.max_omega),
-                            ("device_timeout", self.device_timeout), ("camera_timeout", self.camera_timeout),
-                            ("watchdog_rate", watchdog_rate), ("diagnostics_rate", diagnostics_rate)):
-            if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"~{name} must be finite and > 0, got {value}")
+            self.config = load_config(config_file)
+            self.control_params = self.config.control_params()
+        self.settings = s = read_settings(rospy.get_param, camera_file, device, self.config, config_file or "")
+        self.camera_file, self.device_kind = s.camera_file, s.device
+        # The supervisor is built here once (its checks run at start, not at the first camera_info).
+        make_supervisor(self.control_params, joystick_timeout=s.device_timeout, frame_timeout=s.camera_timeout)
 
         perception = self.config.perception_params() if self.config is not None else None
         self._make_process = make_process or functools.partial(default_process_factory,
                                                                 perception_params=perception)
-        self._process_lock = threading.Lock()
-        self.loop: Optional[AssistanceLoop] = None
-        self.allow_neutral = allow_neutral
-        self.camera_info = None
-        if self.camera_file:
-            self.loop = self._make_loop(self.camera_file, None)
-
-        scaling = dev.AxisScaling(max_u=self.max_u, max_omega=self.max_omega, deadzone=self.deadzone)
-        if self.device_kind == "joy":
-            self.device = dev.JoyDevice("joy", scaling=scaling, timeout=self.device_timeout)
-        elif self.device_kind == "omni":
-            self.device = dev.OmniDevice(self.omni_name, mapping=self.omni_mapping, scaling=scaling,
-                                         timeout=self.device_timeout)
+        scaling = dev.AxisScaling(max_u=s.max_u, max_omega=s.max_omega, deadzone=s.deadzone)
+        if s.device == "joy":
+            self.device = dev.JoyDevice("joy", scaling=scaling, timeout=s.device_timeout)
         else:
-            raise ValueError(f"~device must be 'joy' or 'omni', got {self.device_kind!r}")
+            mapping = None
+            if self.config is not None:
+                o = self.config.device.omni
+                mapping = dev.OmniMapping(o.forward_axis, o.left_axis, o.neutral, o.position_scale,
+                                          o.full_deflection, o.deadzone, o.max_force)
+            self.device = dev.OmniDevice(s.omni_name, mapping=mapping, scaling=scaling, timeout=s.device_timeout,
+                                         require_button=s.require_button)
 
-        self.logger = FrameLogger(log_csv) if log_csv else None
-        self.bag = BagRecorder(bag_path, images=bag_images) if bag_path else None
-        self._io_lock = threading.Lock()
+        self._loop_lock = threading.Lock()
+        self.loop: Optional[ChairLoop] = None
+        self._overlay_owner = None          # the Pipeline, when the perception is its perceive
+        self.camera_info = None
+        self.last = None                    # the last LoopOutput
+        self.last_record: dict = {}
+        self.frame_rate, self.cmd_rate, self.perception_rate = _Rate(), _Rate(), _Rate()
+        self.perception_ms: deque = deque(maxlen=100)   # on_frame duration, in [ms]
+        self.frame_age_ms: deque = deque(maxlen=100)    # receipt -> first tick that uses it, in [ms]
+        self.bad_images = 0                 # messages that did not convert (not frames)
+        self.uncalibrated_images = 0        # frames before any calibration
+        self.tick_errors = 0
+        self.first_tick_error: Optional[str] = None
+        self.io_errors = 0
+        self.log_dropped = 0
+        self._images: deque = deque(maxlen=4)   # (reading, image) of the recent frames, for the bag
+        self._closed = False
+
+        self.logger = FrameLogger(s.log_csv, extra_columns=("frame_freshness", "joystick_freshness",
+                                                            "new_frame")) if s.log_csv else None
+        self.bag = BagRecorder(s.rosbag, images=s.rosbag_images) if s.rosbag else None
+        self._io_queue: queue.Queue = queue.Queue(maxsize=512)
+        self._io_thread = None
+        if self.logger or self.bag:
+            self._io_thread = threading.Thread(target=self._io_worker, name="wvs-log", daemon=True)
+            self._io_thread.start()
 
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.features_pub = rospy.Publisher("~features", Float64MultiArray, queue_size=1)
         self.diag_pub = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=1)
         self.overlay_pub = rospy.Publisher("~overlay", Image, queue_size=1)
 
-        self.last_frame_wall: Optional[float] = None
-        self.frame_rate, self.cmd_rate = _Rate(), _Rate()
-        self.latencies: deque = deque(maxlen=100)   # receipt → publish (processing), in [ms]
-        self.ages: deque = deque(maxlen=100)        # capture stamp → publish, in [ms] (needs synced clocks)
-        self.last_record: dict = {}
-        self.watchdog_state = "waiting for camera"
-        self.watchdog_trips = 0
-        self.errors = 0
-        self.frames = 0
-        self._tripped = False
+        if self.camera_file:
+            self.loop = self._make_loop(self.camera_file, None)
 
+        self._mailbox = _NewestItem()
+        self._worker = threading.Thread(target=self._perception_worker, name="wvs-perception", daemon=True)
+        self._worker.start()
         self.info_sub = rospy.Subscriber("camera/camera_info", CameraInfo, self.on_camera_info, queue_size=1)
         self.image_sub = rospy.Subscriber("camera/image_raw", Image, self.on_image, queue_size=1,
                                           buff_size=2 ** 24)
-        self.watchdog_timer = rospy.Timer(rospy.Duration(1.0 / watchdog_rate), self.on_watchdog)
-        self.diag_timer = rospy.Timer(rospy.Duration(1.0 / diagnostics_rate), self.on_diagnostics)
+        self.control_timer = rospy.Timer(rospy.Duration(1.0 / s.control_rate), self.on_control)
+        self.diag_timer = rospy.Timer(rospy.Duration(1.0 / s.diagnostics_rate), self.on_diagnostics)
         rospy.on_shutdown(self.shutdown)
-        rospy.loginfo("wheelchair_vs: device %s, camera %s, camera timeout %s, device timeout %.2f s, safety %s",
-                      self.device_kind, self.camera_file or "from camera_info",
-                      "3 frame periods (0.1-0.3 s)" if self.camera_timeout_auto else f"{self.camera_timeout:.2f} s",
-                      self.device_timeout, "on" if self.use_safety else "off")
+        rospy.loginfo("wheelchair_vs: device %s%s, camera %s, control %.0f Hz, frame timeout %.2f s, "
+                      "device timeout %.2f s, max_u %.2f m/s, max_omega %.2f rad/s",
+                      s.device, " (dead-man button)" if s.device == "omni" and s.require_button else "",
+                      self.camera_file or "from camera_info", s.control_rate, s.camera_timeout,
+                      s.device_timeout, s.max_u, s.max_omega)
 
-    def _make_loop(self, camera_file, camera_info) -> AssistanceLoop:
-        safety = None
-        if self.use_safety:
-            from .runner import make_safety
-
-            safety = make_safety(self.control_params, allow_neutral_motion=self.allow_neutral)
-        return AssistanceLoop(self._make_process(camera_file, camera_info, self.control_params),
-                              allow_neutral_motion=self.allow_neutral, safety=safety)
+    def _make_loop(self, camera_file, camera_info) -> ChairLoop:
+        s = self.settings
+        perceive = self._make_process(camera_file, camera_info, self.control_params)
+        owner = getattr(perceive, "__self__", None)
+        self._overlay_owner = owner if hasattr(owner, "overlay") else None
+        supervisor = make_supervisor(self.control_params, joystick_timeout=s.device_timeout,
+                                     frame_timeout=s.camera_timeout)
+        return ChairLoop(perceive, supervisor, clock=time.monotonic)
 
     # -- inputs -------------------------------------------------------------------------------------------------
     def on_camera_info(self, msg: CameraInfo) -> None:
         try:
             info = camera_info_from_msg(msg)
             if self.loop is None and not self.camera_file:
-                with self._process_lock:
+                with self._loop_lock:
                     if self.loop is None:
                         self.loop = self._make_loop(None, info)
                         rospy.loginfo("wheelchair_vs: calibration from camera_info (%dx%d, fx %.1f)",
-                                      info.width, info.height, info.fx)
+                                      info.width, info.height, info.K[0])
             self.camera_info = info
         except Exception as exc:
             rospy.logerr_throttle(5.0, f"wheelchair_vs: bad camera_info: {exc}")
 
     def on_image(self, msg: Image) -> None:
-        try:
-            self._process_image(msg)
-        except Exception as exc:  # log, stop the chair, keep the node alive
-            self.errors += 1
-            rospy.logerr_throttle(1.0, f"wheelchair_vs: frame dropped: {exc}")
-            self.publish_stop()
-
-    def _process_image(self, msg: Image) -> None:
-        now = time.time()
-        stamp = msg.header.stamp.to_sec() or rospy.get_time()
-        self.last_frame_wall = now
-        self.frame_rate.tick(now)
-        if self.camera_timeout_auto and self.frames >= 10:
-            hz = self.frame_rate.hz(now)
-            if hz > 0:
-                self.camera_timeout = min(MAX_CAMERA_TIMEOUT, max(MIN_AUTO_CAMERA_TIMEOUT, 3.0 / hz))
-        cmd = self.device.read(now)
-        if self.loop is None:
-            rospy.logwarn_throttle(5.0, "wheelchair_vs: no calibration yet (no ~camera_file, no camera_info)")
-            self.publish_stop()
-            return
+        """Receipt time first, then convert and hand over; never waits for perception."""
+        received = time.monotonic()
+        self.frame_rate.tick(received)
         try:
             image = image_from_msg(msg)
-        except SourceError as exc:
-            self.errors += 1
-            rospy.logerr_throttle(1.0, f"wheelchair_vs: {exc}")
+        except Exception as exc:  # not a frame: counted and logged, the supervisor sees no new frame
+            self.bad_images += 1
+            rospy.logerr_throttle(1.0, f"wheelchair_vs: image message dropped ({self.bad_images} so far): {exc}")
+            return
+        if self.loop is None:
+            self.uncalibrated_images += 1
+            rospy.logwarn_throttle(5.0, "wheelchair_vs: no calibration yet (no ~camera_file, no camera_info): "
+                                        "cmd_vel stays zero")
+            return
+        self._mailbox.put((image, _stamp_of(msg), received, msg.header.frame_id))
+
+    def _perception_worker(self) -> None:
+        """Takes the newest frame, runs the loop's perception on it (older unread frames were dropped)."""
+        while not self._closed:
+            try:
+                item = self._mailbox.take(timeout=0.5)
+            except queue.Empty:
+                continue
+            if item is None:
+                return
+            loop = self.loop
+            if loop is None:
+                continue
+            image, stamp, received, frame_id = item
+            t0 = time.monotonic()
+            reading = loop.on_frame(image, stamp, received)  # never raises: an error is a frame without features
+            self.perception_ms.append((time.monotonic() - t0) * 1e3)
+            self.perception_rate.tick()
+            self._images.append((reading, image))
+            try:
+                self._publish_overlay(image, reading, stamp, frame_id)
+            except Exception as exc:
+                rospy.logwarn_throttle(10.0, f"wheelchair_vs: overlay failed: {exc}")
+
+    def _publish_overlay(self, image, reading, stamp, frame_id) -> None:
+        """Here, not on the control timer: the pipeline's overlay shares its lock with perception."""
+        s = self.settings
+        if not s.publish_overlay or self._overlay_owner is None or reading.result is None \
+                or self.overlay_pub.get_num_connections() == 0 or self.loop.frames % s.overlay_every:
+            return
+        drawn = self._overlay_owner.overlay(image, reading.result)
+        self.overlay_pub.publish(image_to_msg(drawn, stamp if stamp is not None else time.time(),
+                                              frame_id or "camera"))
+
+    # -- the control tick ---------------------------------------------------------------------------------------
+    def _send(self, u: float, omega: float, fx: float, fy: float) -> None:
+        twist = Twist()
+        twist.linear.x, twist.angular.z = u, omega
+        self.cmd_pub.publish(twist)
+        self.cmd_rate.tick()
+        try:
+            self.device.apply_force(fx, fy)
+        except Exception as exc:
+            rospy.logerr_throttle(5.0, f"wheelchair_vs: could not send the force: {exc}")
+
+    def publish_stop(self) -> None:
+        self._send(0.0, 0.0, 0.0, 0.0)
+
+    def on_control(self, _event=None) -> None:
+        loop = self.loop
+        if loop is None or self._closed:
             self.publish_stop()
             return
-        out = self.loop.step(image, stamp, cmd, received=now)
-        watchdog_stale = (time.time() - (self.last_frame_wall or 0)) > self.camera_timeout
-        twist = Twist()
-        if not watchdog_stale:
-            twist.linear.x, twist.angular.z = out.u, out.omega
-        self.cmd_pub.publish(twist)
-        self.cmd_rate.tick(time.time())
-        self.device.apply_force(out.f_x, out.f_y)
+        try:
+            loop.on_user(self.device.latest())
+            out = loop.tick()
+            values = (out.u, out.omega, out.f_x, out.f_y)
+            if not all(math.isfinite(v) for v in values):
+                raise FloatingPointError(f"non-finite output {values}")
+        except Exception as exc:  # should not happen: the supervisor never raises; stop and say so
+            self.tick_errors += 1
+            if self.first_tick_error is None:
+                self.first_tick_error = f"{type(exc).__name__}: {exc}"
+            rospy.logerr_throttle(1.0, f"wheelchair_vs: control tick failed ({self.tick_errors}): {exc}; stop")
+            self.publish_stop()
+            return
+        self._send(*values)
+        self.last, self.last_record = out, out.record
+        if not out.new_frame:
+            return
         rec = out.record
-        self.latencies.append((time.time() - now) * 1e3)
-        if msg.header.stamp.to_sec() > 0:
-            self.ages.append((rospy.get_time() - msg.header.stamp.to_sec()) * 1e3)
-        self.last_record = rec
-        self.frames += 1
-        self.features_pub.publish(features_msg(rec))
-        if self.publish_overlay and self.overlay_pub.get_num_connections() > 0 \
-                and self.frames % self.overlay_every == 0:
-            self.overlay_pub.publish(image_to_msg(self._overlay(image, out), stamp, msg.header.frame_id))
-        with self._io_lock:
-            if self.logger:
-                self.logger.write(rec)
-            if self.bag:
-                self.bag.write(rec, image)
-
-    def _overlay(self, image, out):
-        process = self.loop.process if self.loop else None
-        owner = getattr(process, "__self__", None)
-        if owner is not None and hasattr(owner, "overlay") and out.result is not None:
+        self.frame_age_ms.append(rec.get("latency_ms", math.nan))
+        try:
+            self.features_pub.publish(features_msg(rec))
+        except Exception as exc:
+            rospy.logerr_throttle(5.0, f"wheelchair_vs: features not published: {exc}")
+        if self._io_thread is not None:
+            image = None
+            if self.bag is not None and self.bag.images:
+                image = next((img for r, img in list(self._images) if r is out.reading), None)
             try:
-                return owner.overlay(image, out.result)
+                self._io_queue.put_nowait((rec, image))
+            except queue.Full:
+                self.log_dropped += 1
+                rospy.logwarn_throttle(5.0, f"wheelchair_vs: log writer behind, {self.log_dropped} rows dropped")
+
+    def _io_worker(self) -> None:
+        """CSV and rosbag writes, off the control timer (a slow disk never delays cmd_vel)."""
+        while True:
+            item = self._io_queue.get()
+            if item is None:
+                return
+            rec, image = item
+            try:
+                if self.logger:
+                    self.logger.write(rec)
+                if self.bag:
+                    self.bag.write(rec, image)
             except Exception as exc:
-                rospy.logwarn_throttle(10.0, f"wheelchair_vs: pipeline overlay failed ({exc}), plain overlay")
-        return draw_overlay(image, out.record)
+                self.io_errors += 1
+                rospy.logerr_throttle(5.0, f"wheelchair_vs: log write failed: {exc}")
 
-    # -- watchdog and diagnostics -------------------------------------------------------------------------------
-    def publish_stop(self) -> None:
-        self.cmd_pub.publish(Twist())
-        self.cmd_rate.tick(time.time())
-        try:
-            self.device.apply_force(0.0, 0.0)
-        except Exception as exc:
-            rospy.logerr_throttle(5.0, f"wheelchair_vs: could not zero the force: {exc}")
-
-    def on_watchdog(self, _event) -> None:
-        try:
-            now = time.time()
-            cmd = self.device.read(now)
-            if self.last_frame_wall is None:
-                state = "waiting for camera"
-            elif now - self.last_frame_wall > self.camera_timeout:
-                state = f"camera stale ({now - self.last_frame_wall:.2f} s)"
-            elif not cmd.ok:
-                state = f"device {cmd.state}"
-            else:
-                state = "ok"
-            if state != "ok":
-                if not self._tripped:
-                    self.watchdog_trips += 1
-                    rospy.logwarn("wheelchair_vs: watchdog: %s -> stop", state)
-                    if self.loop is not None:
-                        self.loop.trip()
-                self._tripped = True
-                self.publish_stop()
-            elif self._tripped:
-                rospy.loginfo("wheelchair_vs: watchdog: inputs fresh again")
-                self._tripped = False
-            self.watchdog_state = state
-        except Exception as exc:
-            rospy.logerr_throttle(1.0, f"wheelchair_vs: watchdog error: {exc}")
-
-    def on_diagnostics(self, _event) -> None:
+    # -- diagnostics --------------------------------------------------------------------------------------------
+    def on_diagnostics(self, _event=None) -> None:
         try:
             self.diag_pub.publish(self.diagnostics())
         except Exception as exc:
             rospy.logerr_throttle(5.0, f"wheelchair_vs: diagnostics error: {exc}")
 
+    def diagnostic_values(self) -> dict:
+        rec, loop, s = self.last_record, self.loop, self.settings
+        cmd = self.device.read()
+        perc, ages = list(self.perception_ms), [a for a in self.frame_age_ms if math.isfinite(a)]
+        perception_errors = loop.errors if loop else 0
+        state = rec.get("safety_state", "waiting_for_calibration" if loop is None else "starting")
+        return {
+            "safety_state": state, "safety_reasons": rec.get("safety_reasons", ""),
+            "frame_freshness": rec.get("frame_freshness", "no_message"),
+            "joystick_freshness": rec.get("joystick_freshness", "no_message"),
+            "camera_rate_hz": self.frame_rate.hz(), "perception_rate_hz": self.perception_rate.hz(),
+            "cmd_vel_rate_hz": self.cmd_rate.hz(), "device_rate_hz": self.device.message_rate(),
+            "perception_ms_mean": sum(perc) / len(perc) if perc else math.nan,
+            "perception_ms_max": max(perc) if perc else math.nan,
+            "frame_age_ms_mean": sum(ages) / len(ages) if ages else math.nan,
+            "camera_timeout_s": s.camera_timeout, "device_timeout_s": s.device_timeout,
+            "control_rate_hz": s.control_rate,
+            "confidence": rec.get("confidence", math.nan), "valid_vp": rec.get("valid_vp", 0),
+            "valid_left": rec.get("valid_left", 0), "valid_right": rec.get("valid_right", 0),
+            "h_xf": rec.get("h_xf", math.nan), "h_thetam": rec.get("h_thetam", math.nan),
+            "u": rec.get("u", 0.0), "omega": rec.get("omega", 0.0),
+            "device_state": cmd.state, "device_enabled": int(bool(getattr(cmd, "enabled", True))),
+            "frames": loop.frames if loop else 0, "frames_dropped": self._mailbox.dropped,
+            "bad_images": self.bad_images, "uncalibrated_images": self.uncalibrated_images,
+            "perception_errors": perception_errors, "tick_errors": self.tick_errors,
+            "errors": self.bad_images + perception_errors + self.tick_errors + self.io_errors,
+            "device_faults": self.device.faults, "log_dropped": self.log_dropped,
+        }
+
     def diagnostics(self) -> DiagnosticArray:
-        now = time.time()
-        rec = self.last_record
-        cmd = self.device.read(now)
-        lat = list(self.latencies)
+        values = self.diagnostic_values()
         status = DiagnosticStatus()
         status.name = "wheelchair_vs: assistance"
         status.hardware_id = self.device_kind
-        if self.watchdog_state == "ok":
-            status.level, status.message = DiagnosticStatus.OK, "running"
+        state = values["safety_state"]
+        if state == "active" and not self.tick_errors:
+            status.level = DiagnosticStatus.OK
+        elif state in ("degraded", "waiting_for_neutral", "starting"):
+            status.level = DiagnosticStatus.WARN
         else:
-            status.level, status.message = DiagnosticStatus.ERROR, f"stopped: {self.watchdog_state}"
+            status.level = DiagnosticStatus.ERROR
+        reasons = values["safety_reasons"]
+        status.message = f"{state}" + (f": {reasons}" if reasons else "")
 
         def fmt(v):
+            if isinstance(v, str):
+                return v
             try:
                 return f"{float(v):.4g}"
             except (TypeError, ValueError):
                 return str(v)
 
-        values = {
-            "watchdog": self.watchdog_state, "watchdog_trips": self.watchdog_trips,
-            "camera_rate_hz": self.frame_rate.hz(now), "cmd_vel_rate_hz": self.cmd_rate.hz(now),
-            "device_rate_hz": self.device.message_rate(now),
-            "latency_ms_mean": sum(lat) / len(lat) if lat else math.nan,
-            "latency_ms_max": max(lat) if lat else math.nan,
-            "capture_age_ms_mean": sum(self.ages) / len(self.ages) if self.ages else math.nan,
-            "camera_timeout_s": self.camera_timeout,
-            "confidence": rec.get("confidence", math.nan), "valid_vp": rec.get("valid_vp", 0),
-            "valid_left": rec.get("valid_left", 0), "valid_right": rec.get("valid_right", 0),
-            "h_xf": rec.get("h_xf", math.nan), "h_thetam": rec.get("h_thetam", math.nan),
-            "device_state": cmd.state, "gate": rec.get("gate", ""), "frames": self.frames,
-            "safety_state": rec.get("safety_state", "off"), "safety_reasons": rec.get("safety_reasons", ""),
-            "errors": self.errors + (self.loop.errors if self.loop else 0),
-            "device_faults": self.device.faults,
-        }
         status.values = [KeyValue(key=k, value=fmt(v)) for k, v in values.items()]
         msg = DiagnosticArray()
         msg.header.stamp = rospy.Time.now()
         msg.status = [status]
         return msg
 
+    # -- shutdown -----------------------------------------------------------------------------------------------
     def shutdown(self) -> None:
+        if self._closed:
+            return
+        self._closed = True
+        for timer in (self.control_timer, self.diag_timer):
+            try:
+                timer.shutdown()
+            except Exception:
+                pass
+        self._mailbox.end()
         try:
             self.publish_stop()
         except Exception:
             pass
-        with self._io_lock:
-            if self.logger:
-                self.logger.close()
-                self.logger = None
-            if self.bag:
-                self.bag.close()
-                self.bag = None
+        if self._io_thread is not None:
+            self._io_queue.put(None)
+            self._io_thread.join(timeout=10.0)
+        if self.logger:
+            self.logger.close()
+        if self.bag:
+            self.bag.close()
+
+    def close(self) -> None:
+        """Shut down and leave the topics (for a node run inside another process)."""
+        self.shutdown()
+        for sub in (self.info_sub, self.image_sub):
+            sub.unregister()
+        try:
+            self.device.close()
+        except Exception:
+            pass
+        for pub in (self.cmd_pub, self.features_pub, self.diag_pub, self.overlay_pub):
+            pub.unregister()
 
 
 def default_process_factory(camera_file, camera_info, control_params, perception_params=None):
-    from .runner import make_pipeline_process
+    """``Pipeline(camera, control_params, perception_params).perceive`` (features only; the SafetySupervisor
+    runs the law). A bound method, so that ``.__self__.overlay`` draws the pipeline's overlay."""
+    from . import Camera, ControlParams, Pipeline
 
-    return make_pipeline_process(camera_file=camera_file, camera_info=camera_info, control_params=control_params,
-                                 perception_params=perception_params)
+    if camera_file:
+        camera = Camera.from_file(str(camera_file))
+    elif camera_info is not None:
+        camera = Camera.from_dict({"image_width": camera_info.width, "image_height": camera_info.height,
+                                   "K": list(camera_info.K), "D": list(camera_info.D)[:5],
+                                   "distortion_model": camera_info.distortion_model or "plumb_bob"},
+                                  source="camera_info")
+    else:
+        raise ValueError("no calibration: give ~camera_file (--camera) or publish camera_info")
+    params = control_params if control_params is not None else ControlParams.paper_defaults()
+    return Pipeline(camera, params, perception_params).perceive
 
 
 def main(camera_file: Optional[str] = None, device: Optional[str] = None, config_file: Optional[str] = None,
-         argv: Optional[list] = None) -> int:
-    """Entry point: ``init_node`` here only."""
+         argv: Optional[list] = None, make_process: Optional[Callable] = None) -> int:
+    """Entry point: ``init_node`` here only. 2 when a parameter is refused (logged with logfatal)."""
     import sys
 
     rospy.init_node("wheelchair_vs", argv=argv if argv is not None else sys.argv, anonymous=False)
-    node = AssistanceNode(camera_file=camera_file, device=device, config_file=config_file)
+    try:
+        node = AssistanceNode(camera_file=camera_file, device=device, config_file=config_file,
+                              make_process=make_process)
+    except ValueError as exc:  # includes ConfigError and the core's parameter errors
+        rospy.logfatal(f"wheelchair_vs: refusing to start: {exc}")
+        rospy.signal_shutdown("refused to start")
+        return 2
     rospy.spin()
     node.shutdown()
     return 0

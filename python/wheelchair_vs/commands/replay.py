@@ -33,7 +33,8 @@ def register(subparsers) -> None:
     p.add_argument("--no-plots", action="store_true", help="do not write the plots")
     p.add_argument("--bag", action="store_true", help="also write DIR/log.bag (needs rosbag)")
     p.add_argument("--safety", action="store_true",
-                   help="run the safety layer after the law, as on the chair (default: the paper's law alone)")
+                   help="run the chair's loop (loop.ChairLoop: the SafetySupervisor on the replay's clock), as on the "
+                        "chair; default: the paper's unbounded law alone, offline only (never what a chair receives)")
     p.set_defaults(func=_run)
 
 
@@ -41,9 +42,10 @@ def _run(args) -> int:
     import numpy as np
     from tqdm import tqdm
 
-    from ..devices import OK, AxisScaling, ConstantDevice, UserCommand, joy_to_command
+    from ..devices import OK, AxisScaling, UserCommand, joy_to_command
     from ..frame_log import BagRecorder, FrameLogger
-    from ..runner import AssistanceLoop, draw_overlay, make_pipeline_process, make_safety
+    from ..loop import ChairLoop, make_supervisor
+    from ..runner import draw_overlay, make_perception, record_from_result
     from ..sources import open_source
 
     out = Path(args.out)
@@ -61,19 +63,23 @@ def _run(args) -> int:
     camera_info = getattr(source, "camera_info", None)
     if args.camera is None and camera_info is None:
         raise ValueError("no calibration: give --camera FILE (the source has no camera_info)")
-    process = make_pipeline_process(camera_file=args.camera, camera_info=None if args.camera else camera_info,
-                                    control_params=control, perception_params=perception)
-    pipe = getattr(process, "__self__", None)
+    pipe = make_perception(camera_file=args.camera, camera_info=None if args.camera else camera_info,
+                           control_params=control, perception_params=perception)
     fps = source.info.fps or args.fps or 15.0
-    loop = AssistanceLoop(process, safety=make_safety(control, fps=fps) if args.safety else None)
-    constant = ConstantDevice(args.u_op, args.omega_op)
+    # The replay's clock: each frame is received at its own stamp (offline, no wall time).
+    replay_clock = [0.0]
+    loop = ChairLoop(pipe.perceive, make_supervisor(control, fps=fps), clock=lambda: replay_clock[0]) \
+        if args.safety else None
+    raw_errors, raw_first_error = 0, None
     scaling = AxisScaling(max_u=args.max_u, max_omega=args.max_omega)
     use_joy = bool(getattr(source, "joy", None))
     total = source.info.frame_count
     if args.max_frames:
         total = min(total or args.max_frames, args.max_frames)
     print(f"replay: {source.info.summary()}; user command: "
-          f"{'recorded ' + args.joy_topic if use_joy else f'constant u_op={args.u_op} omega_op={args.omega_op}'}",
+          f"{'recorded ' + args.joy_topic if use_joy else f'constant u_op={args.u_op} omega_op={args.omega_op}'}; "
+          + ("the chair's loop (SafetySupervisor)" if args.safety else
+             "the paper's law alone, UNBOUNDED (offline only: a chair always runs the SafetySupervisor)"),
           file=sys.stderr)
 
     writer = None
@@ -96,25 +102,40 @@ def _run(args) -> int:
                     except ValueError as exc:
                         cmd = UserCommand(state="fault", stamp=frame.stamp, detail=str(exc))
             else:
-                cmd = constant.read(frame.stamp)
-            step = loop.step(frame.image, frame.stamp, cmd)
-            logger.write(step.record)
+                cmd = UserCommand(args.u_op, args.omega_op, frame.stamp, OK)
+            if loop is not None:
+                replay_clock[0] = frame.stamp
+                cmd.received = frame.stamp
+                loop.on_frame(frame.image, frame.stamp, frame.stamp)
+                loop.on_user(cmd)
+                out_step = loop.tick()
+                record, result = out_step.record, out_step.reading.result
+            else:  # the raw law, offline
+                try:
+                    result = pipe.step(frame.image, frame.stamp, *((cmd.u_op, cmd.omega_op) if cmd.ok else (0.0, 0.0)))
+                except Exception as exc:  # one bad frame is logged, not the end of the replay
+                    raw_errors += 1
+                    raw_first_error = raw_first_error or f"{type(exc).__name__}: {exc}"
+                    result = None
+                record = record_from_result(result, frame.stamp, cmd)
+                record.update(t=frame.stamp, frame=n, gate="raw_law")
+            logger.write(record)
             if bag:
-                bag.write(step.record)
-            if step.record.get("valid_vp"):
+                bag.write(record)
+            if record.get("valid_vp"):
                 valid += 1
-            total_ms = step.record.get("ms_total")
+            total_ms = record.get("ms_total")
             if isinstance(total_ms, float) and math.isfinite(total_ms):
                 ms.append(total_ms)
             if not args.no_video:
                 overlay = None
-                if pipe is not None and hasattr(pipe, "overlay") and step.result is not None:
+                if result is not None:
                     try:
-                        overlay = pipe.overlay(frame.image, step.result)
+                        overlay = pipe.overlay(frame.image, result)
                     except Exception:
                         overlay = None
                 if overlay is None:
-                    overlay = draw_overlay(frame.image, step.record)
+                    overlay = draw_overlay(frame.image, record)
                 if writer is None:
                     import imageio
 
@@ -130,17 +151,18 @@ def _run(args) -> int:
         bag.close()
     if n == 0:
         raise ValueError(f"{args.source}: no frames")
-    if loop.errors == n:
-        raise ValueError(f"every frame failed ({loop.first_error}); log in {out / 'log.csv'}")
+    errors, first_error = (loop.errors, loop.first_error) if loop is not None else (raw_errors, raw_first_error)
+    if errors == n:
+        raise ValueError(f"every frame failed ({first_error}); log in {out / 'log.csv'}")
     if not args.no_plots:
         from ..plots import plot_log
 
         bounds = {}
-        if pipe is not None and hasattr(pipe, "xf_interval"):
+        if hasattr(pipe, "xf_interval"):
             bounds = {name: (iv.min, iv.safe_min, iv.safe_max, iv.max)
                       for name, iv in (("x_f", pipe.xf_interval), ("theta_m", pipe.theta_interval))}
         plot_log(out / "log.csv", out, bounds=bounds)
     median = f"{float(np.median(ms)):.1f} ms/frame median" if ms else "no timings"
     print(f"replay: {n} frames, vanishing point in {valid} ({100.0 * valid / n:.0f}%), {median}, "
-          f"{loop.errors} errors{f' (first: {loop.first_error})' if loop.errors else ''} -> {out / 'log.csv'}")
+          f"{errors} errors{f' (first: {first_error})' if errors else ''} -> {out / 'log.csv'}")
     return 0

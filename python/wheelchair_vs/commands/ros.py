@@ -5,10 +5,15 @@ from __future__ import annotations
 def register(subparsers) -> None:
     p = subparsers.add_parser(
         "ros", help="run the ROS 1 node (camera/image_raw + joy or phantom/* in, cmd_vel out)",
-        description="The assistance as a ROS 1 node. Subscribes camera/image_raw (+ camera/camera_info) and "
-                    "joy (or phantom/pose + phantom/button); publishes cmd_vel, phantom/force_feedback, "
-                    "~features, /diagnostics, ~overlay. Extra arguments are ROS remappings and private "
-                    "parameters, after the options (--camera cam.yaml cmd_vel:=/chair/cmd_vel _max_u:=0.6).")
+        description="The assistance as a ROS 1 node on the one frame loop (loop.ChairLoop, the core's "
+                    "SafetySupervisor between the law and the chair). Subscribes camera/image_raw (+ "
+                    "camera/camera_info) and joy (or phantom/pose + phantom/button); publishes cmd_vel on every "
+                    "control tick (~control_rate, 30 Hz), phantom/force_feedback, ~features, /diagnostics, "
+                    "~overlay. Extra arguments are ROS remappings and private parameters, after the options "
+                    "(--camera cam.yaml cmd_vel:=/chair/cmd_vel _max_u:=0.6). A parameter that would loosen "
+                    "safety (_safety:=false, _allow_neutral_motion:=true, _device_timeout above 0.2 s, "
+                    "_camera_timeout above 0.3 s, _max_u above 0.8 m/s, _max_omega above 1 rad/s) is refused: "
+                    "exit code 2, the reason on stderr.")
     p.add_argument("--camera", metavar="FILE", default=None,
                    help="calibration file (ROS camera_info YAML, OpenCV YAML, JSON camera block); "
                         "default: ~camera_file, else the camera_info topic")
