@@ -51,7 +51,9 @@ def test_test_source_delivers_every_frame_as_bgr_with_rising_wall_clock_stamps()
     assert t0 - 0.1 < stamps[0] and stamps[-1] < time.time() + 0.1  # wall clock, as CaptureSource
     # sync=true on a non-live source: played at its 30 fps, so 12 frames span about 11/30 s
     assert stamps[-1] - stamps[0] == pytest.approx((n - 1) / 30.0, abs=0.15)
-    assert all(f.stamp <= f.received for f in frames)
+    # receipt is on the loop's monotonic clock (the stamp stays the source's): rising, and recent
+    received = np.array([f.received for f in frames])
+    assert np.all(np.diff(received) >= 0) and abs(received[-1] - time.monotonic()) < 5.0
 
 
 @pytest.mark.parametrize("rgb", [(0x10, 0x20, 0x30), (0xff, 0x00, 0x80)])

@@ -47,7 +47,7 @@ def test_a_lost_frame_commands_no_motion_and_says_why():
     blank = np.full((480, 640), 90, np.uint8)
     res = pipe.step(blank, t=0.0, u_op=0.8, omega_op=0.3)
     assert res.status == "no_vanishing_point"
-    assert "stopped" in res.message
+    assert "not valid" in res.message
     assert res.u == 0.0 and res.omega == 0.0
     assert list(res.force) == [0.0, 0.0]
     assert not res.features.valid

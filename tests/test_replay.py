@@ -151,8 +151,11 @@ def test_run_with_a_config_drives_a_file_source_and_logs_every_frame(tmp_path):
                           "--max-frames", "5"], capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
     log = read_log(tmp_path / "out" / "log.csv")  # relative to the YAML's folder
-    assert len(log["t"]) == 5 and np.allclose(log["t"], np.arange(5) / 10.0)
+    # t is the loop's clock (the file is read as fast as it goes); the stick deflected from the start never
+    # arms the chair (the start-up interlock)
+    assert len(log["t"]) == 5 and np.all(np.diff(log["t"]) >= 0)
     assert np.all(log["u_op"] == 0.2) and np.all(log["omega_op"] == -0.1)
+    assert np.all(log["u"] == 0.0) and set(log["safety_state"]) == {"waiting_for_neutral"}
     assert "ros off" in res.stderr
 
 

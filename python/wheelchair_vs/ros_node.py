@@ -27,8 +27,8 @@ Topics (relative, remap them):
 Private parameters (defaults; the chair YAML ``~config`` gives the defaults it has, explicit parameters win):
 ``~camera_file`` ("": the camera_info topic), ``~config`` (""), ``~device`` ("joy"), ``~max_u`` (0.5 m/s,
 at most 0.8), ``~max_omega`` (0.8 rad/s, at most 1.0), ``~deadzone`` (0.05), ``~device_timeout`` (0.2 s, at
-most 0.2: the supervisor's joystick timeout), ``~camera_timeout`` (0.3 s, at most 0.3; 0 means 0.3: the
-supervisor's frame timeout), ``~omni_name`` ("phantom"), ``~require_button`` (false, or the YAML's
+most 0.2: the supervisor's joystick timeout), ``~camera_timeout`` (the YAML's ``camera.timeout``, else 0.3 s; at
+most 0.3, 0 means the default: the supervisor's frame timeout), ``~omni_name`` ("phantom"), ``~require_button`` (false, or the YAML's
 ``device.omni.require_button``: the Omni's grey button is a dead-man switch), ``~control_rate`` (30 Hz, at least
 10), ``~diagnostics_rate`` (1 Hz), ``~publish_overlay`` (true), ``~overlay_every`` (1), ``~log_csv`` (""),
 ``~rosbag`` (""), ``~rosbag_images`` (false: also record the input images, so that ``wheelchair-vs replay``
@@ -37,7 +37,8 @@ can rerun the ride).
 Refused at start (ValueError naming the parameter and its bound; ``main`` logs it with logfatal and returns
 2): ``~safety`` false (there is no switch that sends the raw law to a chair; true changes nothing),
 ``~allow_neutral_motion`` true, a ``~device_timeout``, ``~camera_timeout``, ``~max_u`` or ``~max_omega`` above
-its cap (``_core.SAFETY_CAPS``), and the same values coming from the chair YAML.
+its cap (``_core.SAFETY_CAPS``); ``config.load_config`` refuses the same in the chair YAML (ConfigError, also
+exit 2).
 """
 from __future__ import annotations
 
@@ -92,18 +93,6 @@ def _as_float(name: str, value) -> float:
     return v
 
 
-def _yaml_has(config_file: str, section: str, key: str) -> bool:
-    """Whether the chair YAML gives ``section.key`` itself (not the dataclass default)."""
-    import yaml
-
-    try:
-        data = yaml.safe_load(Path(config_file).read_text()) or {}
-    except Exception:  # load_config has already validated the file
-        return False
-    sec = data.get(section) if isinstance(data, dict) else None
-    return isinstance(sec, dict) and key in sec
-
-
 @dataclass
 class NodeSettings:
     """What the node runs with, after the parameters are read and checked (``read_settings``)."""
@@ -136,30 +125,21 @@ def read_settings(get_param: Callable, camera_file: Optional[str] = None, device
     s = NodeSettings()
     src = {}  # parameter -> where its value came from, for the error message
 
-    def yaml_default(name, value, where):
-        setattr(s, name, value)
-        src[name] = f"{where} in {config_file}"
-
-    if config is not None:
+    if config is not None:  # load_config has refused looser values than the caps already
         dc = config.device
         if dc.backend in ("joy", "omni"):
             s.device = dc.backend
         s.max_u, s.max_omega, s.deadzone = float(dc.max_u), float(dc.max_omega), float(dc.deadzone)
-        src.update(max_u=f"device.max_u in {config_file}", max_omega=f"device.max_omega in {config_file}")
-        if _yaml_has(config_file, "device", "timeout"):
-            yaml_default("device_timeout", float(dc.timeout), "device.timeout")
-        if _yaml_has(config_file, "camera", "timeout"):
-            yaml_default("camera_timeout", float(config.camera.timeout), "camera.timeout")
+        s.device_timeout, s.camera_timeout = float(dc.timeout), float(config.camera.timeout)
+        for name, field_ in (("max_u", "device.max_u"), ("max_omega", "device.max_omega"),
+                             ("device_timeout", "device.timeout"), ("camera_timeout", "camera.timeout")):
+            src[name] = f"{field_} in {config_file}"
         s.camera_file = config.path(config.camera.calibration)
         if dc.backend == "omni":
             s.omni_name = dc.topic or "phantom"
         s.require_button = bool(dc.omni.require_button)
-        if not config.control.safety:
-            raise ValueError(f"~safety: false (control.safety in {config_file}) is refused: there is no switch "
-                             "that sends the raw law to a chair; remove it (true is the only value)")
-        if config.control.allow_neutral_motion:
-            raise ValueError(f"~allow_neutral_motion: true (control.allow_neutral_motion in {config_file}) is "
-                             "refused: a neutral stick always stops the chair; remove it (false is the only value)")
+
+    default_camera_timeout, default_camera_src = s.camera_timeout, src.get("camera_timeout")
 
     def param(name):
         """The explicit parameter, or _MISSING; an empty string (an unset launch argument) is missing."""
@@ -202,7 +182,8 @@ def read_settings(get_param: Callable, camera_file: Optional[str] = None, device
     if v is not _MISSING:
         s.overlay_every = max(1, int(_as_float("~overlay_every", v)))
     if src.get("camera_timeout") == "~camera_timeout" and s.camera_timeout == 0.0:
-        s.camera_timeout = CAMERA_TIMEOUT  # 0: the default (what the launch file passes when unset)
+        s.camera_timeout = default_camera_timeout  # 0: the default (the YAML's camera.timeout, else 0.3 s)
+        src["camera_timeout"] = default_camera_src
 
     def bound(name, value, cap, unit, cap_name):
         where = src.get(name, f"~{name}")

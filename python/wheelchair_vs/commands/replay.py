@@ -118,7 +118,9 @@ def _run(args) -> int:
                     raw_first_error = raw_first_error or f"{type(exc).__name__}: {exc}"
                     result = None
                 record = record_from_result(result, frame.stamp, cmd)
-                record.update(t=frame.stamp, frame=n, gate="raw_law")
+                record.update(t=frame.stamp, frame=n, gate="raw_law" if result is not None else "error")
+                if result is None:
+                    record.update(u=0.0, omega=0.0, f_x=0.0, f_y=0.0)
             logger.write(record)
             if bag:
                 bag.write(record)
