@@ -59,7 +59,7 @@ def run(args) -> int:
                 raise WheelchairVsError(f"cannot read image {path}")
             pipe.reset()
             t0 = time.perf_counter()
-            res = pipe.step(img, t=0.0, u_op=0.0, omega_op=0.0)
+            res = pipe.perceive(img, t=0.0)  # features only: detect prints no command
             ms = (time.perf_counter() - t0) * 1e3
         except WheelchairVsError as exc:
             print(f"wheelchair-vs detect: error: {path}: {exc}", file=sys.stderr)
