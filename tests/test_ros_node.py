@@ -35,6 +35,7 @@ MAX_U, MAX_OMEGA = 0.5, 0.8  # the node's default full-stick speeds
 U_CAP, OMEGA_CAP, FORCE_CAP = 0.8, 1.0, 2.31  # SafetyCaps
 DEGRADED_U = 0.15    # SafetyParams.degraded_u_max, in [m/s]
 STOP_WITHIN = 0.5    # every stop below must reach cmd_vel within this, in [s]
+HALF = [0.0, 0.5]    # Joy axes, half stick forward: u about 0.35 m/s on the photo, braked to zero in 0.09 s
 
 
 def yud() -> Path:
@@ -274,6 +275,7 @@ def assert_stops_and_stays_stopped(collector, t_onset, hold=2.0, within=STOP_WIT
     assert not moving, f"cmd_vel moved again after the stop: {moving[:5]}"
     assert held[-1][0] >= zeros[0] + hold - 0.1, "the measurement does not cover the hold time"
     assert len(held) >= CONTROL_RATE * hold * 0.7, f"only {len(held)} cmd_vel in {hold} s: not every tick"
+    print(f"stop latency {latency:.3f} s, then {len(held)} zero cmd_vel in {hold} s")
     return latency
 
 
@@ -378,8 +380,8 @@ def test_turning_the_stick_left_gives_the_supervised_law_for_a_left_turn(joy_nod
     t0, t1 = joy_node.drive(2.0, image=photo, axes=[0.5, 0.5])
     su = (0.5 - 0.05) / 0.95  # the default dead zone rescales the deflection
     u, omega, _, _ = law(features, su * MAX_U, su * MAX_OMEGA)
-    assert_commands_are_the_supervised_law(joy_node.cmd.between(t0 + 1.2, t1), feature_rows(joy_node.feats, t0 + 1.2, t1),
-                                           u, omega, su * MAX_U)
+    assert_commands_are_the_supervised_law(joy_node.cmd.between(t0 + 1.2, t1),
+                                           feature_rows(joy_node.feats, t0 + 1.2, t1), u, omega, su * MAX_U)
 
 
 def test_neutral_stick_gives_zero_cmd_vel_although_the_assistance_would_move(joy_node, photo, features):
@@ -415,12 +417,11 @@ def test_law_commands_beyond_the_limits_never_reach_cmd_vel(joy_node, camera_fil
 
 def test_silent_camera_stops_the_chair_within_half_a_second(joy_node, photo):
     joy_node.arm(photo)
-    joy_node.drive(1.0, image=photo, axes=[0.0, 1.0])
+    joy_node.drive(1.0, image=photo, axes=HALF)
     assert joy_node.moving()
     t_due = joy_node.last_publish + 1.0 / RATE                        # the first frame that did not come
-    joy_node.drive(2.8, axes=[0.0, 1.0])                              # stick held, camera gone
-    latency = assert_stops_and_stays_stopped(joy_node.cmd, t_due)
-    print(f"silent camera: zero {latency:.3f} s after the missing frame (0.3 s timeout + braking)")
+    joy_node.drive(2.8, axes=HALF)                                    # stick held, camera gone
+    assert_stops_and_stays_stopped(joy_node.cmd, t_due)              # 0.3 s frame timeout + braking at 4 m/s²
     assert joy_node.alive()
 
 
@@ -466,14 +467,14 @@ def test_undecodable_image_messages_are_not_frames_the_chair_stops_and_the_node_
     from wheelchair_vs.sources import image_to_msg
 
     joy_node.arm(photo)
-    joy_node.drive(1.0, image=photo, axes=[0.0, 1.0])
+    joy_node.drive(1.0, image=photo, axes=HALF)
     assert joy_node.moving()
     bad = image_to_msg(photo)
     bad.data = bad.data[: len(bad.data) // 2]         # truncated buffer: does not convert
     diag = Collector(joy_node.rospy, "/diagnostics", DiagnosticArray)
     t0 = time.time()
     while time.time() - t0 < 2.6:
-        joy_node.joy_pub.publish(Joy(axes=[0.0, 1.0]))
+        joy_node.joy_pub.publish(Joy(axes=HALF))
         joy_node.image_pub.publish(bad)
         time.sleep(1.0 / RATE)
     assert_stops_and_stays_stopped(joy_node.cmd, t0)
@@ -637,12 +638,12 @@ def test_stalled_perception_thread_stops_the_chair_within_half_a_second(ros, tmp
                          fake=fake_spec(features, camera_file, block_after=25, marker=str(marker)))
     try:
         node.arm(photo)
-        node.drive(8.0, image=photo, axes=[0.0, 1.0], until=marker.exists)
+        node.drive(8.0, image=photo, axes=HALF, until=marker.exists)
         assert marker.exists(), "the fake perception did not reach its stall"
         time.sleep(0.05)
         t_stall = float(marker.read_text())
         assert node.cmd.between(t_stall - 0.5, t_stall)[-1].linear.x > 0.0   # moving when it stalled
-        node.drive(2.6, image=photo, axes=[0.0, 1.0])                 # images keep arriving, the stick held
+        node.drive(2.6, image=photo, axes=HALF)                       # images keep arriving, the stick held
         assert_stops_and_stays_stopped(node.cmd, t_stall, hold=2.0)
         assert node.alive()
     finally:
@@ -825,7 +826,8 @@ def test_roslaunch_file_starts_the_node_from_a_chair_config_with_remapped_topics
                               env=env, stdout=log, stderr=subprocess.STDOUT)
     try:
         if not cmd.wait(1, timeout=40):
-            pytest.fail(f"roslaunch: no cmd_vel on the remapped topic; log:\n{(tmp_path / 'roslaunch.log').read_text()}")
+            pytest.fail("roslaunch: no cmd_vel on the remapped topic; log:\n"
+                        + (tmp_path / "roslaunch.log").read_text())
         from sensor_msgs.msg import Image, Joy
 
         from wheelchair_vs.sources import image_to_msg
@@ -907,7 +909,8 @@ def test_ros_image_source_delivers_stamped_frames_with_camera_info_and_times_out
         img_pub.publish(image_to_msg(photo, stamp=1234.5))
         frame_ = src.read(timeout=5.0)
         assert frame_.stamp == pytest.approx(1234.5) and np.array_equal(frame_.image, photo)
-        assert frame_.camera_info is not None and frame_.camera_info.fx == pytest.approx(camera_info_msg(camera_file).K[0])
+        assert frame_.camera_info is not None
+        assert frame_.camera_info.fx == pytest.approx(camera_info_msg(camera_file).K[0])
         t0 = time.monotonic()
         with pytest.raises(SourceTimeout, match="no image within"):
             src.read()                                    # nothing more published

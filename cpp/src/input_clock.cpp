@@ -37,7 +37,11 @@ InputFreshness InputClock::update(double now, double received, std::optional<dou
     if (is_new) {
         have_msg_ = true;
         last_received_ = received;
-        if (stamp.has_value()) {
+        if (!stamp.has_value() && (have_stamp_ || fault_ == InputFreshness::BadStamp)) {
+            // A stream that carried stamps and stops carrying them (a zero ROS stamp) lies as much as a NaN.
+            fault_ = InputFreshness::BadStamp;
+            have_candidate_ = false;
+        } else if (stamp.has_value()) {
             const double s = *stamp;
             InputFreshness verdict = InputFreshness::Fresh;
             const double o = s - received;  // the source clock's offset to the loop's, plus the latency

@@ -78,6 +78,17 @@ TEST(InputClock, ANonFiniteStampIsStaleAndNeverAnchors) {
     EXPECT_EQ(c.update(t, t, t), InputFreshness::Fresh);
 }
 
+TEST(InputClock, AStampedStreamThatLosesItsStampsIsStaleButAnUnstampedOneIsJudgedByReceipt) {
+    InputClock c(0.3, 2.0);
+    double t = 0.0;
+    feed(c, t, 5, 0.0);
+    EXPECT_EQ(c.update(t, t, std::nullopt), InputFreshness::BadStamp);
+    t += kDt;
+    EXPECT_EQ(c.update(t, t, t), InputFreshness::Fresh);
+    InputClock u(0.3, 2.0);
+    for (int k = 0; k < 5; ++k) EXPECT_EQ(u.update(k * kDt, k * kDt, std::nullopt), InputFreshness::Fresh);
+}
+
 TEST(InputClock, AReceiptTimeAheadOfTheLoopClockIsNeverFresh) {
     InputClock c(0.3, 2.0);
     EXPECT_EQ(c.update(1.0, 5.0, std::nullopt), InputFreshness::BadStamp);

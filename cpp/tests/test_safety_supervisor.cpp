@@ -508,7 +508,9 @@ int ticks_to_stop(const std::function<void(SafetyInput&, int)>& lie, int onset, 
         r.t += kDt;
         EXPECT_TRUE(std::isfinite(o.u) && std::isfinite(o.omega) && o.force.allFinite());
         if (k >= onset && stopped_at < 0 && o.u == 0.0 && o.omega == 0.0) stopped_at = k;
-        if (stopped_at >= 0) EXPECT_EQ(o.u, 0.0) << "moved again at tick " << k;
+        if (stopped_at >= 0) {
+            EXPECT_EQ(o.u, 0.0) << "moved again at tick " << k;
+        }
     }
     return stopped_at < 0 ? -1 : stopped_at - onset;
 }
@@ -595,7 +597,9 @@ TEST(Safety, AFrozenFrameIsNotFreshWhateverItsReceiptTime) {
         i.u_op = 0.5;
         i.frame_digest = 7;  // the same image again and again, with new receipt times
         o = r.tick(i);
-        if (k > 0) EXPECT_NE(o.reasons & kFrozenFrame, 0u);
+        if (k > 0) {
+            EXPECT_NE(o.reasons & kFrozenFrame, 0u);
+        }
         if (stopped < 0 && o.u == 0.0) stopped = r.t - kDt - onset;
     }
     ASSERT_GE(stopped, 0.0);

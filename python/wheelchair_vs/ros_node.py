@@ -27,12 +27,12 @@ Topics (relative, remap them):
 Private parameters (defaults; the chair YAML ``~config`` gives the defaults it has, explicit parameters win):
 ``~camera_file`` ("": the camera_info topic), ``~config`` (""), ``~device`` ("joy"), ``~max_u`` (0.5 m/s,
 at most 0.8), ``~max_omega`` (0.8 rad/s, at most 1.0), ``~deadzone`` (0.05), ``~device_timeout`` (0.2 s, at
-most 0.2: the supervisor's joystick timeout), ``~camera_timeout`` (the YAML's ``camera.timeout``, else 0.3 s; at
-most 0.3, 0 means the default: the supervisor's frame timeout), ``~omni_name`` ("phantom"), ``~require_button`` (false, or the YAML's
-``device.omni.require_button``: the Omni's grey button is a dead-man switch), ``~control_rate`` (30 Hz, at least
-10), ``~diagnostics_rate`` (1 Hz), ``~publish_overlay`` (true), ``~overlay_every`` (1), ``~log_csv`` (""),
-``~rosbag`` (""), ``~rosbag_images`` (false: also record the input images, so that ``wheelchair-vs replay``
-can rerun the ride).
+most 0.2: the supervisor's joystick timeout), ``~camera_timeout`` (the YAML's ``camera.timeout``, else 0.3 s;
+at most 0.3, 0 means the default: the supervisor's frame timeout), ``~omni_name`` ("phantom"),
+``~require_button`` (false, or the YAML's ``device.omni.require_button``: the Omni's grey button is a dead-man
+switch), ``~control_rate`` (30 Hz, at least 10), ``~diagnostics_rate`` (1 Hz), ``~publish_overlay`` (true),
+``~overlay_every`` (1), ``~log_csv`` (""), ``~rosbag`` (""), ``~rosbag_images`` (false: also record the input
+images, so that ``wheelchair-vs replay`` can rerun the ride).
 
 Refused at start (ValueError naming the parameter and its bound; ``main`` logs it with logfatal and returns
 2): ``~safety`` false (there is no switch that sends the raw law to a chair; true changes nothing),
@@ -49,7 +49,6 @@ import threading
 import time
 from collections import deque
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Callable, Optional
 
 import rospy

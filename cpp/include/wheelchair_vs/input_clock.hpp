@@ -13,7 +13,8 @@
 //
 // o - o_ref > timeout is a stamp running ahead of receipt (a clock jumped forward); o - o_ref < -timeout a
 // message older than it looks (a latency spike, or a clock jumped back). The anchor is the first message's
-// offset. Only the receipt time advances braking: a stamp can make an input stale, never fresh.
+// offset. Only the receipt time advances braking: a stamp can make an input stale, never fresh. A stream
+// that carried stamps and then sends a message without one (a zero ROS stamp) is a bad stamp too.
 //
 // After an inconsistent stamp the stream stays stale until its offset has held still (within the timeout)
 // for `reanchor_time` of receipt time, with stamps moving forward; then that offset is the new anchor (a
