@@ -50,10 +50,11 @@ def test_evaluate_aggregates_runs_per_mode(tmp_path):
     assert [r["width_m"] for r in doc["modes"]["manual"]["per_run"]] == [1.5, 1.5, 2.0]
 
 
-def test_evaluate_reports_corridors_too_narrow_for_the_margins(tmp_path):
+def test_evaluate_runs_narrow_corridors_and_skips_only_one_the_chair_cannot_pass(tmp_path):
     out = tmp_path / "narrow"
-    assert main(["evaluate", "--runs", "1", "--out", str(out), "--oracle", "--length", "5", "--users", "ideal",
-                 "--widths", "1.2", "--quiet"]) == 0
+    assert main(["evaluate", "--runs", "2", "--out", str(out), "--oracle", "--length", "5", "--users", "ideal",
+                 "--widths", "1.0,0.7", "--quiet"]) == 0
     doc = _strict((out / "metrics.json").read_text())
-    assert doc["modes"]["manual"]["runs"] == 0
-    assert "1.35" in doc["skipped"][0]["reason"]
+    assert doc["modes"]["manual"]["runs"] == 1 and doc["modes"]["assist"]["per_run"][0]["width_m"] == 1.0
+    assert doc["modes"]["assist"]["collisions"] == 0
+    assert "the chair cannot pass" in doc["skipped"][0]["reason"] and doc["skipped"][0]["width_m"] == 0.7

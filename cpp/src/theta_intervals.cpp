@@ -1,5 +1,6 @@
 #include "wheelchair_vs/theta_intervals.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -9,12 +10,24 @@ namespace wvs {
 
 double theta_m_at(double W, double h, double d_r) { return std::atan((W - 2.0 * d_r) / (2.0 * h)); }
 
-Interval theta_intervals(double W, double h, double ml, double mr, double ma) {
+double activation_band(double W, double ml, double mr, double ma) {
+    return std::min(ma, 0.4 * (W - ml - mr));
+}
+
+Interval theta_intervals(double W, double h, double ml, double mr, double ma_paper) {
     require_positive("corridor_width", W);
     require_positive("h", h);
     require_positive("margin_l", ml);
     require_positive("margin_r", mr);
-    require_positive("margin_act", ma);
+    require_positive("margin_act", ma_paper);
+    if (!(W - ml - mr > 0.0)) {
+        std::ostringstream os;
+        os << "the chair cannot pass: corridor_width = " << W << " m leaves no room between the hard margins "
+           << "margin_l + margin_r = " << ml << " + " << mr << " = " << (ml + mr) << " m (the chair's width plus its "
+           << "wall clearance)";
+        throw Error(os.str());
+    }
+    const double ma = activation_band(W, ml, mr, ma_paper);
     Interval iv;
     iv.max = theta_m_at(W, h, mr);              // eq (17), corrected
     iv.safe_max = theta_m_at(W, h, mr + ma);

@@ -64,6 +64,31 @@ TEST(ThetaIntervals, BoundsAreTheThetaOfACameraAtTheMargins) {
     EXPECT_LT(iv.safe_max, iv.max);
 }
 
+TEST(ThetaIntervals, NarrowCorridorsNarrowTheBandAndKeepTheSafeIntervalOnTheCentreLine) {
+    // The 0.65 m chair's footprint margins (camera 0.32 m left of centre, 5 cm clearance).
+    const double h = 0.8, w = 0.32, ml = 0.055, mr = 0.695, ma = 0.3;
+    for (double W : {0.8, 1.0, 1.2, 1.34}) {
+        const Interval iv = theta_intervals(W, h, ml, mr, ma);
+        EXPECT_LT(iv.min, iv.safe_min) << W;
+        EXPECT_LT(iv.safe_min, iv.safe_max) << W;
+        EXPECT_LT(iv.safe_max, iv.max) << W;
+        const double band = activation_band(W, ml, mr, ma);
+        EXPECT_NEAR(band, 0.4 * (W - ml - mr), 1e-12) << W;
+        // Tolerated limits stay at the hard margins (an independent eq (5) computation).
+        EXPECT_NEAR(iv.max, std::atan((W - 2 * mr) / (2 * h)), 1e-12);
+        EXPECT_NEAR(iv.min, std::atan((2 * ml - W) / (2 * h)), 1e-12);
+        // The safe interval keeps a fifth of the free travel and contains theta* (the chair centred).
+        const double d_r_safe_lo = mr + band, d_r_safe_hi = W - ml - band;
+        EXPECT_NEAR(d_r_safe_hi - d_r_safe_lo, 0.2 * (W - ml - mr), 1e-12) << W;
+        EXPECT_LT(iv.safe_min, theta_star(w, h) + 1e-12) << W;
+        EXPECT_GT(iv.safe_max, theta_star(w, h) - 1e-12) << W;
+    }
+    // At the paper's widths the band is the paper's.
+    EXPECT_DOUBLE_EQ(activation_band(1.5, ml, mr, ma), ma);
+    const Interval wide = theta_intervals(1.8, h, ml, mr, ma);
+    EXPECT_NEAR(wide.safe_max, std::atan((1.8 - 2 * (mr + ma)) / (2 * h)), 1e-12);
+}
+
 TEST(ThetaIntervals, ThetaStarCentresTheChairNotTheCamera) {
     const double W = 1.8, h = 0.8, w = 0.32;
     // Chair centred: camera w to its left -> d_l = W/2 - w.
@@ -72,14 +97,14 @@ TEST(ThetaIntervals, ThetaStarCentresTheChairNotTheCamera) {
     EXPECT_NEAR(theta_star(w, h), -0.3805, 1e-4);
 }
 
-TEST(ThetaIntervals, TooNarrowCorridorIsAnErrorNamingWidthAndMargins) {
+TEST(ThetaIntervals, ACorridorTheChairCannotPassIsAnErrorNamingWidthAndMargins) {
     try {
-        theta_intervals(1.2, 0.8, 0.15, 0.6, 0.3);
+        theta_intervals(0.74, 0.8, 0.15, 0.6, 0.3);
         FAIL() << "expected wvs::Error";
     } catch (const Error& e) {
         const std::string msg = e.what();
-        EXPECT_NE(msg.find("corridor_width = 1.2"), std::string::npos) << msg;
-        EXPECT_NE(msg.find("margin_act"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("corridor_width = 0.74"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("margin_l + margin_r"), std::string::npos) << msg;
     }
     EXPECT_THROW(theta_intervals(std::nan(""), 0.8, 0.15, 0.6, 0.3), Error);
     EXPECT_THROW(theta_intervals(1.8, -0.8, 0.15, 0.6, 0.3), Error);

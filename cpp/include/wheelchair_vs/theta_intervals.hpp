@@ -12,14 +12,26 @@
 //     θ_m^s- = atan((2 margin_l + 2 margin_act - W) / (2h))  (d_l = margin_l + margin_act)
 // The paper prints these without the factor 2 of eq (5) and lists its numbers out of order (item 1).
 // They are ordered iff W > margin_l + margin_r + 2 margin_act.
+//
+// Narrow corridors (beyond the paper). The camera's free lateral travel between the hard margins is
+// F = W - margin_l - margin_r. Where the paper's band does not fit, it is narrowed so that the safe interval
+// keeps a fifth of F, centred where it was (on the chair's centre line with footprint margins):
+//     band = min(margin_act, 0.4 F).
+// At the paper's widths (F >= 0.75 m for margin_act = 0.3) nothing changes; in a 1.0 m corridor with the
+// 0.65 m chair's footprint margins F = 0.25 m, the band is 0.10 m each side and the safe interval 0.05 m:
+// the assistance takes a share of the command as soon as the chair leaves the centre line by 2.5 cm.
+// Only F <= 0 (the chair with its clearance does not fit) is refused.
 #pragma once
 #include "wheelchair_vs/interval.hpp"
 
 namespace wvs {
 
-// Throws wvs::Error naming the width, margins and resulting bounds when they cannot be ordered.
+// Throws wvs::Error naming the width and the margins when the chair cannot pass (F <= 0).
 Interval theta_intervals(double corridor_width_m, double h_m, double margin_l_m, double margin_r_m,
                          double margin_act_m);
+
+// The activation band used at this width: min(margin_act, 0.4 (W - margin_l - margin_r)), in [m].
+double activation_band(double corridor_width_m, double margin_l_m, double margin_r_m, double margin_act_m);
 
 // θ_m of a camera aligned with the corridor at distance d_r from the right wall, in [rad].
 double theta_m_at(double corridor_width_m, double h_m, double d_r_m);
