@@ -917,3 +917,18 @@ def test_ros_image_source_delivers_stamped_frames_with_camera_info_and_times_out
         assert 0.25 <= time.monotonic() - t0 < 1.0
     finally:
         src.close()
+
+
+def test_ros_and_run_without_a_master_fail_within_seconds_naming_roscore(tmp_path):
+    """No master on the URI: one line naming roscore and ROS_MASTER_URI, exit code 2, no endless retry."""
+    import socket
+
+    with socket.socket() as s:  # a port nobody listens on
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_IP="127.0.0.1", ROS_HOME=str(tmp_path))
+    t0 = time.monotonic()
+    res = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "ros"], capture_output=True, text=True,
+                         env=env, timeout=60)
+    assert res.returncode == 2 and time.monotonic() - t0 < 15
+    assert "roscore" in res.stderr and f"127.0.0.1:{port}" in res.stderr

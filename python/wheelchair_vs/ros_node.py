@@ -580,11 +580,36 @@ def default_process_factory(camera_file, camera_info, control_params, perception
     return Pipeline(camera, params, perception_params).perceive
 
 
+def master_online(wait_s: float = 3.0, out=None) -> bool:
+    """True when the ROS master answers within ``wait_s``; else one line on stderr naming roscore and
+    ROS_MASTER_URI (rospy.init_node would otherwise retry for ever)."""
+    import os
+    import sys
+
+    import rosgraph
+
+    uri = os.environ.get("ROS_MASTER_URI", "http://localhost:11311 (ROS_MASTER_URI unset)")
+    deadline = time.monotonic() + wait_s
+    while True:
+        try:
+            if rosgraph.is_master_online():
+                return True
+        except Exception:
+            pass
+        if time.monotonic() > deadline:
+            print(f"wheelchair-vs: no ROS master at {uri}: start one with 'roscore' (or set ROS_MASTER_URI to "
+                  "the running master) and try again", file=out or sys.stderr)
+            return False
+        time.sleep(0.2)
+
+
 def main(camera_file: Optional[str] = None, device: Optional[str] = None, config_file: Optional[str] = None,
          argv: Optional[list] = None, make_process: Optional[Callable] = None) -> int:
     """Entry point: ``init_node`` here only. 2 when a parameter is refused (logged with logfatal)."""
     import sys
 
+    if not master_online():
+        return 2
     rospy.init_node("wheelchair_vs", argv=argv if argv is not None else sys.argv, anonymous=False)
     try:
         node = AssistanceNode(camera_file=camera_file, device=device, config_file=config_file,

@@ -43,6 +43,10 @@ def run(cfg, max_frames=None, duration=None, realtime=False, control_rate: float
         import rospy
         from geometry_msgs.msg import Twist
 
+        from ..ros_node import master_online
+
+        if not master_online():
+            return 2
         rospy.init_node("wheelchair_vs_run", anonymous=False, disable_signals=False)
         cmd_pub = rospy.Publisher(cfg.output.cmd_vel_topic or "cmd_vel", Twist, queue_size=1)
 
