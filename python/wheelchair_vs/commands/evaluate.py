@@ -5,6 +5,11 @@ S + i, each in the three modes (manual, assist, assist_haptic) — the same user
 Writes ``metrics.json`` (the demo's format, aggregated over runs, plus every run) and ``report.md`` with the
 table overall and per user model; prints the table.
 
+With ``--ros``: the same draws with the real ROS node in the loop (sim/ros_sil.py): a rosmaster on loopback,
+per run and assisted mode ``wheelchair-vs ros --config CHAIR.yaml`` as a subprocess fed with the rendered frames
+and the simulated Omni stick, its cmd_vel driving the simulated chair, paced in real time; ``metrics.json`` has
+``"transport": "ros"``. With ``--ros --faults``: dropped/frozen frames and lying stamps on the image topic.
+
 With ``--faults``: every injected fault (``sim/faults.py``) over ``--runs`` seeded runs cycling through the user
 models and widths, assistance + haptics through the SafetySupervisor; writes ``faults.json``
 (``{"faults": {NAME: {"runs", "collisions", "unsafe_motion_events", "max_stop_latency_s", ...}}}``) and prints
@@ -36,6 +41,11 @@ def register(subparsers) -> None:
                    help="fault injection instead: every fault, --runs runs each (writes faults.json)")
     p.add_argument("--fault", metavar="NAMES", default=None,
                    help="with --faults: comma-separated fault names (default: all of sim/faults.py FAULTS)")
+    p.add_argument("--ros", action="store_true",
+                   help="software in the loop over ROS: a rosmaster on loopback and, per run, the real node "
+                        "(wheelchair-vs ros) between the simulator and the chair for assist and assist_haptic "
+                        "(manual in-process), paced in real time; metrics.json gets \"transport\": \"ros\" "
+                        "(sim/ros_sil.py)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)
 
@@ -147,6 +157,18 @@ def evaluate_faults_command(runs: int, seed: int, out: Path, users, widths, leng
 
 def _run(args) -> int:
     users = [u.strip() for u in args.users.split(",") if u.strip()]
+    if args.ros:
+        from ..sim import ros_sil
+
+        if args.faults:
+            ros_sil.evaluate_ros_faults(args.runs, args.seed, Path(args.out), users, _floats(args.widths),
+                                        length=min(args.length, 12.0), quiet=args.quiet,
+                                        names=[n.strip() for n in args.fault.split(",") if n.strip()] if args.fault
+                                        else None)
+            return 0
+        ros_sil.evaluate_ros(args.runs, args.seed, Path(args.out), users, _floats(args.widths), length=args.length,
+                             quiet=args.quiet, oracle=args.oracle)
+        return 0
     if args.faults:
         evaluate_faults_command(args.runs, args.seed, Path(args.out), users, _floats(args.widths),
                                 length=min(args.length, 12.0), quiet=args.quiet,

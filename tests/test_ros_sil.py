@@ -1,0 +1,149 @@
+"""Software in the loop over ROS (sim/ros_sil.py, ``wheelchair-vs evaluate --ros``): the chair YAML the node is
+given reproduces the simulator's control parameters; the stick and force mappings invert the node's; a short
+run through a real rosmaster and the real node; the sim launch file names both nodes."""
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from wheelchair_vs import Camera, _core
+from wheelchair_vs.config import load_config
+from wheelchair_vs.devices import AxisScaling, OmniMapping, force_to_device, stylus_to_command
+from wheelchair_vs.sim import Scenario, make_control_params
+from wheelchair_vs.sim.closed_loop import make_camera, make_perception_params
+from wheelchair_vs.sim.ros_sil import device_force_to_frame, stick_to_stylus, write_chair_yaml
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def control_fields(params) -> dict:
+    return {k: getattr(params, k) for k in dir(params)
+            if not k.startswith("_") and not callable(getattr(params, k))}
+
+
+@pytest.mark.parametrize("sc", [
+    Scenario(width_m=1.5),
+    Scenario(width_m=1.8, wall_clearance_m=0.08),
+    Scenario(width_m=2.4, margins="paper"),
+    Scenario(width_m=1.8, control_overrides={"xf_min": -0.6, "xf_max": 0.6, "lambda": 0.4}),
+], ids=["1.5", "1.8-clearance", "2.4-paper", "1.8-overrides"])
+def test_chair_yaml_gives_the_node_the_simulators_control_params(sc, tmp_path):
+    """The node's ControlParams (config.load_config(...).control_params(), what ros_node builds) equal
+    make_control_params(sc) field by field; the perception, camera, timeouts and stick match the simulator's."""
+    cfg = load_config(write_chair_yaml(sc, tmp_path))
+    node, sim = control_fields(cfg.control_params()), control_fields(make_control_params(sc))
+    assert set(node) == set(sim)
+    for k in sim:
+        assert node[k] == sim[k], (k, node[k], sim[k])
+    assert cfg.perception_params().level_camera_prior == make_perception_params().level_camera_prior is True
+    cam, sim_cam = Camera.from_file(cfg.path(cfg.camera.calibration)), make_camera(sc)
+    for k in ("width", "height", "fx", "fy", "cx", "cy"):
+        assert getattr(cam, k) == getattr(sim_cam, k), k
+    assert list(cam.dist) == list(sim_cam.dist)
+    assert cfg.camera.source == "ros:camera/image_raw" and cfg.camera.fps == sc.fps
+    assert cfg.camera.timeout == _core.SafetyParams.for_frame_rate(sc.fps).frame_timeout
+    mount = _core.CameraMount()
+    assert (cfg.mount.h, cfg.mount.w, cfg.mount.l) == (mount.h, mount.w, mount.l)
+    d = cfg.device
+    assert (d.backend, d.max_u, d.max_omega, d.deadzone, d.timeout) == (
+        "omni", sc.joystick.u_max, sc.joystick.omega_max, 0.0, 0.2)
+    assert d.omni.deadzone == 0.0 and not d.omni.require_button
+
+
+def test_node_settings_from_the_chair_yaml(tmp_path):
+    """What the node reads from that YAML (ros_node.read_settings, no explicit parameters)."""
+    ros_node = pytest.importorskip("wheelchair_vs.ros_node")
+    sc = Scenario(width_m=1.5)
+    path = write_chair_yaml(sc, tmp_path)
+    s = ros_node.read_settings(lambda name, default=None: default, config=load_config(path), config_file=str(path))
+    assert s.device == "omni" and s.omni_name == "phantom"
+    assert (s.max_u, s.max_omega, s.deadzone) == (sc.joystick.u_max, sc.joystick.omega_max, 0.0)
+    assert s.camera_timeout == pytest.approx(0.2) and s.device_timeout == pytest.approx(0.2)
+    assert Path(s.camera_file) == tmp_path / "camera.yaml"
+
+
+def test_stick_and_force_mappings_invert_the_nodes():
+    """The simulated stick published as a stylus pose reads back as the same command through the node's
+    mapping (no dead zone); the node's device force converts back to (f_x, f_y)."""
+    mapping, scaling = OmniMapping(deadzone=0.0), AxisScaling(max_u=0.8, max_omega=0.8, deadzone=0.0)
+    rng = np.random.default_rng(0)
+    for u, w in [(0.0, 0.0), (0.8, 0.0), (0.0, -0.8), (0.6, 0.3)] + [tuple(rng.uniform(-0.8, 0.8, 2)) for _ in range(50)]:
+        pos = stick_to_stylus(u, w, 0.8, 0.8, mapping)
+        assert pos[2] == pytest.approx(-0.04 * u / 0.8) and pos[0] == pytest.approx(-0.04 * w / 0.8)
+        assert stylus_to_command(pos, mapping, scaling) == pytest.approx((u, w), abs=1e-12)
+    for fx, fy in [(0.0, 0.0), (1.0, 0.0), (0.0, -1.5), (0.7, 1.2)]:
+        f = force_to_device(fx, fy, mapping)
+        assert np.allclose(device_force_to_frame(f, mapping), (fx, fy))
+    # above the cap the node scales the force down; the conversion back keeps its direction
+    back = device_force_to_frame(force_to_device(3.0, 3.0, mapping), mapping)
+    assert np.hypot(*back) == pytest.approx(mapping.max_force) and back[0] == pytest.approx(back[1])
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
+def test_short_sil_run_over_ros(tmp_path):
+    """``wheelchair-vs evaluate --ros``: 1 run, 5 m corridor, the real node for assist and assist_haptic; it
+    starts and stops its own rosmaster by PID."""
+    out = tmp_path / "sil"
+    env = dict(os.environ)
+    for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOSTNAME", "ROS_NAMESPACE"):
+        env.pop(k, None)
+    t0 = time.monotonic()
+    proc = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "evaluate", "--ros", "--runs", "1", "--seed", "1",
+                           "--users", "jerky", "--widths", "1.5", "--length", "5", "--out", str(out), "--quiet"],
+                          capture_output=True, text=True, timeout=150, env=env, cwd=tmp_path)
+    wall = time.monotonic() - t0
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    doc = json.loads((out / "metrics.json").read_text())
+    assert doc["transport"] == "ros"
+    assert set(doc["modes"]) == {"manual", "assist", "assist_haptic"}
+    for mode, m in doc["modes"].items():
+        assert m["runs"] == 1 and m["collisions"] == 0, (mode, m["per_run"][0]["end"])
+        assert m["reached_end"] == 1, (mode, m["per_run"][0]["end"])
+    for mode in ("assist", "assist_haptic"):
+        ros = doc["modes"][mode]["per_run"][0]["ros"]
+        assert ros["cmd_vel_received"] > 0 and ros["force_received"] > 0, ros
+        assert ros["features_received"] > 0 and ros["frames_published"] > 0, ros
+        assert ros["frames_without_features"] <= ros["frames_published"] // 10, ros
+        assert ros["node_exit_code"] == 0, ros
+        assert (out / "ros" / f"run000_{mode}" / "frames.csv").is_file()
+    assert doc["modes"]["assist_haptic"]["ros"]["cmd_vel_received"] > 0
+    # the master was started and stopped by PID
+    master = doc["ros"]
+    assert master["master_stopped"] and not _alive(master["master_pid"]), master
+    assert "assist_haptic over ROS" in proc.stdout and "collisions" in proc.stdout
+    assert wall < 120, wall
+
+
+def test_sim_launch_names_both_nodes(tmp_path):
+    """launch/sim.launch starts the simulator node and the real assistance node; roslaunch parses it."""
+    path = REPO / "launch" / "sim.launch"
+    root = ET.parse(path).getroot()
+    nodes = {(n.get("pkg"), n.get("type"), n.get("name")) for n in root.iter("node")}
+    assert ("wheelchair_vs", "wheelchair_vs_sim_node", "wheelchair_vs_sim") in nodes
+    assert ("wheelchair_vs", "wheelchair_vs_node", "wheelchair_vs") in nodes
+    assert (REPO / "ros" / "wheelchair_vs" / "nodes" / "wheelchair_vs_sim_node").stat().st_mode & 0o111
+    env = dict(os.environ, ROS_PACKAGE_PATH=str(REPO / "ros"), ROS_HOME=str(tmp_path))
+    work = tmp_path / "work"
+    r = subprocess.run(["roslaunch", "--nodes", str(path), f"workdir:={work}", "width:=1.8"], capture_output=True,
+                       text=True, timeout=60, env=env)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert set(r.stdout.split()) == {"/wheelchair_vs_sim", "/wheelchair_vs"}
+    # reading the file wrote the scenario's chair YAML for the assistance node
+    cfg = load_config(work / "chair.yaml")
+    assert cfg.control.corridor_width == 1.8 and cfg.device.backend == "omni"
