@@ -11,7 +11,7 @@
      "wheelchair-vs evaluate" with its ros flag (python/wheelchair_vs/sim/ros_sil.py). -->
 <launch>
   <arg name="user" default="jerky" doc="simulated user: ideal, drifting, tremor, jerky, inattentive"/>
-  <arg name="width" default="1.5" doc="corridor width [m] (at least 1.35 with the footprint margins)"/>
+  <arg name="width" default="1.5" doc="corridor width [m] (more than 0.75 for the 0.65 m chair: narrower corridors narrow the activation band)"/>
   <arg name="seed" default="7" doc="scenario seed (the next run uses seed + 1)"/>
   <arg name="length" default="20" doc="corridor length [m]"/>
   <arg name="mode" default="assist_haptic" doc="assist_haptic (the node's force pushes the stick) or assist"/>
