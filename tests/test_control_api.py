@@ -62,8 +62,8 @@ def test_invalid_params_raise_value_error_naming_the_field():
         ControlParams(alpha=2.0)
     with pytest.raises(ValueError, match="xf_safe_min"):
         ControlParams(xf_safe_min=-1.0)
-    with pytest.raises(ValueError, match="corridor_width = 1.2"):
-        ControlParams(corridor_width=1.2)
+    with pytest.raises(ValueError, match="the chair cannot pass: corridor_width = 0.7"):
+        ControlParams(corridor_width=0.7)
     with pytest.raises(ValueError, match="unknown ControlParams field 'gain'"):
         ControlParams(gain=1.0)
     p = ControlParams.paper_defaults()

@@ -44,6 +44,11 @@ void bind_control(py::module_& m) {
             "mode", [](const ControlParams& p) { return std::string(to_string(p.mode)); },
             [](ControlParams& p, const std::string& s) { p.mode = control_mode_from_string(s); },
             "'assist' (eq 13), 'passive' (eq 16) or 'autonomous' (corridor following)")
+        .def_property(
+            "law", [](const ControlParams& p) { return std::string(to_string(p.law)); },
+            [](ControlParams& p, const std::string& s) { p.law = control_law_from_string(s); },
+            "'paper' (eq 9 on the measured features, constant λ) or 'reach' (activation on the predicted "
+            "features too, gain growing with the activation)")
         .def("theta_interval", [](const ControlParams& p) {
             return theta_intervals(p.corridor_width, p.h, p.margin_l, p.margin_r, p.margin_act);
         }, "θ_m intervals of eq (17)-(18), corrected (theta_intervals.hpp)")
@@ -68,6 +73,8 @@ void bind_control(py::module_& m) {
     WVS_FIELD(f_max, "device maximum force [N]");
     WVS_FIELD(correction_band, "smoothing band of the correction force signs [m/s], [rad/s]");
     WVS_FIELD(u_star, "autonomous forward speed [m/s]");
+    WVS_FIELD(response_time, "reach law: prediction horizon of the activation [s]");
+    WVS_FIELD(gain_boost, "reach law: λ_eff = λ (1 + gain_boost max h)");
     WVS_FIELD(passive_gain_u, "passive mode (eq 16) [(m/s)/N]");
     WVS_FIELD(passive_gain_omega, "passive mode (eq 16) [(rad/s)/N]");
 #undef WVS_FIELD

@@ -1,5 +1,6 @@
 #include "wheelchair_vs/assistance_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "wheelchair_vs/continuous_inverse.hpp"
@@ -56,10 +57,18 @@ ControlOutput AssistanceController::step(const ControlInput& in) const {
     }
 
     out.h = Eigen::Vector2d(xf_.weight(in.x_f), theta_.weight(in.theta_m));       // eq (9)
+    double lambda = p.lambda;
+    if (p.law == ControlLaw::Reach) {
+        // The features where the user's command takes them within the response time: ṡ = J_s u_op (eq 7).
+        const Eigen::Vector2d s_pred = Eigen::Vector2d(in.x_f, in.theta_m) + p.response_time * (out.jacobian * u_op);
+        out.h(0) = std::max(out.h(0), xf_.weight(s_pred(0)));
+        out.h(1) = std::max(out.h(1), theta_.weight(s_pred(1)));
+        lambda *= 1.0 + p.gain_boost * out.h.maxCoeff();
+    }
     out.jacobian_inverse = continuous_inverse_2(out.jacobian, out.h(0), out.h(1));  // eq (11)
     const Eigen::Matrix2d task = out.jacobian_inverse * out.jacobian;               // J^⊕H J_s
     out.projector = Eigen::Matrix2d::Identity() - task;                             // P of eq (13)
-    out.u_c = -p.lambda * out.jacobian_inverse * out.error;                         // eq (12)
+    out.u_c = -lambda * out.jacobian_inverse * out.error;                           // eq (12)
     out.force = haptic_force(task, out.error, out.u_c, p.alpha, p.f_max, p.force_sign,
                              p.correction_band);  // eq (14)
 

@@ -23,6 +23,8 @@ void ControlParams::validate() const {
     require_in_range("u_star", u_star, -5.0, 5.0);
     require_in_range("passive_gain_u", passive_gain_u, 0.0, 1e3);
     require_in_range("passive_gain_omega", passive_gain_omega, 0.0, 1e3);
+    require_in_range("response_time", response_time, 0.0, 3.0);
+    require_in_range("gain_boost", gain_boost, 0.0, 10.0);
 }
 
 void ControlParams::set_margins_from_footprint(double chair_width_m, double wall_clearance_m) {
@@ -46,7 +48,8 @@ std::string ControlParams::to_string() const {
        << xf_safe_min << ", " << xf_safe_max << ", " << xf_max << "], corridor_width=" << corridor_width
        << ", margin_l=" << margin_l << ", margin_r=" << margin_r << ", margin_act=" << margin_act
        << ", lambda=" << lambda << ", alpha=" << alpha << ", f_max=" << f_max
-       << ", force_sign=" << wvs::to_string(force_sign) << ", mode=" << wvs::to_string(mode) << ")";
+       << ", force_sign=" << wvs::to_string(force_sign) << ", mode=" << wvs::to_string(mode)
+       << ", law=" << wvs::to_string(law) << ", response_time=" << response_time << ", gain_boost=" << gain_boost << ")";
     return os.str();
 }
 
@@ -72,6 +75,14 @@ ControlMode control_mode_from_string(const std::string& s) {
     if (s == "passive") return ControlMode::Passive;
     if (s == "autonomous") return ControlMode::Autonomous;
     throw Error("mode = '" + s + "' must be 'assist', 'passive' or 'autonomous'");
+}
+
+const char* to_string(ControlLaw l) { return l == ControlLaw::Paper ? "paper" : "reach"; }
+
+ControlLaw control_law_from_string(const std::string& s) {
+    if (s == "paper") return ControlLaw::Paper;
+    if (s == "reach") return ControlLaw::Reach;
+    throw Error("law = '" + s + "' must be 'paper' or 'reach'");
 }
 
 }  // namespace wvs

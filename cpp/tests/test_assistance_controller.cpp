@@ -198,3 +198,31 @@ TEST(AutonomousMode, FollowsTheCorridorCentreFromAnOffsetStart) {
     EXPECT_LT(std::abs(pose.y), 0.03) << "chair centre ends near the corridor's median line";
     EXPECT_LT(std::abs(pose.psi), 0.03);
 }
+
+// Reach law (beyond the paper): the activation looks at where the user's command takes the features.
+TEST(AssistanceController, ReachLawActivatesOnATurnTowardTheLimitBeforeThePaperLawDoes) {
+    ControlParams paper = ControlParams::paper_defaults();
+    ControlParams reach = paper;
+    reach.law = ControlLaw::Reach;
+    const AssistanceController cp(paper), cr(reach);
+    // x_f inside the safe interval, close to its edge; the user turns left hard (the vanishing point moves right:
+    // x_f grows, ẋ_f ≈ (1 + x_f²) ω).
+    const double x_f = 0.25, th = cp.theta_star();
+    const ControlOutput op = cp.step(at(x_f, th, 0.5, 0.8));
+    const ControlOutput orr = cr.step(at(x_f, th, 0.5, 0.8));
+    EXPECT_EQ(op.h(0), 0.0);
+    EXPECT_GT(orr.h(0), 0.0);
+    // The predicted x_f is eq (7) integrated to first order: an independent finite step of the Jacobian.
+    const Eigen::Vector2d s_dot = orr.jacobian * Eigen::Vector2d(0.5, 0.8);
+    EXPECT_GT(s_dot(0), 0.0);
+    const Interval xf{paper.xf_min, paper.xf_safe_min, paper.xf_safe_max, paper.xf_max};
+    EXPECT_NEAR(orr.h(0), xf.weight(x_f + reach.response_time * s_dot(0)), 1e-12);
+    EXPECT_LT(orr.omega, 0.8);  // the correction takes some of the left turn back
+    EXPECT_EQ(op.omega, 0.8);
+    // Turning back toward the centre: the prediction is safer, the reach law is the paper's.
+    const ControlOutput back_p = cp.step(at(x_f, th, 0.5, -0.8)), back_r = cr.step(at(x_f, th, 0.5, -0.8));
+    EXPECT_EQ(back_r.h(0), back_p.h(0));
+    EXPECT_EQ(back_r.omega, back_p.omega);
+    // With the stick released both laws see the same features.
+    EXPECT_EQ(cr.step(at(0.6, th, 0.0, 0.0)).h(0), cp.step(at(0.6, th, 0.0, 0.0)).h(0));
+}

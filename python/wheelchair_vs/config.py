@@ -61,6 +61,10 @@ control:
   force_sign: correction  # correction (signs of the correction, continuous) | paper (eq 15 as printed: the force
                       # jumps by 2 alpha h f_max where theta_m crosses theta_m*, haptic_force.hpp)
   u_star: 0.4         # forward speed of the autonomous mode [m/s]
+  law: paper          # paper (eq 9 on the measured features) | reach (the activation also looks response_time
+                      # ahead under the user's command: time to the limit, not only distance; docs/simulator.md)
+  response_time: 0.6  # reach law: prediction horizon [s]
+  gain_boost: 0.0     # reach law: lambda (1 + gain_boost h) while active
   # There is no switch for the safety layer: every chair runs the SafetySupervisor (SAFETY.md), and a released
   # stick always stops the chair (allow_neutral_motion and safety: false are refused).
 
@@ -190,6 +194,9 @@ class ControlConfig:
     f_max: float = 3.3
     force_sign: str = "correction"
     u_star: float = 0.4
+    law: str = "paper"
+    response_time: float = 0.6
+    gain_boost: float = 0.0
     allow_neutral_motion: bool = False
     safety: bool = True
 
@@ -268,7 +275,8 @@ class ChairConfig:
                   "corridor_width": c.corridor_width, "margin_l": c.margin_l, "margin_r": c.margin_r,
                   "margin_act": c.margin_act, "xf_min": c.xf_min, "xf_safe_min": c.xf_safe_min,
                   "xf_safe_max": c.xf_safe_max, "xf_max": c.xf_max, "lambda": c.lambda_, "alpha": c.alpha,
-                  "f_max": c.f_max, "force_sign": c.force_sign, "u_star": c.u_star}
+                  "f_max": c.f_max, "force_sign": c.force_sign, "u_star": c.u_star, "law": c.law,
+                  "response_time": c.response_time, "gain_boost": c.gain_boost}
         try:
             params = ControlParams(**kwargs)
             if self.mount.chair_width > 0:
@@ -350,6 +358,9 @@ def config_from_dict(data: Any, base_dir: Optional[Path] = None) -> ChairConfig:
         "f_max": lambda p, v: _number(p, v, **pos),
         "force_sign": lambda p, v: _choice(p, v, ("paper", "correction")),
         "u_star": lambda p, v: _number(p, v, minimum=0.0),
+        "law": lambda p, v: _choice(p, v, ("paper", "reach")),
+        "response_time": lambda p, v: _number(p, v, minimum=0.0, maximum=3.0),
+        "gain_boost": lambda p, v: _number(p, v, minimum=0.0, maximum=10.0),
         "allow_neutral_motion": _refused_true, "safety": _refused_false})
     device = data.get("device") or {}
     omni = None

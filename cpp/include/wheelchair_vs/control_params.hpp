@@ -19,6 +19,13 @@ enum class ControlMode {
     Autonomous,  // corridor following: u = u*, ω servoes s to s* (Pasteau et al. 2016)
 };
 
+// Which activation and gain the law uses (beyond the paper, issue 14).
+enum class ControlLaw {
+    Paper,  // eq (9) on the measured features, constant λ
+    Reach,  // eq (9) on the features predicted over response_time under the user's command as well (time to
+            // the limit, not only distance), and λ (1 + gain_boost max(h)) (a fast turn toward the wall is caught)
+};
+
 struct ControlParams {
     // Camera mount, eq (1)-(2): c_t_r = (w, h, -l) in the camera frame.
     double h = 0.8;             // camera height above the floor, in [m]
@@ -46,6 +53,10 @@ struct ControlParams {
     double correction_band = 0.05;
 
     ControlMode mode = ControlMode::Assist;
+    ControlLaw law = ControlLaw::Paper;
+    // Reach law: h_i = max(h_i(s), h_i(s + T J_s u_op)), T = response_time, in [s]; λ_eff = λ (1 + gain_boost h_max).
+    double response_time = 0.6;
+    double gain_boost = 0.0;   // measured: 2.0 added corrective effort and no collision avoided (docs/simulator.md)
     double u_star = 0.4;          // forward speed of the autonomous mode, in [m/s]
     // Passive mode (eq 16): velocity per newton on the stick, u_f = passive_gain ⊙ (F + F*), in [(m/s)/N, (rad/s)/N].
     double passive_gain_u = 0.1;
@@ -71,5 +82,7 @@ const char* to_string(ForceSign s);
 const char* to_string(ControlMode m);
 ForceSign force_sign_from_string(const std::string& s);
 ControlMode control_mode_from_string(const std::string& s);
+const char* to_string(ControlLaw l);
+ControlLaw control_law_from_string(const std::string& s);
 
 }  // namespace wvs

@@ -26,7 +26,7 @@ Turn turn_from_string(const std::string& s) {
 }
 
 void CorridorSpec::validate() const {
-    require_in_range("corridor width", width, 1.0, 4.0);
+    require_in_range("corridor width", width, 0.5, 4.0);
     require_in_range("corridor length", length, 2.0, 500.0);
     require_in_range("corridor start", start, -50.0, -0.5);
     require_in_range("corridor height", height, 1.9, 6.0);

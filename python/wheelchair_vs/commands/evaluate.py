@@ -39,6 +39,9 @@ def register(subparsers) -> None:
                    help="ground-truth features instead of the perception on rendered frames (much faster)")
     p.add_argument("--faults", action="store_true",
                    help="fault injection instead: every fault, --runs runs each (writes faults.json)")
+    p.add_argument("--law", choices=("paper", "reach"), default="paper",
+                   help="the assistance law: paper (eq 9, constant λ; default) or reach (activation on the features "
+                        "predicted over the response time too, gain growing with the activation)")
     p.add_argument("--fault", metavar="NAMES", default=None,
                    help="with --faults: comma-separated fault names (default: all of sim/faults.py FAULTS)")
     p.add_argument("--ros", action="store_true",
@@ -65,7 +68,7 @@ def _prepare(runs: int, users, out) -> Path:
 
 
 def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.0, oracle: bool = False,
-             quiet: bool = False) -> dict:
+             quiet: bool = False, law: str = "paper") -> dict:
     from tqdm import tqdm
 
     from .. import WheelchairVsError
@@ -81,7 +84,7 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
         for i in range(runs):
             user = users[i % len(users)]
             width = widths[(i // len(users)) % len(widths)]
-            sc = Scenario(user=user, width_m=width, length_m=length, seed=seed + i,
+            sc = Scenario(user=user, width_m=width, length_m=length, seed=seed + i, control_overrides={"law": law},
                           perception="oracle" if oracle else "pipeline")
             try:
                 world = make_world(sc)
@@ -104,11 +107,11 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
         by_user[u] = {m: aggregate([r for r in rs if r["user"] == u]) for m, rs in per_mode.items()}
     doc = {"runs": runs, "seed": seed, "users": list(users), "widths_m": list(widths),
            "perception": "oracle" if oracle else "pipeline", "loop": "loop.ChairLoop (SafetySupervisor)",
-           "transport": "in-process", "modes": modes, "by_user": by_user,
+           "transport": "in-process", "law": law, "modes": modes, "by_user": by_user,
            "skipped": skipped, "wall_time_s": wall}
     (out / "metrics.json").write_text(json.dumps(json_ready(doc), indent=2, allow_nan=False))
     lines = [f"# wheelchair-vs evaluate: {runs} runs, seed {seed}, perception {doc['perception']}, "
-             f"the chair's loop (loop.ChairLoop, SafetySupervisor)", "",
+             f"law {law}, the chair's loop (loop.ChairLoop, SafetySupervisor)", "",
              f"Users {', '.join(users)}; widths {', '.join(f'{w:.2f}' for w in widths)} m; corridor {length:.0f} m.", "",
              "## All runs", "", format_table(modes, markdown=True), ""]
     for u, ms in by_user.items():
@@ -175,5 +178,5 @@ def _run(args) -> int:
                                 names=[n.strip() for n in args.fault.split(",") if n.strip()] if args.fault else None)
         return 0
     evaluate(args.runs, args.seed, Path(args.out), users, _floats(args.widths), length=args.length,
-             oracle=args.oracle, quiet=args.quiet)
+             oracle=args.oracle, quiet=args.quiet, law=args.law)
     return 0
