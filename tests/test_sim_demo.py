@@ -58,3 +58,18 @@ def test_evaluate_runs_narrow_corridors_and_skips_only_one_the_chair_cannot_pass
     assert doc["modes"]["manual"]["runs"] == 1 and doc["modes"]["assist"]["per_run"][0]["width_m"] == 1.0
     assert doc["modes"]["assist"]["collisions"] == 0
     assert "the chair cannot pass" in doc["skipped"][0]["reason"] and doc["skipped"][0]["width_m"] == 0.7
+
+
+def test_evaluate_runs_the_reach_law_and_field_overrides_and_records_them(tmp_path):
+    out = tmp_path / "reach"
+    assert main(["evaluate", "--runs", "2", "--seed", "9004", "--out", str(out), "--oracle", "--length", "14",
+                 "--users", "jerky", "--widths", "1.0", "--law", "reach", "--set", "response_time=0.6",
+                 "--quiet"]) == 0
+    doc = _strict((out / "metrics.json").read_text())
+    assert doc["law"] == "reach" and doc["overrides"] == {"response_time": 0.6}
+    # seed 9004 (jerky, 1.0 m) collides with the paper's law even assisted (docs/simulator.md); not with reach
+    assert doc["modes"]["assist"]["collisions"] == 0 and doc["modes"]["assist_haptic"]["collisions"] == 0
+    paper = tmp_path / "paper"
+    assert main(["evaluate", "--runs", "1", "--seed", "9004", "--out", str(paper), "--oracle", "--length", "14",
+                 "--users", "jerky", "--widths", "1.0", "--quiet"]) == 0
+    assert _strict((paper / "metrics.json").read_text())["modes"]["assist"]["collisions"] == 1

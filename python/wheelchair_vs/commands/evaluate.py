@@ -42,6 +42,9 @@ def register(subparsers) -> None:
     p.add_argument("--law", choices=("paper", "reach"), default="paper",
                    help="the assistance law: paper (eq 9, constant λ; default) or reach (activation on the features "
                         "predicted over the response time too, gain growing with the activation)")
+    p.add_argument("--set", metavar="FIELD=VALUE", action="append", default=[],
+                   help="override a ControlParams field for every run, e.g. --set response_time=0.8 --set "
+                        "gain_boost=1 (repeatable)")
     p.add_argument("--fault", metavar="NAMES", default=None,
                    help="with --faults: comma-separated fault names (default: all of sim/faults.py FAULTS)")
     p.add_argument("--ros", action="store_true",
@@ -68,7 +71,7 @@ def _prepare(runs: int, users, out) -> Path:
 
 
 def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.0, oracle: bool = False,
-             quiet: bool = False, law: str = "paper") -> dict:
+             quiet: bool = False, law: str = "paper", overrides: dict = None) -> dict:
     from tqdm import tqdm
 
     from .. import WheelchairVsError
@@ -84,7 +87,7 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
         for i in range(runs):
             user = users[i % len(users)]
             width = widths[(i // len(users)) % len(widths)]
-            sc = Scenario(user=user, width_m=width, length_m=length, seed=seed + i, control_overrides={"law": law},
+            sc = Scenario(user=user, width_m=width, length_m=length, seed=seed + i, control_overrides={"law": law, **(overrides or {})},
                           perception="oracle" if oracle else "pipeline")
             try:
                 world = make_world(sc)
@@ -107,7 +110,8 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
         by_user[u] = {m: aggregate([r for r in rs if r["user"] == u]) for m, rs in per_mode.items()}
     doc = {"runs": runs, "seed": seed, "users": list(users), "widths_m": list(widths),
            "perception": "oracle" if oracle else "pipeline", "loop": "loop.ChairLoop (SafetySupervisor)",
-           "transport": "in-process", "law": law, "modes": modes, "by_user": by_user,
+           "transport": "in-process", "law": law, "overrides": dict(overrides or {}), "modes": modes,
+           "by_user": by_user,
            "skipped": skipped, "wall_time_s": wall}
     (out / "metrics.json").write_text(json.dumps(json_ready(doc), indent=2, allow_nan=False))
     lines = [f"# wheelchair-vs evaluate: {runs} runs, seed {seed}, perception {doc['perception']}, "
@@ -125,6 +129,24 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
         print(f"skipped {s['user']} {s['width_m']} m (seed {s['seed']}): {s['reason']}")
     print(f"wrote {out / 'metrics.json'}, {out / 'report.md'} in {wall:.0f} s")
     return doc
+
+
+def _overrides(items) -> dict:
+    """--set FIELD=VALUE items -> {field: float}; an unknown field or a bad number names itself."""
+    from .. import ControlParams
+
+    out = {}
+    known = ControlParams.paper_defaults()
+    for item in items:
+        key, sep, value = item.partition("=")
+        key = key.strip()
+        if not sep or not hasattr(known, key) or key.startswith("_"):
+            raise ValueError(f"--set {item!r}: must be FIELD=VALUE with a ControlParams field")
+        try:
+            out[key] = float(value)
+        except ValueError:
+            raise ValueError(f"--set {item!r}: {value!r} is not a number") from None
+    return out
 
 
 def _floats(text: str):
@@ -178,5 +200,5 @@ def _run(args) -> int:
                                 names=[n.strip() for n in args.fault.split(",") if n.strip()] if args.fault else None)
         return 0
     evaluate(args.runs, args.seed, Path(args.out), users, _floats(args.widths), length=args.length,
-             oracle=args.oracle, quiet=args.quiet, law=args.law)
+             oracle=args.oracle, quiet=args.quiet, law=args.law, overrides=_overrides(args.set))
     return 0
