@@ -190,6 +190,39 @@ def _observation(world, chair: Chair, t: float) -> Observation:
     return Observation(t=t, lateral_m=lateral, heading_rad=heading)
 
 
+def advance_physics(world, chair: Chair, stick, user, log: RunLog, t: float, n_sub: int, dt: float, force,
+                    goal_x: float, fault: Optional[Fault] = None, disarmed: bool = False) -> bool:
+    """The physics between two frames, at ``n_sub`` steps of ``dt``: the user's hand (a user whose chair the
+    safety layer stopped lets the stick return to neutral, which is what the start-up interlock asks of a real
+    user; ``fault.on_hand`` decides while a fault is injected), the stick under ``force``, the chair, and the
+    footprint against the walls. Returns True when the run ends (collision or goal), with ``log`` updated."""
+    for j in range(n_sub):
+        ts = t + j * dt
+        hand = user.hand(_observation(world, chair, ts))
+        if fault is not None:
+            hand = fault.on_hand(ts, hand, not disarmed)
+        elif disarmed:
+            hand = np.zeros(2)
+        if j == 0:
+            log.rows["hand_x"][-1], log.rows["hand_y"][-1] = float(hand[0]), float(hand[1])
+        stick.update(hand, force, dt)
+        chair.step(ts, dt)
+        log.trajectory.append((ts + dt, chair.x, chair.y, chair.yaw))
+        c = float(np.min(world.wall_distances(chair.footprint())))
+        log.min_clearance = min(log.min_clearance, c)
+        if c <= 0.0:
+            log.collision = True
+            log.collision_point = (chair.x, chair.y)
+            log.end_reason = f"collision at t = {ts + dt:.2f} s"
+            chair.stop()
+            return True
+        if chair.x >= goal_x:
+            log.time_to_end = ts + dt
+            log.end_reason = f"goal reached at t = {ts + dt:.2f} s"
+            return True
+    return False
+
+
 def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, progress: Optional[Callable] = None,
         world=None) -> RunLog:
     """One run of `mode` in scenario `sc`. ``frame_callback(log, k, image, result, pipeline, chair)`` sees every
@@ -237,6 +270,7 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
         return float(np.min(world.wall_distances(chair.footprint())))
 
     fault = sc.fault
+    seen_armed = False
     log.min_clearance = clearance_now()
     for k in range(n_frames):
         t = k * dt_frame
@@ -295,32 +329,10 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
             progress(t)
 
         # Physics between frames.
-        done = False
-        for j in range(n_sub):
-            ts = t + j * dt
-            hand = user.hand(_observation(world, chair, ts))
-            if fault is not None:
-                hand = fault.on_hand(ts, hand, supervisor.armed if mode != "manual" else True)
-            if j == 0:
-                log.rows["hand_x"][-1], log.rows["hand_y"][-1] = float(hand[0]), float(hand[1])
-            stick.update(hand, force, dt)
-            chair.step(ts, dt)
-            log.trajectory.append((ts + dt, chair.x, chair.y, chair.yaw))
-            c = clearance_now()
-            log.min_clearance = min(log.min_clearance, c)
-            if c <= 0.0:
-                log.collision = True
-                log.collision_point = (chair.x, chair.y)
-                log.end_reason = f"collision at t = {ts + dt:.2f} s"
-                chair.stop()
-                done = True
-                break
-            if chair.x >= goal_x:
-                log.time_to_end = ts + dt
-                log.end_reason = f"goal reached at t = {ts + dt:.2f} s"
-                done = True
-                break
-        if done:
+        armed = supervisor.armed or mode == "manual"
+        seen_armed = seen_armed or armed
+        if advance_physics(world, chair, stick, user, log, t, n_sub, dt, force, goal_x, fault,
+                           disarmed=seen_armed and not armed):
             break
     else:
         log.end_reason = f"time limit {sc.max_time_s:.0f} s"

@@ -45,11 +45,11 @@ from typing import Callable, Optional
 import numpy as np
 
 from .. import _core
-from ..devices import OmniMapping, SimulatedJoystickDevice, force_to_device
+from ..devices import OmniMapping, SimulatedJoystickDevice
 from ..frame_log import FEATURE_FIELDS
 from .camera_source import SimCameraSource
 from .chair import Chair
-from .closed_loop import (MODES, RunLog, Scenario, SimClock, _observation, make_camera, make_control_params,
+from .closed_loop import (MODES, RunLog, Scenario, SimClock, advance_physics, make_camera, make_control_params,
                           make_world, run)
 from .joystick import HapticJoystick
 from .users import make_user
@@ -641,36 +641,7 @@ def run_ros(sc: Scenario, mode: str, bridge: SimBridge, world=None, ready: Optio
             progress(t)
 
         # Physics between frames, as closed_loop.run.
-        done = False
-        for j in range(n_sub):
-            ts = t + j * dt
-            hand = user.hand(_observation(world, chair, ts))
-            if fault is not None:
-                hand = fault.on_hand(ts, hand, not disarmed)
-            elif disarmed:
-                # the chair stopped on its own: the user lets the stick return to neutral (the start-up
-                # interlock asks that of a real user), as the fault runs of closed_loop do
-                hand = np.zeros(2)
-            if j == 0:
-                log.rows["hand_x"][-1], log.rows["hand_y"][-1] = float(hand[0]), float(hand[1])
-            stick.update(hand, force, dt)
-            chair.step(ts, dt)
-            log.trajectory.append((ts + dt, chair.x, chair.y, chair.yaw))
-            cl = clearance_now()
-            log.min_clearance = min(log.min_clearance, cl)
-            if cl <= 0.0:
-                log.collision = True
-                log.collision_point = (chair.x, chair.y)
-                log.end_reason = f"collision at t = {ts + dt:.2f} s"
-                chair.stop()
-                done = True
-                break
-            if chair.x >= goal_x:
-                log.time_to_end = ts + dt
-                log.end_reason = f"goal reached at t = {ts + dt:.2f} s"
-                done = True
-                break
-        if done:
+        if advance_physics(world, chair, stick, user, log, t, n_sub, dt, force, goal_x, fault, disarmed=disarmed):
             break
     else:
         log.end_reason = f"time limit {sc.max_time_s:.0f} s"
