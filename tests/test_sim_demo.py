@@ -73,3 +73,38 @@ def test_evaluate_runs_the_reach_law_and_field_overrides_and_records_them(tmp_pa
     assert main(["evaluate", "--runs", "1", "--seed", "9004", "--out", str(paper), "--oracle", "--length", "14",
                  "--users", "jerky", "--widths", "1.0", "--quiet"]) == 0
     assert _strict((paper / "metrics.json").read_text())["modes"]["assist"]["collisions"] == 1
+
+
+_CALLS = []
+
+
+def _square(task):
+    _CALLS.append(task["x"])
+    return {"y": task["x"] ** 2}
+
+
+def test_a_batch_resumes_from_its_finished_draws_and_reruns_a_changed_one(tmp_path):
+    from wheelchair_vs.sim.batch import run_batch, task_key
+
+    tasks = [{"x": i} for i in range(5)]
+    assert [r["y"] for r in run_batch(_square, tasks, jobs=1, cache_dir=tmp_path)] == [0, 1, 4, 9, 16]
+    assert _CALLS == [0, 1, 2, 3, 4]
+    _CALLS.clear()
+    (tmp_path / f"{task_key(tasks[0])}.json").write_text("{half written")  # interrupted while writing
+    tasks[4] = {"x": 7}  # a changed draw is never taken for a finished one
+    assert [r["y"] for r in run_batch(_square, tasks, jobs=1, cache_dir=tmp_path)] == [0, 1, 4, 9, 49]
+    assert sorted(_CALLS) == [0, 7]  # the corrupt file's draw and the changed one, nothing else
+
+
+def test_evaluate_with_two_jobs_gives_the_figures_of_one(tmp_path):
+    args = ["evaluate", "--runs", "4", "--seed", "9001", "--oracle", "--length", "8", "--users", "drifting,jerky",
+            "--widths", "1.0,1.2", "--quiet"]
+    assert main(args + ["--jobs", "1", "--out", str(tmp_path / "one")]) == 0
+    assert main(args + ["--jobs", "2", "--out", str(tmp_path / "two")]) == 0
+    one, two = (_strict((tmp_path / d / "metrics.json").read_text()) for d in ("one", "two"))
+    assert two["jobs"] == 2
+    def figures(doc, mode):  # everything but the timings
+        return [{k: v for k, v in r.items() if not k.startswith("ms_")} for r in doc["modes"][mode]["per_run"]]
+
+    for mode in ("manual", "assist", "assist_haptic"):
+        assert figures(one, mode) == figures(two, mode)

@@ -18,7 +18,6 @@ the table.
 from __future__ import annotations
 
 import json
-import math
 import time
 from pathlib import Path
 
@@ -52,6 +51,9 @@ def register(subparsers) -> None:
                         "(wheelchair-vs ros) between the simulator and the chair for assist and assist_haptic "
                         "(manual in-process), paced in real time; metrics.json gets \"transport\": \"ros\" "
                         "(sim/ros_sil.py)")
+    p.add_argument("--jobs", type=int, default=None,
+                   help="parallel processes over draws (default: the cores); a batch interrupted and run again "
+                        "with the same --out resumes from its finished draws (DIR/draws/)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)
 
@@ -70,39 +72,52 @@ def _prepare(runs: int, users, out) -> Path:
     return out
 
 
+def _draw(task: dict) -> dict:
+    """One draw in the three modes (module level: run in worker processes by sim.batch)."""
+    from .. import WheelchairVsError
+    from ..sim import MODES, Scenario, make_world, run, run_metrics
+
+    sc = Scenario(user=task["user"], width_m=task["width_m"], length_m=task["length_m"], seed=task["seed"],
+                  perception=task["perception"], control_overrides=dict(task["control_overrides"]))
+    try:
+        world = make_world(sc)
+        metrics = {}
+        for mode in MODES:
+            m = run_metrics(run(sc, mode, world=world))
+            m.update(user=task["user"], width_m=task["width_m"], seed=task["seed"])
+            metrics[mode] = m
+    except WheelchairVsError as exc:  # e.g. a corridor the chair cannot pass (theta_intervals)
+        return {"skipped": str(exc), "metrics": None}
+    return {"skipped": None, "metrics": metrics}
+
+
 def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.0, oracle: bool = False,
-             quiet: bool = False, law: str = "paper", overrides: dict = None) -> dict:
+             quiet: bool = False, law: str = "paper", overrides: dict = None, jobs: int = 1) -> dict:
     from tqdm import tqdm
 
-    from .. import WheelchairVsError
-    from ..sim import MODES, Scenario, aggregate, format_table, make_world, run, run_metrics
+    from ..sim import MODES, aggregate, format_table
+    from ..sim.batch import run_batch
     from ..sim.metrics import json_ready
 
     out = _prepare(runs, users, out)
     per_mode = {m: [] for m in MODES}
     skipped = []
     t0 = time.perf_counter()
-    bar = tqdm(total=runs * len(MODES), unit="run", disable=quiet, desc="evaluating")
-    try:
-        for i in range(runs):
-            user = users[i % len(users)]
-            width = widths[(i // len(users)) % len(widths)]
-            sc = Scenario(user=user, width_m=width, length_m=length, seed=seed + i, control_overrides={"law": law, **(overrides or {})},
-                          perception="oracle" if oracle else "pipeline")
-            try:
-                world = make_world(sc)
-                for mode in MODES:
-                    bar.set_postfix_str(f"{user} {width:.2f} m {mode}")
-                    m = run_metrics(run(sc, mode, world=world))
-                    m.update(user=user, width_m=width, seed=seed + i)
-                    per_mode[mode].append(m)
-                    bar.update(1)
-            except WheelchairVsError as exc:
-                # e.g. a corridor too narrow for the margins (theta_intervals)
-                skipped.append({"user": user, "width_m": width, "seed": seed + i, "reason": str(exc)})
-                bar.update(len(MODES))
-    finally:
-        bar.close()
+    tasks = [{"user": users[i % len(users)], "width_m": widths[(i // len(users)) % len(widths)], "seed": seed + i,
+              "length_m": length, "perception": "oracle" if oracle else "pipeline",
+              "control_overrides": {"law": law, **(overrides or {})}} for i in range(runs)]
+    with tqdm(total=len(tasks), unit="draw", disable=quiet, desc=f"evaluating ({jobs} jobs)") as bar:
+        def progress(task, result):
+            bar.set_postfix_str(f"{task['user']} {task['width_m']:.2f} m")
+            bar.update(1)
+        results = run_batch(_draw, tasks, jobs=jobs, cache_dir=out / "draws", progress=progress)
+    for task, result in zip(tasks, results):
+        if result["skipped"]:
+            skipped.append({"user": task["user"], "width_m": task["width_m"], "seed": task["seed"],
+                            "reason": result["skipped"]})
+            continue
+        for mode in MODES:
+            per_mode[mode].append(result["metrics"][mode])
     wall = time.perf_counter() - t0
     modes = {m: dict(aggregate(rs), per_run=rs) for m, rs in per_mode.items()}
     by_user = {}
@@ -110,7 +125,7 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
         by_user[u] = {m: aggregate([r for r in rs if r["user"] == u]) for m, rs in per_mode.items()}
     doc = {"runs": runs, "seed": seed, "users": list(users), "widths_m": list(widths),
            "perception": "oracle" if oracle else "pipeline", "loop": "loop.ChairLoop (SafetySupervisor)",
-           "transport": "in-process", "law": law, "overrides": dict(overrides or {}), "modes": modes,
+           "transport": "in-process", "jobs": jobs, "law": law, "overrides": dict(overrides or {}), "modes": modes,
            "by_user": by_user,
            "skipped": skipped, "wall_time_s": wall}
     (out / "metrics.json").write_text(json.dumps(json_ready(doc), indent=2, allow_nan=False))
@@ -129,6 +144,16 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
         print(f"skipped {s['user']} {s['width_m']} m (seed {s['seed']}): {s['reason']}")
     print(f"wrote {out / 'metrics.json'}, {out / 'report.md'} in {wall:.0f} s")
     return doc
+
+
+def _jobs(value) -> int:
+    from ..sim.batch import default_jobs
+
+    if value is None:
+        return default_jobs()
+    if value < 1:
+        raise ValueError(f"--jobs = {value} must be >= 1")
+    return value
 
 
 def _overrides(items) -> dict:
@@ -157,7 +182,7 @@ def _floats(text: str):
 
 
 def evaluate_faults_command(runs: int, seed: int, out: Path, users, widths, length: float, quiet: bool,
-                            names=None) -> dict:
+                            names=None, jobs: int = 1) -> dict:
     from tqdm import tqdm
 
     from ..sim.fault_eval import evaluate_faults, format_fault_table
@@ -171,8 +196,9 @@ def evaluate_faults_command(runs: int, seed: int, out: Path, users, widths, leng
         def progress(name, user):
             bar.set_postfix_str(f"{name} {user}")
             bar.update(1)
-        doc = evaluate_faults(runs, seed, users, widths, length=length, progress=progress, names=names)
-    doc.update(runs_per_fault=runs, seed=seed, users=list(users), widths_m=list(widths),
+        doc = evaluate_faults(runs, seed, users, widths, length=length, progress=progress, names=names, jobs=jobs,
+                              cache_dir=out / "draws")
+    doc.update(runs_per_fault=runs, seed=seed, users=list(users), widths_m=list(widths), jobs=jobs,
                wall_time_s=time.perf_counter() - t0)
     (out / "faults.json").write_text(json.dumps(json_ready(doc), indent=2, allow_nan=False))
     print(format_fault_table(doc))
@@ -197,8 +223,10 @@ def _run(args) -> int:
     if args.faults:
         evaluate_faults_command(args.runs, args.seed, Path(args.out), users, _floats(args.widths),
                                 length=min(args.length, 12.0), quiet=args.quiet,
-                                names=[n.strip() for n in args.fault.split(",") if n.strip()] if args.fault else None)
+                                names=[n.strip() for n in args.fault.split(",") if n.strip()] if args.fault else None,
+                                jobs=_jobs(args.jobs))
         return 0
     evaluate(args.runs, args.seed, Path(args.out), users, _floats(args.widths), length=args.length,
-             oracle=args.oracle, quiet=args.quiet, law=args.law, overrides=_overrides(args.set))
+             oracle=args.oracle, quiet=args.quiet, law=args.law, overrides=_overrides(args.set),
+             jobs=_jobs(args.jobs))
     return 0

@@ -19,7 +19,6 @@ simulated camera source and the simulated stick behind the device interface, the
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 
 import numpy as np
 
@@ -91,31 +90,41 @@ def rule_stop_latency(log, fault: Fault) -> float:
     return float(t[idx[0]] - t0) if idx.size else math.inf
 
 
-def evaluate_faults(runs: int, seed: int, users, widths, length: float = 12.0, progress=None, names=None) -> dict:
+def fault_run(task: dict) -> dict:
+    """One run of one fault (module level: run in worker processes by sim.batch)."""
+    fault = Fault(name=task["fault"], seed=task["seed"], start_s=task["start_s"], duration_s=1.5)
+    sc = Scenario(user=task["user"], width_m=task["width_m"], length_m=task["length_m"], seed=task["seed"],
+                  fault=fault, max_time_s=45.0)
+    log = run(sc, "assist_haptic")
+    sp = _core.SafetyParams.for_frame_rate(sc.fps)  # what closed_loop's make_supervisor uses
+    return {
+        "user": task["user"], "width_m": task["width_m"], "seed": task["seed"], "collision": bool(log.collision),
+        "unsafe_motion_events": unsafe_motion_events(log, sp),
+        "stop_latency_s": stop_latency(log, fault) if fault.requires_stop else None,
+        "rule_stop_latency_s": rule_stop_latency(log, fault) if fault.requires_stop else None,
+        "reached_end": bool(math.isfinite(log.time_to_end)), "min_clearance_m": float(log.min_clearance),
+        "end": log.end_reason,
+    }
+
+
+def evaluate_faults(runs: int, seed: int, users, widths, length: float = 12.0, progress=None, names=None,
+                    jobs: int = 1, cache_dir=None) -> dict:
     """{"faults": {NAME: {"runs", "collisions", "unsafe_motion_events", "max_stop_latency_s", ...}}}; ``names``
-    picks some of FAULTS (default: all)."""
-    out = {}
-    for name in (names or FAULTS):
+    picks some of FAULTS (default: all); ``jobs`` processes, resumable from ``cache_dir`` (sim/batch.py)."""
+    from .batch import run_batch
+
+    names = list(names or FAULTS)
+    for name in names:
         if name not in FAULTS:
             raise ValueError(f"fault {name!r} must be one of {', '.join(FAULTS)}")
-        rows = []
-        for i in range(runs):
-            user = users[i % len(users)]
-            width = widths[(i // len(users)) % len(widths)]
-            fault = Fault(name=name, seed=seed + i, start_s=3.0 + (i % 3) * 0.7, duration_s=1.5)
-            sc = Scenario(user=user, width_m=width, length_m=length, seed=seed + i, fault=fault, max_time_s=45.0)
-            log = run(sc, "assist_haptic")
-            sp = _core.SafetyParams.for_frame_rate(sc.fps)  # what closed_loop's make_supervisor uses
-            rows.append({
-                "user": user, "width_m": width, "seed": seed + i, "collision": bool(log.collision),
-                "unsafe_motion_events": unsafe_motion_events(log, sp),
-                "stop_latency_s": stop_latency(log, fault) if fault.requires_stop else None,
-                "rule_stop_latency_s": rule_stop_latency(log, fault) if fault.requires_stop else None,
-                "reached_end": bool(math.isfinite(log.time_to_end)), "min_clearance_m": float(log.min_clearance),
-                "end": log.end_reason,
-            })
-            if progress is not None:
-                progress(name, user)
+    tasks = [{"fault": name, "seed": seed + i, "start_s": 3.0 + (i % 3) * 0.7, "user": users[i % len(users)],
+              "width_m": widths[(i // len(users)) % len(widths)], "length_m": length}
+             for name in names for i in range(runs)]
+    results = run_batch(fault_run, tasks, jobs=jobs, cache_dir=cache_dir,
+                        progress=(lambda task, _r: progress(task["fault"], task["user"])) if progress else None)
+    out = {}
+    for name in names:
+        rows = [r for task, r in zip(tasks, results) if task["fault"] == name]
         lat = [r["stop_latency_s"] for r in rows if r["stop_latency_s"] is not None]
         rule_lat = [r["rule_stop_latency_s"] for r in rows if r["rule_stop_latency_s"] is not None]
         out[name] = {
