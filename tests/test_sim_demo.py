@@ -25,12 +25,25 @@ def _check_modes(doc):
         assert 0.0 <= m["authority"] <= 1.0
 
 
+def test_the_default_demo_scenario_is_one_where_the_manual_driver_hits_the_wall_and_assistance_prevents_it():
+    """The main job's scenario (drifting user, 1.2 m, seed 3), with ground-truth features for speed; the
+    real-perception figures are in docs/simulator.md."""
+    from wheelchair_vs.sim import Scenario, make_world, run, run_metrics
+
+    sc = Scenario(user="drifting", width_m=1.2, length_m=20.0, seed=3, perception="oracle")
+    world = make_world(sc)
+    m = {mode: run_metrics(run(sc, mode, world=world)) for mode in ("manual", "assist", "assist_haptic")}
+    assert m["manual"]["collision"]
+    assert not m["assist"]["collision"] and not m["assist_haptic"]["collision"]
+    assert m["assist_haptic"]["mean_correction"] < 0.8 * m["assist"]["mean_correction"]
+
+
 def test_demo_writes_report_video_and_metrics(tmp_path, capsys):
     out = tmp_path / "demo"
     assert main(["demo", "--out", str(out), "--length", "5", "--fps", "10", "--quiet"]) == 0
     doc = _strict((out / "metrics.json").read_text())
     _check_modes(doc)
-    assert doc["scenario"]["user"] == "jerky" and doc["scenario"]["width_m"] == 1.5
+    assert doc["scenario"]["user"] == "drifting" and doc["scenario"]["width_m"] == 1.2
     assert doc["modes"]["manual"]["mean_abs_du"] == 0.0
     for name in ("report.md", "demo.mp4", "map.png", "fig_xf.png", "fig_theta_m.png", "fig_velocities.png",
                  "fig_forces.png", "fig_corrections.png", "log_manual.csv"):

@@ -15,10 +15,13 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("demo", help="simulate the default scenario in the three modes and write a report",
                               description=__doc__)
     p.add_argument("--out", metavar="DIR", default="wheelchair-vs-demo", help="output folder (default: %(default)s)")
-    p.add_argument("--user", default="jerky", help="user model: ideal, drifting, tremor, jerky, inattentive")
-    p.add_argument("--width", type=float, default=1.5, help="corridor width [m] (default: %(default)s)")
+    # The default scenario is a driver the product is for: a drifting user in a 1.2 m corridor (the common
+    # accessible width) who hits the wall without assistance (picked from the Monte Carlo, docs/simulator.md).
+    p.add_argument("--user", default="drifting",
+                   help="user model: ideal, drifting, tremor, jerky, inattentive (default: %(default)s)")
+    p.add_argument("--width", type=float, default=1.2, help="corridor width [m] (default: %(default)s)")
     p.add_argument("--length", type=float, default=20.0, help="corridor length [m] (default: %(default)s)")
-    p.add_argument("--seed", type=int, default=7, help="user and corridor seed (default: %(default)s)")
+    p.add_argument("--seed", type=int, default=3, help="user and corridor seed (default: %(default)s)")
     p.add_argument("--fps", type=float, default=15.0, help="camera frame rate (default: %(default)s)")
     p.add_argument("--lighting", type=float, default=1.0,
                    help="corridor light level, 1 = nominal (the paper's dim corridor: about 0.4)")
@@ -78,7 +81,7 @@ def _core_camera_xy(chair):
     return float(p.position[0]), float(p.position[1])
 
 
-def run_demo(out: Path, user: str = "jerky", width: float = 1.5, length: float = 20.0, seed: int = 7,
+def run_demo(out: Path, user: str = "drifting", width: float = 1.2, length: float = 20.0, seed: int = 3,
              fps: float = 15.0, oracle: bool = False, video: bool = True, quiet: bool = False,
              size: str = "640x480", lighting: float = 1.0) -> dict:
     from tqdm import tqdm
