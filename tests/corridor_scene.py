@@ -5,18 +5,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
-SHARED_DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
-
-
-def shared_data(sub: str) -> Path:
-    d = SHARED_DATA / sub
-    assert (d / "ground_truth.json").is_file(), (
-        f"the shared data {d} is missing: these tests need ../shared/data beside the repository")
-    return d
+from shared_data import DATA as SHARED_DATA, shared_data  # noqa: F401  (WVS_TEST_DATA, skip or fail)
 
 
 @dataclass

@@ -9,14 +9,12 @@ import yaml
 from wheelchair_vs import config as cfgmod
 from wheelchair_vs.config import ConfigError, config_from_dict, load_config
 
-DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
+from shared_data import DATA, require
 
 
 def calibration(tmp_path) -> Path:
     gt = DATA / "yud-indoor" / "ground_truth.json"
-    if not gt.is_file():
-        pytest.fail(f"shared data missing: {gt}")
-    return gt
+    return require(gt)
 
 
 def example(tmp_path):

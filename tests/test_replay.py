@@ -11,15 +11,14 @@ import pytest
 from wheelchair_vs import Camera, ControlParams, Pipeline
 from wheelchair_vs.frame_log import read_log
 
-DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
+from shared_data import DATA, require
 REQUIRED = ["t", "vp_u", "vp_v", "x_f", "theta_m", "valid_vp", "valid_left", "valid_right", "h_xf", "h_thetam",
             "u_op", "omega_op", "u", "omega", "f_x", "f_y", "u_c", "omega_c"]
 
 
 def yud() -> Path:
     path = DATA / "yud-indoor"
-    if not (path / "ground_truth.json").is_file():
-        pytest.fail(f"shared data missing: {path} (real photographs and their camera)")
+    require(path / "ground_truth.json")
     return path
 
 

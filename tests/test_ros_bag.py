@@ -15,13 +15,12 @@ from sensor_msgs.msg import CameraInfo, Joy
 from wheelchair_vs.frame_log import FEATURE_FIELDS, BagRecorder, read_log
 from wheelchair_vs.sources import RosbagSource, image_to_msg, open_source
 
-DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
+from shared_data import DATA, require
 
 
 def yud() -> Path:
     path = DATA / "yud-indoor"
-    if not (path / "ground_truth.json").is_file():
-        pytest.fail(f"shared data missing: {path} (real photographs and their camera)")
+    require(path / "ground_truth.json")
     return path
 
 

@@ -28,7 +28,7 @@ import pytest
 from wheelchair_vs import AssistanceController, Camera, ControlParams, Pipeline
 
 REPO = Path(__file__).resolve().parents[1]
-DATA = REPO.parent / "shared" / "data"
+from shared_data import DATA, require  # noqa: E402
 RATE = 15.0          # camera (and joystick) rate of the test publisher, in [Hz]
 CONTROL_RATE = 30.0  # the node's default control rate: one cmd_vel per tick, in [Hz]
 MAX_U, MAX_OMEGA = 0.5, 0.8  # the node's default full-stick speeds
@@ -40,8 +40,7 @@ HALF = [0.0, 0.5]    # Joy axes, half stick forward: u about 0.35 m/s on the pho
 
 def yud() -> Path:
     path = DATA / "yud-indoor"
-    if not (path / "ground_truth.json").is_file():
-        pytest.fail(f"shared data missing: {path} (real photographs and their camera)")
+    require(path / "ground_truth.json")
     return path
 
 

@@ -9,13 +9,12 @@ import pytest
 
 from wheelchair_vs import sources as src
 
-DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
+from shared_data import DATA, require
 
 
 def shared_data(name: str) -> Path:
     path = DATA / name
-    if not path.is_dir():
-        pytest.fail(f"shared data folder missing: {path} (the tests read the real photographs there)")
+    require(path)
     return path
 
 
