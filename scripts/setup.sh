@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 
 APT_PACKAGES=(libvisp-dev libopencv-dev libeigen3-dev libgtest-dev cmake ninja-build g++ python3-venv python3-dev
   ros-core python3-rospy python3-rosbag python3-geometry-msgs python3-sensor-msgs python3-std-msgs
-  python3-diagnostic-msgs python3-genpy ffmpeg
+  python3-diagnostic-msgs python3-nav-msgs python3-genpy ffmpeg
   python3-gi gir1.2-gstreamer-1.0 gir1.2-gst-plugins-base-1.0 gstreamer1.0-plugins-base gstreamer1.0-plugins-good
   gstreamer1.0-tools)
 

@@ -149,3 +149,15 @@ def test_a_neutral_constant_device_arms_and_a_deflected_one_never_does():
             o = loop.tick()
         assert loop.supervisor.armed == armed
         assert o.u == 0.0  # neutral: stopped; deflected from the start: the interlock holds it
+
+
+def test_odometry_reaches_the_supervisor_while_fresh_and_is_ignored_when_old():
+    loop, clock, _ = _loop()
+    _armed_at_speed(loop, clock)
+    clock.t += DT
+    loop.on_odom(0.45, 0.0)  # received now
+    loop.on_user(UserCommand(0.5, 0.0, clock.t, OK, received=clock.t))  # no new frame: the features are held
+    assert loop.tick().record["odom_used"] == 1
+    clock.t += 0.5  # odometry 0.5 s old (> odom_timeout): the commands are used again
+    loop.on_user(UserCommand(0.5, 0.0, clock.t, OK, received=clock.t))
+    assert loop.tick().record["odom_used"] == 0

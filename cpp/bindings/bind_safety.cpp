@@ -19,7 +19,7 @@ void bind_safety(py::module_& m) {
     WVS_FIELD(min_confidence); WVS_FIELD(degraded_u_max);
     WVS_FIELD(cue_force); WVS_FIELD(cue_hz); WVS_FIELD(absurd_command); WVS_FIELD(max_abs_theta_m);
     WVS_FIELD(max_abs_x_f); WVS_FIELD(feature_jump); WVS_FIELD(feature_rate); WVS_FIELD(prediction_rate);
-    WVS_FIELD(reanchor_time); WVS_FIELD(bad_clock_dt);
+    WVS_FIELD(reanchor_time); WVS_FIELD(bad_clock_dt); WVS_FIELD(odom_timeout);
 #undef WVS_FIELD
 
     // The bounds no configuration can loosen, as a dict {field: bound} (stop_decel_min is a lower bound).
@@ -55,7 +55,9 @@ void bind_safety(py::module_& m) {
         .def_readwrite("features_valid", &SafetyInput::features_valid)
         .def_readwrite("confidence", &SafetyInput::confidence).def_readwrite("x_f", &SafetyInput::x_f)
         .def_readwrite("y_f", &SafetyInput::y_f).def_readwrite("theta_m", &SafetyInput::theta_m)
-        .def_readwrite("rho_m", &SafetyInput::rho_m);
+        .def_readwrite("rho_m", &SafetyInput::rho_m)
+        .def_readwrite("odom_t", &SafetyInput::odom_t).def_readwrite("odom_u", &SafetyInput::odom_u)
+        .def_readwrite("odom_omega", &SafetyInput::odom_omega);
 
     py::class_<SafetyOutput>(m, "SafetyOutput", "One tick of the safety layer: what goes to the motors and device.")
         .def_readonly("u", &SafetyOutput::u, "[m/s]")
@@ -68,6 +70,7 @@ void bind_safety(py::module_& m) {
         .def_readonly("law_ran", &SafetyOutput::law_ran)
         .def_readonly("control", &SafetyOutput::control, "the paper's law before the safety rules")
         .def_readonly("feature_age", &SafetyOutput::feature_age, "[s]")
+        .def_readonly("odom_used", &SafetyOutput::odom_used)
         .def_property_readonly("frame_freshness",
                                [](const SafetyOutput& o) { return std::string(to_string(o.frame_freshness)); })
         .def_property_readonly("joystick_freshness",

@@ -43,6 +43,7 @@ void SafetyParams::validate() const {
     require_in_range("prediction_rate", prediction_rate, 0.0, 100.0);
     require_in_range("reanchor_time", reanchor_time, 0.1, 60.0);
     require_in_range("bad_clock_dt", bad_clock_dt, 0.01, 0.5);
+    require_in_range("odom_timeout", odom_timeout, 1e-3, 1.0);
 }
 
 SafetyParams SafetyParams::for_frame_rate(double fps) {
@@ -143,8 +144,14 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
 
     // Features: good ones are remembered for the hold time (rule 5), and follow the chair's motion
     // commanded over the last tick until a good frame replaces them.
+    // The velocity the chair had over the last tick: measured (odometry) when fresh and plausible, else commanded.
+    const bool odom_fresh = std::isfinite(in.odom_t) && in.odom_t <= now + 1e-9 && now - in.odom_t <= p.odom_timeout &&
+                            std::isfinite(in.odom_u) && std::isfinite(in.odom_omega) &&
+                            std::abs(in.odom_u) <= p.absurd_command && std::abs(in.odom_omega) <= p.absurd_command;
+    const double u_moved = odom_fresh ? in.odom_u : u_, omega_moved = odom_fresh ? in.odom_omega : omega_;
+    out.odom_used = odom_fresh && have_features_;
     if (have_features_ && p.predict_held_features && dt > 0.0 && !bad_time &&
-        !predict_features(held_, u_, omega_, dt, controller_.params()))
+        !predict_features(held_, u_moved, omega_moved, dt, controller_.params()))
         have_features_ = false;
     const bool finite_features = std::isfinite(in.x_f) && std::isfinite(in.y_f) && std::isfinite(in.theta_m) &&
                                  std::isfinite(in.rho_m) && std::isfinite(in.confidence);

@@ -669,3 +669,62 @@ TEST(Safety, NoParameterLoosensTheCaps) {
     tight.joystick_timeout = 0.1;
     EXPECT_NO_THROW(tight.validate());
 }
+
+// Held features follow the MEASURED motion when odometry is fresh: a chair that turns at half the commanded
+// rate (a lagging or slipping chair) is predicted where it is, not where it was told to go.
+TEST(Safety, HeldFeaturesFollowTheOdometryOfAChairThatLagsItsCommand) {
+    const ControlParams cp = ControlParams::paper_defaults();
+    const wvs_test::Mount m{cp.w, cp.h, cp.l};
+    auto features_of = [&](const wvs_test::Pose& q) {
+        const Eigen::Vector2d vp = wvs_test::vanishing_point(q);
+        const Eigen::Vector2d line = wvs_test::floor_line(q, m, 0.0);
+        return Eigen::Vector4d(vp.x(), vp.y(), line.y(), line.x());
+    };
+    for (const bool with_odom : {true, false}) {
+        Rig r;
+        wvs_test::Pose pose{0.0, 0.0, 0.0};
+        double u_meas = 0.0, w_meas = 0.0;
+        auto input = [&](double u_op, double w_op, bool valid) {
+            const Eigen::Vector4d s = features_of(pose);
+            SafetyInput i;
+            i.frame_t = i.joystick_t = r.t;
+            i.u_op = u_op;
+            i.omega_op = w_op;
+            i.features_valid = valid;
+            i.confidence = 1.0;
+            i.x_f = s(0), i.y_f = s(1), i.theta_m = s(2), i.rho_m = s(3);
+            if (with_odom) {
+                i.odom_t = r.t;
+                i.odom_u = u_meas;
+                i.odom_omega = w_meas;
+            }
+            return i;
+        };
+        auto advance = [&](const SafetyOutput& o) {  // the chair turns at half the commanded rate
+            u_meas = o.u;
+            w_meas = 0.5 * o.omega;
+            pose = {pose.x + u_meas * std::cos(pose.psi) * kDt, pose.y + u_meas * std::sin(pose.psi) * kDt,
+                    pose.psi + w_meas * kDt};
+        };
+        advance(r.tick(input(0.0, 0.0, true)));
+        for (int k = 0; k < 10; ++k) advance(r.tick(input(0.6, 0.6, true)));
+        SafetyOutput o;
+        for (int k = 0; k < 9; ++k) {
+            o = r.tick(input(0.6, 0.6, false));
+            advance(o);
+        }
+        ASSERT_TRUE(o.law_ran);
+        EXPECT_EQ(o.odom_used, with_odom);
+        // o.control ran on the features predicted for the pose before advance(o)
+        const wvs_test::Pose before{pose.x - u_meas * std::cos(pose.psi - w_meas * kDt) * kDt,
+                                    pose.y - u_meas * std::sin(pose.psi - w_meas * kDt) * kDt,
+                                    pose.psi - w_meas * kDt};
+        const double x_f_held = o.control.error(0);
+        const double err = std::abs(x_f_held - features_of(before)(0));
+        if (with_odom) {
+            EXPECT_LT(err, 0.01);
+        } else {
+            EXPECT_GT(err, 0.03) << "the commanded motion overshoots a lagging chair";
+        }
+    }
+}

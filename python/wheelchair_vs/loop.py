@@ -107,6 +107,7 @@ class ChairLoop:
         self._reading: Optional[FrameReading] = None
         self._cmd = UserCommand(state="none")
         self._cmd_received = -math.inf
+        self._odom = (-math.inf, 0.0, 0.0)  # (received, u, omega) of the newest odometry
         self._last_seen: Optional[FrameReading] = None
         self.frames = 0                 # frames received
         self.errors = 0                 # perception errors
@@ -148,11 +149,18 @@ class ChairLoop:
         with self._lock:
             self._cmd, self._cmd_received = cmd, received
 
+    def on_odom(self, u: float, omega: float, received: Optional[float] = None) -> None:
+        """The chair's measured velocity (ROS odom, the simulated chair): u [m/s], omega [rad/s]. The supervisor
+        predicts held features from it while it is fresh (SafetyParams.odom_timeout), else from its commands."""
+        received = self.clock() if received is None else float(received)
+        with self._lock:
+            self._odom = (received, _f(u), _f(omega))
+
     # -- the tick -------------------------------------------------------------------------------------------
     def tick(self, now: Optional[float] = None) -> LoopOutput:
         now = self.clock() if now is None else now
         with self._lock:
-            reading, cmd, cmd_received = self._reading, self._cmd, self._cmd_received
+            reading, cmd, cmd_received, odom = self._reading, self._cmd, self._cmd_received, self._odom
         new_frame = reading is not None and reading is not self._last_seen
         self._last_seen = reading
         si = _core.SafetyInput()
@@ -176,6 +184,7 @@ class ChairLoop:
             si.u_op = math.nan if cmd.state == FAULT else _f(cmd.u_op)
             si.omega_op = math.nan if cmd.state == FAULT else _f(cmd.omega_op)
             si.enabled = bool(getattr(cmd, "enabled", True))
+        si.odom_t, si.odom_u, si.odom_omega = odom
         out = self.supervisor.step(si)
         fx, fy = (float(v) for v in np.asarray(out.force, float).ravel()[:2])
         if self.t0 is None:
@@ -219,7 +228,7 @@ class ChairLoop:
             "omega_law": _f(ctl.omega) if ctl is not None else math.nan,
             "latency_ms": (si.t - reading.received) * 1e3 if reading is not None else math.nan,
             "frame_freshness": out.frame_freshness, "joystick_freshness": out.joystick_freshness,
-            "new_frame": int(new_frame),
+            "new_frame": int(new_frame), "odom_used": int(bool(out.odom_used)),
         }
         timings = getattr(res, "timings_ms", None)
         if isinstance(timings, dict):

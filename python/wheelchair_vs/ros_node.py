@@ -17,7 +17,8 @@ the frame timeout + braking at 4 m/s²), never as silence. The image callback ne
 Topics (relative, remap them):
   in   ``camera/image_raw`` (sensor_msgs/Image), ``camera/camera_info`` (sensor_msgs/CameraInfo, the
        calibration when no ``~camera_file``), ``joy`` (sensor_msgs/Joy) with ``~device: joy``, or
-       ``phantom/pose`` + ``phantom/button`` with ``omni``
+       ``phantom/pose`` + ``phantom/button`` with ``omni``, ``odom`` (nav_msgs/Odometry, optional: the chair's
+       measured velocity; while it is fresh the supervisor predicts held features from it, else from its commands)
   out  ``cmd_vel`` (geometry_msgs/Twist, one per control tick; zero until a calibration is known),
        ``phantom/force_feedback`` (omni_msgs/OmniFeedback, ``omni`` only), ``~features``
        (std_msgs/Float64MultiArray, one per new frame, fields in the layout label, frame_log.FEATURE_FIELDS),
@@ -311,6 +312,14 @@ class AssistanceNode:
         self.info_sub = rospy.Subscriber("camera/camera_info", CameraInfo, self.on_camera_info, queue_size=1)
         self.image_sub = rospy.Subscriber("camera/image_raw", Image, self.on_image, queue_size=1,
                                           buff_size=2 ** 24)
+        self.odom_sub = None
+        try:
+            from nav_msgs.msg import Odometry
+
+            self.odom_sub = rospy.Subscriber("odom", Odometry, self.on_odom, queue_size=1)
+        except ImportError:  # python3-nav-msgs not installed: predictions from the commands
+            rospy.logwarn("wheelchair_vs: nav_msgs not installed, odom not read")
+        self.odom_messages = 0
         self.control_timer = rospy.Timer(rospy.Duration(1.0 / s.control_rate), self.on_control)
         self.diag_timer = rospy.Timer(rospy.Duration(1.0 / s.diagnostics_rate), self.on_diagnostics)
         rospy.on_shutdown(self.shutdown)
@@ -330,6 +339,13 @@ class AssistanceNode:
         return ChairLoop(perceive, supervisor, clock=time.monotonic)
 
     # -- inputs -------------------------------------------------------------------------------------------------
+    def on_odom(self, msg) -> None:
+        received = time.monotonic()
+        loop = self.loop
+        if loop is not None:
+            loop.on_odom(msg.twist.twist.linear.x, msg.twist.twist.angular.z, received)
+            self.odom_messages += 1
+
     def on_camera_info(self, msg: CameraInfo) -> None:
         try:
             info = camera_info_from_msg(msg)
@@ -495,6 +511,7 @@ class AssistanceNode:
             "perception_errors": perception_errors, "tick_errors": self.tick_errors,
             "errors": self.bad_images + perception_errors + self.tick_errors + self.io_errors,
             "device_faults": self.device.faults, "log_dropped": self.log_dropped,
+            "odom_messages": self.odom_messages, "odom_used": rec.get("odom_used", 0),
         }
 
     def diagnostics(self) -> DiagnosticArray:

@@ -18,7 +18,8 @@
 //  5. Feature loss: the last good features are held for feature_hold_time, then the chair is Degraded:
 //     speed <= degraded_u_max (reached with the stop deceleration) and a distinct force cue (a pulse on
 //     f_x) instead of the guidance force. Held features are predicted from the commanded motion,
-//     ṡ = J_s (u, ω) of eq (7)-(8) (ρ_m from eq 4), unless predict_held_features is off: a chair turning
+//     ṡ = J_s (u, ω) of eq (7)-(8) (ρ_m from eq 4), (u, ω) the measured velocity when odometry is fresh
+//     (odom_timeout), else the command, unless predict_held_features is off: a chair turning
 //     at 0.7 rad/s moves x_f by 0.3 in 0.4 s, and the law must see that, not a frozen safe-looking value.
 //     While Degraded and the prediction is younger than feature_predict_time, the law keeps running on
 //     it (the correction still stops a turn into the wall); beyond that the correction is off and the
@@ -90,6 +91,7 @@ struct SafetyParams {
     double prediction_rate = 0.25;    // the same for predicted held features, in [1/s], [rad/s]
     double reanchor_time = 2.0;       // a new stamp-to-receipt offset must hold this long to be trusted, in [s]
     double bad_clock_dt = 0.1;        // braking step per tick while the loop clock is broken, in [s]
+    double odom_timeout = 0.2;        // measured chair velocity older than this is not used, in [s]
 
     // Throws wvs::Error naming the first bad field (and the SafetyCaps bound it breaks).
     void validate() const;
@@ -133,6 +135,11 @@ struct SafetyInput {
     std::optional<double> joystick_stamp;  // the device's stamp of that reading, its clock, in [s]
     std::uint64_t frame_digest = 0;  // a hash of the frame's pixels (0: not computed); equal to the last: frozen
     bool enabled = true;         // the dead-man switch is held (true for a device without one)
+    // The chair's measured velocity (odometry), when there is one: held features are then predicted from
+    // what the chair does, not from what it was told (a chair that lags, slips or is blocked).
+    double odom_t = -1e300;      // when the loop received it, loop clock, in [s]
+    double odom_u = 0.0;         // in [m/s]
+    double odom_omega = 0.0;     // in [rad/s]
     double u_op = 0.0;         // user's forward command, in [m/s]
     double omega_op = 0.0;     // user's angular command, in [rad/s]
     bool features_valid = false;  // the newest frame gave both features
@@ -150,6 +157,7 @@ struct SafetyOutput {
     bool law_ran = false;           // `control` holds this tick's law output
     ControlOutput control;          // the paper's law, before the safety rules
     double feature_age = 0.0;       // time since the last good features, in [s]
+    bool odom_used = false;         // held features were predicted from the measured velocity this tick
     InputFreshness frame_freshness = InputFreshness::NoMessage;     // the camera stream's verdict
     InputFreshness joystick_freshness = InputFreshness::NoMessage;  // the joystick stream's verdict
 

@@ -65,6 +65,7 @@ class Scenario:
     motion_blur_turn_rad_s: float = 0.3  # render 2 poses over the exposure when turning faster than this
     exposure_s: float = 0.02            # exposure time for motion blur, in [s]
     perception: str = "pipeline"        # "pipeline" (real perception on the frames) or "oracle" (ground truth)
+    odometry: bool = True               # the chair's measured velocity reaches the loop (as ROS odom would)
     render: Optional[bool] = None       # render frames (default: with the pipeline, or when video is wanted)
     fault: Optional[Fault] = None       # an injected fault (faults.py), None for a clean run
     # θ_m margins: "footprint" sets them from the simulated chair (its side wall_clearance_m from the wall at the
@@ -290,6 +291,8 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
         if fault is not None:
             cmd = fault.on_reading(cmd)
         loop.on_user(cmd)
+        if sc.odometry:
+            loop.on_odom(chair.u, chair.omega, received=t)
         out = loop.tick(t)
         ms_perception = (time.perf_counter() - t0) * 1e3
         reading = out.reading
