@@ -320,6 +320,10 @@ class SimBridge:
         self.info_pub = rospy.Publisher(p + "camera/camera_info", CameraInfo, queue_size=1, latch=True)
         self.pose_pub = rospy.Publisher(p + f"{OMNI}/pose", PoseStamped, queue_size=2)
         self.button_pub = rospy.Publisher(p + f"{OMNI}/button", classes["OmniButtonEvent"], queue_size=2, latch=True)
+        from nav_msgs.msg import Odometry
+
+        self._Odometry = Odometry
+        self.odom_pub = rospy.Publisher(p + "odom", Odometry, queue_size=2)
         self._cond = threading.Condition()
         self.cmd: list = []          # _Stamped((u, ω)), every cmd_vel received
         self.force: list = []        # _Stamped((f_x, f_y)), every force_feedback received (force frame)
@@ -333,7 +337,7 @@ class SimBridge:
             rospy.Subscriber(p + f"{OMNI}/force_feedback", classes["OmniFeedback"], self._on_force, queue_size=100),
             rospy.Subscriber(p + f"{node_name}/features", Float64MultiArray, self._on_features, queue_size=100),
         ]
-        self._pubs = [self.image_pub, self.info_pub, self.pose_pub, self.button_pub]
+        self._pubs = [self.image_pub, self.info_pub, self.pose_pub, self.button_pub, self.odom_pub]
 
     # callbacks
     def _on_cmd(self, msg) -> None:
@@ -385,6 +389,13 @@ class SimBridge:
         msg = self._Button()
         msg.grey_button, msg.white_button = int(grey), 0
         self.button_pub.publish(msg)
+
+    def publish_odom(self, u: float, omega: float) -> None:
+        """The simulated chair's velocity, as a base driver publishes it (closed_loop feeds the same)."""
+        msg = self._Odometry()
+        msg.header.stamp = self.rospy.Time.now()
+        msg.twist.twist.linear.x, msg.twist.twist.angular.z = float(u), float(omega)
+        self.odom_pub.publish(msg)
 
     def publish_stick(self, u_op: float, omega_op: float, max_u: float, max_omega: float) -> None:
         pos = stick_to_stylus(u_op, omega_op, max_u, max_omega, self.mapping)
@@ -576,6 +587,8 @@ def run_ros(sc: Scenario, mode: str, bridge: SimBridge, world=None, ready: Optio
         if not (fault is not None and fault.name == "joystick_disconnect" and fault.active(t)):
             bridge.publish_stick(u_op if math.isfinite(u_op) else 0.0, omega_op if math.isfinite(omega_op) else 0.0,
                                  max_u, max_omega)
+        if sc.odometry:
+            bridge.publish_odom(chair.u, chair.omega)
         stamp = None
         w_pub = time.monotonic()
         if frame is not None and frame.image is not None:
