@@ -181,3 +181,18 @@ def test_ros_use_follows_the_source_and_device(tmp_path):
     assert config_from_dict(data).uses_ros
     data["output"]["ros"] = False
     assert not config_from_dict(data).uses_ros
+
+
+def test_yaml_numbers_are_read_as_yaml_1_2_and_duplicate_keys_are_refused(tmp_path):
+    from wheelchair_vs.config import load_config
+
+    base = (f"camera:\n  source: /dev/video0\n  calibration: {calibration(tmp_path)}\n")
+    path = tmp_path / "chair.yaml"
+    path.write_text(base + "device:\n  timeout: 1e9\n")  # PyYAML's 1.1 would give the string '1e9'
+    with pytest.raises(ConfigError, match=r"device.timeout: must be <= 0.2, got 1000000000.0"):
+        load_config(path)
+    path.write_text(base + "device:\n  timeout: 5e-2\n")
+    assert load_config(path).device.timeout == 0.05
+    path.write_text(base + "device:\n  timeout: 0.1\n  max_u: 0.4\n  timeout: 0.5\n")
+    with pytest.raises(ConfigError, match=r"line 7: key 'timeout' given twice \(first on line 5\)"):
+        load_config(path)

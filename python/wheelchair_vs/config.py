@@ -99,6 +99,37 @@ class ConfigError(ValueError):
     """A configuration field is missing, unknown or invalid; the message starts with its dotted name."""
 
 
+class _StrictLoader(yaml.SafeLoader):
+    """PyYAML's safe loader with two YAML 1.2 habits: ``1e9`` and ``5e-3`` are numbers (YAML 1.1 reads them as
+    strings without a dot), and a key given twice in one mapping is an error (1.1 keeps the last silently)."""
+
+
+_StrictLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    __import__("re").compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+    list("-+0123456789"))
+
+
+def _mapping_without_duplicates(loader, node, deep=False):
+    seen = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if key in seen:
+            raise ConfigError(f"line {key_node.start_mark.line + 1}: key {key!r} given twice (first on line "
+                              f"{seen[key] + 1}); give each field once")
+        seen[key] = key_node.start_mark.line
+    return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+
+
+_StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG,
+                              lambda loader, node: _mapping_without_duplicates(loader, node, deep=True))
+
+
+def read_yaml(text: str):
+    """YAML text → Python, with the strict loader (numbers as YAML 1.2, no duplicate keys)."""
+    return yaml.load(text, Loader=_StrictLoader)
+
+
 def _number(path: str, value: Any, *, positive: bool = False, minimum: Optional[float] = None,
             maximum: Optional[float] = None, integer: bool = False) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
@@ -418,11 +449,13 @@ def load_config(path) -> ChairConfig:
     if not path.is_file():
         raise FileNotFoundError(f"configuration file not found: {path}")
     try:
-        data = yaml.safe_load(path.read_text())
+        data = read_yaml(path.read_text())
     except yaml.YAMLError as exc:
         raise ConfigError(f"{path}: not valid YAML: {exc}") from exc
+    except ConfigError as exc:  # a duplicate key
+        raise ConfigError(f"{path}: {exc}") from exc
     return config_from_dict(data, base_dir=path.resolve().parent)
 
 
 def example_dict() -> dict:
-    return yaml.safe_load(EXAMPLE)
+    return read_yaml(EXAMPLE)
