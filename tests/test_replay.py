@@ -163,3 +163,16 @@ def test_run_rejects_a_bad_config_naming_the_field(tmp_path):
     res = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "run", "--config", str(tmp_path / "chair.yaml")],
                          capture_output=True, text=True)
     assert res.returncode == 2 and "camera.fps: must be > 0" in res.stderr
+
+
+def test_a_camera_that_cannot_be_opened_is_one_line_and_exit_2_and_debug_shows_the_traceback(tmp_path):
+    (tmp_path / "chair.yaml").write_text(
+        f"camera:\n  source: /dev/video97\n  calibration: {yud() / 'ground_truth.json'}\n"
+        "device:\n  backend: constant\noutput:\n  ros: false\n")
+    cmd = [sys.executable, "-m", "wheelchair_vs.cli"]
+    res = subprocess.run(cmd + ["run", "--config", str(tmp_path / "chair.yaml")], capture_output=True, text=True)
+    assert res.returncode == 2 and "Traceback" not in res.stderr
+    assert "wheelchair-vs run: error: camera '/dev/video97': could not be opened" in res.stderr
+    res = subprocess.run(cmd + ["--debug", "run", "--config", str(tmp_path / "chair.yaml")], capture_output=True,
+                         text=True)
+    assert res.returncode != 0 and "Traceback" in res.stderr

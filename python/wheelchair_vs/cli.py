@@ -16,6 +16,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Vision-based adaptive assistance and haptic guidance for wheelchair corridor following.",
     )
     parser.add_argument("--version", action="version", version=f"wheelchair-vs {__version__}")
+    parser.add_argument("--debug", action="store_true", help="show the traceback of an error (before COMMAND)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda i: i.name):
         module = importlib.import_module(f"{commands.__name__}.{info.name}")
@@ -30,11 +31,14 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return 0
     from . import WheelchairVsError
+    from .sources import SourceError
 
     try:
         return int(args.func(args) or 0)
-    except (WheelchairVsError, ValueError, FileNotFoundError) as exc:
-        print(f"wheelchair-vs {args.command}: error: {exc}", file=sys.stderr)
+    except (WheelchairVsError, ValueError, OSError, SourceError) as exc:  # OSError: files, devices, TimeoutError
+        if args.debug:
+            raise
+        print(f"wheelchair-vs {args.command}: error: {exc} (--debug shows the traceback)", file=sys.stderr)
         return 2
 
 
