@@ -407,28 +407,35 @@ TEST(Safety, AnOutlierFrameIsNeverHeldAndGoodFeaturesAreReacquired) {
 // Rule 5, prediction: while features are lost, the held ones follow the commanded motion. Checked against
 // an independent projection of the corridor (corridor_projection.hpp) for the pose the chair reaches
 // under the supervisor's own commands: a turning chair must not look as if it were still where it was.
-TEST(Safety, HeldFeaturesFollowTheCommandedMotionLikeTheReprojectedCorridor) {
+namespace {
+// x_f, y_f, θ_m, ρ_m of the corridor's centre line seen from chair pose q (corridor_projection.hpp).
+Eigen::Vector4d features_of(const wvs_test::Pose& q) {
     const ControlParams cp = ControlParams::paper_defaults();
     const wvs_test::Mount m{cp.w, cp.h, cp.l};
-    auto features_of = [&](const wvs_test::Pose& q) {
-        const Eigen::Vector2d vp = wvs_test::vanishing_point(q);
-        const Eigen::Vector2d line = wvs_test::floor_line(q, m, 0.0);  // the corridor's centre line
-        return Eigen::Vector4d(vp.x(), vp.y(), line.y(), line.x());    // x_f, y_f, θ_m, ρ_m
-    };
+    const Eigen::Vector2d vp = wvs_test::vanishing_point(q);
+    const Eigen::Vector2d line = wvs_test::floor_line(q, m, 0.0);  // the corridor's centre line
+    return Eigen::Vector4d(vp.x(), vp.y(), line.y(), line.x());    // x_f, y_f, θ_m, ρ_m
+}
+
+// A tick's inputs at the rig's time: a fresh frame seen from `pose` (its features valid or not), the stick.
+SafetyInput seen_from(const Rig& r, const wvs_test::Pose& pose, double u_op, double w_op, bool valid) {
+    const Eigen::Vector4d s = features_of(pose);
+    SafetyInput i;
+    i.frame_t = i.joystick_t = r.t;
+    i.u_op = u_op;
+    i.omega_op = w_op;
+    i.features_valid = valid;
+    i.confidence = 1.0;
+    i.x_f = s(0), i.y_f = s(1), i.theta_m = s(2), i.rho_m = s(3);
+    return i;
+}
+}  // namespace
+
+TEST(Safety, HeldFeaturesFollowTheCommandedMotionLikeTheReprojectedCorridor) {
     for (const double omega_op : {0.5, -0.5, 0.0}) {
         Rig r;
         wvs_test::Pose pose{0.0, 0.0, 0.0};  // on the centre line: both features start in their safe intervals
-        auto input = [&](double u_op, double w_op, bool valid) {
-            const Eigen::Vector4d s = features_of(pose);
-            SafetyInput i;
-            i.frame_t = i.joystick_t = r.t;
-            i.u_op = u_op;
-            i.omega_op = w_op;
-            i.features_valid = valid;
-            i.confidence = 1.0;
-            i.x_f = s(0), i.y_f = s(1), i.theta_m = s(2), i.rho_m = s(3);
-            return i;
-        };
+        auto input = [&](double u_op, double w_op, bool valid) { return seen_from(r, pose, u_op, w_op, valid); };
         auto advance = [&](const SafetyOutput& o) {  // unicycle, the command held over the tick
             pose = {pose.x + o.u * std::cos(pose.psi) * kDt, pose.y + o.u * std::sin(pose.psi) * kDt,
                     pose.psi + o.omega * kDt};
@@ -673,26 +680,12 @@ TEST(Safety, NoParameterLoosensTheCaps) {
 // Held features follow the MEASURED motion when odometry is fresh: a chair that turns at half the commanded
 // rate (a lagging or slipping chair) is predicted where it is, not where it was told to go.
 TEST(Safety, HeldFeaturesFollowTheOdometryOfAChairThatLagsItsCommand) {
-    const ControlParams cp = ControlParams::paper_defaults();
-    const wvs_test::Mount m{cp.w, cp.h, cp.l};
-    auto features_of = [&](const wvs_test::Pose& q) {
-        const Eigen::Vector2d vp = wvs_test::vanishing_point(q);
-        const Eigen::Vector2d line = wvs_test::floor_line(q, m, 0.0);
-        return Eigen::Vector4d(vp.x(), vp.y(), line.y(), line.x());
-    };
     for (const bool with_odom : {true, false}) {
         Rig r;
         wvs_test::Pose pose{0.0, 0.0, 0.0};
         double u_meas = 0.0, w_meas = 0.0;
         auto input = [&](double u_op, double w_op, bool valid) {
-            const Eigen::Vector4d s = features_of(pose);
-            SafetyInput i;
-            i.frame_t = i.joystick_t = r.t;
-            i.u_op = u_op;
-            i.omega_op = w_op;
-            i.features_valid = valid;
-            i.confidence = 1.0;
-            i.x_f = s(0), i.y_f = s(1), i.theta_m = s(2), i.rho_m = s(3);
+            SafetyInput i = seen_from(r, pose, u_op, w_op, valid);
             if (with_odom) {
                 i.odom_t = r.t;
                 i.odom_u = u_meas;
