@@ -77,7 +77,7 @@ void SafetySupervisor::reset() {
     frame_clock_.reset();
     joystick_clock_.reset();
     have_frame_ = false;
-    fresh_frame_t_ = -1e300;
+    fresh_frame_t_ = -INFINITY;
     last_digest_ = 0;
 }
 

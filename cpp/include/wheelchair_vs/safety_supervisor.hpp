@@ -35,6 +35,7 @@
 //     norm <= force_max, force rise rate <= force_rate_max (it may always drop at once).
 #pragma once
 #include <Eigen/Dense>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -129,15 +130,15 @@ enum SafetyReason : std::uint32_t {
 
 struct SafetyInput {
     double t = 0.0;              // the loop's monotonic clock at this tick, in [s]
-    double frame_t = -1e300;     // when the loop received the frame these features come from, loop clock, in [s]
-    double joystick_t = -1e300;  // when the loop received the newest joystick reading, loop clock, in [s]
+    double frame_t = -INFINITY;  // when the loop received the frame these features come from, loop clock, in [s]
+    double joystick_t = -INFINITY;  // when the loop received the newest joystick reading, loop clock, in [s]
     std::optional<double> frame_stamp;     // the camera's stamp of that frame (capture time), its clock, in [s]
     std::optional<double> joystick_stamp;  // the device's stamp of that reading, its clock, in [s]
     std::uint64_t frame_digest = 0;  // a hash of the frame's pixels (0: not computed); equal to the last: frozen
     bool enabled = true;         // the dead-man switch is held (true for a device without one)
     // The chair's measured velocity (odometry), when there is one: held features are then predicted from
     // what the chair does, not from what it was told (a chair that lags, slips or is blocked).
-    double odom_t = -1e300;      // when the loop received it, loop clock, in [s]
+    double odom_t = -INFINITY;   // when the loop received it, loop clock, in [s]
     double odom_u = 0.0;         // in [m/s]
     double odom_omega = 0.0;     // in [rad/s]
     double u_op = 0.0;         // user's forward command, in [m/s]
@@ -193,7 +194,7 @@ private:
     InputClock frame_clock_, joystick_clock_;
     bool have_frame_ = false;
     double last_frame_t_ = 0.0;       // receipt time of the newest frame seen (frozen or not)
-    double fresh_frame_t_ = -1e300;   // receipt time of the newest frame that was not frozen
+    double fresh_frame_t_ = -INFINITY;  // receipt time of the newest frame that was not frozen
     std::uint64_t last_digest_ = 0;
 };
 
