@@ -191,13 +191,60 @@ def _observation(world, chair: Chair, t: float) -> Observation:
     return Observation(t=t, lateral_m=lateral, heading_rad=heading)
 
 
-def advance_physics(world, chair: Chair, stick, user, log: RunLog, t: float, n_sub: int, dt: float, force,
-                    goal_x: float, fault: Optional[Fault] = None, disarmed: bool = False) -> bool:
-    """The physics between two frames, at ``n_sub`` steps of ``dt``: the user's hand (a user whose chair the
+@dataclass
+class SimRig:
+    """What a closed-loop run is made of, in-process or over ROS: the world, the simulated camera source and
+    stick device on the simulated clock, the chair, the user, the log, and the frame and physics steps."""
+    world: object
+    cam: object
+    params: object
+    user: object
+    stick: HapticJoystick
+    chair: Chair
+    log: RunLog
+    clock: SimClock
+    camera: SimCameraSource
+    device: SimulatedJoystickDevice
+    goal_x: float               # the goal line, in [m] along the first leg
+    dt_frame: float             # camera frame period, in [s]
+    n_sub: int                  # physics steps per frame
+    dt: float                   # physics step, in [s]
+    n_frames: int               # frames until max_time_s
+
+    def clearance(self) -> float:
+        """The footprint's distance to the nearest wall, in [m] (<= 0: contact)."""
+        return float(np.min(self.world.wall_distances(self.chair.footprint())))
+
+
+def make_rig(sc: Scenario, mode: str, world=None, render: bool = True) -> SimRig:
+    world = world or make_world(sc)
+    cam = make_camera(sc)
+    params = make_control_params(sc)
+    controller = _core.AssistanceController(params)
+    chair = Chair(sc.chair, x=0.0, y=sc.start_y_m, yaw=sc.start_yaw_rad)
+    stick = HapticJoystick(sc.joystick)
+    log = RunLog(mode, sc)
+    log.theta_interval = controller.theta_interval
+    log.xf_interval = controller.xf_interval
+    log.theta_star = controller.theta_star
+    clock = SimClock()
+    dt_frame = 1.0 / sc.fps
+    n_sub = max(1, int(round(sc.physics_hz / sc.fps)))
+    return SimRig(world=world, cam=cam, params=params,
+                  user=make_user(sc.user, sc.seed, omega_max=sc.joystick.omega_max), stick=stick, chair=chair,
+                  log=log, clock=clock, camera=SimCameraSource(world, cam, sc, chair, clock, render=render),
+                  device=SimulatedJoystickDevice(stick, clock=clock),
+                  goal_x=world.first_leg().end - sc.goal_margin_m, dt_frame=dt_frame, n_sub=n_sub,
+                  dt=dt_frame / n_sub, n_frames=int(math.ceil(sc.max_time_s * sc.fps)))
+
+
+def advance_physics(rig: SimRig, t: float, force, fault: Optional[Fault] = None, disarmed: bool = False) -> bool:
+    """The physics between two frames, at ``rig.n_sub`` steps of ``rig.dt``: the user's hand (a user whose chair the
     safety layer stopped lets the stick return to neutral, which is what the start-up interlock asks of a real
     user; ``fault.on_hand`` decides while a fault is injected), the stick under ``force``, the chair, and the
-    footprint against the walls. Returns True when the run ends (collision or goal), with ``log`` updated."""
-    for j in range(n_sub):
+    footprint against the walls. Returns True when the run ends (collision or goal), with ``rig.log`` updated."""
+    world, chair, stick, user, log, dt = rig.world, rig.chair, rig.stick, rig.user, rig.log, rig.dt
+    for j in range(rig.n_sub):
         ts = t + j * dt
         hand = user.hand(_observation(world, chair, ts))
         if fault is not None:
@@ -209,7 +256,7 @@ def advance_physics(world, chair: Chair, stick, user, log: RunLog, t: float, n_s
         stick.update(hand, force, dt)
         chair.step(ts, dt)
         log.trajectory.append((ts + dt, chair.x, chair.y, chair.yaw))
-        c = float(np.min(world.wall_distances(chair.footprint())))
+        c = rig.clearance()
         log.min_clearance = min(log.min_clearance, c)
         if c <= 0.0:
             log.collision = True
@@ -217,7 +264,7 @@ def advance_physics(world, chair: Chair, stick, user, log: RunLog, t: float, n_s
             log.end_reason = f"collision at t = {ts + dt:.2f} s"
             chair.stop()
             return True
-        if chair.x >= goal_x:
+        if chair.x >= rig.goal_x:
             log.time_to_end = ts + dt
             log.end_reason = f"goal reached at t = {ts + dt:.2f} s"
             return True
@@ -233,47 +280,24 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
         raise ValueError(f"mode {mode!r} must be one of {', '.join(MODES)}")
     if sc.perception not in ("pipeline", "oracle"):
         raise ValueError(f"perception {sc.perception!r} must be 'pipeline' or 'oracle'")
-    world = world or make_world(sc)
-    cam = make_camera(sc)
-    params = make_control_params(sc)
-    controller = _core.AssistanceController(params)
     use_pipeline = sc.perception == "pipeline"
-    pipeline = _core.Pipeline(cam, params, make_perception_params()) if use_pipeline else None
     do_render = use_pipeline or (sc.render if sc.render is not None else frame_callback is not None)
-    user = make_user(sc.user, sc.seed, omega_max=sc.joystick.omega_max)
-    stick = HapticJoystick(sc.joystick)
-    chair = Chair(sc.chair, x=0.0, y=sc.start_y_m, yaw=sc.start_yaw_rad)
-    log = RunLog(mode, sc)
-    log.theta_interval = controller.theta_interval
-    log.xf_interval = controller.xf_interval
-    log.theta_star = controller.theta_star
-
-    # The chair's loop, fed through the same interfaces as on the chair: a camera source (the renderer), a
-    # device (the simulated haptic stick), on the simulated clock.
-    clock = SimClock()
-    camera = SimCameraSource(world, cam, sc, chair, clock, render=do_render)
-    device = SimulatedJoystickDevice(stick, clock=clock)
+    rig = make_rig(sc, mode, world, render=do_render)
+    params, stick, chair, log = rig.params, rig.stick, rig.chair, rig.log
+    clock, camera, device, dt_frame = rig.clock, rig.camera, rig.device, rig.dt_frame
+    pipeline = _core.Pipeline(rig.cam, params, make_perception_params()) if use_pipeline else None
     gt_now: dict = {}
     perceive = pipeline.perceive if use_pipeline else (lambda image, t: _OracleResult(gt_now))
     supervisor = make_supervisor(params, fps=sc.fps)
     loop = ChairLoop(perceive, supervisor, clock=clock)
-
-    axis = world.first_leg()
-    goal_x = axis.end - sc.goal_margin_m
-    dt_frame = 1.0 / sc.fps
-    n_sub = max(1, int(round(sc.physics_hz / sc.fps)))
-    dt = dt_frame / n_sub
     force = np.zeros(2)
-    n_frames = int(math.ceil(sc.max_time_s * sc.fps))
     t = 0.0
-
-    def clearance_now() -> float:
-        return float(np.min(world.wall_distances(chair.footprint())))
+    clearance_now = rig.clearance
 
     fault = sc.fault
     seen_armed = False
     log.min_clearance = clearance_now()
-    for k in range(n_frames):
+    for k in range(rig.n_frames):
         t = k * dt_frame
         clock.t = t
         gt = camera.ground_truth()
@@ -334,8 +358,7 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
         # Physics between frames.
         armed = supervisor.armed or mode == "manual"
         seen_armed = seen_armed or armed
-        if advance_physics(world, chair, stick, user, log, t, n_sub, dt, force, goal_x, fault,
-                           disarmed=seen_armed and not armed):
+        if advance_physics(rig, t, force, fault, disarmed=seen_armed and not armed):
             break
     else:
         log.end_reason = f"time limit {sc.max_time_s:.0f} s"

@@ -45,14 +45,12 @@ from typing import Callable, Optional
 import numpy as np
 
 from .. import _core
-from ..devices import OmniMapping, SimulatedJoystickDevice
+from ..devices import OmniMapping
 from ..frame_log import FEATURE_FIELDS
 from .camera_source import SimCameraSource
 from .chair import Chair
 from .closed_loop import (MODES, RunLog, Scenario, SimClock, advance_physics, make_camera, make_control_params,
-                          make_world, run)
-from .joystick import HapticJoystick
-from .users import make_user
+                          make_rig, make_world, run)
 
 __all__ = ["RosMaster", "SimBridge", "NodeProcess", "write_chair_yaml", "write_camera_yaml", "run_ros",
            "evaluate_ros", "evaluate_ros_faults", "device_force_to_frame", "stick_to_stylus", "ROS_MODES",
@@ -533,42 +531,22 @@ def run_ros(sc: Scenario, mode: str, bridge: SimBridge, world=None, ready: Optio
     if mode not in ROS_MODES:
         raise ValueError(f"mode {mode!r} over ROS must be one of {', '.join(ROS_MODES)} (manual needs no node)")
     stats = stats or RosRunStats()
-    world = world or make_world(sc)
-    cam = make_camera(sc)
-    params = make_control_params(sc)
-    controller = _core.AssistanceController(params)
-    user = make_user(sc.user, sc.seed, omega_max=sc.joystick.omega_max)
-    stick = HapticJoystick(sc.joystick)
-    chair = Chair(sc.chair, x=0.0, y=sc.start_y_m, yaw=sc.start_yaw_rad)
-    log = RunLog(mode, sc)
-    log.theta_interval = controller.theta_interval
-    log.xf_interval = controller.xf_interval
-    log.theta_star = controller.theta_star
+    rig = make_rig(sc, mode, world, render=True)
+    stick, chair, log, clock, camera, device = rig.stick, rig.chair, rig.log, rig.clock, rig.camera, rig.device
+    dt_frame = rig.dt_frame
     log.safety_reasons = []  # the node's /diagnostics at each frame (~diagnostics_rate = fps)
-    clock = SimClock()
-    camera = SimCameraSource(world, cam, sc, chair, clock, render=True)
-    device = SimulatedJoystickDevice(stick, clock=clock)
     max_u, max_omega = sc.joystick.u_max, sc.joystick.omega_max
     fault = sc.fault
-
-    axis = world.first_leg()
-    goal_x = axis.end - sc.goal_margin_m
-    dt_frame = 1.0 / sc.fps
-    n_sub = max(1, int(round(sc.physics_hz / sc.fps)))
-    dt = dt_frame / n_sub
     force = np.zeros(2)
-    n_frames = int(math.ceil(sc.max_time_s * sc.fps))
     round_trips = []
     seen_active = was_disarmed = disarmed = False
-
-    def clearance_now() -> float:
-        return float(np.min(world.wall_distances(chair.footprint())))
+    clearance_now = rig.clearance
 
     log.min_clearance = clearance_now()
     n_cmd0, n_force0, n_feat0 = len(bridge.cmd), len(bridge.force), bridge.features_count
     wall0 = time.monotonic()
     anchor = wall0  # frame k's command is read at anchor + (k + 1) period
-    for k in range(n_frames):
+    for k in range(rig.n_frames):
         if stop is not None and stop():
             log.end_reason = "stopped"
             break
@@ -654,7 +632,7 @@ def run_ros(sc: Scenario, mode: str, bridge: SimBridge, world=None, ready: Optio
             progress(t)
 
         # Physics between frames, as closed_loop.run.
-        if advance_physics(world, chair, stick, user, log, t, n_sub, dt, force, goal_x, fault, disarmed=disarmed):
+        if advance_physics(rig, t, force, fault, disarmed=disarmed):
             break
     else:
         log.end_reason = f"time limit {sc.max_time_s:.0f} s"
@@ -734,7 +712,7 @@ def evaluate_ros(runs: int, seed: int, out, users, widths, length: float = 20.0,
 
     from .. import WheelchairVsError
     from ..commands.evaluate import _prepare
-    from .metrics import aggregate, format_table, json_ready, run_metrics
+    from .metrics import json_ready, print_batch, run_metrics, summarize_batch, write_batch
 
     if oracle:
         raise ValueError("--ros runs the node's real perception on rendered frames; --oracle does not apply")
@@ -775,7 +753,7 @@ def evaluate_ros(runs: int, seed: int, out, users, widths, length: float = 20.0,
         code = master.stop()
         master_info.update(master_exit_code=code, master_stopped=not master.running)
     wall = time.perf_counter() - t0
-    modes = {m: dict(aggregate(rs), per_run=rs) for m, rs in per_mode.items()}
+    modes, by_user = summarize_batch(per_mode, users)
     for m in ROS_MODES:
         rs = [r["ros"] for r in per_mode[m] if r.get("ros")]
         modes[m]["ros"] = {k: int(sum(r[k] for r in rs)) for k in
@@ -783,35 +761,24 @@ def evaluate_ros(runs: int, seed: int, out, users, widths, length: float = 20.0,
                             "frames_late", "node_stops")} if rs else {}
         if rs:
             modes[m]["ros"]["mean_round_trip_ms"] = float(np.nanmean([r["mean_round_trip_ms"] for r in rs]))
-    by_user = {u: {m: aggregate([r for r in rs if r["user"] == u]) for m, rs in per_mode.items()} for u in users}
     doc = {"runs": runs, "seed": seed, "users": list(users), "widths_m": list(widths), "perception": "pipeline",
            "loop": "the ROS node (wheelchair-vs ros: loop.ChairLoop, SafetySupervisor) for assist and "
                    "assist_haptic; manual in-process",
            "transport": "ros", "ros": master_info, "modes": modes, "by_user": by_user, "skipped": skipped,
            "wall_time_s": wall}
-    (out / "metrics.json").write_text(json.dumps(json_ready(doc), indent=2, allow_nan=False))
-    lines = [f"# wheelchair-vs evaluate --ros: {runs} runs, seed {seed}, perception pipeline, the ROS node in the "
-             f"loop (assist, assist_haptic)", "",
-             f"Users {', '.join(users)}; widths {', '.join(f'{w:.2f}' for w in widths)} m; corridor {length:.0f} m.", "",
-             "## All runs", "", format_table(modes, markdown=True), ""]
-    for u, ms in by_user.items():
-        if ms[MODES[0]].get("runs", 0):
-            lines += [f"## {u}", "", format_table(ms, markdown=True), ""]
-    lines += ["## ROS", ""] + [f"- {m}: {json.dumps(json_ready(modes[m].get('ros', {})))}" for m in ROS_MODES]
-    if skipped:
-        lines += ["", "## Skipped", ""] + [f"- {s['user']} {s['width_m']} m seed {s['seed']}: {s['reason']}"
-                                           for s in skipped]
-    (out / "report.md").write_text("\n".join(lines) + "\n")
-    print(format_table(modes))
+    write_batch(out, doc, f"# wheelchair-vs evaluate --ros: {runs} runs, seed {seed}, perception pipeline, the ROS "
+                          f"node in the loop (assist, assist_haptic)", length,
+                extra_lines=["## ROS", ""] + [f"- {m}: {json.dumps(json_ready(modes[m].get('ros', {})))}"
+                                              for m in ROS_MODES])
+    ros_lines = []
     for m in ROS_MODES:
         r = modes[m].get("ros") or {}
         if r:
-            print(f"{m} over ROS: {r['cmd_vel_received']} cmd_vel, {r['features_received']} features for "
-                  f"{r['frames_published']} frames ({r['frames_without_features']} without, {r['frames_late']} late), "
-                  f"round trip {r['mean_round_trip_ms']:.0f} ms, node stops {r['node_stops']}")
-    for s in skipped:
-        print(f"skipped {s['user']} {s['width_m']} m (seed {s['seed']}): {s['reason']}")
-    print(f"wrote {out / 'metrics.json'}, {out / 'report.md'} in {wall:.0f} s")
+            ros_lines.append(f"{m} over ROS: {r['cmd_vel_received']} cmd_vel, {r['features_received']} features for "
+                             f"{r['frames_published']} frames ({r['frames_without_features']} without, "
+                             f"{r['frames_late']} late), round trip {r['mean_round_trip_ms']:.0f} ms, "
+                             f"node stops {r['node_stops']}")
+    print_batch(doc, out, ros_lines)
     return doc
 
 
