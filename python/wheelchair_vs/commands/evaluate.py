@@ -95,9 +95,9 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
              quiet: bool = False, law: str = "paper", overrides: dict = None, jobs: int = 1) -> dict:
     from tqdm import tqdm
 
-    from ..sim import MODES, aggregate, format_table
+    from ..sim import MODES
     from ..sim.batch import run_batch
-    from ..sim.metrics import json_ready
+    from ..sim.metrics import print_batch, summarize_batch, write_batch
 
     out = _prepare(runs, users, out)
     per_mode = {m: [] for m in MODES}
@@ -119,30 +119,15 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
         for mode in MODES:
             per_mode[mode].append(result["metrics"][mode])
     wall = time.perf_counter() - t0
-    modes = {m: dict(aggregate(rs), per_run=rs) for m, rs in per_mode.items()}
-    by_user = {}
-    for u in users:
-        by_user[u] = {m: aggregate([r for r in rs if r["user"] == u]) for m, rs in per_mode.items()}
+    modes, by_user = summarize_batch(per_mode, users)
     doc = {"runs": runs, "seed": seed, "users": list(users), "widths_m": list(widths),
            "perception": "oracle" if oracle else "pipeline", "loop": "loop.ChairLoop (SafetySupervisor)",
            "transport": "in-process", "jobs": jobs, "law": law, "overrides": dict(overrides or {}), "modes": modes,
            "by_user": by_user,
            "skipped": skipped, "wall_time_s": wall}
-    (out / "metrics.json").write_text(json.dumps(json_ready(doc), indent=2, allow_nan=False))
-    lines = [f"# wheelchair-vs evaluate: {runs} runs, seed {seed}, perception {doc['perception']}, "
-             f"law {law}, the chair's loop (loop.ChairLoop, SafetySupervisor)", "",
-             f"Users {', '.join(users)}; widths {', '.join(f'{w:.2f}' for w in widths)} m; corridor {length:.0f} m.", "",
-             "## All runs", "", format_table(modes, markdown=True), ""]
-    for u, ms in by_user.items():
-        if ms[MODES[0]].get("runs", 0):
-            lines += [f"## {u}", "", format_table(ms, markdown=True), ""]
-    if skipped:
-        lines += ["## Skipped", ""] + [f"- {s['user']} {s['width_m']} m seed {s['seed']}: {s['reason']}" for s in skipped]
-    (out / "report.md").write_text("\n".join(lines) + "\n")
-    print(format_table(modes))
-    for s in skipped:
-        print(f"skipped {s['user']} {s['width_m']} m (seed {s['seed']}): {s['reason']}")
-    print(f"wrote {out / 'metrics.json'}, {out / 'report.md'} in {wall:.0f} s")
+    write_batch(out, doc, f"# wheelchair-vs evaluate: {runs} runs, seed {seed}, perception {doc['perception']}, "
+                          f"law {law}, the chair's loop (loop.ChairLoop, SafetySupervisor)", length)
+    print_batch(doc, out)
     return doc
 
 

@@ -128,3 +128,45 @@ def format_table(modes: dict, markdown: bool = False) -> str:
     widths = [max(len(str(x[i])) for x in [head] + rows) for i in range(len(head))]
     fmt_row = lambda r: "  ".join(str(x).rjust(w) for x, w in zip(r, widths))
     return "\n".join([fmt_row(head), fmt_row(["-" * w for w in widths])] + [fmt_row(r) for r in rows])
+
+
+def summarize_batch(per_mode: dict, users) -> tuple:
+    """(modes, by_user) of a Monte Carlo batch: per mode the aggregate with every run, and per user model."""
+    modes = {m: dict(aggregate(rs), per_run=rs) for m, rs in per_mode.items()}
+    by_user = {u: {m: aggregate([r for r in rs if r["user"] == u]) for m, rs in per_mode.items()} for u in users}
+    return modes, by_user
+
+
+def write_batch(out, doc: dict, title: str, length: float, extra_lines=()) -> None:
+    """``out/metrics.json`` (doc) and ``out/report.md``: the table over all runs, per user model, ``extra_lines``,
+    the skipped draws. doc holds users, widths_m, modes, by_user and skipped."""
+    import json
+    from pathlib import Path
+
+    out = Path(out)
+    (out / "metrics.json").write_text(json.dumps(json_ready(doc), indent=2, allow_nan=False))
+    first_mode = next(iter(doc["modes"]))
+    lines = [title, "",
+             f"Users {', '.join(doc['users'])}; widths {', '.join(f'{w:.2f}' for w in doc['widths_m'])} m; "
+             f"corridor {length:.0f} m.", "",
+             "## All runs", "", format_table(doc["modes"], markdown=True), ""]
+    for u, ms in doc["by_user"].items():
+        if ms[first_mode].get("runs", 0):
+            lines += [f"## {u}", "", format_table(ms, markdown=True), ""]
+    lines += list(extra_lines)
+    if doc["skipped"]:
+        lines += ([""] if extra_lines else []) + ["## Skipped", ""] + [
+            f"- {s['user']} {s['width_m']} m seed {s['seed']}: {s['reason']}" for s in doc["skipped"]]
+    (out / "report.md").write_text("\n".join(lines) + "\n")
+
+
+def print_batch(doc: dict, out, extra_lines=()) -> None:
+    """The table, ``extra_lines``, the skipped draws and where the files went, on stdout."""
+    from pathlib import Path
+
+    print(format_table(doc["modes"]))
+    for line in extra_lines:
+        print(line)
+    for s in doc["skipped"]:
+        print(f"skipped {s['user']} {s['width_m']} m (seed {s['seed']}): {s['reason']}")
+    print(f"wrote {Path(out) / 'metrics.json'}, {Path(out) / 'report.md'} in {doc['wall_time_s']:.0f} s")
