@@ -582,19 +582,9 @@ class AssistanceNode:
 def default_process_factory(camera_file, camera_info, control_params, perception_params=None):
     """``Pipeline(camera, control_params, perception_params).perceive`` (features only; the SafetySupervisor
     runs the law). A bound method, so that ``.__self__.overlay`` draws the pipeline's overlay."""
-    from . import Camera, ControlParams, Pipeline
+    from .runner import make_perception
 
-    if camera_file:
-        camera = Camera.from_file(str(camera_file))
-    elif camera_info is not None:
-        camera = Camera.from_dict({"image_width": camera_info.width, "image_height": camera_info.height,
-                                   "K": list(camera_info.K), "D": list(camera_info.D)[:5],
-                                   "distortion_model": camera_info.distortion_model or "plumb_bob"},
-                                  source="camera_info")
-    else:
-        raise ValueError("no calibration: give ~camera_file (--camera) or publish camera_info")
-    params = control_params if control_params is not None else ControlParams.paper_defaults()
-    return Pipeline(camera, params, perception_params).perceive
+    return make_perception(camera_file, camera_info, control_params, perception_params).perceive
 
 
 def master_online(wait_s: float = 3.0, out=None) -> bool:

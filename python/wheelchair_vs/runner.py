@@ -121,33 +121,16 @@ def camera_info_yaml(info) -> str:
 
 def make_camera(camera_file=None, camera_info=None):
     """The perception Camera from a calibration file (ROS camera_info YAML, OpenCV YAML, JSON camera block)
-    or from a ``CameraInfoData`` (through its camera_info YAML)."""
+    or from a ``CameraInfoData`` (a camera_info topic)."""
     from . import Camera
 
     if camera_file:
         return Camera.from_file(str(camera_file))
     if camera_info is None:
-        raise ValueError("no calibration: give a camera file (--camera) or publish camera_info")
-    import os
-    import tempfile
-
-    fd, path = tempfile.mkstemp(prefix="wvs-camera-info-", suffix=".yaml")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(camera_info_yaml(camera_info))
-        return Camera.from_file(path)
-    finally:
-        os.unlink(path)
-
-
-def make_pipeline_process(camera_file=None, camera_info=None, control_params=None, perception_params=None):
-    """``Pipeline(camera, params, perception).step`` (bound method, so ``.__self__.overlay`` is reachable)."""
-    from . import ControlParams, Pipeline
-
-    camera = make_camera(camera_file, camera_info)
-    params = control_params if control_params is not None else ControlParams.paper_defaults()
-    pipe = Pipeline(camera, params, perception_params)
-    return pipe.step
+        raise ValueError("no calibration: give a camera file (--camera, ~camera_file) or publish camera_info")
+    return Camera.from_dict({"image_width": camera_info.width, "image_height": camera_info.height,
+                             "K": list(camera_info.K), "D": list(camera_info.D)[:5],
+                             "distortion_model": camera_info.distortion_model or "plumb_bob"}, source="camera_info")
 
 
 def draw_overlay(image: np.ndarray, record: dict) -> np.ndarray:
