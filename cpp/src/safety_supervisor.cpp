@@ -41,6 +41,9 @@ void SafetyParams::validate() const {
     require_in_range("feature_jump", feature_jump, 0.0, 10.0);
     require_in_range("feature_rate", feature_rate, 0.0, 100.0);
     require_in_range("prediction_rate", prediction_rate, 0.0, 100.0);
+    require_in_range("feature_confirm_time", feature_confirm_time, C::feature_confirm_time_min, 10.0);
+    require_in_range("feature_reanchor_time", feature_reanchor_time,
+                     std::max(feature_hold_time, C::feature_confirm_time_min), 60.0);
     require_in_range("reanchor_time", reanchor_time, 0.1, 60.0);
     require_in_range("bad_clock_dt", bad_clock_dt, 0.01, 0.5);
     require_in_range("odom_timeout", odom_timeout, 1e-3, 1.0);
@@ -73,6 +76,8 @@ void SafetySupervisor::reset() {
     u_ = omega_ = 0.0;
     force_.setZero();
     have_features_ = false;
+    have_candidate_ = false;
+    ever_trusted_ = false;
     last_h_ = 0.0;
     frame_clock_.reset();
     joystick_clock_.reset();
@@ -157,24 +162,62 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
                                  std::isfinite(in.rho_m) && std::isfinite(in.confidence);
     if (in.features_valid && !finite_features) why |= kBadFeatures;
     bool plausible = finite_features && std::abs(in.theta_m) <= p.max_abs_theta_m && std::abs(in.x_f) <= p.max_abs_x_f;
+    if (in.features_valid && finite_features && !plausible) why |= kFeatureOutlier;
     const double in_use_for = p.predict_held_features ? std::max(p.feature_hold_time, p.feature_predict_time)
                                                       : p.feature_hold_time;
-    if (plausible && have_features_ && now - features_t_ <= in_use_for) {
+    const bool anchored = have_features_ && now - features_t_ <= in_use_for;
+    bool continuous = true;
+    if (plausible && anchored) {
         // Continuity with the held (predicted) features: the chair cannot move them faster than this.
         const double rate = p.predict_held_features ? p.prediction_rate : p.feature_rate;
         const double allowed = p.feature_jump + rate * (now - features_t_);
-        plausible = std::abs(in.x_f - held_.x_f) <= allowed && std::abs(in.theta_m - held_.theta_m) <= allowed;
+        continuous = std::abs(in.x_f - held_.x_f) <= allowed && std::abs(in.theta_m - held_.theta_m) <= allowed;
     }
-    if (in.features_valid && finite_features && !plausible) why |= kFeatureOutlier;
-    if (new_frame && !stale_frame && in.features_valid && plausible && in.confidence >= p.min_confidence) {
-        held_ = ControlInput{in.x_f, in.y_f, in.theta_m, in.rho_m, 0, 0, 0, 0};
-        have_features_ = true;
+    const bool good_reading =
+        new_frame && !stale_frame && in.features_valid && plausible && in.confidence >= p.min_confidence;
+    const ControlInput reading{in.x_f, in.y_f, in.theta_m, in.rho_m, 0, 0, 0, 0};
+    if (have_candidate_ && now - candidate_t_ > p.feature_hold_time) have_candidate_ = false;  // a gap ends it
+    if (good_reading && anchored && continuous) {
+        held_ = reading;
         features_t_ = now;
+        have_candidate_ = false;  // the features in use are confirmed again
+    } else if (good_reading) {
+        // A candidate track: extended by a reading that agrees with its newest one (what the chair can
+        // move the features in the time between), else started again from this reading.
+        const double allowed = p.feature_jump + p.feature_rate * (now - candidate_t_);
+        if (have_candidate_ && std::abs(in.x_f - candidate_x_f_) <= allowed &&
+            std::abs(in.theta_m - candidate_theta_m_) <= allowed) {
+            ++candidate_n_;
+        } else {
+            have_candidate_ = true;
+            candidate_t0_ = now;
+            candidate_n_ = 1;
+        }
+        candidate_t_ = now;
+        candidate_x_f_ = in.x_f;
+        candidate_theta_m_ = in.theta_m;
+        const double needed = anchored ? p.feature_reanchor_time : p.feature_confirm_time;
+        if (now - candidate_t0_ >= needed) {
+            if (anchored) why |= kFeaturesReanchored;
+            held_ = reading;
+            have_features_ = true;
+            ever_trusted_ = true;
+            features_t_ = now;
+            have_candidate_ = false;
+        } else {
+            why |= anchored ? kFeatureOutlier : kFeaturesUnconfirmed;
+        }
     }
+    // Two self-consistent stories (features past their hold, a track of >= 2 readings against them):
+    // neither is trusted until one wins.
+    const bool conflict = have_features_ && have_candidate_ && candidate_n_ >= 2 &&
+                          now - features_t_ > p.feature_hold_time && now - features_t_ <= in_use_for;
+    if (conflict) why |= kFeatureConflict;
+    if (have_candidate_ && !have_features_) why |= kFeaturesUnconfirmed;
     out.feature_age = have_features_ ? now - features_t_ : INFINITY;
     const bool features_usable = have_features_ && out.feature_age <= p.feature_hold_time;
     const bool features_predicted =
-        have_features_ && p.predict_held_features && out.feature_age <= p.feature_predict_time;
+        have_features_ && p.predict_held_features && out.feature_age <= p.feature_predict_time && !conflict;
     if (have_features_ && out.feature_age > 0.0 && features_usable) why |= kFeaturesHeld;
 
     Eigen::Vector2d target(0.0, 0.0);
@@ -199,7 +242,14 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
             }
         }
         out.state = features_usable ? SafetyState::Active : SafetyState::Degraded;
-        if (!features_usable) {
+        if (!ever_trusted_) {
+            // Rule 5: no corridor trusted since start-up: nothing is known of the walls, so no motion (a
+            // chair turning in place in a 1.0 m corridor hits a wall within 0.25 rad).
+            why |= kFeaturesUnconfirmed;
+            target.setZero();
+            force_target.setZero();
+            stopping = true;
+        } else if (!features_usable) {
             // Rule 5: features lost past the hold: slow (the law on predicted features, or without
             // correction and slower the nearer the wall was), and a pulse cue instead of the guidance force.
             why |= kFeaturesLost;
@@ -284,7 +334,8 @@ std::string SafetyOutput::reasons_string() const {
                                   "bad_features",   "features_held",   "features_lost",  "neutral_stick",
                                   "reversal_blocked", "limited",       "controller_error", "not_armed",
                                   "feature_outlier", "frozen_frame", "frame_stamp_fault",
-                                  "joystick_stamp_fault", "deadman_released"};
+                                  "joystick_stamp_fault", "deadman_released", "features_unconfirmed",
+                                  "feature_conflict", "features_reanchored"};
     std::string s;
     for (unsigned i = 0; i < sizeof(names) / sizeof(names[0]); ++i)
         if (reasons & (1u << i)) s += (s.empty() ? "" : ",") + std::string(names[i]);

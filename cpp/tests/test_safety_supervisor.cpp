@@ -59,9 +59,21 @@ struct Rig {
         for (int k = 0; k < n; ++k) o = tick_without_features(u_op);
         return o;
     }
-    // Neutral, then drive for n ticks.
+    // Neutral ticks with the features of `i` for feature_confirm_time: the supervisor arms and trusts them
+    // (rule 5: a new feature track must agree with itself that long before the law acts on it).
+    SafetyOutput confirm(SafetyInput i) {
+        i.u_op = i.omega_op = 0.0;
+        SafetyOutput o;
+        for (double t0 = t; t <= t0 + sup.params().feature_confirm_time + 1e-9;) {
+            i.frame_t = i.joystick_t = t;
+            o = tick(i);
+        }
+        return o;
+    }
+    SafetyOutput confirm() { return confirm(in()); }
+    // Neutral until the features are confirmed, then drive for n ticks.
     SafetyOutput arm_and_drive(double u_op, int n = 60) {
-        tick(0.0, 0.0);
+        confirm();
         SafetyOutput o;
         for (int k = 0; k < n; ++k) o = tick(u_op, 0.0);
         return o;
@@ -102,7 +114,7 @@ TEST(Safety, CorrectionAtStandstillOnlyWhenConfiguredExplicitly) {
     Rig r;
     r.sp.allow_correction_at_standstill = true;
     r.sup = SafetySupervisor(r.ctl, r.sp);
-    r.tick(0.0, 0.0);
+    r.confirm();
     SafetyOutput o;
     for (int k = 0; k < 30; ++k) o = r.tick(0.0, 0.0);
     EXPECT_GT(std::abs(o.omega), 1e-3);
@@ -170,7 +182,7 @@ TEST(Safety, CorrectionNeverTurnsForwardIntoReverse) {
     i.x_f = 0.95;
     i.theta_m = r.ctl.theta_interval().min - 0.2;
     i.rho_m = i.x_f * std::cos(i.theta_m) + i.y_f * std::sin(i.theta_m);
-    r.tick(i);  // neutral, the same features: arms
+    r.confirm(i);  // neutral, the same features: arms and trusts them
     i.u_op = 0.3;
     SafetyOutput o;
     bool law_reversed = false;
@@ -207,7 +219,7 @@ TEST(Safety, ForceIsCappedAndRisesAtBoundedRate) {
     i.x_f = 0.95;
     i.theta_m = r.ctl.theta_interval().min - 0.2;  // law force (-2.31, 2.31) N, norm 3.27 N
     i.rho_m = i.x_f * std::cos(i.theta_m) + i.y_f * std::sin(i.theta_m);
-    r.tick(i);  // neutral, the same features: arms
+    r.confirm(i);  // neutral, the same features: arms and trusts them
     i.u_op = 0.3;
     double prev = 0.0;
     for (int k = 0; k < 30; ++k) {
@@ -267,7 +279,7 @@ TEST(Safety, DegradedRunsTheLawOnPredictionsThenSlowsByTheLastActivation) {
             i.features_valid = valid;
             return i;
         };
-        r.tick(0.0, 0.0);
+        r.confirm(at(true));
         SafetyOutput o;
         for (int k = 0; k < 30; ++k) o = r.tick(at(true));
         const double t_lost = r.t;
@@ -440,7 +452,8 @@ TEST(Safety, HeldFeaturesFollowTheCommandedMotionLikeTheReprojectedCorridor) {
             pose = {pose.x + o.u * std::cos(pose.psi) * kDt, pose.y + o.u * std::sin(pose.psi) * kDt,
                     pose.psi + o.omega * kDt};
         };
-        advance(r.tick(input(0.0, 0.0, true)));
+        for (double t0 = r.t; r.t <= t0 + r.sp.feature_confirm_time + 1e-9;)
+            advance(r.tick(input(0.0, 0.0, true)));  // neutral until the features are trusted
         for (int k = 0; k < 10; ++k) advance(r.tick(input(0.6, omega_op, true)));
         const Eigen::Vector4d at_loss = features_of(pose);
         SafetyOutput o;
@@ -587,8 +600,11 @@ TEST(Safety, AFrozenFrameIsNotFreshWhateverItsReceiptTime) {
     Rig r;
     SafetyInput i = r.in();
     i.u_op = 0.0;
-    i.frame_digest = 1;
-    r.tick(i);
+    for (int k = 0; k <= r.sp.feature_confirm_time / kDt; ++k) {  // neutral until the features are trusted
+        i = r.in();
+        i.frame_digest = 1 + static_cast<std::uint64_t>(k);
+        r.tick(i);
+    }
     SafetyOutput o;
     for (int k = 0; k < 30; ++k) {
         i = r.in();
@@ -660,6 +676,8 @@ TEST(Safety, NoParameterLoosensTheCaps) {
         {"accel_max", [](SafetyParams& p) { p.accel_max = 5.0; }},
         {"stop_decel", [](SafetyParams& p) { p.stop_decel = 0.5; }},
         {"force_rate_max", [](SafetyParams& p) { p.force_rate_max = 1e3; }},
+        {"feature_confirm_time", [](SafetyParams& p) { p.feature_confirm_time = 0.0; }},
+        {"feature_reanchor_time", [](SafetyParams& p) { p.feature_reanchor_time = 0.1; }},
     };
     for (const auto& [name, loosen] : loose) {
         SafetyParams p;
@@ -699,7 +717,8 @@ TEST(Safety, HeldFeaturesFollowTheOdometryOfAChairThatLagsItsCommand) {
             pose = {pose.x + u_meas * std::cos(pose.psi) * kDt, pose.y + u_meas * std::sin(pose.psi) * kDt,
                     pose.psi + w_meas * kDt};
         };
-        advance(r.tick(input(0.0, 0.0, true)));
+        for (double t0 = r.t; r.t <= t0 + r.sp.feature_confirm_time + 1e-9;)
+            advance(r.tick(input(0.0, 0.0, true)));  // neutral until the features are trusted
         for (int k = 0; k < 10; ++k) advance(r.tick(input(0.6, 0.6, true)));
         SafetyOutput o;
         for (int k = 0; k < 9; ++k) {
@@ -719,5 +738,122 @@ TEST(Safety, HeldFeaturesFollowTheOdometryOfAChairThatLagsItsCommand) {
         } else {
             EXPECT_GT(err, 0.03) << "the commanded motion overshoots a lagging chair";
         }
+    }
+}
+
+// Rule 5, trust needs time (issue 13). The simulator's real-error model (perception_error.yaml) has bursts of
+// 8 wrong frames at 15 fps (0.53 s) with x_f off by 0.54-1.38; one at start-up used to become the anchor, and
+// the right features after it were refused as outliers against it until the chair hit the wall.
+namespace {
+constexpr double kDt15 = 1.0 / 15.0;
+// A reading of the rig's corridor, or a wrong one (x_f off by 0.9, θ_m by 0.5), at the rig's time.
+SafetyInput reading(const Rig& r, bool wrong, double u_op) {
+    SafetyInput i = r.in();
+    i.u_op = u_op;
+    if (wrong) {
+        i.x_f += 0.9;
+        i.theta_m -= 0.5;
+        i.rho_m = i.x_f * std::cos(i.theta_m) + i.y_f * std::sin(i.theta_m);
+    }
+    return i;
+}
+// The x_f the law ran on (x_f* = 0).
+double law_x_f(const SafetyOutput& o) { return o.control.error(0); }
+}  // namespace
+
+TEST(Safety, AWrongBurstAtStartUpIsNeverActedOnAndTheRightCorridorTakesOver) {
+    Rig r;
+    r.tick(reading(r, true, 0.0));  // neutral: arms
+    const double t_right = r.t + 8 * kDt15;
+    double t_active = -1.0;
+    for (int k = 0; k < 45; ++k) {  // 3 s at 15 fps, the stick pushed forward and a little left
+        SafetyInput i = reading(r, r.t < t_right, 0.6);
+        i.omega_op = 0.2;
+        i.t = r.t;
+        const SafetyOutput o = r.sup.step(i);
+        r.t += kDt15;
+        if (o.law_ran) {
+            ASSERT_NEAR(law_x_f(o), r.in().x_f, 1e-9) << "the law ran on a wrong reading at t " << i.t;
+        }
+        if (o.state != SafetyState::Active) {
+            ASSERT_EQ(o.state, SafetyState::Degraded);
+            ASSERT_FALSE(o.law_ran) << "no correction before a track is trusted, t " << i.t;
+            ASSERT_TRUE(o.reasons & kFeaturesUnconfirmed);
+            ASSERT_TRUE(o.must_stop);
+            ASSERT_EQ(o.u, 0.0) << "no corridor trusted yet: no motion, t " << i.t;
+            ASSERT_EQ(o.omega, 0.0) << "not even the user's own turn in place";
+            ASSERT_EQ(o.force.norm(), 0.0);
+        } else if (t_active < 0) {
+            t_active = i.t;
+        }
+    }
+    ASSERT_GT(t_active, 0.0) << "the right corridor was never trusted";
+    EXPECT_GE(t_active - t_right, r.sp.feature_confirm_time - 1e-9);
+    EXPECT_LE(t_active - t_right, r.sp.feature_confirm_time + kDt15 + 1e-9);
+}
+
+TEST(Safety, AWrongCorridorConfirmedFirstIsReplacedAndNeitherSteersWhileTheyDisagree) {
+    Rig r;
+    r.tick(reading(r, true, 0.0));
+    const double t_right = r.t + 2.0;  // a wrong corridor seen for 2 s: longer than the confirmation
+    bool wrong_trusted = false, conflict_seen = false, reanchored = false;
+    double t_reanchor = -1.0, prev_u = 0.0;
+    for (int k = 0; k < 75; ++k) {
+        SafetyInput i = reading(r, r.t < t_right, 0.6);
+        i.t = r.t;
+        const SafetyOutput o = r.sup.step(i);
+        r.t += kDt15;
+        if (i.t < t_right && o.state == SafetyState::Active) wrong_trusted = true;
+        if (o.reasons & kFeatureConflict) {
+            conflict_seen = true;
+            ASSERT_FALSE(o.law_ran) << "two stories, neither steers, t " << i.t;
+            ASSERT_LE(std::abs(o.u), std::max(r.sp.degraded_u_max, prev_u - r.sp.stop_decel * kDt15) + 1e-12)
+                << "braking to the crawl at the stop deceleration";
+        }
+        prev_u = o.u;
+        if (o.reasons & kFeaturesReanchored) {
+            reanchored = true;
+            t_reanchor = i.t;
+            ASSERT_TRUE(o.law_ran);
+            EXPECT_NEAR(law_x_f(o), r.in().x_f, 1e-9) << "the right corridor replaced the wrong one";
+        }
+    }
+    ASSERT_TRUE(wrong_trusted) << "the scenario must confirm the wrong corridor first";
+    EXPECT_TRUE(conflict_seen);
+    ASSERT_TRUE(reanchored);
+    EXPECT_GE(t_reanchor - t_right, r.sp.feature_reanchor_time - 1e-9);
+    EXPECT_LE(t_reanchor - t_right, r.sp.feature_reanchor_time + kDt15 + 1e-9);
+}
+
+TEST(Safety, AShortWrongBurstAgainstTrustedFeaturesIsRefusedAndTheyResume) {
+    Rig r;
+    r.arm_and_drive(0.5, 30);
+    const double t0 = r.t, t_back = r.t + 8 * kDt15;
+    SafetyOutput o;
+    for (int k = 0; k < 30; ++k) {
+        SafetyInput i = reading(r, r.t < t_back, 0.5);
+        i.t = r.t;
+        o = r.sup.step(i);
+        r.t += kDt15;
+        ASSERT_FALSE(o.reasons & kFeaturesReanchored) << "t " << i.t - t0;
+        if (o.law_ran) {
+            ASSERT_LT(std::abs(law_x_f(o) - r.in().x_f), 0.2) << "the law ran on the wrong burst, t " << i.t - t0;
+        }
+        if (i.t < t_back) {
+            ASSERT_TRUE(o.reasons & kFeatureOutlier);
+        }
+    }
+    EXPECT_EQ(o.state, SafetyState::Active);
+    EXPECT_FALSE(o.reasons & kFeatureOutlier);
+}
+
+TEST(Safety, AReanchorFasterThanTheHoldIsRefusedNamingTheField) {
+    SafetyParams p;
+    p.feature_reanchor_time = p.feature_hold_time / 2;
+    try {
+        p.validate();
+        FAIL() << "accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("feature_reanchor_time"), std::string::npos) << e.what();
     }
 }

@@ -31,10 +31,15 @@ REASONS = (
     ("bad_time", "the loop's clock went backwards or is not finite"),
     ("controller_error", "the control law failed on this frame"),
     ("not_armed", "waiting for a neutral stick (release the joystick to centre, then drive)"),
+    ("features_unconfirmed", "confirming the corridor: the camera's readings must agree for a moment before "
+                             "the chair drives on them (at start-up it does not move until then)"),
+    ("feature_conflict", "the camera's corridor contradicts the one held: no correction, crawling until one "
+                         "of them is confirmed"),
     ("features_lost", "corridor not seen for longer than the hold time (walls and floor not found)"),
     ("bad_features", "the corridor features are not usable"),
     ("feature_outlier", "the corridor features jumped (outlier held back)"),
     ("features_held", "corridor features held from the last good frame"),
+    ("features_reanchored", "a newly confirmed corridor replaced the one held"),
     ("reversal_blocked", "reversing is blocked"),
     ("neutral_stick", "the stick is neutral"),
     ("limited", "speed limited to the caps"),

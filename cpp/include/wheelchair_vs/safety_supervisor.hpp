@@ -29,6 +29,17 @@
 //     earlier good features are in use (held, or predicted), not further from them than
 //     feature_jump + rate * age, rate = prediction_rate for predicted features (what the prediction can
 //     miss), feature_rate for frozen ones (what the chair can move them): an outlier is never held.
+//     Trust needs time (issue 13): a reading the chair has no good features to compare with (at start-up,
+//     or once the last good ones are older than that) starts a candidate track; the law acts on it only
+//     once consecutive good readings have agreed with each other (feature_jump + feature_rate * Δt) for
+//     feature_confirm_time. Until a first track is trusted after start-up (or reset) the chair does not move
+//     (Degraded, must_stop: nothing is known of the walls, and a chair turning in place in a 1.0 m corridor
+//     hits one within 0.25 rad); a track after a later loss is the blind crawl above. Readings that
+//     disagree with the features in use form a candidate track the same way: once that track has agreed with itself for feature_reanchor_time it replaces them (the old
+//     anchor was the wrong one); while such a track contradicts features past their hold time, neither is
+//     trusted: no law on the prediction, the crawl degraded_u_max (1 - h). So a wrong corridor seen first
+//     (a burst of wrong readings at start-up) is never acted on for longer than it stays self-consistent
+//     beyond feature_confirm_time, and cannot lock out the right one after it.
 //  6. No surprise reversal: the command never accelerates against the user's u_op; a stick pulled to the
 //     opposite side brakes to zero at stop_decel (like a release), and only then may u follow it.
 //  7. Limits: |u| <= u_max (u_reverse_max backwards), |ω| <= omega_max, acceleration limits, force
@@ -61,6 +72,7 @@ struct SafetyCaps {
     static constexpr double force_rate_max = 30.0;
     static constexpr double degraded_u_max = 0.15;
     static constexpr double absurd_command = 10.0;
+    static constexpr double feature_confirm_time_min = 0.5;  // at least the mean wrong burst measured (0.53 s)
 };
 
 struct SafetyParams {
@@ -90,6 +102,8 @@ struct SafetyParams {
     double feature_jump = 0.15;       // change of x_f or θ_m always accepted between frames (normalized, rad)
     double feature_rate = 2.0;        // plus this per second since the last good features, in [1/s], [rad/s]
     double prediction_rate = 0.25;    // the same for predicted held features, in [1/s], [rad/s]
+    double feature_confirm_time = 1.0;   // a new feature track must agree with itself this long, in [s]
+    double feature_reanchor_time = 1.0;  // a track contradicting the features in use replaces them after, in [s]
     double reanchor_time = 2.0;       // a new stamp-to-receipt offset must hold this long to be trusted, in [s]
     double bad_clock_dt = 0.1;        // braking step per tick while the loop clock is broken, in [s]
     double odom_timeout = 0.2;        // measured chair velocity older than this is not used, in [s]
@@ -126,6 +140,9 @@ enum SafetyReason : std::uint32_t {
     kFrameStampFault = 1u << 14,    // the camera's stamps are non-finite, backwards or off the receipt clock
     kJoystickStampFault = 1u << 15, // the same for the joystick's stamps
     kDeadman = 1u << 16,            // the dead-man switch is released
+    kFeaturesUnconfirmed = 1u << 17,  // a new feature track is not yet trusted (feature_confirm_time)
+    kFeatureConflict = 1u << 18,      // readings agreeing with each other contradict the features held
+    kFeaturesReanchored = 1u << 19,   // this tick a contradicting track replaced the features in use
 };
 
 struct SafetyInput {
@@ -188,8 +205,14 @@ private:
     double u_ = 0.0, omega_ = 0.0;
     Eigen::Vector2d force_{0, 0};
     bool have_features_ = false;
+    bool ever_trusted_ = false;  // features have been trusted since start-up (or reset)
     double features_t_ = 0.0;
     ControlInput held_;
+    // Candidate track (rule 5): consecutive good readings not yet trusted.
+    bool have_candidate_ = false;
+    double candidate_t0_ = 0.0, candidate_t_ = 0.0;  // its first and newest reading, loop clock, in [s]
+    int candidate_n_ = 0;                            // readings in it
+    double candidate_x_f_ = 0.0, candidate_theta_m_ = 0.0;  // its newest reading
     double last_h_ = 0.0;  // largest activation max(h_xf, h_θm) of the law's last run, in [0, 1]
     InputClock frame_clock_, joystick_clock_;
     bool have_frame_ = false;
