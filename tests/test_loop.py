@@ -130,9 +130,10 @@ def test_the_same_image_again_is_a_frozen_camera_whatever_its_stamp():
 
 def test_the_loop_runs_the_perception_once_per_frame_and_the_law_only_in_the_supervisor():
     loop, clock, perception = _loop()
-    _drive(loop, clock, 3, u_op=0.0)
-    run = _drive(loop, clock, 10, k0=10)
-    assert perception.calls == 13
+    confirm = int(loop.supervisor.params.feature_confirm_time / DT) + 2  # the corridor must be trusted first
+    _drive(loop, clock, confirm, u_op=0.0)
+    run = _drive(loop, clock, 10, k0=100)
+    assert perception.calls == confirm + 10
     rec = run[-1][2].record
     assert rec["safety_state"] == "active" and math.isfinite(rec["u_law"])
     assert rec["u"] <= loop.supervisor.params.u_max

@@ -20,6 +20,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 import cv2
 import numpy as np
@@ -35,6 +36,8 @@ MAX_U, MAX_OMEGA = 0.5, 0.8  # the node's default full-stick speeds
 U_CAP, OMEGA_CAP, FORCE_CAP = 0.8, 1.0, 2.31  # SafetyCaps
 DEGRADED_U = 0.15    # SafetyParams.degraded_u_max, in [m/s]
 STOP_WITHIN = 0.5    # every stop below must reach cmd_vel within this, in [s]
+CONFIRM_S = 1.0      # SafetyParams.feature_confirm_time: a new corridor is trusted after this, in [s]
+ARM_S = 1.1          # neutral stick with frames: the interlock releases and the corridor is trusted, in [s]
 HALF = [0.0, 0.5]    # Joy axes, half stick forward: u about 0.35 m/s on the photo, braked to zero in 0.09 s
 
 
@@ -150,7 +153,14 @@ def make_process(camera_file, camera_info, control_params):
             with open(spec["marker"], "w") as f:
                 f.write(repr(time.time()))
             threading.Event().wait()          # a stalled perception: never returns
-        f = SimpleNamespace(valid=True, valid_vp=True, valid_left=True, valid_right=True, **spec["features"])
+        feats = dict(spec["features"])
+        if calls[0] <= spec.get("wrong_first", 0):   # a wrong corridor for the first frames (x_f +0.9, θ_m -0.5)
+            feats["x_f"] += 0.9
+            feats["theta_m"] -= 0.5
+        elif spec.get("wrong_first") and calls[0] == spec["wrong_first"] + 1:
+            with open(spec["marker"], "w") as f:
+                f.write(repr(time.time()))
+        f = SimpleNamespace(valid=True, valid_vp=True, valid_left=True, valid_right=True, **feats)
         return SimpleNamespace(features=f, status="ok", timings_ms={"fake": 0.0})
     return perceive
 
@@ -246,9 +256,10 @@ class NodeUnderTest:
 
     def arm(self, image, omni=False, button=None):
         """Fresh inputs with the stick at neutral: the supervisor's start-up interlock releases."""
+        # 1.1 s: a fresh node trusts a corridor only after its readings agree for feature_confirm_time (1 s)
         if omni:
-            return self.drive(0.6, image=image, pose=(0.0, 0.0, 0.0), button=button)
-        return self.drive(0.6, image=image, axes=[0.0, 0.0])
+            return self.drive(ARM_S, image=image, pose=(0.0, 0.0, 0.0), button=button)
+        return self.drive(ARM_S, image=image, axes=[0.0, 0.0])
 
     def moving(self) -> bool:
         return bool(self.cmd.msgs) and self.cmd.msgs[-1][1].linear.x > 0.0
@@ -649,6 +660,47 @@ def test_stalled_perception_thread_stops_the_chair_within_half_a_second(ros, tmp
         node.drive(2.6, image=photo, axes=HALF)                       # images keep arriving, the stick held
         assert_stops_and_stays_stopped(node.cmd, t_stall, hold=2.0)
         assert node.alive()
+    finally:
+        node.stop()
+
+
+def test_a_wrong_corridor_at_start_up_is_never_driven_on_and_the_right_one_takes_over(ros, tmp_path, photo,
+                                                                                     features, camera_file):
+    """The perception's first 8 frames (0.53 s, the mean wrong burst of the real-error model) report a wrong
+    corridor (x_f +0.9, θ_m -0.5), then the right one. With the stick pushed from the start, cmd_vel stays zero
+    until the right corridor has agreed with itself for feature_confirm_time, and the turn the chair then makes
+    is the law's on the right features, not on the wrong ones."""
+    from diagnostic_msgs.msg import DiagnosticArray
+
+    marker = tmp_path / "right_from"
+    node = NodeUnderTest(ros, "/startuptest", ["_diagnostics_rate:=5"], tmp_path,
+                         fake=fake_spec(features, camera_file, wrong_first=8, marker=str(marker)))
+    try:
+        diag = Collector(ros, "/diagnostics", DiagnosticArray)
+        t0, _ = node.drive(0.2, image=photo, axes=[0.0, 0.0])          # neutral: the interlock releases
+        _, t1 = node.drive(3.5, image=photo, axes=HALF)                 # then half stick forward
+        assert marker.exists(), "the fake perception never gave the right corridor"
+        t_right = float(marker.read_text())
+        assert t_right - t0 >= 0.4, "the wrong burst must come first"
+        early = node.cmd.timed(t0, t_right + CONFIRM_S - 0.1)
+        moving = [(round(t - t_right, 3), m.linear.x, m.angular.z) for t, m in early if not is_zero(m)]
+        assert len(early) >= CONTROL_RATE * (t_right - t0 + CONFIRM_S - 0.1) * 0.7
+        assert not moving, f"the chair moved before a corridor was trusted: {moving[:5]}"
+        late = node.cmd.between(t_right + CONFIRM_S + 0.6, t1)
+        assert late and all(m.linear.x > 0.0 for m in late), "the right corridor was never driven on"
+        wrong = SimpleNamespace(**{k: getattr(features, k) for k in ("x_f", "y_f", "rho_m")})
+        wrong.x_f, wrong.theta_m = features.x_f + 0.9, features.theta_m - 0.5
+        u_op = MAX_U * HALF[1]
+        _, omega_right, _, _ = law(features, u_op, 0.0)
+        _, omega_wrong, _, _ = law(wrong, u_op, 0.0)
+        assert abs(omega_right - omega_wrong) > 0.1, "the test cannot tell the two corridors apart"
+        rows = feature_rows(node.feats, t_right + CONFIRM_S + 0.6, t1)
+        assert rows and all(r["omega"] == pytest.approx(omega_right, abs=0.02) for r in rows), (
+            [r["omega"] for r in rows], omega_right, omega_wrong)
+        waiting = diag.between(t0 + 0.3, t_right + CONFIRM_S - 0.2)
+        assert waiting and all("features_unconfirmed" in diag_values(m)["safety_reasons"] for m in waiting)
+        assert all("confirming the corridor" in m.status[0].message for m in waiting), waiting[0].status[0].message
+        diag.sub.unregister()
     finally:
         node.stop()
 
