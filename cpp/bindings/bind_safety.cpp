@@ -104,6 +104,8 @@ void bind_safety(py::module_& m) {
             "One tick (t, frame_t, joystick_t on the loop's clock; stamps on the sources' clocks); never raises "
             "for bad values, outputs always finite and within the limits.")
         .def("reset", &SafetySupervisor::reset)
+        .def("set_control_params", &SafetySupervisor::set_control_params, py::arg("control"),
+             "Live tuning: the law's parameters replaced between ticks, the safety state and limits kept.")
         .def_property_readonly("armed", &SafetySupervisor::armed)
         .def_property_readonly("params", &SafetySupervisor::params)
         .def_property_readonly("controller", &SafetySupervisor::controller);

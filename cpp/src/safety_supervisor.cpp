@@ -86,6 +86,11 @@ void SafetySupervisor::reset() {
     last_digest_ = 0;
 }
 
+void SafetySupervisor::set_control_params(const ControlParams& control) {
+    AssistanceController next(control);  // validates (throws naming the field) before anything changes
+    controller_ = next;
+}
+
 SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
     const SafetyParams& p = params_;
     SafetyOutput out;

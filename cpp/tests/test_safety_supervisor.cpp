@@ -857,3 +857,32 @@ TEST(Safety, AReanchorFasterThanTheHoldIsRefusedNamingTheField) {
         EXPECT_NE(std::string(e.what()).find("feature_reanchor_time"), std::string::npos) << e.what();
     }
 }
+
+// Live tuning: a new law between two ticks keeps the rules' state (armed, trusted features, the speed ramp)
+// and the caps; a bad parameter is refused naming it and changes nothing.
+TEST(Safety, LiveControlParamsChangeTheLawNotTheSafetyState) {
+    Rig r;
+    const SafetyOutput before = r.arm_and_drive(0.6);
+    ASSERT_EQ(before.state, SafetyState::Active);
+    ControlParams cp = r.ctl.params();
+    cp.alpha = 0.3;
+    r.sup.set_control_params(cp);
+    SafetyInput i = r.in();
+    i.u_op = 0.6;
+    const SafetyOutput o = r.tick(i);
+    EXPECT_EQ(o.state, SafetyState::Active) << "still armed, the features still trusted";
+    EXPECT_TRUE(r.sup.armed());
+    EXPECT_NEAR(o.u, before.u, r.sp.accel_max * kDt + 1e-9) << "the speed ramp is kept";
+    EXPECT_DOUBLE_EQ(r.sup.controller().params().alpha, 0.3);
+    ASSERT_TRUE(o.law_ran);
+    EXPECT_LE(o.force.norm(), r.sp.force_max + 1e-12);
+    ControlParams bad = cp;
+    bad.lambda = -1.0;
+    try {
+        r.sup.set_control_params(bad);
+        FAIL() << "a negative gain was accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("lambda"), std::string::npos) << e.what();
+    }
+    EXPECT_DOUBLE_EQ(r.sup.controller().params().lambda, cp.lambda) << "the parameters in force are kept";
+}

@@ -192,6 +192,12 @@ public:
     // Forget everything: back to the start-up interlock.
     void reset();
 
+    // Live tuning (a rehabilitation team's dynamic_reconfigure): the law's parameters (α, λ, margins, x_f
+    // limits, ...) are replaced between two ticks; the rules' state (armed, held features, ramps) is kept,
+    // and every output stays within this supervisor's SafetyParams, which do not change. Throws wvs::Error
+    // naming the bad field and keeps the parameters in force.
+    void set_control_params(const ControlParams& control);
+
     const SafetyParams& params() const { return params_; }
     const AssistanceController& controller() const { return controller_; }
     bool armed() const { return armed_; }
