@@ -368,6 +368,12 @@ class SafetyParams:
     def degraded_u_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def feature_confirm_time(self) -> float:
+        ...
+    @feature_confirm_time.setter
+    def feature_confirm_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def feature_hold_time(self) -> float:
         ...
     @feature_hold_time.setter
@@ -390,6 +396,12 @@ class SafetyParams:
         ...
     @feature_rate.setter
     def feature_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def feature_reanchor_time(self) -> float:
+        ...
+    @feature_reanchor_time.setter
+    def feature_reanchor_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def force_max(self) -> float:
@@ -676,6 +688,10 @@ class SafetySupervisor:
         ...
     def reset(self) -> None:
         ...
+    def set_control_params(self, control: ControlParams) -> None:
+        """
+        Live tuning: the law's parameters replaced between ticks, the safety state and limits kept.
+        """
     @typing.overload
     def step(self, input: SafetyInput) -> SafetyOutput:
         """
@@ -1475,5 +1491,5 @@ def theta_star(w: typing.SupportsFloat | typing.SupportsIndex, h: typing.Support
     """
     θ_m* = atan(-w/h) (paper-notes item 4).
     """
-SAFETY_CAPS: dict = {'frame_timeout': 0.3, 'joystick_timeout': 0.2, 'u_max': 0.8, 'u_reverse_max': 0.3, 'omega_max': 1.0, 'accel_max': 1.0, 'stop_decel_min': 2.0, 'omega_accel_max': 4.0, 'force_max': 2.31, 'force_rate_max': 30.0, 'degraded_u_max': 0.15, 'absurd_command': 10.0}
+SAFETY_CAPS: dict = {'frame_timeout': 0.3, 'joystick_timeout': 0.2, 'u_max': 0.8, 'u_reverse_max': 0.3, 'omega_max': 1.0, 'accel_max': 1.0, 'stop_decel_min': 2.0, 'omega_accel_max': 4.0, 'force_max': 2.31, 'force_rate_max': 30.0, 'degraded_u_max': 0.15, 'absurd_command': 10.0, 'feature_confirm_time_min': 0.5}
 __version__: str = '0.1.0'
