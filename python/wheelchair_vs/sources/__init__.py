@@ -1,0 +1,69 @@
+"""Camera sources: one interface, several backends.
+
+Every source yields :class:`Frame` objects (image + capture timestamp) through ``read(timeout)``:
+
+- ``read`` returns the next frame, ``None`` at the end of a finite stream (video file, image folder, rosbag),
+  and raises :class:`SourceTimeout` when a live source delivers nothing for ``timeout`` seconds — a camera
+  that stops is detected, never waited on forever.
+- ``info`` says what the source is and, for live cameras, what was requested and what the driver granted.
+
+Backends: :class:`CaptureSource` (OpenCV capture from a device index or a V4L2 path),
+:class:`GStreamerSource` (a GStreamer pipeline through PyGObject), :class:`VideoFileSource`,
+:class:`ImageFolderSource` (sorted images at a fixed rate), :class:`RosImageSource` (a ``sensor_msgs/Image``
+topic, + ``CameraInfo``) and :class:`RosbagSource`. :func:`open_source` picks one from a string.
+
+ROS is imported lazily, only by the ROS backends: the other sources work on a machine without ROS.
+
+One file per backend: :mod:`.frame_source` (the interface), :mod:`.live` (the mailbox of the live sources),
+:mod:`.capture`, :mod:`.gstreamer`, :mod:`.video_file`, :mod:`.image_folder`, :mod:`.ros_image`, :mod:`.bag`;
+:func:`open_source` here.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+from .bag import RosbagSource
+from .capture import CaptureSource
+from .frame_source import (IMAGE_EXTENSIONS, VIDEO_EXTENSIONS, CameraInfoData, Frame, FrameSource, SourceError,
+                           SourceInfo, SourceTimeout, read_image_file)
+from .gstreamer import (GST_APT_PACKAGES, GST_BGR_TAIL, GST_SINK_NAME, GStreamerSource, gst_modules,  # noqa: F401
+                        gstreamer_available, image_from_sample)
+from .image_folder import ImageFolderSource
+from .live import _NewestItem  # noqa: F401  (tests feed it directly)
+from .ros_image import RosImageSource, camera_info_from_msg, image_from_msg, image_to_msg
+from .video_file import VideoFileSource
+
+__all__ = ["IMAGE_EXTENSIONS", "VIDEO_EXTENSIONS", "CameraInfoData", "CaptureSource", "Frame", "FrameSource",
+           "GST_APT_PACKAGES", "GStreamerSource", "ImageFolderSource", "RosImageSource", "RosbagSource", "SourceError",
+           "SourceInfo", "SourceTimeout", "VideoFileSource", "camera_info_from_msg", "gst_modules",
+           "gstreamer_available", "image_from_msg", "image_from_sample", "image_to_msg", "open_source",
+           "read_image_file"]
+
+
+def open_source(spec, fps: Optional[float] = None, width: Optional[int] = None, height: Optional[int] = None,
+                timeout: float = 1.0, realtime: bool = False, topic: Optional[str] = None,
+                pattern: str = "*", fourcc: Optional[str] = None) -> FrameSource:
+    """A source from a string:
+
+    ``0`` / ``/dev/video0`` → :class:`CaptureSource`; a string with ``!`` → :class:`GStreamerSource`;
+    ``ros:TOPIC`` → :class:`RosImageSource`; a ``.bag`` file → :class:`RosbagSource`; a folder →
+    :class:`ImageFolderSource`; any other file → :class:`VideoFileSource`.
+    """
+    if isinstance(spec, int):
+        return CaptureSource(spec, width, height, fps, timeout, fourcc=fourcc)
+    spec = str(spec)
+    if spec.isdigit() or spec.startswith("/dev/video"):
+        return CaptureSource(spec, width, height, fps, timeout, fourcc=fourcc)
+    if "!" in spec:
+        return GStreamerSource(spec, timeout)
+    if spec.startswith("ros:"):
+        return RosImageSource(spec[4:] or "camera/image_raw", timeout=timeout)
+    path = Path(spec)
+    if path.is_dir():
+        return ImageFolderSource(path, fps or 15.0, realtime=realtime, pattern=pattern)
+    if not path.exists():
+        raise FileNotFoundError(f"camera source not found: {spec}")
+    if path.suffix.lower() == ".bag":
+        return RosbagSource(path, topic=topic)
+    return VideoFileSource(path, fps=fps, realtime=realtime)

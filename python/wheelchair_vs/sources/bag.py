@@ -1,0 +1,77 @@
+"""A rosbag's image topic, in recorded order, with the bag's stamps."""
+from __future__ import annotations
+
+import os
+import time
+from typing import Optional
+
+import numpy as np
+
+from .frame_source import CameraInfoData, Frame, FrameSource, SourceError, SourceInfo, _check_image
+from .ros_image import camera_info_from_msg, image_from_msg, _stamp_of
+
+class RosbagSource(FrameSource):
+    """The images of one topic of a rosbag (``sensor_msgs/Image`` or ``CompressedImage``), in bag order.
+
+    Stamps are the header stamps (bag time when zero). ``joy_topic`` messages (``sensor_msgs/Joy``) are
+    collected alongside, so that a replay can use the recorded user command (:meth:`joy_at`).
+    """
+
+    def __init__(self, path, topic: Optional[str] = None, joy_topic: Optional[str] = "joy") -> None:
+        super().__init__()
+        import rosbag
+
+        self.path = str(path)
+        if not os.path.isfile(self.path):
+            raise FileNotFoundError(f"rosbag not found: {self.path}")
+        self._bag = rosbag.Bag(self.path, "r")
+        topics = self._bag.get_type_and_topic_info().topics
+        image_topics = [name for name, t in topics.items()
+                        if t.msg_type in ("sensor_msgs/Image", "sensor_msgs/CompressedImage")]
+        if topic is None:
+            if not image_topics:
+                raise SourceError(f"{self.path}: no sensor_msgs/Image topic in the bag")
+            preferred = [t for t in image_topics if t.rstrip("/").endswith("image_raw")]
+            topic = (preferred or sorted(image_topics))[0]
+        elif topic not in topics:
+            raise SourceError(f"{self.path}: no topic {topic!r} (image topics: {', '.join(image_topics) or 'none'})")
+        self.topic = topic
+        count = topics[topic].message_count
+        freq = topics[topic].frequency
+        self.info = SourceInfo(kind="rosbag", description=f"{self.path}:{topic}", frame_count=count,
+                               fps=float(freq) if freq else None)
+        self.camera_info: Optional[CameraInfoData] = None
+        for name, t in topics.items():
+            if t.msg_type == "sensor_msgs/CameraInfo":
+                for _, msg, _ in self._bag.read_messages(topics=[name]):
+                    self.camera_info = camera_info_from_msg(msg)
+                    break
+                break
+        self.joy: list = []  # (stamp, axes) sorted by stamp
+        if joy_topic and joy_topic in topics and topics[joy_topic].msg_type == "sensor_msgs/Joy":
+            for _, msg, t in self._bag.read_messages(topics=[joy_topic]):
+                self.joy.append((_stamp_of(msg, t.to_sec()), tuple(msg.axes)))
+            self.joy.sort(key=lambda item: item[0])
+        self._messages = self._bag.read_messages(topics=[topic])
+
+    def joy_at(self, stamp: float) -> Optional[tuple]:
+        """The axes of the last recorded Joy message at or before ``stamp`` (None before the first)."""
+        import bisect
+
+        i = bisect.bisect_right([s for s, _ in self.joy], stamp) - 1
+        return self.joy[i][1] if i >= 0 else None
+
+    def read(self, timeout: Optional[float] = None) -> Optional[Frame]:
+        for _, msg, t in self._messages:
+            if hasattr(msg, "format"):  # CompressedImage
+                import cv2
+
+                image = cv2.imdecode(np.frombuffer(msg.data, np.uint8), cv2.IMREAD_COLOR)
+            else:
+                image = image_from_msg(msg)
+            return Frame(image=_check_image(image, self.info.description), stamp=_stamp_of(msg, t.to_sec()),
+                         index=self._next_index(), received=time.monotonic(), camera_info=self.camera_info)
+        return None
+
+    def close(self) -> None:
+        self._bag.close()
