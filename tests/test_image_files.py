@@ -1,5 +1,5 @@
 """Image files a user points the tools at (issue 11): a truncated or corrupt file is an error for that image,
-never features of the grey OpenCV fills it with; a replay skips such a frame, counts it and says so at the end;
+never features of the grey OpenCV fills it with; a replay or a run on a folder skips such a frame, counts it and says so at the end;
 detect's overlays of two images with the same name do not overwrite each other. Real photographs (YUD) cut
 short on disk, as a copy interrupted mid-way leaves them."""
 import shutil
@@ -112,3 +112,19 @@ def test_detect_overlays_of_images_with_the_same_name_do_not_overwrite_each_othe
     assert res.returncode == 0, res.stderr
     names = sorted(p.name for p in over.iterdir())
     assert names == ["b_img_overlay.png", "img_overlay.png"]
+
+
+def test_run_on_a_folder_skips_a_truncated_image_counts_it_and_drives_the_others(photos, tmp_path):
+    folder, files = photos
+    _truncate(files[1])
+    chair = tmp_path / "chair.yaml"
+    chair.write_text(f"camera:\n  source: {folder}\n  calibration: {_yud() / 'ground_truth.json'}\n  fps: 10\n"
+                     "device:\n  backend: constant\n  constant_u: 0.0\n  constant_omega: 0.0\n"
+                     "output:\n  log_csv: out/log.csv\n  ros: false\n")
+    res = _cli("run", "--config", chair)
+    assert res.returncode == 0, res.stderr
+    assert "Traceback" not in res.stderr
+    assert "run: skipping" in res.stderr and files[1].name in res.stderr and "truncated JPEG" in res.stderr
+    assert "run: skipped 1 unreadable frame(s)" in res.stderr
+    log = read_log(tmp_path / "out" / "log.csv")
+    assert len(log["t"]) == 2, "the two readable images are frames of the run"

@@ -35,7 +35,7 @@ def run(cfg, max_frames=None, duration=None, realtime=False, control_rate: float
     from ..frame_log import BagRecorder, FrameLogger
     from ..loop import ChairLoop
     from ..runner import make_chair_supervisor, make_perception
-    from ..sources import SourceTimeout, open_source
+    from ..sources import ImageFolderSource, SourceError, SourceTimeout, open_source
 
     ros = cfg.uses_ros
     cmd_pub = None
@@ -77,6 +77,7 @@ def run(cfg, max_frames=None, duration=None, realtime=False, control_rate: float
             cmd_pub.publish(twist)
 
     n = stops = 0
+    skipped: list = []  # unreadable images of a folder source
     from ..status import StatusLine
 
     period = 1.0 / control_rate
@@ -91,6 +92,14 @@ def run(cfg, max_frames=None, duration=None, realtime=False, control_rate: float
             try:
                 frame = source.read(period)  # the loop ticks at least at control_rate, frames or not
             except SourceTimeout:
+                frame = False
+            except SourceError as exc:
+                if not isinstance(source, ImageFolderSource):
+                    raise
+                # A folder's unreadable or truncated image is a frame that never came (the supervisor's
+                # camera timeout still applies); the run goes on with the next file, as replay does.
+                skipped.append(str(exc))
+                print(f"run: skipping {exc}", file=sys.stderr)
                 frame = False
             if frame is None:
                 break
@@ -130,6 +139,8 @@ def run(cfg, max_frames=None, duration=None, realtime=False, control_rate: float
             bag.close()
     status.close()
     print(f"run: {status.summary()}", file=sys.stderr)
+    if skipped:
+        print(f"run: skipped {len(skipped)} unreadable frame(s), first: {skipped[0]}", file=sys.stderr)
     print(f"run: {n} frames, {stops} ticks stopping for a fault"
           + (f", log {cfg.path(cfg.output.log_csv)}" if cfg.output.log_csv else ""), file=sys.stderr)
     return 0

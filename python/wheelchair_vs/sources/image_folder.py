@@ -1,11 +1,12 @@
 """A folder of images, sorted, at a fixed rate; an unreadable image is a SourceError for that image."""
 from __future__ import annotations
 
-from pathlib import Path
 import time
+from pathlib import Path
 from typing import Optional
 
 from .frame_source import IMAGE_EXTENSIONS, Frame, FrameSource, SourceError, SourceInfo, _Pacer, read_image_file
+
 
 class ImageFolderSource(FrameSource):
     """The images of a folder in sorted file-name order, at a fixed rate (stamp = index / fps)."""
