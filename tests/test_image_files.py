@@ -1,7 +1,7 @@
 """Image files a user points the tools at (issue 11): a truncated or corrupt file is an error for that image,
-never features of the grey OpenCV fills it with; a replay or a run on a folder skips such a frame, counts it and says so at the end;
-detect's overlays of two images with the same name do not overwrite each other. Real photographs (YUD) cut
-short on disk, as a copy interrupted mid-way leaves them."""
+never features of the grey OpenCV fills it with; a replay, or a run on a folder, skips such a frame, counts it
+and says so at the end; detect's overlays of two images with the same name do not overwrite each other. Real
+photographs (YUD) cut short on disk, as a copy interrupted mid-way leaves them."""
 import shutil
 import subprocess
 import sys
