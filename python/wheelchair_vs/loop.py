@@ -108,6 +108,7 @@ class ChairLoop:
         self.supervisor = supervisor
         self.clock = clock
         self._lock = threading.Lock()
+        self._step_lock = threading.Lock()  # a supervisor step, or a change of its law's parameters
         self._reading: Optional[FrameReading] = None
         self._cmd = UserCommand(state="none")
         self._cmd_received = -math.inf
@@ -160,6 +161,12 @@ class ChairLoop:
         with self._lock:
             self._odom = (received, _f(u), _f(omega))
 
+    def set_control_params(self, params) -> None:
+        """Live tuning: the law's parameters replaced between two ticks (never during one); the supervisor keeps
+        its safety state and caps. The core's WheelchairVsError names a bad field, and the old ones stay."""
+        with self._step_lock:
+            self.supervisor.set_control_params(params)
+
     # -- the tick -------------------------------------------------------------------------------------------
     def tick(self, now: Optional[float] = None) -> LoopOutput:
         now = self.clock() if now is None else now
@@ -189,7 +196,8 @@ class ChairLoop:
             si.omega_op = math.nan if cmd.state == FAULT else _f(cmd.omega_op)
             si.enabled = bool(getattr(cmd, "enabled", True))
         si.odom_t, si.odom_u, si.odom_omega = odom
-        out = self.supervisor.step(si)
+        with self._step_lock:
+            out = self.supervisor.step(si)
         fx, fy = (float(v) for v in np.asarray(out.force, float).ravel()[:2])
         if self.t0 is None:
             self.t0 = si.t if math.isfinite(si.t) else 0.0
