@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs everything wheelchair-vs needs on Debian 12 and builds it into ./.venv. Safe to run twice.
-#   apt: ViSP 3.5, OpenCV 4.6, Eigen, GoogleTest, CMake, Ninja, ROS 1 (rospy, rosbag), ffmpeg,
+#   apt: ViSP 3.5, OpenCV 4.6, Eigen, GoogleTest, CMake, Ninja, ROS 1 (rospy, rosbag, dynamic_reconfigure for
+#        the node's live tuning), ffmpeg,
 #        GStreamer 1.22 with its PyGObject bindings (camera pipelines, GStreamerSource), ROS camera_calibration
 #        (cameracalibrator.py, tarfile_calibration.py; docs/calibration.md) with the modules it imports but
 #        its Debian package does not declare: cv_bridge, image_geometry, OpenCV for /usr/bin/python3.
@@ -10,7 +11,7 @@ cd "$(dirname "$0")/.."
 
 APT_PACKAGES=(libvisp-dev libopencv-dev libeigen3-dev libgtest-dev cmake ninja-build g++ python3-venv python3-dev
   ros-core python3-rospy python3-rosbag python3-geometry-msgs python3-sensor-msgs python3-std-msgs
-  python3-diagnostic-msgs python3-nav-msgs python3-genpy ffmpeg
+  python3-diagnostic-msgs python3-nav-msgs python3-genpy python3-dynamic-reconfigure ffmpeg
   python3-gi gir1.2-gstreamer-1.0 gir1.2-gst-plugins-base-1.0 gstreamer1.0-plugins-base gstreamer1.0-plugins-good
   gstreamer1.0-tools
   ros-camera-calibration python3-cv-bridge python3-image-geometry python3-opencv)

@@ -24,6 +24,9 @@ Topics (relative, remap them):
        (std_msgs/Float64MultiArray, one per new frame, fields in the layout label, frame_log.FEATURE_FIELDS),
        ``/diagnostics`` (diagnostic_msgs/DiagnosticArray), ``~overlay`` (sensor_msgs/Image bgr8, drawn only
        while someone subscribes)
+  live tuning (dynamic_reconfigure, ``reconfigure.py``): ``~parameter_descriptions``, ``~parameter_updates``,
+       ``~set_parameters`` for alpha, lambda, margin_act, xf_min/xf_safe_min/xf_safe_max/xf_max, max_u, max_omega
+       (rqt_reconfigure; bounded by the caps; every change logged, in diagnostics and in the CSV log)
 
 Private parameters (defaults; the chair YAML ``~config`` gives the defaults it has, explicit parameters win):
 ``~camera_file`` ("": the camera_info topic), ``~config`` (""), ``~device`` ("joy"), ``~max_u`` (0.5 m/s,
@@ -43,6 +46,7 @@ exit 2).
 """
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 import queue
@@ -60,6 +64,7 @@ from std_msgs.msg import Float64MultiArray
 
 from . import _core
 from . import devices as dev
+from . import reconfigure
 from .frame_log import BagRecorder, FrameLogger, features_msg
 from .loop import ChairLoop, make_supervisor
 from .sources import _NewestItem, camera_info_from_msg, image_from_msg, image_to_msg
@@ -274,6 +279,9 @@ class AssistanceNode:
 
         self._loop_lock = threading.Lock()
         self.loop: Optional[ChairLoop] = None
+        self.tuning = reconfigure.LiveTuning(self._law_params, self.apply_control_params, self.apply_speed_scaling,
+                                             s.max_u, s.max_omega, _tuning_log)
+        self.reconfigure_server = None
         self._overlay_owner = None          # the Pipeline, when the perception is its perceive
         self.camera_info = None
         self.last = None                    # the last LoopOutput
@@ -290,8 +298,8 @@ class AssistanceNode:
         self._images: deque = deque(maxlen=4)   # (reading, image) of the recent frames, for the bag
         self._closed = False
 
-        self.logger = FrameLogger(s.log_csv, extra_columns=("frame_freshness", "joystick_freshness",
-                                                            "new_frame")) if s.log_csv else None
+        self.logger = FrameLogger(s.log_csv, extra_columns=("frame_freshness", "joystick_freshness", "new_frame",
+                                                            *self.tuning.values)) if s.log_csv else None
         self.bag = BagRecorder(s.rosbag, images=s.rosbag_images) if s.rosbag else None
         self._io_queue: queue.Queue = queue.Queue(maxsize=512)
         self._io_thread = None
@@ -321,6 +329,11 @@ class AssistanceNode:
         except ImportError:  # python3-nav-msgs not installed: predictions from the commands
             rospy.logwarn("wheelchair_vs: nav_msgs not installed, odom not read")
         self.odom_messages = 0
+        try:  # live tuning; values already on the parameter server apply now, before the first tick
+            self.reconfigure_server = reconfigure.start_server(self.tuning)
+        except ImportError:
+            rospy.logwarn("wheelchair_vs: dynamic_reconfigure not installed (python3-dynamic-reconfigure): "
+                          "no live tuning")
         self.control_timer = rospy.Timer(rospy.Duration(1.0 / s.control_rate), self.on_control)
         self.diag_timer = rospy.Timer(rospy.Duration(1.0 / s.diagnostics_rate), self.on_diagnostics)
         rospy.on_shutdown(self.shutdown)
@@ -338,6 +351,35 @@ class AssistanceNode:
         supervisor = make_supervisor(self.control_params, joystick_timeout=s.device_timeout,
                                      frame_timeout=s.camera_timeout)
         return ChairLoop(perceive, supervisor, clock=time.monotonic)
+
+    # -- live tuning (reconfigure.py) ----------------------------------------------------------------------------
+    def _law_params(self):
+        """The law's parameters in force (the loop's, or those it will be built with)."""
+        if self.control_params is None:
+            from .config import default_control_params
+
+            return default_control_params()
+        return self.control_params
+
+    def apply_control_params(self, params) -> None:
+        """Live tuning: the law's parameters from the next tick on (ChairLoop.set_control_params; before a
+        calibration, for the loop built then). The core's WheelchairVsError names a bad field; the old stay."""
+        with self._loop_lock:
+            if self.loop is not None:
+                self.loop.set_control_params(params)
+            else:
+                _core.AssistanceController(params)  # the same checks; nothing to replace yet
+            self.control_params = params
+
+    def apply_speed_scaling(self, max_u: float, max_omega: float) -> None:
+        """Live tuning: the device's full-stick speeds, from its next message on; ValueError above a cap."""
+        for name, v, cap in (("max_u", max_u, CAPS["u_max"]), ("max_omega", max_omega, CAPS["omega_max"])):
+            if not (v > 0 and v <= cap):
+                raise ValueError(f"~{name}: {v:g} is refused: it must be in (0, {cap:g}]")
+        scaling = dataclasses.replace(self.device.scaling, max_u=float(max_u), max_omega=float(max_omega))
+        scaling.validate()
+        self.device.scaling = scaling
+        self.settings.max_u, self.settings.max_omega = scaling.max_u, scaling.max_omega
 
     # -- inputs -------------------------------------------------------------------------------------------------
     def on_odom(self, msg) -> None:
@@ -457,7 +499,7 @@ class AssistanceNode:
             if self.bag is not None and self.bag.images:
                 image = next((img for r, img in list(self._images) if r is out.reading), None)
             try:
-                self._io_queue.put_nowait((rec, image))
+                self._io_queue.put_nowait((dict(rec, **self.tuning.values) if self.logger else rec, image))
             except queue.Full:
                 self.log_dropped += 1
                 rospy.logwarn_throttle(5.0, f"wheelchair_vs: log writer behind, {self.log_dropped} rows dropped")
@@ -513,6 +555,7 @@ class AssistanceNode:
             "errors": self.bad_images + perception_errors + self.tick_errors + self.io_errors,
             "device_faults": self.device.faults, "log_dropped": self.log_dropped,
             "odom_messages": self.odom_messages, "odom_used": rec.get("odom_used", 0),
+            **self.tuning.diagnostic_values(),
         }
 
     def diagnostics(self) -> DiagnosticArray:
@@ -578,6 +621,15 @@ class AssistanceNode:
             pass
         for pub in (self.cmd_pub, self.features_pub, self.diag_pub, self.overlay_pub):
             pub.unregister()
+        srv = self.reconfigure_server
+        if srv is not None:
+            srv.set_service.shutdown()
+            srv.descr_topic.unregister()
+            srv.update_topic.unregister()
+
+
+def _tuning_log(level: str, text: str) -> None:
+    (rospy.loginfo if level == "info" else rospy.logwarn)(f"wheelchair_vs: {text}")
 
 
 def default_process_factory(camera_file, camera_info, control_params, perception_params=None):
