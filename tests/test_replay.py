@@ -182,3 +182,13 @@ def test_a_camera_that_cannot_be_opened_is_one_line_and_exit_2_and_debug_shows_t
     res = subprocess.run(cmd + ["--debug", "run", "--config", str(tmp_path / "chair.yaml")], capture_output=True,
                          text=True)
     assert res.returncode != 0 and "Traceback" in res.stderr
+
+
+def test_an_existing_file_as_out_is_one_line_naming_the_option_and_exit_2(tmp_path):
+    existing = tmp_path / "taken.txt"
+    existing.write_text("x")
+    for cmd in (["replay", str(yud()), "--camera", str(yud() / "ground_truth.json"), "--out", str(existing)],
+                ["evaluate", "--runs", "1", "--out", str(existing / "sub")]):
+        res = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", *cmd], capture_output=True, text=True)
+        assert res.returncode == 2 and "Traceback" not in res.stderr, res.stderr
+        assert f"--out {existing}" in res.stderr and "is a file, expected a folder" in res.stderr, res.stderr

@@ -10,6 +10,8 @@ import math
 import time
 from pathlib import Path
 
+from . import output_folder
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("demo", help="simulate the default scenario in the three modes and write a report",
@@ -94,8 +96,7 @@ def run_demo(out: Path, user: str = "drifting", width: float = 1.2, length: floa
     from ..sim.metrics import json_ready
     from ..sim.report import plot_runs, write_log_csv
 
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(out)
     try:
         iw, ih = (int(v) for v in size.lower().split("x"))
     except ValueError:

@@ -21,6 +21,8 @@ import json
 import time
 from pathlib import Path
 
+from . import output_folder
+
 # The five first models (mild cases) and the five grounded in published measurements (docs/user-models.md).
 DEFAULT_USERS = "ideal,drifting,tremor,jerky,inattentive,parkinson,essential_tremor,athetoid,spastic,low_vision"
 DEFAULT_WIDTHS = "1.5,1.8,2.1,2.4"
@@ -75,8 +77,7 @@ def _prepare(runs: int, users, out) -> Path:
     for u in users:
         if u not in USER_MODELS:
             raise ValueError(f"user model {u!r} must be one of {', '.join(USER_MODELS)}")
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(out)
     return out
 
 

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import math
 import sys
-from pathlib import Path
+
+from . import output_folder
 
 
 def register(subparsers) -> None:
@@ -49,8 +50,7 @@ def _run(args) -> int:
     from ..sources import open_source
     from ..status import overlay_extras
 
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(args.out)
     from ..config import default_control_params
 
     control, perception = default_control_params(), None  # without --config: the documented default chair
