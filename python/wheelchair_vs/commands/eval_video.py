@@ -556,4 +556,4 @@ def print_report(r: dict) -> None:
               f"{_fmt(tr['total_ms_tracked']['median'], '.2f')} ms median; {tr['detected']} detected, total "
               f"{_fmt(tr['total_ms_detected']['median'], '.2f')} ms median")
     if s["overlays"]:
-        print(f"overlays: {s['overlays']['written']} (every {s['overlays']['every']}th frame) in {s['overlays']['dir']}")
+        print(f"overlays: {s['overlays']['written']} (one frame in {s['overlays']['every']}) in {s['overlays']['dir']}")
