@@ -195,13 +195,14 @@ def evaluate(args):
 
     from .. import WheelchairVsError
     from ..sources import ImageFolderSource, SourceError
+    from . import output_folder
 
     pipe, camera_file = _pipeline(args)
     cam = pipe.camera
     source = _open(args.video, args.fps, args.pattern)
     truth = read_truth(args.truth) if args.truth is not None else None
     if args.overlay is not None:
-        args.overlay.mkdir(parents=True, exist_ok=True)
+        output_folder(args.overlay, "--overlay")
     announced = source.info.frame_count
     total = announced if args.max_frames is None else min(announced or args.max_frames, args.max_frames)
     rows, skipped, errors, overlays = [], [], [], 0
@@ -458,6 +459,7 @@ def simulate_sequence(out_video: Path, frames: int, motion: str, seed: int, walk
     from ..runner import camera_info_yaml
     from ..sim.closed_loop import Scenario, make_camera, make_world
     from ..sources import CameraInfoData
+    from . import output_folder
 
     out_video = Path(out_video)
     fourcc = FOURCC.get(out_video.suffix.lower())
@@ -473,7 +475,7 @@ def simulate_sequence(out_video: Path, frames: int, motion: str, seed: int, walk
     if not writer.isOpened():
         raise WheelchairVsError(f"--out-video {out_video}: cv2.VideoWriter cannot write it ({fourcc})")
     if out_frames is not None:
-        Path(out_frames).mkdir(parents=True, exist_ok=True)
+        output_folder(out_frames, "--out-frames")
     camera_path = out_video.with_name(out_video.name + ".camera.yaml")
     truth_path = out_video.with_name(out_video.name + ".truth.csv")
     info = CameraInfoData(width=cam.width, height=cam.height, K=(cam.fx, 0.0, cam.cx, 0.0, cam.fy, cam.cy, 0, 0, 1),
