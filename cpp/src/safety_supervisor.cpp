@@ -33,6 +33,7 @@ void SafetyParams::validate() const {
     require_in_range("feature_predict_time", feature_predict_time, 0.0, 60.0);
     require_in_range("min_confidence", min_confidence, 0.0, 1.0);
     require_in_range("degraded_u_max", degraded_u_max, 0.0, std::min(u_max, C::degraded_u_max));
+    require_in_range("degraded_omega_max", degraded_omega_max, 0.0, std::min(omega_max, C::degraded_omega_max));
     require_in_range("cue_force", cue_force, 0.0, force_max);
     require_in_range("cue_hz", cue_hz, 0.1, 100.0);
     require_in_range("absurd_command", absurd_command, 1e-3, C::absurd_command);
@@ -259,7 +260,13 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
             // correction and slower the nearer the wall was), and a pulse cue instead of the guidance force.
             why |= kFeaturesLost;
             const double limit = features_predicted ? p.degraded_u_max : p.degraded_u_max * (1.0 - last_h_);
-            if (!features_predicted) target = Eigen::Vector2d(u_op, omega_op);
+            if (!features_predicted) {
+                // Blind: the user's command, slower the nearer the wall was, and so is turning (a 0.65 m
+                // chair turning in place in a 1.0 m corridor touches a wall within 0.25 rad).
+                target = Eigen::Vector2d(u_op, omega_op);
+                const double omega_limit = p.degraded_omega_max * (1.0 - last_h_);
+                target(1) = std::clamp(target(1), -omega_limit, omega_limit);
+            }
             target(0) = std::clamp(target(0), -limit, limit);
             const double phase = std::fmod(now * p.cue_hz, 1.0);
             force_target = Eigen::Vector2d(phase < 0.5 ? -p.cue_force : 0.0, 0.0);

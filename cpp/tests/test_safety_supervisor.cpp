@@ -886,3 +886,46 @@ TEST(Safety, LiveControlParamsChangeTheLawNotTheSafetyState) {
     }
     EXPECT_DOUBLE_EQ(r.sup.controller().params().lambda, cp.lambda) << "the parameters in force are kept";
 }
+
+// Rule 5, blind: once the law no longer runs (features lost past the prediction time), a user's turn is
+// limited like the speed, by degraded_omega_max (1 - h): the seed-82 draw of the real-error batch hit a
+// 1.0 m corridor's wall turning in place at 0.39 rad/s without correction.
+TEST(Safety, BlindTheTurnRateIsLimitedByTheLastActivation) {
+    for (const double theta_frac : {-1.0, 1.2}) {
+        Rig r;
+        const Interval& th = r.ctl.theta_interval();
+        SafetyInput good = r.in();
+        good.theta_m = theta_frac < 0 ? 0.5 * (th.safe_min + th.safe_max)
+                                      : th.safe_max + theta_frac * (th.max - th.safe_max);
+        good.rho_m = good.y_f * std::sin(good.theta_m);
+        r.confirm(good);
+        SafetyOutput o;
+        double h_last = 0.0;
+        for (int k = 0; k < 30; ++k) {
+            good.frame_t = good.joystick_t = r.t;
+            good.u_op = 0.6;
+            good.omega_op = 0.8;
+            o = r.tick(good);
+            if (o.law_ran) h_last = std::max(o.control.h(0), o.control.h(1));
+        }
+        const double lost = r.t;
+        for (int k = 0; k < 150; ++k) {
+            SafetyInput i = good;
+            i.frame_t = i.joystick_t = r.t;
+            i.features_valid = false;
+            o = r.tick(i);
+            if (o.law_ran) h_last = std::max(o.control.h(0), o.control.h(1));
+            if (r.t - lost > r.sp.feature_predict_time + 0.5) {
+                ASSERT_FALSE(o.law_ran);
+                ASSERT_LE(std::abs(o.omega), r.sp.degraded_omega_max * (1.0 - h_last) + 1e-9) << "h " << h_last;
+            }
+        }
+        // the user asks 0.8 rad/s: the limit binds (h_last from the law on the features predicted for the turn)
+        EXPECT_NEAR(o.omega, r.sp.degraded_omega_max * (1.0 - h_last), 1e-9) << "h " << h_last;
+        if (theta_frac > 1) {
+            EXPECT_LT(o.omega, 0.2 * r.sp.degraded_omega_max) << "blind near the wall: hardly a turn";
+        } else {
+            EXPECT_GT(o.omega, 0.0) << "blind mid-corridor: a slow turn";
+        }
+    }
+}

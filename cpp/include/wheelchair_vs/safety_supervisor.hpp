@@ -23,8 +23,9 @@
 //     at 0.7 rad/s moves x_f by 0.3 in 0.4 s, and the law must see that, not a frozen safe-looking value.
 //     While Degraded and the prediction is younger than feature_predict_time, the law keeps running on
 //     it (the correction still stops a turn into the wall); beyond that the correction is off and the
-//     speed limit is degraded_u_max (1 - h), h the largest activation the law last saw: a chair that
-//     went blind next to a wall stops, one that went blind mid-corridor crawls. (SAFETY.md, measured.)
+//     speed limit is degraded_u_max (1 - h), the turn-rate limit degraded_omega_max (1 - h), h the
+//     largest activation the law last saw: a chair that went blind next to a wall stops, one that went
+//     blind mid-corridor crawls and turns slowly. (SAFETY.md, measured.)
 //     Good means valid, finite, confident, physically plausible (|θ_m| <= max_abs_theta_m) and, while
 //     earlier good features are in use (held, or predicted), not further from them than
 //     feature_jump + rate * age, rate = prediction_rate for predicted features (what the prediction can
@@ -71,6 +72,7 @@ struct SafetyCaps {
     static constexpr double force_max = 2.31;       // α f_max of the paper, 0.7 * 3.3
     static constexpr double force_rate_max = 30.0;
     static constexpr double degraded_u_max = 0.15;
+    static constexpr double degraded_omega_max = 0.5;
     static constexpr double absurd_command = 10.0;
     static constexpr double feature_confirm_time_min = 0.5;  // at least the mean wrong burst measured (0.53 s)
 };
@@ -94,6 +96,7 @@ struct SafetyParams {
     double feature_predict_time = 3.0;  // Degraded: the law runs on predicted features this long, in [s]
     double min_confidence = 0.2;      // features below this confidence count as lost, in [0, 1]
     double degraded_u_max = 0.15;     // speed limit once features are lost, in [m/s]
+    double degraded_omega_max = 0.3;  // turn-rate limit once blind (no law), times (1 - h), in [rad/s]
     double cue_force = 0.8;           // amplitude of the feature-loss cue on f_x, in [N]
     double cue_hz = 4.0;              // its pulse rate, in [Hz]
     double absurd_command = 10.0;     // |u_op| or |ω_op| above this is a device fault, in SI units
