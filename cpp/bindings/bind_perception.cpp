@@ -170,6 +170,22 @@ void bind_perception(py::module_& m) {
         .def_property(
             "foot_distance_px", [](const FeatureParams& p) { return p.boundary.foot_distance_px; },
             [](FeatureParams& p, double v) { p.boundary.foot_distance_px = v; })
+        .def_property(
+            "integrity_checks", [](const FeatureParams& p) { return p.check.enabled; },
+            [](FeatureParams& p, bool v) { p.check.enabled = v; },
+            "corridor integrity checks (not_a_corridor, inconsistent_width); False: every frame passes")
+        .def_property(
+            "forward_margin", [](const FeatureParams& p) { return p.check.forward_margin; },
+            [](FeatureParams& p, double v) { p.check.forward_margin = v; },
+            "the scene's forward axis may project this fraction of the image width outside it")
+        .def_property(
+            "agree_rad", [](const FeatureParams& p) { return p.check.agree_rad; },
+            [](FeatureParams& p, double v) { p.check.agree_rad = v; },
+            "vanishing direction vs the scene's forward axis, in [rad]")
+        .def_property(
+            "width_tolerance", [](const FeatureParams& p) { return p.check.width_tolerance; },
+            [](FeatureParams& p, double v) { p.check.width_tolerance = v; },
+            "implied corridor width vs W_cor, relative; 0: no width check (unknown h and W_cor)")
         .def("validate", &FeatureParams::validate);
 
     py::class_<CorridorFeatures>(m, "Features", "The visual features of one frame (§4); pixels of the input image.")
@@ -202,6 +218,23 @@ void bind_perception(py::module_& m) {
         .def_readonly("vp_directions", &CorridorFeatures::vp_directions, "distinct lines among the inliers")
         .def_readonly("theta_m_from_width", &CorridorFeatures::theta_m_from_width,
                       "one boundary only: θ_m used the known corridor width")
+        .def_readonly("inlier_share", &CorridorFeatures::inlier_share,
+                      "inlier length / non-vertical length of the vanishing-point vote, in [0, 1]")
+        .def_property_readonly(
+            "check", [](const CorridorFeatures& f) { return std::string(to_string(f.check)); },
+            "integrity: 'passed', 'not_a_corridor' or 'inconsistent_width'")
+        .def_readonly("check_reason", &CorridorFeatures::check_reason, "why the check failed, in words")
+        .def_property_readonly(
+            "forward_support", [](const CorridorFeatures& f) { return opt_float(f.forward_support); },
+            "share of the whole-horizon vote on the scene's forward axis, or None")
+        .def_property_readonly(
+            "lateral_support", [](const CorridorFeatures& f) { return opt_float(f.lateral_support); },
+            "share of the whole-horizon vote on the scene's lateral axis, or None")
+        .def_property_readonly(
+            "forward_agreement_rad", [](const CorridorFeatures& f) { return opt_float(f.forward_agreement_rad); },
+            "angle between the vanishing direction and the scene's forward axis [rad], or None")
+        .def_readonly("second_vote", &CorridorFeatures::second_vote,
+                      "the vanishing point came from the vote gated around the scene's forward axis")
         .def("__repr__", [](const CorridorFeatures& f) {
             std::ostringstream os;
             os << "Features(valid=" << (f.valid() ? "True" : "False") << ", x_f=" << f.x_f << ", y_f=" << f.y_f
@@ -218,7 +251,8 @@ void bind_perception(py::module_& m) {
         .def_property_readonly("force", [](const PipelineResult& r) { return r.control.force; }, "(f_x, f_y) [N]")
         .def_property_readonly("h", [](const PipelineResult& r) { return r.control.h; }, "(h_xf, h_thetam)")
         .def_property_readonly("status", [](const PipelineResult& r) { return std::string(to_string(r.status)); },
-                               "'ok', 'no_vanishing_point' or 'no_boundary' (the last two: stopped)")
+                               "'ok', 'no_vanishing_point', 'no_boundary', 'not_a_corridor' or 'inconsistent_width' "
+                               "(all but 'ok': stopped)")
         .def_readonly("message", &PipelineResult::message)
         .def_readonly("t", &PipelineResult::t, "[s]")
         .def_property_readonly(

@@ -1,10 +1,12 @@
 #include "wheelchair_vs/feature_extractor.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include "wheelchair_vs/error.hpp"
 #include "wheelchair_vs/segment_classifier.hpp"
+#include "wheelchair_vs/vp_confidence.hpp"
 
 namespace wvs {
 
@@ -17,6 +19,7 @@ void FeatureParams::validate() const {
     vp.validate();
     boundary.validate();
     floor_end.validate();
+    check.validate();
 }
 
 namespace {
@@ -74,16 +77,61 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
     record("merge");
 
     det.measurement = vp_.measure(det.non_vertical, det.vertical);
+    // Integrity: the scene's Manhattan frame over the whole horizon (about the vertical the vote used).
+    CorridorVerdict verdict;
+    bool second_vote = false;
+    det.horizon = ManhattanHorizon{};
+    if (params_.check.enabled && det.measurement.found) {
+        det.horizon = estimate_manhattan_horizon(det.non_vertical, det.measurement.prior_vertical, camera_,
+                                                 params_.check.manhattan);
+        verdict = check_forward_direction(det.measurement.direction, det.horizon, camera_, params_.check);
+        if (verdict.check != CorridorCheck::Passed && forward_in_view(det.horizon, camera_, params_.check)) {
+            // The first vote disagrees with a forward axis in view: vote again, gated around that axis.
+            const VanishingPointMeasurement m2 = vp_.measure(det.non_vertical, det.vertical, &det.horizon.forward,
+                                                             params_.check.prior_gate_rad);
+            if (m2.found) {
+                const CorridorVerdict v2 = check_forward_direction(m2.direction, det.horizon, camera_, params_.check);
+                if (v2.check == CorridorCheck::Passed) {
+                    det.measurement = m2;
+                    verdict = v2;
+                    second_vote = true;
+                }
+            }
+        }
+    }
     det.vp_inlier = det.measurement.inlier;
-    const VanishingPointState& st = vp_.update(det.measurement);
+    const bool rejected = verdict.check != CorridorCheck::Passed;
+    VanishingPointMeasurement for_filter = det.measurement;
+    if (rejected) for_filter.found = false;  // a wrong point must not anchor the tracking gate
+    const VanishingPointState& st = vp_.update(for_filter);
     record("vanishing_point");
 
     CorridorFeatures f;
     f.vp_lines = static_cast<int>(det.non_vertical.size());
     f.vp_inliers = det.measurement.inliers;
     f.vp_directions = det.measurement.directions;
+    f.inlier_share = det.measurement.confidence;
+    f.second_vote = second_vote;
+    if (det.horizon.found) {
+        f.forward_support = det.horizon.forward_support;
+        f.lateral_support = det.horizon.lateral_support;
+        f.forward_agreement_rad =
+            std::acos(std::min(1.0, std::abs(det.measurement.direction.normalized().dot(det.horizon.forward))));
+    }
+    if (rejected) {
+        // Shown (overlay, evaluation) but not valid: the measured point, unfiltered, and the reason.
+        f.valid_vp = true;
+        f.check = verdict.check;
+        f.check_reason = verdict.reason;
+        f.x_f = det.measurement.x;
+        f.y_f = det.measurement.y;
+        f.vp_u = camera_.u_of_x(f.x_f);
+        f.vp_v = camera_.v_of_y(f.y_f);
+        det.boundaries = Boundaries{};
+        record("boundaries");
+        return f;
+    }
     f.valid_vp = st.valid;
-    f.confidence = st.valid ? st.confidence : det.measurement.confidence;
     if (!st.valid) {
         det.boundaries = Boundaries{};
         record("boundaries");
@@ -133,7 +181,14 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
             detect_floor_end(det.non_vertical, f.vp_u, f.vp_v, det.boundaries, camera_, params_.floor_end, &gray);
         f.theta_m = std::atan(0.5 * (tl + tr));                             // eq (5)
         f.rho_m = f.x_f * std::cos(f.theta_m) + f.y_f * std::sin(f.theta_m);  // eq (4)
+        const CorridorVerdict w = check_corridor_width(f.x_f, L.found ? L.theta : CorridorFeatures::nan,
+                                                       R.found ? R.theta : CorridorFeatures::nan, h, W, params_.check);
+        if (w.check != CorridorCheck::Passed) {
+            f.check = w.check;
+            f.check_reason = w.reason;
+        }
     }
+    f.confidence = f.valid() ? corridor_confidence(f) : 0.0;
     record("boundaries");
     return f;
 }

@@ -16,6 +16,8 @@ const char* to_string(PipelineStatus s) {
         case PipelineStatus::Ok: return "ok";
         case PipelineStatus::NoVanishingPoint: return "no_vanishing_point";
         case PipelineStatus::NoBoundary: return "no_boundary";
+        case PipelineStatus::NotACorridor: return "not_a_corridor";
+        case PipelineStatus::InconsistentWidth: return "inconsistent_width";
     }
     return "unknown";
 }
@@ -147,9 +149,15 @@ PipelineResult Pipeline::perceive(const cv::Mat& image, double t, FeatureDetails
     if (!f.valid_vp) {
         r.status = PipelineStatus::NoVanishingPoint;
         r.message = "no vanishing point in this frame: features not valid";
-    } else if (!f.valid()) {
+    } else if (f.check == CorridorCheck::NotACorridor) {
+        r.status = PipelineStatus::NotACorridor;
+        r.message = f.check_reason + ": features not valid";
+    } else if (!f.valid_left && !f.valid_right) {
         r.status = PipelineStatus::NoBoundary;
         r.message = "no wall/floor boundary in this frame: features not valid";
+    } else if (f.check == CorridorCheck::InconsistentWidth) {
+        r.status = PipelineStatus::InconsistentWidth;
+        r.message = f.check_reason + ": features not valid";
     } else {
         r.status = PipelineStatus::Ok;
         r.message = f.theta_m_from_width ? "ok (one boundary; theta_m from the corridor width)" : "ok";

@@ -116,7 +116,8 @@ VanishingPointEstimator::VanishingPointEstimator(const CameraModel& camera, cons
 }
 
 VanishingPointMeasurement VanishingPointEstimator::measure(const std::vector<LineSegment>& non_vertical,
-                                                           const std::vector<LineSegment>& vertical) const {
+                                                           const std::vector<LineSegment>& vertical,
+                                                           const Eigen::Vector3d* prior, double prior_gate_rad) const {
     VanishingPointMeasurement m;
     // Vertical direction (for the Manhattan prior): least squares over the vertical segments' circles.
     const auto vcircles = great_circles(vertical, camera_);
@@ -163,9 +164,10 @@ VanishingPointMeasurement VanishingPointEstimator::measure(const std::vector<Lin
         (!m.vertical_found || std::acos(std::min(1.0, std::abs(m.vertical.y()))) > params_.max_tilt_rad);
     const Eigen::Vector3d up_down = level_prior ? Eigen::Vector3d(0, 1, 0) : m.vertical;
     const bool manhattan = (m.vertical_found || level_prior) && params_.horizon_sigma_rad > 0;
-    const bool tracking = state_.valid;
-    const Eigen::Vector3d held = Eigen::Vector3d(state_.x, state_.y, 1.0).normalized();
-    const double cos_gate = std::cos(params_.gate_rad);
+    m.prior_vertical = up_down;
+    const bool tracking = state_.valid || prior != nullptr;
+    const Eigen::Vector3d held = prior ? prior->normalized() : Eigen::Vector3d(state_.x, state_.y, 1.0).normalized();
+    const double cos_gate = std::cos(prior ? prior_gate_rad : params_.gate_rad);
     float best = 0.0f;
     int bi = -1, bj = -1;
     for (int i = 0; i < n_b_; ++i) {
@@ -178,7 +180,7 @@ VanishingPointMeasurement VanishingPointEstimator::measure(const std::vector<Lin
                 const double dev = std::asin(std::min(1.0, std::abs(d.dot(up_down)))) / params_.horizon_sigma_rad;
                 v *= std::exp(-0.5 * dev * dev);
             }
-            if (tracking && d.dot(held) < cos_gate) v *= params_.outside_gate_weight;
+            if (tracking && std::abs(d.dot(held)) < cos_gate) v *= params_.outside_gate_weight;
             if (!in_image_[static_cast<size_t>(i) * n_a_ + j]) v *= params_.outside_image_weight;
             if (v > best) {
                 best = static_cast<float>(v);

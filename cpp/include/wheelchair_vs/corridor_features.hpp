@@ -6,6 +6,9 @@
 #pragma once
 #include <array>
 #include <limits>
+#include <string>
+
+#include "wheelchair_vs/corridor_check.hpp"
 
 namespace wvs {
 
@@ -27,15 +30,23 @@ struct CorridorFeatures {
     bool valid_vp = false;      // a vanishing point was found this frame (or held by the filter)
     bool valid_left = false;    // the left boundary was found
     bool valid_right = false;   // the right boundary was found
-    double confidence = 0.0;    // in [0, 1]: share of non-vertical line support behind the vanishing point
+    double confidence = 0.0;    // in [0, 1]: calibrated, higher = lower error (vp_confidence.hpp); 0 when not valid
     int vp_lines = 0;           // non-vertical segments that voted for the vanishing point this frame
     int vp_inliers = 0;         // of which passing through it (within the inlier band)
     int vp_directions = 0;      // distinct lines (orientations) among those inliers
     bool theta_m_from_width = false;  // one boundary only: the other inferred from the known corridor width
     double floor_end_v = nan;   // input-image row where the floor ends (far wall or obstacle), in [px]; NaN: none
+    double inlier_share = 0.0;  // inlier length / non-vertical length of the vote, in [0, 1]
+    // Integrity (corridor_check.hpp): the scene's Manhattan frame over the whole horizon.
+    CorridorCheck check = CorridorCheck::Passed;  // Passed, or why the features are not a corridor to follow
+    std::string check_reason;          // in words; empty when passed
+    double forward_support = nan;      // share of the horizon vote on the scene's forward axis, in [0, 1]
+    double lateral_support = nan;      // share on its lateral axis, in [0, 1]
+    double forward_agreement_rad = nan;  // angle between the vanishing direction and that forward axis, in [rad]
+    bool second_vote = false;          // the vanishing point comes from the vote gated around the forward axis
 
-    // Both features of the control law (x_f and θ_m) are usable.
-    bool valid() const { return valid_vp && (valid_left || valid_right); }
+    // Both features of the control law (x_f and θ_m) are usable and passed the integrity checks.
+    bool valid() const { return valid_vp && (valid_left || valid_right) && check == CorridorCheck::Passed; }
 };
 
 }  // namespace wvs

@@ -5,6 +5,10 @@
 // so the width is h |tan θ_l - tan θ_r| cos ψ (item 2 when aligned). With one boundary only (the chair
 // close to a wall) the other is inferred from the known corridor width W: tan θ_r = tan θ_l - W/(h cos ψ)
 // (or tan θ_l = tan θ_r + W/(h cos ψ)), θ_m follows, width_m stays NaN and `theta_m_from_width` says so.
+// Integrity (corridor_check.hpp): the vanishing point must be the forward axis, in view, of the scene's
+// Manhattan frame (voted over the whole horizon), and the boundaries must agree with h and W_cor; a frame
+// that fails keeps its measured point for display, sets `check`, and is fed to the temporal filter as a
+// frame without a vanishing point (a wrong point must not anchor the tracking gate).
 #pragma once
 #include <string>
 #include <utility>
@@ -14,9 +18,11 @@
 
 #include "wheelchair_vs/boundary_detector.hpp"
 #include "wheelchair_vs/camera_model.hpp"
+#include "wheelchair_vs/corridor_check.hpp"
 #include "wheelchair_vs/corridor_features.hpp"
 #include "wheelchair_vs/floor_end_detector.hpp"
 #include "wheelchair_vs/line_segment_detector.hpp"
+#include "wheelchair_vs/manhattan_horizon.hpp"
 #include "wheelchair_vs/segment_merger.hpp"
 #include "wheelchair_vs/vanishing_point_estimator.hpp"
 
@@ -31,6 +37,7 @@ struct FeatureParams {
     VanishingPointParams vp;
     BoundaryParams boundary;
     FloorEndParams floor_end;
+    CorridorCheckParams check;      // integrity checks (corridor_check.hpp)
 
     void validate() const;  // throws wvs::Error naming the first bad field
 };
@@ -46,6 +53,7 @@ struct FeatureDetails {
     std::vector<bool> vp_inlier;            // per non_vertical segment
     VanishingPointMeasurement measurement;  // before the temporal filter
     Boundaries boundaries;                  // rectified [px]
+    ManhattanHorizon horizon;               // the scene's horizontal directions (integrity check)
     int raw_segments = 0;                   // before merging
 };
 

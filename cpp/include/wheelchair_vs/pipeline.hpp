@@ -2,7 +2,8 @@
 // On the chair (and in the simulator) only perceive() runs: the SafetySupervisor is the only caller of the
 // law there. step() is the paper's unbounded law, for offline use only (detect, replay without --safety).
 // Rectification and the processing-scale downscaling are one remap (Rectifier::rectify_downscaled).
-// Safety rule: when the features are not valid (no vanishing point, or no boundary at all) the pipeline
+// Safety rule: when the features are not valid (no vanishing point, no boundary at all, or a failed
+// integrity check: not a corridor ahead, a width other than W_cor) the pipeline
 // does NOT call the controller and commands no motion: u = ω = 0, force = 0, h = 0, with `status` saying why.
 #pragma once
 #include <string>
@@ -21,6 +22,8 @@ enum class PipelineStatus {
     Ok,                 // features valid, command from the controller
     NoVanishingPoint,   // no vanishing point this frame: stopped
     NoBoundary,         // vanishing point but no wall/floor boundary: stopped
+    NotACorridor,       // the vanishing point is not a corridor's forward direction in view (corridor_check.hpp)
+    InconsistentWidth,  // the boundaries disagree with the camera height and the corridor width: stopped
 };
 const char* to_string(PipelineStatus s);
 

@@ -74,6 +74,7 @@ struct VanishingPointMeasurement {
     std::vector<bool> inlier;            // per non-vertical segment
     bool vertical_found = false;
     Eigen::Vector3d vertical{0, 1, 0};   // unit vertical direction, camera frame (y down)
+    Eigen::Vector3d prior_vertical{0, 1, 0};  // the vertical the Manhattan prior used ((0, 1, 0) when none)
 };
 
 // The filtered vanishing point.
@@ -91,8 +92,12 @@ public:
     VanishingPointEstimator(const CameraModel& camera, const VanishingPointParams& params = {});
 
     // Votes, refines; uses the tracking prior when the state is valid. Segments in rectified pixels.
+    // prior (optional, unit, camera frame): gate the vote around this direction instead of the held point
+    // (bins farther than prior_gate_rad weighted by outside_gate_weight), e.g. the scene's Manhattan forward
+    // axis when the first vote disagreed with it (corridor_check.hpp).
     VanishingPointMeasurement measure(const std::vector<LineSegment>& non_vertical,
-                                      const std::vector<LineSegment>& vertical) const;
+                                      const std::vector<LineSegment>& vertical, const Eigen::Vector3d* prior = nullptr,
+                                      double prior_gate_rad = 0.0) const;
     // Temporal filter; returns the new state.
     const VanishingPointState& update(const VanishingPointMeasurement& m);
     void reset() { state_ = VanishingPointState{}; }
