@@ -231,8 +231,11 @@ void bind_perception(py::module_& m) {
             "lateral_support", [](const CorridorFeatures& f) { return opt_float(f.lateral_support); },
             "share of the whole-horizon vote on the scene's lateral axis, or None")
         .def_property_readonly(
+            "measured_support", [](const CorridorFeatures& f) { return opt_float(f.measured_support); },
+            "share of the whole-horizon vote at the vanishing direction's azimuth, or None")
+        .def_property_readonly(
             "forward_agreement_rad", [](const CorridorFeatures& f) { return opt_float(f.forward_agreement_rad); },
-            "angle between the vanishing direction and the scene's forward axis [rad], or None")
+            "azimuth gap between the vanishing direction and the scene's forward axis [rad], or None")
         .def_readonly("second_vote", &CorridorFeatures::second_vote,
                       "the vanishing point came from the vote gated around the scene's forward axis")
         .def("__repr__", [](const CorridorFeatures& f) {

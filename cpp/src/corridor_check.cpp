@@ -56,9 +56,10 @@ CorridorVerdict check_forward_direction(const Eigen::Vector3d& d, const Manhatta
                        deg(std::abs(h.forward_azimuth)), u);
         return v;
     }
-    const double a_f = std::acos(std::min(1.0, std::abs(d.normalized().dot(h.forward))));
+    // Azimuth on the horizon (the elevation is the Manhattan prior's business).
+    const double a_f = azimuth_gap(h.azimuth(d), h.forward_azimuth);
     if (a_f > p.agree_rad) {
-        const double a_l = std::acos(std::min(1.0, std::abs(d.normalized().dot(h.lateral))));
+        const double a_l = azimuth_gap(h.azimuth(d), h.forward_azimuth + M_PI / 2);
         v.check = CorridorCheck::NotACorridor;
         v.reason = a_l <= p.agree_rad
                        ? fmt("not a corridor ahead: the vanishing point is the scene's lateral direction (%.1f deg "

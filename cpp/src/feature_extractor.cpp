@@ -116,7 +116,8 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
         f.forward_support = det.horizon.forward_support;
         f.lateral_support = det.horizon.lateral_support;
         f.forward_agreement_rad =
-            std::acos(std::min(1.0, std::abs(det.measurement.direction.normalized().dot(det.horizon.forward))));
+            azimuth_gap(det.horizon.azimuth(det.measurement.direction), det.horizon.forward_azimuth);
+        f.measured_support = det.horizon.support_at(det.measurement.direction);
     }
     if (rejected) {
         // Shown (overlay, evaluation) but not valid: the measured point, unfiltered, and the reason.
@@ -188,7 +189,7 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
             f.check_reason = w.reason;
         }
     }
-    f.confidence = f.valid() ? corridor_confidence(f) : 0.0;
+    f.confidence = f.valid() ? corridor_confidence(f, params_.check.agree_rad) : 0.0;
     record("boundaries");
     return f;
 }

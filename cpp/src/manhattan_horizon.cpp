@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "wheelchair_vs/error.hpp"
 
@@ -10,6 +11,19 @@ namespace wvs {
 void ManhattanHorizonParams::validate() const {
     require_in_range("manhattan bin_rad", bin_rad, 1e-4, 0.1);
     require_in_range("manhattan min_crossing_rad", min_crossing_rad, 0.0, M_PI / 4);
+}
+
+double azimuth_gap(double a, double b) { return std::abs(std::remainder(a - b, M_PI)); }
+
+double ManhattanHorizon::azimuth(const Eigen::Vector3d& d) const {
+    return std::remainder(std::atan2(d.dot(e2), d.dot(e1)), M_PI);
+}
+
+double ManhattanHorizon::support_at(const Eigen::Vector3d& d) const {
+    if (!found || support.empty()) return 0.0;
+    const int n = static_cast<int>(support.size());
+    const double phi = std::fmod(azimuth(d) + 2.0 * M_PI, M_PI);
+    return support[static_cast<int>(phi / M_PI * n) % n];
 }
 
 ManhattanHorizon estimate_manhattan_horizon(const std::vector<LineSegment>& segments, const Eigen::Vector3d& vertical,
@@ -29,6 +43,7 @@ ManhattanHorizon estimate_manhattan_horizon(const std::vector<LineSegment>& segm
     const int n = std::max(4, static_cast<int>(std::lround(M_PI / p.bin_rad)));
     const int half = n / 2;
     std::vector<double> hist(n, 0.0);
+    std::vector<std::pair<double, double>> crossings;  // (φ in [0, π), length)
     const double min_s = std::sin(p.min_crossing_rad);
     for (const auto& s : segments) {
         const Eigen::Vector3d p1(camera.x_of_u(s.u1), camera.y_of_v(s.v1), 1.0);
@@ -44,6 +59,7 @@ ManhattanHorizon estimate_manhattan_horizon(const std::vector<LineSegment>& segm
         phi = std::fmod(phi + 2.0 * M_PI, M_PI);
         const int k = static_cast<int>(phi / M_PI * n) % n;
         hist[k] += s.length();
+        crossings.emplace_back(phi, s.length());
         out.voting_length += s.length();
     }
     if (out.voting_length <= 0.0) return out;
@@ -68,7 +84,20 @@ ManhattanHorizon estimate_manhattan_horizon(const std::vector<LineSegment>& segm
     const int kf = dist0(a) <= dist0(b) ? a : b;
     const int kl = kf == a ? b : a;
     double phi_f = (kf + 0.5) * M_PI / n;
-    if (phi_f > M_PI / 2) phi_f -= M_PI;  // in [-π/2, π/2): here within [-π/4, π/4]
+    // Refinement: weighted mean of the crossings within 2° of the bin centre (differences folded mod π).
+    double sw = 0.0, sd = 0.0;
+    for (const auto& [phi, w] : crossings) {
+        double dphi = std::remainder(phi - phi_f, M_PI);
+        if (std::abs(dphi) > 2.0 * M_PI / 180.0) continue;
+        sw += w;
+        sd += w * dphi;
+    }
+    if (sw > 0) phi_f += sd / sw;
+    phi_f = std::remainder(phi_f, M_PI);  // in [-π/2, π/2]: here within about [-π/4, π/4]
+    out.e1 = e1;
+    out.e2 = e2;
+    out.support.resize(n);
+    for (int k = 0; k < n; ++k) out.support[k] = sm[k] / out.voting_length;
     out.forward_azimuth = phi_f;
     out.forward = std::cos(phi_f) * e1 + std::sin(phi_f) * e2;
     if (out.forward.z() < 0) out.forward = -out.forward;

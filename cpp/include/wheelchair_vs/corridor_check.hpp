@@ -6,8 +6,8 @@
 //  - out of view: the frame's forward axis f (the horizontal direction nearer the optical axis) projects
 //    at u = c_x + f_x f_x/f_z outside the image widened by `forward_margin` of its width (or behind the
 //    camera): the camera faces a wall or looks across the scene; the in-window vote can only be wrong.
-//  - not the forward direction: the measured vanishing direction d is more than `agree_rad` from f
-//    (angle acos|d·f|), even after a second vote gated around f (a lateral direction, clutter, tiles).
+//  - not the forward direction: the azimuth of the measured vanishing direction d on the horizon is more
+//    than `agree_rad` from f's, even after a second vote gated around f (a lateral direction, clutter, tiles).
 // InconsistentWidth (the known geometry: camera height h, corridor width W_cor, both in [m]). A level
 // camera turned by ψ (x_f = tan ψ) sees a floor line at lateral offset X with tan θ = -X / (h cos ψ), i.e.
 // the image line through the vanishing point at angle α from the image horizontal (normalized, rectified
@@ -36,7 +36,7 @@ const char* to_string(CorridorCheck c);
 struct CorridorCheckParams {
     bool enabled = true;                          // false: every frame passes (the pre-integrity behaviour)
     double forward_margin = 0.05;                 // forward axis may project this fraction of the width outside
-    double agree_rad = 4.0 * M_PI / 180.0;        // measured vs Manhattan forward direction, in [rad]
+    double agree_rad = 7.0 * M_PI / 180.0;        // measured vs Manhattan forward azimuth, in [rad]
     double prior_gate_rad = 6.0 * M_PI / 180.0;   // gate of the second vote around the forward axis, in [rad]
     double width_tolerance = 0.5;                 // relative to W_cor; 0: no width check
     ManhattanHorizonParams manhattan;

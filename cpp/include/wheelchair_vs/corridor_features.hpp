@@ -42,7 +42,8 @@ struct CorridorFeatures {
     std::string check_reason;          // in words; empty when passed
     double forward_support = nan;      // share of the horizon vote on the scene's forward axis, in [0, 1]
     double lateral_support = nan;      // share on its lateral axis, in [0, 1]
-    double forward_agreement_rad = nan;  // angle between the vanishing direction and that forward axis, in [rad]
+    double measured_support = nan;     // share of the horizon vote at the vanishing direction's azimuth, in [0, 1]
+    double forward_agreement_rad = nan;  // azimuth gap between the vanishing direction and that axis, in [rad]
     bool second_vote = false;          // the vanishing point comes from the vote gated around the forward axis
 
     // Both features of the control law (x_f and θ_m) are usable and passed the integrity checks.

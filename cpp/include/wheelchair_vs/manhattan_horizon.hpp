@@ -15,8 +15,9 @@
 // along the horizon) give an ill-conditioned φ and do not vote.
 // Each segment votes its length at φ (bins of `bin_rad`, smoothed by a 5-tap binomial kernel). A Manhattan
 // scene has two perpendicular horizontal directions, so the frame is the φ* maximizing S(φ) + S(φ + π/2);
-// its axis nearer the optical axis (|φ| ≤ π/4) is `forward`, the other `lateral`. Supports are fractions of
-// the voting length.
+// its axis nearer the optical axis (|φ| ≤ π/4) is `forward`, the other `lateral`; forward's azimuth is then
+// refined to the length-weighted mean of the crossings within 2° of its bin. Supports are fractions of the
+// voting length.
 #pragma once
 #include <vector>
 
@@ -43,7 +44,17 @@ struct ManhattanHorizon {
     double forward_support = 0.0;         // S(forward) / voting length, in [0, 1]
     double lateral_support = 0.0;         // S(lateral) / voting length, in [0, 1]
     double voting_length = 0.0;           // in [px]
+    Eigen::Vector3d e1{0, 0, 1}, e2{1, 0, 0};  // horizon basis: optical axis on the horizon, and v × e1
+    std::vector<double> support;          // smoothed vote per azimuth bin over [0, π), fraction of voting length
+
+    // Azimuth φ of a direction's projection on the horizon, in [-π/2, π/2) (0: straight ahead), in [rad].
+    double azimuth(const Eigen::Vector3d& d) const;
+    // Smoothed share of the vote at the azimuth of d, in [0, 1] (0 when not found).
+    double support_at(const Eigen::Vector3d& d) const;
 };
+
+// |φ_a - φ_b| folded to [0, π/2] (undirected azimuths), in [rad].
+double azimuth_gap(double a, double b);
 
 // segments: non-vertical, rectified pixels; vertical: the unit vertical direction to use.
 ManhattanHorizon estimate_manhattan_horizon(const std::vector<LineSegment>& segments, const Eigen::Vector3d& vertical,
