@@ -120,28 +120,24 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
         f.measured_support = det.horizon.support_at(det.measurement.direction);
     }
     if (rejected) {
-        // Shown (overlay, evaluation) but not valid: the measured point, unfiltered, and the reason.
+        // Shown (overlay, evaluation: boundaries included) but not valid: the measured point, unfiltered.
         f.valid_vp = true;
         f.check = verdict.check;
         f.check_reason = verdict.reason;
         f.x_f = det.measurement.x;
         f.y_f = det.measurement.y;
-        f.vp_u = camera_.u_of_x(f.x_f);
-        f.vp_v = camera_.v_of_y(f.y_f);
-        det.boundaries = Boundaries{};
-        record("boundaries");
-        return f;
+    } else {
+        f.valid_vp = st.valid;
+        if (!st.valid) {
+            det.boundaries = Boundaries{};
+            record("boundaries");
+            return f;
+        }
+        f.x_f = st.x;
+        f.y_f = st.y;
     }
-    f.valid_vp = st.valid;
-    if (!st.valid) {
-        det.boundaries = Boundaries{};
-        record("boundaries");
-        return f;
-    }
-    f.x_f = st.x;
-    f.y_f = st.y;
-    f.vp_u = camera_.u_of_x(st.x);
-    f.vp_v = camera_.v_of_y(st.y);
+    f.vp_u = camera_.u_of_x(f.x_f);
+    f.vp_v = camera_.v_of_y(f.y_f);
 
     // §4.2 boundaries: candidates are all merged segments (a boundary near a wall is steep, it can be
     // classified vertical), feet are the vertical segments.
@@ -184,7 +180,7 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
         f.rho_m = f.x_f * std::cos(f.theta_m) + f.y_f * std::sin(f.theta_m);  // eq (4)
         const CorridorVerdict w = check_corridor_width(f.x_f, L.found ? L.theta : CorridorFeatures::nan,
                                                        R.found ? R.theta : CorridorFeatures::nan, h, W, params_.check);
-        if (w.check != CorridorCheck::Passed) {
+        if (w.check != CorridorCheck::Passed && f.check == CorridorCheck::Passed) {
             f.check = w.check;
             f.check_reason = w.reason;
         }

@@ -4,8 +4,15 @@
   back-projected with the intrinsics, and ``forward_direction_camera`` of ``ground_truth.json``.
 - CMU corridor (``cmu-corridor/``): IoU between the floor region bounded by the detected wall/floor
   boundaries and the image bottom and the labelled floor mask, over the rows below the vanishing point.
+- YUD more (``yud-more/``): the same angle, split by ``forward_in_frame``. In-frame images measure accuracy;
+  out-of-frame ones (facing a wall, looking across) measure integrity: a status other than ``ok``, or ``ok``
+  with an error of at most 5 degrees; ``ok`` with a larger error is a confident wrong corridor.
+- Halves: the integrity checks and the confidence were tuned on yud-indoor and the TUNING half of yud-more
+  (images sorted by name, even positions 0, 2, 4, ...); the odd positions are HELD OUT (``yud_more_half``).
 
-Each image is a new sequence (the temporal filter is reset), and the data are read in place.
+YUD's camera height and corridor widths are unknown (hand-held photographs), so the width check
+(``width_tolerance``) is off for YUD; it is on for CMU and the rendered scenes. Each image is a new sequence
+(the temporal filter is reset), and the data are read in place.
 """
 from __future__ import annotations
 
@@ -76,6 +83,22 @@ def iou(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.logical_and(a, b).sum() / union) if union else float("nan")
 
 
+WRONG_DEG = 5.0  # an "ok" direction farther than this from the truth is a confident wrong corridor
+
+
+def yud_more_half(names) -> dict:
+    """name -> "tuning" (even position in name order) or "held-out" (odd position)."""
+    return {n: ("tuning" if k % 2 == 0 else "held-out") for k, n in enumerate(sorted(names))}
+
+
+def yud_perception(perception: Optional[PerceptionParams] = None) -> PerceptionParams:
+    """The perception parameters for YUD: the given ones (or the defaults) with the width check off, since
+    YUD's camera height and corridor widths are unknown."""
+    p = perception if perception is not None else PerceptionParams()
+    p.width_tolerance = 0.0
+    return p
+
+
 @dataclass
 class YudRow:
     image: str
@@ -83,6 +106,16 @@ class YudRow:
     ms: float
     detected_px: Optional[tuple]
     truth_px: tuple
+    status: str = "ok"
+    confidence: float = 0.0
+    in_frame: bool = True
+    half: str = "tuning"
+    message: str = ""
+
+    @property
+    def wrong_ok(self) -> bool:
+        """Status ok with the direction more than WRONG_DEG off."""
+        return self.status == "ok" and self.error_deg > WRONG_DEG
 
 
 @dataclass
@@ -103,12 +136,15 @@ class Report:
     peer: list = field(default_factory=list)  # (image, error_deg, ms) of Lu et al. 2017 when installed
 
 
-def evaluate_yud(root: Path, perception: Optional[PerceptionParams] = None) -> list[YudRow]:
+def evaluate_yud(root: Path, perception: Optional[PerceptionParams] = None, halves: bool = False) -> list[YudRow]:
+    """One row per image (in name order). halves: label the rows with yud_more_half (else all "tuning")."""
     doc = json.loads((root / "ground_truth.json").read_text())
     cam = Camera.from_dict(doc, source=root / "ground_truth.json")
-    pipe = Pipeline(cam, ControlParams.paper_defaults(), perception)
+    pipe = Pipeline(cam, ControlParams.paper_defaults(), yud_perception(perception))
+    items = sorted(doc["images"], key=lambda i: i["image"])
+    half = yud_more_half([i["image"] for i in items]) if halves else {}
     rows = []
-    for item in doc["images"]:
+    for item in items:
         img = _imread(root / item["image"])
         pipe.reset()
         t0 = time.perf_counter()
@@ -117,7 +153,9 @@ def evaluate_yud(root: Path, perception: Optional[PerceptionParams] = None) -> l
         vp = res.features.vp_px
         truth = item["forward_direction_camera"]
         err = 90.0 if vp is None else angle_deg(direction_of_pixel(cam, *vp), truth)
-        rows.append(YudRow(item["image"], err, ms, vp, tuple(item["forward_vp_px"])))
+        rows.append(YudRow(item["image"], err, ms, vp, tuple(item["forward_vp_px"]), res.status,
+                           float(res.features.confidence), bool(item.get("forward_in_frame", True)),
+                           half.get(item["image"], "tuning"), res.message))
     return rows
 
 
@@ -181,8 +219,11 @@ def _adapt_peer_to_opencv(module) -> None:
 
 
 def evaluate_peer_yud(root: Path) -> Optional[list]:
-    """Lu et al. 2017 (PyPI lu-vp-detect) on the same images, most lenient matching (closest of its three
-    directions, as in the dataset's README); None when the package is not installed."""
+    """Lu et al. 2017 (PyPI lu-vp-detect) on the same images; None when the package is not installed.
+    Per image (name, error_deg, ms, forward_error_deg): error_deg is the most lenient matching (closest of its
+    three directions to the truth, as in the dataset's README); forward_error_deg is the error of the direction
+    the peer would follow, the one of its three closest to the optical axis (it has no status: it always
+    answers)."""
     try:
         from lu_vp_detect import VPDetection
         from lu_vp_detect import vp_detection as _lu_module
@@ -199,9 +240,10 @@ def evaluate_peer_yud(root: Path) -> Optional[list]:
         ms = (time.perf_counter() - t0) * 1e3
         truth = np.asarray(item["forward_direction_camera"], float)
         # Its vanishing points in pixels, back-projected with the same intrinsics.
-        errs = [angle_deg(np.array([(u - c["cx"]) / c["fx"], (v - c["cy"]) / c["fy"], 1.0]), truth)
-                for u, v in np.asarray(det.vps_2D)]
-        out.append((item["image"], min(errs), ms))
+        dirs = [np.array([(u - c["cx"]) / c["fx"], (v - c["cy"]) / c["fy"], 1.0]) for u, v in np.asarray(det.vps_2D)]
+        errs = [angle_deg(d, truth) for d in dirs]
+        forward = min(range(len(dirs)), key=lambda k: angle_deg(dirs[k], np.array([0.0, 0.0, 1.0])))
+        out.append((item["image"], min(errs), ms, errs[forward]))
     return out
 
 

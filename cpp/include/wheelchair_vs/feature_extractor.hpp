@@ -7,8 +7,9 @@
 // (or tan θ_l = tan θ_r + W/(h cos ψ)), θ_m follows, width_m stays NaN and `theta_m_from_width` says so.
 // Integrity (corridor_check.hpp): the vanishing point must be the forward axis, in view, of the scene's
 // Manhattan frame (voted over the whole horizon), and the boundaries must agree with h and W_cor; a frame
-// that fails keeps its measured point for display, sets `check`, and is fed to the temporal filter as a
-// frame without a vanishing point (a wrong point must not anchor the tracking gate).
+// that fails keeps its measured point and its boundaries for display, sets `check` (so valid() is false),
+// and is fed to the temporal filter as a frame without a vanishing point (a wrong point must not anchor
+// the tracking gate).
 #pragma once
 #include <string>
 #include <utility>

@@ -1,8 +1,8 @@
 // Confidence of one frame's corridor features, calibrated on real photographs (the tuning half of yud-more
 // and yud-indoor; docs/perception-integrity.md has the curve: confidence bins vs median error on both halves):
 // a higher value means a lower forward-direction error. It is the geometric mean of four factors in [0, 1]:
-//   q_lines   = min(1, n_dir / 20)            n_dir: distinct lines (orientations) through the vanishing point
-//   q_horizon = min(1, S_f / 0.05)            S_f: share of the whole-horizon vote on the forward axis
+//   q_lines   = clamp(n_dir / 20, 0.05, 1)          n_dir: distinct lines (orientations) through the vanishing point
+//   q_horizon = clamp(S_f / 0.05, 0.05, 1)          S_f: share of the whole-horizon vote on the forward axis
 //   q_sides   = 1 with both boundaries, 0.7 with one (θ_m then rests on the known width)
 //   q_agree   = 1 - 0.5 |Δφ| / agree_rad      Δφ: azimuth gap between the vanishing point and the forward axis
 // Measured on the photographs, the share of inlier length (the confidence before) ranked the errors worse

@@ -1,7 +1,11 @@
 """``wheelchair-vs eval-perception --data ../shared/data``: the perception chain on real photographs.
 
-YUD indoor: forward vanishing-direction angular error (median, 90th percentile, per image), with Lu et al.
-2017 (PyPI ``lu-vp-detect``) side by side when it is installed. CMU corridor: floor IoU per image.
+Per image, for every set found in --data: YUD indoor and the in-frame images of YUD more: status, forward
+vanishing-direction angular error and confidence (accuracy); the out-of-frame images of YUD more (the
+camera faces a wall or looks across): status and error (integrity: "ok" with more than 5 degrees of error is
+a confident wrong corridor); CMU corridor: floor IoU. Lu et al. 2017 (PyPI ``lu-vp-detect``) side by side
+when it is installed. YUD more is reported per half: the checks were tuned on the even positions in name
+order (tuning) and not on the odd ones (held-out). Then the confidence curve: confidence bins vs median error.
 """
 from __future__ import annotations
 
@@ -17,7 +21,7 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("eval-perception", help="accuracy of the perception chain on ../shared/data",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--data", type=Path, default=Path("../shared/data"),
-                   help="folder holding yud-indoor/ and cmu-corridor/ (default ../shared/data)")
+                   help="folder holding yud-indoor/, cmu-corridor/ and yud-more/ (default ../shared/data)")
     p.add_argument("--scale", type=float, default=None, help="LSD processing scale (default: the pipeline's)")
     p.add_argument("--no-peer", action="store_true", help="do not run lu-vp-detect even when installed")
     p.add_argument("--no-synthetic", action="store_true", help="skip the rendered sweep of poses")
@@ -26,9 +30,72 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
+CONF_BINS = ((0.0, 0.0), (0.0, 0.5), (0.5, 0.7), (0.7, 1.0))  # (lo, hi]; the first: exactly 0 (not valid)
+
+
 def _summary(errs):
     e = np.asarray(errs, float)
-    return {"median_deg": float(np.median(e)), "p90_deg": float(np.percentile(e, 90)), "max_deg": float(e.max())}
+    if e.size == 0:
+        return {"n": 0, "median_deg": None, "p90_deg": None, "max_deg": None}
+    return {"n": int(e.size), "median_deg": float(np.median(e)), "p90_deg": float(np.percentile(e, 90)),
+            "max_deg": float(e.max())}
+
+
+def _accuracy(rows):
+    """In-frame images: how many kept status ok, and the error over those ok."""
+    ok = [r.error_deg for r in rows if r.status == "ok"]
+    return {"images": len(rows), "ok": len(ok), **_summary(ok),
+            "wrong_ok": sum(r.wrong_ok for r in rows)}
+
+
+def _integrity(rows, peer_by):
+    out = {"images": len(rows), "ok": sum(r.status == "ok" for r in rows),
+           "wrong_ok": sum(r.wrong_ok for r in rows)}
+    if peer_by:
+        out["peer_forward_wrong"] = sum(peer_by[r.image][2] > 5.0 for r in rows if r.image in peer_by)
+    return out
+
+
+def confidence_curve(rows):
+    """Confidence bins vs error of the YUD rows (every image: a not-valid frame has confidence 0)."""
+    out = []
+    for lo, hi in CONF_BINS:
+        sel = [r for r in rows if (r.confidence == 0.0 if hi == 0.0 else lo < r.confidence <= hi)]
+        errs = [r.error_deg for r in sel]
+        out.append({"bin": [lo, hi], "images": len(sel),
+                    "median_deg": float(np.median(errs)) if errs else None,
+                    "wrong_share": float(np.mean([e > 5.0 for e in errs])) if errs else None})
+    return out
+
+
+def _row_json(r, peer_by):
+    d = {"image": r.image, "status": r.status, "error_deg": r.error_deg, "confidence": r.confidence,
+         "ms": r.ms, "vp_px": list(r.detected_px) if r.detected_px else None, "truth_px": list(r.truth_px),
+         "in_frame": r.in_frame, "half": r.half, "message": r.message}
+    if r.image in peer_by:
+        e, ms, fe = peer_by[r.image]
+        d["peer_lu2017"] = {"closest_error_deg": e, "forward_error_deg": fe, "ms": ms}
+    return d
+
+
+def _fmt(v, spec="7.2f"):
+    return format(v, spec) if v is not None else format("-", ">" + spec.split(".")[0])
+
+
+def _print_rows(title, rows, peer_by, integrity=False):
+    print(title)
+    head = f"  {'image':<14} {'half':<8} {'status':<19} {'error':>7} {'conf':>5} {'ms':>6}"
+    if peer_by:
+        head += f" | {'Lu fwd':>7} {'Lu best':>7} {'ms':>6}"
+    print(head)
+    for r in rows:
+        line = f"  {r.image:<14} {r.half:<8} {r.status:<19} {r.error_deg:7.2f} {r.confidence:5.2f} {r.ms:6.1f}"
+        if peer_by:
+            e, ms, fe = peer_by.get(r.image, (float("nan"),) * 3)
+            line += f" | {fe:7.2f} {e:7.2f} {ms:6.1f}"
+        if integrity and r.wrong_ok:
+            line += "  <- ok but wrong"
+        print(line)
 
 
 def run(args) -> int:
@@ -36,22 +103,43 @@ def run(args) -> int:
     from .. import perception_eval as ev
 
     data = args.data
-    yud, cmu = data / "yud-indoor", data / "cmu-corridor"
-    for d in (yud, cmu):
-        if not (d / "ground_truth.json").is_file():
-            raise WheelchairVsError(f"{d / 'ground_truth.json'} not found: point --data at the shared data folder")
-    perception = PerceptionParams(processing_scale=args.scale) if args.scale is not None else None
-    yrows = ev.evaluate_yud(yud, perception)
-    crows = ev.evaluate_cmu(cmu, perception, args.overlay)
-    peer = None if args.no_peer else ev.evaluate_peer_yud(yud)
-    srows = None if args.no_synthetic else ev.evaluate_synthetic(perception=perception)
-    ysum = _summary([r.error_deg for r in yrows])
+    yud, cmu, more = data / "yud-indoor", data / "cmu-corridor", data / "yud-more"
+    present = [d for d in (yud, cmu, more) if (d / "ground_truth.json").is_file()]
+    if not present:
+        raise WheelchairVsError(f"no yud-indoor/, cmu-corridor/ or yud-more/ with a ground_truth.json under {data}: "
+                                "point --data at the shared data folder")
+    perception = (lambda: PerceptionParams(processing_scale=args.scale)) if args.scale is not None else (lambda: None)
+    yrows = ev.evaluate_yud(yud, perception()) if yud in present else []
+    mrows = ev.evaluate_yud(more, perception(), halves=True) if more in present else []
+    crows = ev.evaluate_cmu(cmu, perception(), args.overlay) if cmu in present else []
+    peer_by = {}
+    peer_ok = False
+    if not args.no_peer:
+        for d in (yud, more):
+            if d in present:
+                p = ev.evaluate_peer_yud(d)
+                if p is not None:
+                    peer_ok = True
+                    peer_by.update({n: (e, ms, fe) for n, e, ms, fe in p})
+    srows = None if args.no_synthetic else ev.evaluate_synthetic(perception=perception())
+    m_in = [r for r in mrows if r.in_frame]
+    m_out = [r for r in mrows if not r.in_frame]
+    halves = ("tuning", "held-out")
+    all_ms = [r.ms for r in yrows + mrows]
     out = {
-        "yud": {"images": [{"image": r.image, "error_deg": r.error_deg, "ms": r.ms,
-                            "vp_px": list(r.detected_px) if r.detected_px else None,
-                            "truth_px": list(r.truth_px)} for r in yrows],
-                **ysum, "median_ms": float(np.median([r.ms for r in yrows])),
+        "yud": {"images": [_row_json(r, peer_by) for r in yrows], **_accuracy(yrows),
+                "median_ms": float(np.median([r.ms for r in yrows])) if yrows else None,
                 "target": {"median_deg": 1.0, "p90_deg": 2.5}},
+        "yud_more": {
+            "halves": "images sorted by name: even positions tuning, odd positions held-out",
+            "images": [_row_json(r, peer_by) for r in mrows],
+            "in_frame": {h: _accuracy([r for r in m_in if r.half == h]) for h in halves} | {"all": _accuracy(m_in)},
+            "out_of_frame": {h: _integrity([r for r in m_out if r.half == h], peer_by) for h in halves}
+            | {"all": _integrity(m_out, peer_by)},
+            "target_out_of_frame_wrong_ok_share": 0.05},
+        "confidence_curve": {h: confidence_curve([r for r in yrows + mrows if r.half == h]) for h in halves}
+        | {"all": confidence_curve(yrows + mrows)},
+        "median_ms": float(np.median(all_ms)) if all_ms else None,
         "cmu": {"images": [{"image": r.image, "iou": r.iou, "iou_without_floor_end": r.iou_no_end, "left": r.left,
                             "right": r.right, "floor_end_v": r.floor_end_v, "ms": r.ms}
                            for r in crows],
@@ -59,45 +147,78 @@ def run(args) -> int:
         "synthetic": None if srows is None else {
             "poses": [{"y_m": r.y_m, "yaw_rad": r.yaw_rad, "valid": r.valid, "x_f_error": r.x_f_error,
                        "theta_m_error_rad": r.theta_m_error} for r in srows]},
-        "peer_lu2017": None if peer is None else {
-            "images": [{"image": n, "error_deg": e, "ms": ms} for n, e, ms in peer],
-            **_summary([e for _, e, _ in peer]), "median_ms": float(np.median([ms for _, _, ms in peer]))},
+        "peer_lu2017": None if not peer_ok else {
+            "forward": "the one of its three orthogonal directions closest to the optical axis",
+            "yud": _summary([peer_by[r.image][2] for r in yrows if r.image in peer_by]),
+            "median_ms": float(np.median([v[1] for v in peer_by.values()]))},
     }
     if args.json:
         json.dump(out, sys.stdout, indent=1)
         print()
         return 0
-    peer_by = {n: (e, ms) for n, e, ms in (peer or [])}
-    print(f"YUD indoor ({len(yrows)} images): forward vanishing direction, angular error [deg]")
-    print(f"  {'image':<14} {'ours':>7} {'ms':>7}" + (f" {'Lu2017':>8} {'ms':>7}" if peer else ""))
-    for r in yrows:
-        line = f"  {r.image:<14} {r.error_deg:7.2f} {r.ms:7.1f}"
-        if peer:
-            e, ms = peer_by.get(r.image, (float('nan'), float('nan')))
-            line += f" {e:8.2f} {ms:7.1f}"
-        print(line)
-    print(f"  ours:   median {ysum['median_deg']:.2f}, p90 {ysum['p90_deg']:.2f}, max {ysum['max_deg']:.2f} deg, "
-          f"median {out['yud']['median_ms']:.1f} ms/image (target: median <= 1.0, p90 <= 2.5)")
-    if peer:
-        ps = out["peer_lu2017"]
-        print(f"  Lu2017: median {ps['median_deg']:.2f}, p90 {ps['p90_deg']:.2f}, max {ps['max_deg']:.2f} deg, "
-              f"median {ps['median_ms']:.1f} ms/image (closest of its 3 directions)")
-    elif args.no_peer:
-        print("  Lu2017: skipped (--no-peer)")
-    else:
-        print("  Lu2017: not installed (pip install lu-vp-detect to run it side by side)")
-    print(f"CMU corridor ({len(crows)} images): floor IoU below the vanishing point "
-          "(floor = boundaries + image bottom + detected far end; in brackets without the far end)")
-    for r in crows:
-        sides = "both boundaries" if r.left and r.right else ("left only" if r.left else
-                                                              ("right only" if r.right else "no boundary"))
-        end = "no far end" if r.floor_end_v is None else f"far end at row {r.floor_end_v:.0f}"
-        print(f"  {r.image:<14} IoU {r.iou:.3f} ({r.iou_no_end:.3f})  ({sides}, {end}, {r.ms:.1f} ms)")
-    both = [r.iou for r in crows if r.left and r.right]
-    if both:
-        print(f"  both sides visible: mean IoU {np.mean(both):.3f} (target >= 0.85)")
+    pb = peer_by if peer_ok else {}
+    peer_note = ("Lu fwd: error of the peer's direction closest to the optical axis (what it would follow); "
+                 "Lu best: its closest direction to the truth" if peer_ok else
+                 ("Lu2017: skipped (--no-peer)" if args.no_peer else
+                  "Lu2017: not installed (pip install lu-vp-detect to run it side by side)"))
+
+    def acc_line(name, a):
+        med = "-" if a["median_deg"] is None else f"{a['median_deg']:.2f}"
+        p90 = "-" if a["p90_deg"] is None else f"{a['p90_deg']:.2f}"
+        return (f"  {name}: {a['ok']}/{a['images']} ok; error of the ok ones median {med}, p90 {p90} deg; "
+                f"ok but > 5 deg: {a['wrong_ok']}")
+
+    if yrows:
+        _print_rows(f"YUD indoor ({len(yrows)} images, forward in frame): accuracy, angular error [deg]", yrows, pb)
+        print(acc_line("ours", out["yud"]) + f"; median {out['yud']['median_ms']:.1f} ms/image "
+              "(target: median <= 1.0, p90 <= 2.5)")
+        if peer_ok:
+            s = out["peer_lu2017"]["yud"]
+            print(f"  Lu2017 forward: median {s['median_deg']:.2f}, p90 {s['p90_deg']:.2f} deg (always answers)")
+    if mrows:
+        _print_rows(f"YUD more, forward in frame ({len(m_in)} images): accuracy, angular error [deg]", m_in, pb)
+        for h in halves + ("all",):
+            print(acc_line(h, out["yud_more"]["in_frame"][h]))
+        if peer_ok:
+            for h in halves:
+                s = _summary([pb[r.image][2] for r in m_in if r.half == h and r.image in pb])
+                print(f"  Lu2017 forward, {h}: median {s['median_deg']:.2f}, p90 {s['p90_deg']:.2f} deg")
+        _print_rows(f"YUD more, forward OUT of frame ({len(m_out)} images): integrity (ok with > 5 deg = a "
+                    "confident wrong corridor)", m_out, pb, integrity=True)
+        for h in halves + ("all",):
+            g = out["yud_more"]["out_of_frame"][h]
+            line = (f"  {h}: ok but wrong {g['wrong_ok']}/{g['images']} ({100.0 * g['wrong_ok'] / max(1, g['images']):.0f} %), "
+                    f"ok {g['ok']}")
+            if peer_ok:
+                line += f"; Lu2017 forward > 5 deg: {g['peer_forward_wrong']}/{g['images']}"
+            print(line)
+        print("  target: ok but wrong in at most 5 % of the out-of-frame images")
+    print(f"  {peer_note}")
+    if yrows or mrows:
+        print("Confidence curve (YUD indoor + more; not valid = confidence 0): bin, images, median error [deg], "
+              "share > 5 deg")
+        for h in halves:
+            cells = []
+            for b in out["confidence_curve"][h]:
+                lo, hi = b["bin"]
+                name = "0 (not valid)" if hi == 0.0 else f"({lo:.1f}, {hi:.1f}]"
+                med = "-" if b["median_deg"] is None else f"{b['median_deg']:.2f}"
+                ws = "-" if b["wrong_share"] is None else f"{100 * b['wrong_share']:.0f} %"
+                cells.append(f"{name}: {b['images']}, {med}, {ws}")
+            print(f"  {h:<8} " + " | ".join(cells))
+    if crows:
+        print(f"CMU corridor ({len(crows)} images): floor IoU below the vanishing point "
+              "(floor = boundaries + image bottom + detected far end; in brackets without the far end)")
+        for r in crows:
+            sides = "both boundaries" if r.left and r.right else ("left only" if r.left else
+                                                                  ("right only" if r.right else "no boundary"))
+            end = "no far end" if r.floor_end_v is None else f"far end at row {r.floor_end_v:.0f}"
+            print(f"  {r.image:<14} IoU {r.iou:.3f} ({r.iou_no_end:.3f})  ({sides}, {end}, {r.ms:.1f} ms)")
+        both = [r.iou for r in crows if r.left and r.right]
+        if both:
+            print(f"  both sides visible: mean IoU {np.mean(both):.3f} (target >= 0.85)")
     if srows is None:
-        print("Synthetic sweep: simulator not available")
+        print("Synthetic sweep: skipped or simulator not available")
     else:
         ok = [r for r in srows if r.valid]
         ex = np.array([r.x_f_error for r in ok]) if ok else np.array([np.nan])
@@ -109,4 +230,7 @@ def run(args) -> int:
         print(f"  |x_f error|     median {np.median(ex):.4f}, p90 {np.percentile(ex, 90):.4f}, max {ex.max():.4f}")
         print(f"  |theta_m error| median {np.median(et):.4f}, p90 {np.percentile(et, 90):.4f}, "
               f"max {et.max():.4f} rad")
+    if all_ms:
+        print(f"Time: median {out['median_ms']:.1f} ms/image (YUD, ours)"
+              + (f"; Lu2017 {out['peer_lu2017']['median_ms']:.1f} ms/image" if peer_ok else ""))
     return 0
