@@ -181,7 +181,7 @@ void bind_perception(py::module_& m) {
         .def_property(
             "agree_rad", [](const FeatureParams& p) { return p.check.agree_rad; },
             [](FeatureParams& p, double v) { p.check.agree_rad = v; },
-            "vanishing direction vs the scene's forward axis, in [rad]")
+            "azimuth gap allowed between the vanishing direction and the scene's forward axis, in [rad]")
         .def_property(
             "width_tolerance", [](const FeatureParams& p) { return p.check.width_tolerance; },
             [](FeatureParams& p, double v) { p.check.width_tolerance = v; },
@@ -212,7 +212,7 @@ void bind_perception(py::module_& m) {
         .def_readonly("valid_left", &CorridorFeatures::valid_left)
         .def_readonly("valid_right", &CorridorFeatures::valid_right)
         .def_property_readonly("valid", &CorridorFeatures::valid, "x_f and θ_m both usable")
-        .def_readonly("confidence", &CorridorFeatures::confidence, "in [0, 1]")
+        .def_readonly("confidence", &CorridorFeatures::confidence, "in [0, 1], calibrated: higher = lower error; 0 when not valid")
         .def_readonly("vp_lines", &CorridorFeatures::vp_lines, "non-vertical segments that voted")
         .def_readonly("vp_inliers", &CorridorFeatures::vp_inliers, "of which through the vanishing point")
         .def_readonly("vp_directions", &CorridorFeatures::vp_directions, "distinct lines among the inliers")
@@ -233,6 +233,9 @@ void bind_perception(py::module_& m) {
         .def_property_readonly(
             "measured_support", [](const CorridorFeatures& f) { return opt_float(f.measured_support); },
             "share of the whole-horizon vote at the vanishing direction's azimuth, or None")
+        .def_property_readonly(
+            "forward_u", [](const CorridorFeatures& f) { return opt_float(f.forward_u); },
+            "column where the scene's forward axis projects, rectified [px], or None (behind the camera)")
         .def_property_readonly(
             "forward_agreement_rad", [](const CorridorFeatures& f) { return opt_float(f.forward_agreement_rad); },
             "azimuth gap between the vanishing direction and the scene's forward axis [rad], or None")

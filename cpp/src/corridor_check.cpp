@@ -58,16 +58,17 @@ CorridorVerdict check_forward_direction(const Eigen::Vector3d& d, const Manhatta
     }
     // Azimuth on the horizon (the elevation is the Manhattan prior's business).
     const double a_f = azimuth_gap(h.azimuth(d), h.forward_azimuth);
-    if (a_f > p.agree_rad) {
+    const double bound = p.agree_rad;
+    if (a_f > bound) {
         const double a_l = azimuth_gap(h.azimuth(d), h.forward_azimuth + M_PI / 2);
         v.check = CorridorCheck::NotACorridor;
-        v.reason = a_l <= p.agree_rad
+        v.reason = a_l <= bound
                        ? fmt("not a corridor ahead: the vanishing point is the scene's lateral direction (%.1f deg "
                              "from it), %.1f deg from its forward one",
                              deg(a_l), deg(a_f))
                        : fmt("not a corridor ahead: the vanishing point is %.1f deg from the scene's forward "
-                             "direction (clutter or a chance meeting of lines)",
-                             deg(a_f));
+                             "direction (more than %.1f: clutter or a chance meeting of lines)",
+                             deg(a_f), deg(bound));
     }
     return v;
 }

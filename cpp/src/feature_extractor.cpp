@@ -118,6 +118,7 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
         f.forward_agreement_rad =
             azimuth_gap(det.horizon.azimuth(det.measurement.direction), det.horizon.forward_azimuth);
         f.measured_support = det.horizon.support_at(det.measurement.direction);
+        if (det.horizon.forward.z() > 1e-6) f.forward_u = camera_.u_of_x(det.horizon.forward.x() / det.horizon.forward.z());
     }
     if (rejected) {
         // Shown (overlay, evaluation: boundaries included) but not valid: the measured point, unfiltered.

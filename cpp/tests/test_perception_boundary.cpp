@@ -71,18 +71,20 @@ TEST(BoundaryDetector, FeaturesMatchTheExactGeometryOverLateralPositionsAndHeadi
 }
 
 TEST(BoundaryDetector, TurnedTowardsAWallReportsTheOneVisibleSideAndStillGivesThetaM) {
-    // Turned 46° towards the left wall: the vanishing point leaves the image on the right and the right
-    // boundary with it; only the left one is visible.
+    // Turned 43° towards the left wall (85° lens): the vanishing point leaves the image on the right and the
+    // right boundary with it; only the left one is visible. (46° was used before the integrity checks: its
+    // vanishing point is 6 % of the width outside the image, beyond the 5 % of corridor_check.hpp, so that
+    // frame is now not_a_corridor; test_perception_integrity.cpp checks it.)
     wvs_test::Scene s;
     s.d_left = 0.5;
     s.d_right = 1.3;
-    s.yaw = -0.8;
+    s.yaw = -0.75;
     const auto f = features_of(s);
     ASSERT_TRUE(f.valid_vp);
     EXPECT_GT(f.vp_u, kCam.width);
     EXPECT_TRUE(f.valid_left);
     EXPECT_FALSE(f.valid_right);
-    EXPECT_TRUE(f.valid());
+    EXPECT_TRUE(f.valid()) << f.check_reason << " vp_u " << f.vp_u;
     EXPECT_TRUE(f.theta_m_from_width);
     EXPECT_TRUE(std::isnan(f.width_m));
     const double tl = std::tan(wvs_test::exact_theta(s, -s.d_left));

@@ -761,6 +761,14 @@ class PerceptionParams:
     def validate(self) -> None:
         ...
     @property
+    def agree_rad(self) -> float:
+        """
+        azimuth gap allowed between the vanishing direction and the scene's forward axis, in [rad]
+        """
+    @agree_rad.setter
+    def agree_rad(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def alpha_f(self) -> float:
         """
         temporal filter α_f of §4.1
@@ -773,6 +781,14 @@ class PerceptionParams:
         ...
     @foot_distance_px.setter
     def foot_distance_px(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def forward_margin(self) -> float:
+        """
+        the scene's forward axis may project this fraction of the image width outside it
+        """
+    @forward_margin.setter
+    def forward_margin(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def gate_rad(self) -> float:
@@ -793,6 +809,14 @@ class PerceptionParams:
         ...
     @inlier_rad.setter
     def inlier_rad(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def integrity_checks(self) -> bool:
+        """
+        corridor integrity checks (not_a_corridor, inconsistent_width); False: every frame passes
+        """
+    @integrity_checks.setter
+    def integrity_checks(self, arg1: bool) -> None:
         ...
     @property
     def level_camera_prior(self) -> bool:
@@ -872,6 +896,14 @@ class PerceptionParams:
     @vp_distance_px.setter
     def vp_distance_px(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+    @property
+    def width_tolerance(self) -> float:
+        """
+        implied corridor width vs W_cor, relative; 0: no width check (unknown h and W_cor)
+        """
+    @width_tolerance.setter
+    def width_tolerance(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class Features:
     """
     The visual features of one frame (§4); pixels of the input image.
@@ -879,9 +911,19 @@ class Features:
     def __repr__(self) -> str:
         ...
     @property
+    def check(self) -> str:
+        """
+        integrity: 'passed', 'not_a_corridor' or 'inconsistent_width'
+        """
+    @property
+    def check_reason(self) -> str:
+        """
+        why the check failed, in words
+        """
+    @property
     def confidence(self) -> float:
         """
-        in [0, 1]
+        in [0, 1], calibrated: higher = lower error; 0 when not valid
         """
     @property
     def floor_end_v(self) -> typing.Any:
@@ -889,9 +931,39 @@ class Features:
         input-image row where the floor ends (far wall or obstacle) [px], or None
         """
     @property
+    def forward_agreement_rad(self) -> typing.Any:
+        """
+        azimuth gap between the vanishing direction and the scene's forward axis [rad], or None
+        """
+    @property
+    def forward_support(self) -> typing.Any:
+        """
+        share of the whole-horizon vote on the scene's forward axis, or None
+        """
+    @property
+    def forward_u(self) -> typing.Any:
+        """
+        column where the scene's forward axis projects, rectified [px], or None (behind the camera)
+        """
+    @property
+    def inlier_share(self) -> float:
+        """
+        inlier length / non-vertical length of the vanishing-point vote, in [0, 1]
+        """
+    @property
+    def lateral_support(self) -> typing.Any:
+        """
+        share of the whole-horizon vote on the scene's lateral axis, or None
+        """
+    @property
     def left_boundary(self) -> typing.Any:
         """
         [[u1, v1], [u2, v2]] in input pixels (vanishing point -> image border), or None
+        """
+    @property
+    def measured_support(self) -> typing.Any:
+        """
+        share of the whole-horizon vote at the vanishing direction's azimuth, or None
         """
     @property
     def rho_m(self) -> float:
@@ -901,6 +973,11 @@ class Features:
     @property
     def right_boundary(self) -> typing.Any:
         ...
+    @property
+    def second_vote(self) -> bool:
+        """
+        the vanishing point came from the vote gated around the scene's forward axis
+        """
     @property
     def theta_l(self) -> float:
         """
@@ -1003,7 +1080,7 @@ class PipelineResult:
     @property
     def status(self) -> str:
         """
-        'ok', 'no_vanishing_point' or 'no_boundary' (the last two: stopped)
+        'ok', 'no_vanishing_point', 'no_boundary', 'not_a_corridor' or 'inconsistent_width' (all but 'ok': stopped)
         """
     @property
     def t(self) -> float:

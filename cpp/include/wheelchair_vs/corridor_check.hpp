@@ -8,6 +8,10 @@
 //    camera): the camera faces a wall or looks across the scene; the in-window vote can only be wrong.
 //  - not the forward direction: the azimuth of the measured vanishing direction d on the horizon is more
 //    than `agree_rad` from f's, even after a second vote gated around f (a lateral direction, clutter, tiles).
+// Tuned on the tuning half (yud-indoor and the even names of yud-more): a margin of 10 % let 3 more wrong
+// answers through (vanishing points inside the image voted by the part of the pencil it holds, 3-6° from a
+// forward axis just outside), an agreement of 4° lost yud-indoor's P1080063 (6.5° off a coarse axis).
+// With 5 %, a chair turned more than about 2° beyond the half field of view has no valid features.
 // InconsistentWidth (the known geometry: camera height h, corridor width W_cor, both in [m]). A level
 // camera turned by ψ (x_f = tan ψ) sees a floor line at lateral offset X with tan θ = -X / (h cos ψ), i.e.
 // the image line through the vanishing point at angle α from the image horizontal (normalized, rectified

@@ -43,6 +43,7 @@ struct CorridorFeatures {
     double forward_support = nan;      // share of the horizon vote on the scene's forward axis, in [0, 1]
     double lateral_support = nan;      // share on its lateral axis, in [0, 1]
     double measured_support = nan;     // share of the horizon vote at the vanishing direction's azimuth, in [0, 1]
+    double forward_u = nan;            // column where that forward axis projects, rectified [px] (NaN: behind)
     double forward_agreement_rad = nan;  // azimuth gap between the vanishing direction and that axis, in [rad]
     bool second_vote = false;          // the vanishing point comes from the vote gated around the forward axis
 

@@ -15,7 +15,9 @@ def register(subparsers) -> None:
         description="Runs rectification and feature extraction (paper §4) on each IMAGE. With --json, prints "
                     "one JSON object per image: image, vp_px [u, v] or null, left_boundary / right_boundary "
                     "[[x1, y1], [x2, y2]] (input-image pixels) or null, x_f, theta_m (rad), width_m or null, "
-                    "ms.")
+                    "status ('ok', 'no_vanishing_point', 'no_boundary', 'not_a_corridor', 'inconsistent_width'; "
+                    "all but 'ok' mean the features are not valid), message (why), confidence (in [0, 1], "
+                    "calibrated: higher means a lower error; 0 when not valid), ms.")
     p.add_argument("images", metavar="IMAGE", nargs="+", help="image files (the camera's size)")
     p.add_argument("--camera", metavar="FILE", required=True,
                    help="calibration: ROS camera_info YAML, OpenCV YAML, JSON camera block or ViSP XML")
@@ -41,6 +43,9 @@ def result_json(path: str, res, ms: float) -> dict:
         "x_f": _num(f.x_f),
         "theta_m": _num(f.theta_m),
         "width_m": _num(f.width_m),
+        "status": str(res.status),
+        "message": str(res.message),
+        "confidence": float(f.confidence),
         "ms": ms,
     }
 
