@@ -7,7 +7,8 @@ import pytest
 
 from corridor_scene import shared_data
 
-KEYS = {"image", "vp_px", "left_boundary", "right_boundary", "x_f", "theta_m", "width_m", "ms"}
+KEYS = {"image", "vp_px", "left_boundary", "right_boundary", "x_f", "theta_m", "width_m", "status", "message",
+        "confidence", "ms"}
 
 
 def _detect(*args):
@@ -31,6 +32,8 @@ def test_json_gives_one_object_per_image_with_the_issue_fields():
         tu, tv = item["forward_vp_px"]
         assert abs(u - tu) < 30 and abs(v - tv) < 30  # ~2.5° at f = 675 px
         assert isinstance(out["ms"], float) and out["ms"] > 0
+        assert out["status"] == "ok" and out["message"].startswith("ok")
+        assert 0.0 < out["confidence"] <= 1.0
 
 
 def test_boundaries_are_pixel_segments_and_width_null_with_one_side():

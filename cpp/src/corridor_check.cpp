@@ -63,9 +63,10 @@ CorridorVerdict check_forward_direction(const Eigen::Vector3d& d, const Manhatta
         const double a_l = azimuth_gap(h.azimuth(d), h.forward_azimuth + M_PI / 2);
         v.check = CorridorCheck::NotACorridor;
         v.reason = a_l <= bound
-                       ? fmt("not a corridor ahead: the vanishing point is the scene's lateral direction (%.1f deg "
-                             "from it), %.1f deg from its forward one",
-                             deg(a_l), deg(a_f))
+                       ? fmt("not a corridor ahead: the vanishing point is the scene's lateral direction, %.0f deg "
+                             "to the side (%.1f deg from it; the direction nearer the optical axis is %.1f deg "
+                             "from it)",
+                             deg(std::abs(h.azimuth(d))), deg(a_l), deg(a_f))
                        : fmt("not a corridor ahead: the vanishing point is %.1f deg from the scene's forward "
                              "direction (more than %.1f: clutter or a chance meeting of lines)",
                              deg(a_f), deg(bound));
