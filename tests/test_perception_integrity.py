@@ -1,0 +1,160 @@
+"""Integrity before accuracy: the perception reports a status other than "ok" (features not valid, no
+motion) when what it sees is not a corridor ahead to follow, and stays "ok" and accurate on the corridors.
+
+Real photographs: yud-more's out-of-frame images (the camera faces a wall or looks across: at most 5 % may be
+"ok" with more than 5 degrees of error), its in-frame ones and yud-indoor (kept ok and accurate), the CMU
+frames (floor IoU). Rendered scenes: the camera turned past its field of view, a corridor of another width
+than the known one. The checks were tuned on yud-indoor and the even names of yud-more; the odd names are
+held out and asserted separately.
+"""
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from wheelchair_vs import Camera, ControlParams, PerceptionParams, Pipeline
+from wheelchair_vs import perception_eval as ev
+from corridor_scene import Scene, render, shared_data
+
+CAM = Camera.from_fov(640, 480, math.radians(85.0))
+
+
+@pytest.fixture(scope="module")
+def more_rows():
+    return ev.evaluate_yud(shared_data("yud-more"), halves=True)
+
+
+@pytest.fixture(scope="module")
+def indoor_rows():
+    return ev.evaluate_yud(shared_data("yud-indoor"))
+
+
+# --- real photographs -------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("half", ["tuning", "held-out"])
+def test_out_of_frame_photographs_are_rarely_a_confident_wrong_corridor(more_rows, half):
+    out = [r for r in more_rows if not r.in_frame and r.half == half]
+    assert len(out) >= 19
+    wrong = [f"{r.image} ({r.error_deg:.1f} deg)" for r in out if r.wrong_ok]
+    # 5 % of the 40 out-of-frame images is 2; per half at most 1 (before the checks: 26 of 40).
+    assert len(wrong) <= 1, wrong
+
+
+def test_out_of_frame_share_of_confident_wrong_corridors_meets_the_target(more_rows):
+    out = [r for r in more_rows if not r.in_frame]
+    assert len(out) == 40
+    assert sum(r.wrong_ok for r in out) / len(out) <= 0.05
+
+
+def test_a_camera_facing_a_wall_says_why(more_rows):
+    # P1080055: the forward direction is 43 deg to the left; the old vote took the lateral one (87 deg off).
+    r = {r.image: r for r in more_rows}["P1080055.jpg"]
+    assert r.status == "not_a_corridor"
+    assert "outside the view" in r.message and "features not valid" in r.message
+    assert r.confidence == 0.0
+
+
+def test_a_vanishing_point_off_the_scenes_forward_direction_is_not_a_corridor(more_rows):
+    # P1080084: the vote's peak is 58 deg off; the scene's forward axis, in view, disagrees with it.
+    r = {r.image: r for r in more_rows}["P1080084.jpg"]
+    assert r.status == "not_a_corridor"
+    assert "from the scene's forward direction" in r.message
+
+
+def test_yud_indoor_corridors_stay_ok_and_accurate(indoor_rows):
+    assert len(indoor_rows) == 14
+    assert all(r.status == "ok" for r in indoor_rows), [(r.image, r.message) for r in indoor_rows
+                                                         if r.status != "ok"]
+    errs = np.array([r.error_deg for r in indoor_rows])
+    assert np.median(errs) <= 1.0 and np.percentile(errs, 90) <= 2.5
+    assert all(r.confidence > 0.3 for r in indoor_rows)
+
+
+@pytest.mark.parametrize("half,min_ok", [("tuning", 6), ("held-out", 6)])
+def test_in_frame_photographs_of_yud_more_stay_mostly_ok_and_accurate(more_rows, half, min_ok):
+    rows = [r for r in more_rows if r.in_frame and r.half == half]
+    ok = [r for r in rows if r.status == "ok"]
+    # Measured: tuning 6 of 10 (two no_boundary already before the checks), held-out 6 of 7.
+    assert len(ok) >= min_ok, [(r.image, r.status) for r in rows]
+    assert np.median([r.error_deg for r in ok]) <= 1.5
+    assert sum(r.error_deg > 6.0 for r in ok) == 0
+
+
+def test_cmu_floor_iou_is_kept_whatever_the_status():
+    rows = {r.image: r for r in ev.evaluate_cmu(shared_data("cmu-corridor"))}
+    assert rows["rgb_0115.png"].iou >= 0.90
+    assert rows["rgb_0185.png"].iou >= 0.85  # 0.875 before the checks too
+
+
+def test_confidence_ranks_the_errors_on_both_halves(more_rows, indoor_rows):
+    for half in ("tuning", "held-out"):
+        rows = [r for r in indoor_rows + more_rows if r.half == half]
+        valid = [r for r in rows if r.confidence > 0]
+        invalid = [r for r in rows if r.confidence == 0]
+        hi = [r.error_deg for r in valid if r.confidence > 0.7]
+        lo = [r.error_deg for r in valid if r.confidence <= 0.7]
+        assert hi and lo and invalid
+        assert np.median(hi) <= np.median(lo), half
+        assert np.median(lo) < np.median([r.error_deg for r in invalid]), half
+
+
+def test_halves_alternate_in_name_order():
+    h = ev.yud_more_half(["b.jpg", "a.jpg", "d.jpg", "c.jpg"])
+    assert h == {"a.jpg": "tuning", "b.jpg": "held-out", "c.jpg": "tuning", "d.jpg": "held-out"}
+
+
+def test_detect_json_reports_status_and_confidence_of_a_wall():
+    more = shared_data("yud-more")
+    p = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "detect", "--camera",
+                        str(more / "ground_truth.json"), "--json", str(more / "P1080055.jpg")],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert out["status"] == "not_a_corridor" and out["confidence"] == 0.0
+    assert "outside the view" in out["message"]
+
+
+# --- rendered scenes --------------------------------------------------------------------------------------
+
+def _pipe(width_m=1.8, **perception):
+    c = ControlParams.paper_defaults()
+    c.corridor_width = width_m
+    return Pipeline(CAM, c, PerceptionParams(**perception) if perception else None)
+
+
+@pytest.mark.parametrize("yaw", [-0.3, 0.0, 0.25])
+def test_a_rendered_corridor_ahead_passes(yaw):
+    res = _pipe().step(render(CAM, Scene(yaw=yaw)), t=0.0, u_op=0.3, omega_op=0.0)
+    assert res.status == "ok", res.message
+    f = res.features
+    assert f.check == "passed" and f.check_reason == ""
+    assert math.degrees(f.forward_agreement_rad) < 1.0
+    assert 0.5 < f.confidence <= 1.0
+
+
+def test_turned_past_the_field_of_view_stops_with_not_a_corridor():
+    res = _pipe().step(render(CAM, Scene(d_left=0.5, d_right=1.3, yaw=-0.85)), t=0.0, u_op=0.5, omega_op=0.2)
+    assert res.status == "not_a_corridor", res.message
+    assert not res.features.valid and res.features.confidence == 0.0
+    assert res.u == 0.0 and res.omega == 0.0
+    assert res.features.vp_px is not None  # shown, not used
+
+
+def test_a_corridor_wider_than_the_known_width_is_inconsistent():
+    scene = Scene(d_left=0.9, d_right=0.9)  # 1.8 m
+    assert _pipe(width_m=1.8).step(render(CAM, scene)).status == "ok"
+    res = _pipe(width_m=4.0).step(render(CAM, scene), t=0.0, u_op=0.5, omega_op=0.0)
+    assert res.status == "inconsistent_width", res.message
+    assert "1.80 m wide" in res.message and "4.00 m" in res.message
+    assert res.u == 0.0 and res.omega == 0.0
+    assert res.features.check == "inconsistent_width"
+    # Unknown geometry: the width check off.
+    assert _pipe(width_m=4.0, width_tolerance=0.0).step(render(CAM, scene)).status == "ok"
+
+
+def test_the_checks_can_be_switched_off():
+    res = _pipe(integrity_checks=False).step(render(CAM, Scene(d_left=0.5, d_right=1.3, yaw=-0.8)))
+    assert res.status == "ok"
