@@ -140,7 +140,9 @@ def test_turned_past_the_field_of_view_stops_with_not_a_corridor():
     assert res.status == "not_a_corridor", res.message
     assert not res.features.valid and res.features.confidence == 0.0
     assert res.u == 0.0 and res.omega == 0.0
-    assert res.features.vp_px is not None  # shown, not used
+    f = res.features
+    assert f.vp_px is None and not f.valid_vp  # not a corridor's vanishing point...
+    assert f.measured_vp_px is not None and f.measured_vp_px[0] > CAM.width  # ...but shown where it was measured
 
 
 def test_a_corridor_wider_than_the_known_width_is_inconsistent():
@@ -151,6 +153,7 @@ def test_a_corridor_wider_than_the_known_width_is_inconsistent():
     assert "1.80 m wide" in res.message and "4.00 m" in res.message
     assert res.u == 0.0 and res.omega == 0.0
     assert res.features.check == "inconsistent_width"
+    assert res.features.valid_vp and not (res.features.valid_left or res.features.valid_right)
     # Unknown geometry: the width check off.
     assert _pipe(width_m=4.0, width_tolerance=0.0).step(render(CAM, scene)).status == "ok"
 

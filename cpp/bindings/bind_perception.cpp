@@ -197,6 +197,13 @@ void bind_perception(py::module_& m) {
         .def_readonly("rho_m", &CorridorFeatures::rho_m, "median line distance, eq (4), normalized")
         .def_property_readonly("vp_px", &vp_or_none, "(u, v) in input pixels, or None")
         .def_property_readonly(
+            "measured_vp_px",
+            [](const CorridorFeatures& f) -> py::object {
+                if (!std::isfinite(f.vp_u) || !std::isfinite(f.vp_v)) return py::none();
+                return py::make_tuple(f.vp_u, f.vp_v);
+            },
+            "(u, v) in input pixels of the measured point, also when the integrity check rejected it, or None")
+        .def_property_readonly(
             "left_boundary", [](const CorridorFeatures& f) { return segment_or_none(f.valid_left, f.left_boundary); },
             "[[u1, v1], [u2, v2]] in input pixels (vanishing point -> image border), or None")
         .def_property_readonly(

@@ -121,8 +121,9 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
         if (det.horizon.forward.z() > 1e-6) f.forward_u = camera_.u_of_x(det.horizon.forward.x() / det.horizon.forward.z());
     }
     if (rejected) {
-        // Shown (overlay, evaluation: boundaries included) but not valid: the measured point, unfiltered.
-        f.valid_vp = true;
+        // Not a corridor's vanishing point: valid_vp false (so no consumer of the flags alone takes it), the
+        // measured point kept in x_f, y_f, vp_u, vp_v and its boundaries found, for display and evaluation.
+        f.valid_vp = false;
         f.check = verdict.check;
         f.check_reason = verdict.reason;
         f.x_f = det.measurement.x;
@@ -182,8 +183,10 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
         const CorridorVerdict w = check_corridor_width(f.x_f, L.found ? L.theta : CorridorFeatures::nan,
                                                        R.found ? R.theta : CorridorFeatures::nan, h, W, params_.check);
         if (w.check != CorridorCheck::Passed && f.check == CorridorCheck::Passed) {
+            // The boundaries are what disagrees: not valid (their segments stay for display).
             f.check = w.check;
             f.check_reason = w.reason;
+            f.valid_left = f.valid_right = false;
         }
     }
     f.confidence = f.valid() ? corridor_confidence(f, params_.check.agree_rad) : 0.0;

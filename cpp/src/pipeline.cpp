@@ -107,7 +107,7 @@ PipelineResult Pipeline::perceive(const cv::Mat& image, double t, FeatureDetails
 
     CorridorFeatures f = extractor_.extract(rectified_, &r.timings_ms, details);
     // Pixels at the I/O edge: rectified -> input image.
-    if (f.valid_vp) {
+    if (std::isfinite(f.vp_u) && std::isfinite(f.vp_v)) {  // also a rejected point, for display
         const cv::Point2d p = rectifier_.to_input({f.vp_u, f.vp_v});
         f.vp_u = p.x;
         f.vp_v = p.y;
@@ -142,22 +142,23 @@ PipelineResult Pipeline::perceive(const cv::Mat& image, double t, FeatureDetails
         const double u_mid = 0.5 * cam.width;
         f.floor_end_v = rectifier_.to_input({u_mid, f.floor_end_v}).y;
     }
-    if (f.valid_left) map_segment(f.left_boundary);
-    if (f.valid_right) map_segment(f.right_boundary);
+    const bool width_rejected = f.check == CorridorCheck::InconsistentWidth;
+    if (f.valid_left || (width_rejected && std::isfinite(f.theta_l))) map_segment(f.left_boundary);
+    if (f.valid_right || (width_rejected && std::isfinite(f.theta_r))) map_segment(f.right_boundary);
     r.features = f;
 
-    if (!f.valid_vp) {
+    if (f.check == CorridorCheck::NotACorridor) {
+        r.status = PipelineStatus::NotACorridor;
+        r.message = f.check_reason + ": features not valid";
+    } else if (!f.valid_vp) {
         r.status = PipelineStatus::NoVanishingPoint;
         r.message = "no vanishing point in this frame: features not valid";
-    } else if (f.check == CorridorCheck::NotACorridor) {
-        r.status = PipelineStatus::NotACorridor;
+    } else if (f.check == CorridorCheck::InconsistentWidth) {
+        r.status = PipelineStatus::InconsistentWidth;
         r.message = f.check_reason + ": features not valid";
     } else if (!f.valid_left && !f.valid_right) {
         r.status = PipelineStatus::NoBoundary;
         r.message = "no wall/floor boundary in this frame: features not valid";
-    } else if (f.check == CorridorCheck::InconsistentWidth) {
-        r.status = PipelineStatus::InconsistentWidth;
-        r.message = f.check_reason + ": features not valid";
     } else {
         r.status = PipelineStatus::Ok;
         r.message = f.theta_m_from_width ? "ok (one boundary; theta_m from the corridor width)" : "ok";

@@ -52,7 +52,8 @@ TEST(CorridorIntegrity, TurnedBeyondTheFieldOfViewIsNotACorridor) {
         s.d_right = 1.3;
         s.yaw = yaw;
         const auto f = features_of(s, s.d_left + s.d_right);
-        ASSERT_TRUE(f.valid_vp) << yaw;
+        ASSERT_TRUE(std::isfinite(f.vp_u)) << yaw << ": the measured point is kept for display";
+        EXPECT_FALSE(f.valid_vp) << yaw << ": but it is not a corridor's vanishing point";
         EXPECT_GT(f.vp_u, kCam.width + 0.05 * kCam.width) << yaw;
         EXPECT_EQ(f.check, wvs::CorridorCheck::NotACorridor) << yaw << ": " << f.check_reason;
         EXPECT_FALSE(f.valid()) << yaw;
@@ -86,6 +87,8 @@ TEST(CorridorIntegrity, AWidthOtherThanTheKnownOneIsInconsistent) {
     const auto wide = features_of(s, 4.0);  // told 4 m: the boundaries say 1.8 m
     EXPECT_EQ(wide.check, wvs::CorridorCheck::InconsistentWidth) << wide.check_reason;
     EXPECT_FALSE(wide.valid());
+    EXPECT_TRUE(wide.valid_vp);
+    EXPECT_FALSE(wide.valid_left || wide.valid_right) << "the boundaries are what disagrees";
     EXPECT_NE(wide.check_reason.find("1.8"), std::string::npos) << wide.check_reason;
 }
 

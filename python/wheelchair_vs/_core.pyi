@@ -966,6 +966,11 @@ class Features:
         share of the whole-horizon vote at the vanishing direction's azimuth, or None
         """
     @property
+    def measured_vp_px(self) -> typing.Any:
+        """
+        (u, v) in input pixels of the measured point, also when the integrity check rejected it, or None
+        """
+    @property
     def rho_m(self) -> float:
         """
         median line distance, eq (4), normalized

@@ -127,6 +127,7 @@ class CmuRow:
     right: bool
     floor_end_v: Optional[float]
     ms: float
+    status: str = "ok"
 
 
 @dataclass
@@ -150,7 +151,7 @@ def evaluate_yud(root: Path, perception: Optional[PerceptionParams] = None, halv
         t0 = time.perf_counter()
         res = pipe.step(img, t=0.0, u_op=0.0, omega_op=0.0)
         ms = (time.perf_counter() - t0) * 1e3
-        vp = res.features.vp_px
+        vp = res.features.measured_vp_px  # also a point the integrity check refused: its error is shown
         truth = item["forward_direction_camera"]
         err = 90.0 if vp is None else angle_deg(direction_of_pixel(cam, *vp), truth)
         rows.append(YudRow(item["image"], err, ms, vp, tuple(item["forward_vp_px"]), res.status,
@@ -176,15 +177,17 @@ def evaluate_cmu(root: Path, perception: Optional[PerceptionParams] = None, over
         res = pipe.step(img, t=0.0)
         ms = (time.perf_counter() - t0) * 1e3
         f = res.features
-        det = floor_mask(truth.shape, f.vp_px, f.left_boundary, f.right_boundary, f.floor_end_v)
-        det_no_end = floor_mask(truth.shape, f.vp_px, f.left_boundary, f.right_boundary)
-        if f.vp_px is not None:
+        vp = f.measured_vp_px  # the floor region whatever the status (the boundary detector's measure)
+        det = floor_mask(truth.shape, vp, f.left_boundary, f.right_boundary, f.floor_end_v)
+        det_no_end = floor_mask(truth.shape, vp, f.left_boundary, f.right_boundary)
+        if vp is not None:
             rows_below = np.zeros_like(truth)
-            rows_below[max(0, int(math.floor(f.vp_px[1])) + 1):] = True
+            rows_below[max(0, int(math.floor(vp[1])) + 1):] = True
             score, score_no_end = iou(det, truth & rows_below), iou(det_no_end, truth & rows_below)
         else:
             score = score_no_end = 0.0
-        rows.append(CmuRow(item["image"], score, score_no_end, f.valid_left, f.valid_right, f.floor_end_v, ms))
+        rows.append(CmuRow(item["image"], score, score_no_end, f.valid_left, f.valid_right, f.floor_end_v, ms,
+                           res.status))
         if overlay_dir is not None:
             overlay_dir.mkdir(parents=True, exist_ok=True)
             ov = pipe.overlay(img, res)

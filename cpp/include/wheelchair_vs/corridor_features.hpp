@@ -27,9 +27,10 @@ struct CorridorFeatures {
     std::array<double, 4> left_boundary{nan, nan, nan, nan};
     std::array<double, 4> right_boundary{nan, nan, nan, nan};
     double width_m = nan;   // corridor width h (tan θ_l - tan θ_r), in [m] (paper-notes item 2)
-    bool valid_vp = false;      // a vanishing point was found this frame (or held by the filter)
-    bool valid_left = false;    // the left boundary was found
-    bool valid_right = false;   // the right boundary was found
+    bool valid_vp = false;      // a corridor vanishing point was found this frame (or held by the filter); false
+                                // when not_a_corridor, with the measured point still in x_f, y_f, vp_u, vp_v
+    bool valid_left = false;    // the left boundary was found (false when inconsistent_width; segment kept)
+    bool valid_right = false;   // the right boundary was found (false when inconsistent_width; segment kept)
     double confidence = 0.0;    // in [0, 1]: calibrated, higher = lower error (vp_confidence.hpp); 0 when not valid
     int vp_lines = 0;           // non-vertical segments that voted for the vanishing point this frame
     int vp_inliers = 0;         // of which passing through it (within the inlier band)

@@ -141,7 +141,7 @@ def run(args) -> int:
         | {"all": confidence_curve(yrows + mrows)},
         "median_ms": float(np.median(all_ms)) if all_ms else None,
         "cmu": {"images": [{"image": r.image, "iou": r.iou, "iou_without_floor_end": r.iou_no_end, "left": r.left,
-                            "right": r.right, "floor_end_v": r.floor_end_v, "ms": r.ms}
+                            "right": r.right, "floor_end_v": r.floor_end_v, "status": r.status, "ms": r.ms}
                            for r in crows],
                 "target_iou_both_sides": 0.85},
         "synthetic": None if srows is None else {
@@ -213,7 +213,8 @@ def run(args) -> int:
             sides = "both boundaries" if r.left and r.right else ("left only" if r.left else
                                                                   ("right only" if r.right else "no boundary"))
             end = "no far end" if r.floor_end_v is None else f"far end at row {r.floor_end_v:.0f}"
-            print(f"  {r.image:<14} IoU {r.iou:.3f} ({r.iou_no_end:.3f})  ({sides}, {end}, {r.ms:.1f} ms)")
+            print(f"  {r.image:<14} IoU {r.iou:.3f} ({r.iou_no_end:.3f})  ({sides}, {end}, status {r.status}, "
+                  f"{r.ms:.1f} ms)")
         both = [r.iou for r in crows if r.left and r.right]
         if both:
             print(f"  both sides visible: mean IoU {np.mean(both):.3f} (target >= 0.85)")
