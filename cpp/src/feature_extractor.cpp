@@ -118,7 +118,8 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
         f.forward_agreement_rad =
             azimuth_gap(det.horizon.azimuth(det.measurement.direction), det.horizon.forward_azimuth);
         f.measured_support = det.horizon.support_at(det.measurement.direction);
-        if (det.horizon.forward.z() > 1e-6) f.forward_u = camera_.u_of_x(det.horizon.forward.x() / det.horizon.forward.z());
+        const Eigen::Vector3d& fw = det.horizon.forward;
+        if (fw.z() > 1e-6) f.forward_u = camera_.u_of_x(fw.x() / fw.z());
     }
     if (rejected) {
         // Not a corridor's vanishing point: valid_vp false (so no consumer of the flags alone takes it), the
