@@ -1,10 +1,12 @@
 #include "wheelchair_vs/feature_extractor.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include "wheelchair_vs/error.hpp"
 #include "wheelchair_vs/segment_classifier.hpp"
+#include "wheelchair_vs/vp_confidence.hpp"
 
 namespace wvs {
 
@@ -17,6 +19,7 @@ void FeatureParams::validate() const {
     vp.validate();
     boundary.validate();
     floor_end.validate();
+    check.validate();
 }
 
 namespace {
@@ -74,25 +77,70 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
     record("merge");
 
     det.measurement = vp_.measure(det.non_vertical, det.vertical);
+    // Integrity: the scene's Manhattan frame over the whole horizon (about the vertical the vote used).
+    CorridorVerdict verdict;
+    bool second_vote = false;
+    det.horizon = ManhattanHorizon{};
+    if (params_.check.enabled && det.measurement.found) {
+        det.horizon = estimate_manhattan_horizon(det.non_vertical, det.measurement.prior_vertical, camera_,
+                                                 params_.check.manhattan);
+        verdict = check_forward_direction(det.measurement.direction, det.horizon, camera_, params_.check);
+        if (verdict.check != CorridorCheck::Passed && forward_in_view(det.horizon, camera_, params_.check)) {
+            // The first vote disagrees with a forward axis in view: vote again, gated around that axis.
+            const VanishingPointMeasurement m2 = vp_.measure(det.non_vertical, det.vertical, &det.horizon.forward,
+                                                             params_.check.prior_gate_rad);
+            if (m2.found) {
+                const CorridorVerdict v2 = check_forward_direction(m2.direction, det.horizon, camera_, params_.check);
+                if (v2.check == CorridorCheck::Passed) {
+                    det.measurement = m2;
+                    verdict = v2;
+                    second_vote = true;
+                }
+            }
+        }
+    }
     det.vp_inlier = det.measurement.inlier;
-    const VanishingPointState& st = vp_.update(det.measurement);
+    const bool rejected = verdict.check != CorridorCheck::Passed;
+    VanishingPointMeasurement for_filter = det.measurement;
+    if (rejected) for_filter.found = false;  // a wrong point must not anchor the tracking gate
+    const VanishingPointState& st = vp_.update(for_filter);
     record("vanishing_point");
 
     CorridorFeatures f;
     f.vp_lines = static_cast<int>(det.non_vertical.size());
     f.vp_inliers = det.measurement.inliers;
     f.vp_directions = det.measurement.directions;
-    f.valid_vp = st.valid;
-    f.confidence = st.valid ? st.confidence : det.measurement.confidence;
-    if (!st.valid) {
-        det.boundaries = Boundaries{};
-        record("boundaries");
-        return f;
+    f.inlier_share = det.measurement.confidence;
+    f.second_vote = second_vote;
+    if (det.horizon.found) {
+        f.forward_support = det.horizon.forward_support;
+        f.lateral_support = det.horizon.lateral_support;
+        f.forward_agreement_rad =
+            azimuth_gap(det.horizon.azimuth(det.measurement.direction), det.horizon.forward_azimuth);
+        f.measured_support = det.horizon.support_at(det.measurement.direction);
+        const Eigen::Vector3d& fw = det.horizon.forward;
+        if (fw.z() > 1e-6) f.forward_u = camera_.u_of_x(fw.x() / fw.z());
     }
-    f.x_f = st.x;
-    f.y_f = st.y;
-    f.vp_u = camera_.u_of_x(st.x);
-    f.vp_v = camera_.v_of_y(st.y);
+    if (rejected) {
+        // Not a corridor's vanishing point: valid_vp false (so no consumer of the flags alone takes it), the
+        // measured point kept in x_f, y_f, vp_u, vp_v and its boundaries found, for display and evaluation.
+        f.valid_vp = false;
+        f.check = verdict.check;
+        f.check_reason = verdict.reason;
+        f.x_f = det.measurement.x;
+        f.y_f = det.measurement.y;
+    } else {
+        f.valid_vp = st.valid;
+        if (!st.valid) {
+            det.boundaries = Boundaries{};
+            record("boundaries");
+            return f;
+        }
+        f.x_f = st.x;
+        f.y_f = st.y;
+    }
+    f.vp_u = camera_.u_of_x(f.x_f);
+    f.vp_v = camera_.v_of_y(f.y_f);
 
     // §4.2 boundaries: candidates are all merged segments (a boundary near a wall is steep, it can be
     // classified vertical), feet are the vertical segments.
@@ -133,7 +181,16 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
             detect_floor_end(det.non_vertical, f.vp_u, f.vp_v, det.boundaries, camera_, params_.floor_end, &gray);
         f.theta_m = std::atan(0.5 * (tl + tr));                             // eq (5)
         f.rho_m = f.x_f * std::cos(f.theta_m) + f.y_f * std::sin(f.theta_m);  // eq (4)
+        const CorridorVerdict w = check_corridor_width(f.x_f, L.found ? L.theta : CorridorFeatures::nan,
+                                                       R.found ? R.theta : CorridorFeatures::nan, h, W, params_.check);
+        if (w.check != CorridorCheck::Passed && f.check == CorridorCheck::Passed) {
+            // The boundaries are what disagrees: not valid (their segments stay for display).
+            f.check = w.check;
+            f.check_reason = w.reason;
+            f.valid_left = f.valid_right = false;
+        }
     }
+    f.confidence = f.valid() ? corridor_confidence(f, params_.check.agree_rad) : 0.0;
     record("boundaries");
     return f;
 }
