@@ -37,4 +37,7 @@ fi
 echo "[setup] building and installing wheelchair-vs (C++ core + Python package)"
 .venv/bin/python -m pip install -q --no-build-isolation \
   -Cbuild-dir=build/py -Ccmake.define.WVS_BUILD_TESTS=ON -Ccmake.args=-GNinja ".[test]"
+# The peer that eval-perception runs side by side (Lu et al. 2017). --no-deps: it declares opencv-contrib-python,
+# whose 5.x would replace the OpenCV 4 wheel pinned beside the core's 4.6 (tests/test_opencv_story.py); it runs on it.
+.venv/bin/python -m pip install -q --no-deps "lu-vp-detect==1.0.4"
 echo "[setup] ok: $(.venv/bin/wheelchair-vs --version)"
