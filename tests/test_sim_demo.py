@@ -50,6 +50,15 @@ def test_demo_writes_report_video_and_metrics(tmp_path, capsys):
         assert (out / name).stat().st_size > 0, name
     printed = capsys.readouterr().out
     assert "assist_haptic" in printed and "collisions" in printed
+    # one log schema: the demo's logs are the chair's frame log (frame_log.COLUMNS first), readable by `plot`
+    from wheelchair_vs.frame_log import COLUMNS, read_log
+
+    log = read_log(out / "log_assist.csv")
+    header = (out / "log_assist.csv").read_text().splitlines()[0].split(",")
+    assert header[:len(COLUMNS)] == COLUMNS and len(set(header)) == len(header)
+    assert len(log["t"]) > 10 and {"clearance", "x_f_gt", "x", "y"} <= set(log)
+    assert set(log["safety_state"]) <= {"waiting_for_neutral", "active", "degraded", "stopping"}
+    assert main(["plot", str(out / "log_assist.csv"), "--out", str(tmp_path / "fig")]) == 0
 
 
 def test_evaluate_aggregates_runs_per_mode(tmp_path):

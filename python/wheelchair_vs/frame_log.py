@@ -63,8 +63,9 @@ class FrameLogger:
 
     def write(self, record: Dict) -> None:
         if self._writer is None:
-            timings = [k for k in record if k.startswith("ms_")]
-            self.columns = COLUMNS + [c for c in self._extra if c not in COLUMNS] + timings
+            extra = [c for c in self._extra if c not in COLUMNS]
+            timings = [k for k in record if k.startswith("ms_") and k not in extra]
+            self.columns = COLUMNS + extra + timings
             self._writer = csv.writer(self._file)
             self._writer.writerow(self.columns)
         self._writer.writerow([_fmt(record.get(c)) for c in self.columns])

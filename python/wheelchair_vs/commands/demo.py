@@ -58,20 +58,20 @@ def _frame_writer(writer, world, fov):
             trail.clear()
         trail.append((chair.x, chair.y))
         if pipeline is not None:
-            last = {key: log.rows[key][-1] for key in ("u", "omega", "u_op", "omega_op", "f_x", "f_y", "h_xf")}
-            last.update(h_thetam=log.rows["h_theta"][-1],
-                        safety_state=log.safety_state[-1] if log.safety_state else "")
+            last = {key: log.rows[key][-1] for key in ("u", "omega", "u_op", "omega_op", "f_x", "f_y", "h_xf",
+                                                       "h_thetam")}
+            last.update(safety_state=log.safety_state[-1] if log.safety_state else "")
             cam_img = pipeline.overlay(image, result, **overlay_extras(last))
         else:
             cam_img = draw_gt_overlay(image, result)
-        row = {key: log.rows[key][-1] for key in ("t", "u_op", "omega_op", "u", "omega", "h_xf", "h_theta", "f_x", "f_y")}
+        row = {key: log.rows[key][-1] for key in ("t", "u_op", "omega_op", "u", "omega", "h_xf", "h_thetam", "f_x", "f_y")}
         label = (f"{log.mode}  t = {row['t']:.1f} s\nu_op {row['u_op']:+.2f}  w_op {row['omega_op']:+.2f}\n"
-                 f"u    {row['u']:+.2f}  w    {row['omega']:+.2f}\nh = ({row['h_xf']:.2f}, {row['h_theta']:.2f})\n"
+                 f"u    {row['u']:+.2f}  w    {row['omega']:+.2f}\nh = ({row['h_xf']:.2f}, {row['h_thetam']:.2f})\n"
                  f"clearance {log.rows['clearance'][-1]:.2f} m")
         cam_xy = _core_camera_xy(chair)
         top = view.draw((chair.x, chair.y, chair.yaw), chair.corners(), trail, fov, cam_xy=cam_xy,
                         collided=log.rows["clearance"][-1] <= 0, label=label,
-                        h=(np.nan_to_num(row["h_xf"]), np.nan_to_num(row["h_theta"])),
+                        h=(np.nan_to_num(row["h_xf"]), np.nan_to_num(row["h_thetam"])),
                         force=(row["f_x"], row["f_y"]), people=world.people_at(row["t"]))
         if cam_img.shape[0] != top.shape[0]:
             cam_img = cv2.resize(cam_img, (int(cam_img.shape[1] * top.shape[0] / cam_img.shape[0]), top.shape[0]))

@@ -141,7 +141,7 @@ class RunLog:
     """Per-frame columns (numpy arrays after ``finish``) plus the run's outcome."""
 
     COLUMNS = ("t", "x", "y", "yaw", "u_chair", "omega_chair", "stick_x", "stick_y", "hand_x", "hand_y",
-               "u_op", "omega_op", "u", "omega", "f_x", "f_y", "h_xf", "h_theta", "u_c", "omega_c",
+               "u_op", "omega_op", "u", "omega", "f_x", "f_y", "h_xf", "h_thetam", "u_c", "omega_c",
                "x_f", "theta_m", "valid", "confidence", "x_f_gt", "theta_m_gt", "clearance", "ms_render", "ms_perception",
                "must_stop", "fault_active", "frame_age")
 
@@ -163,6 +163,9 @@ class RunLog:
         self.perceived = True  # False: a manual batch run that rendered no frames and ran no perception
 
     def add(self, **kw) -> None:
+        unknown = set(kw) - set(self.COLUMNS)
+        if unknown:  # a misspelt column would otherwise be a silent column of nan
+            raise KeyError(f"RunLog.add: unknown column(s) {sorted(unknown)}")
         for k in self.COLUMNS:
             self.rows[k].append(kw.get(k, math.nan))
 
@@ -365,7 +368,7 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
         frame_age = t - reading.received if reading is not None else math.inf
         log.add(t=t, x=chair.x, y=chair.y, yaw=chair.yaw, u_chair=chair.u, omega_chair=chair.omega,
                 stick_x=stick.position[0], stick_y=stick.position[1], u_op=u_op, omega_op=omega_op, u=u_cmd,
-                omega=omega_cmd, f_x=force[0], f_y=force[1], h_xf=rec["h_xf"], h_theta=rec["h_thetam"],
+                omega=omega_cmd, f_x=force[0], f_y=force[1], h_xf=rec["h_xf"], h_thetam=rec["h_thetam"],
                 u_c=applied_uc[0], omega_c=applied_uc[1], x_f=rec["x_f"] if perceives else math.nan,
                 theta_m=rec["theta_m"] if perceives else math.nan, valid=float(valid),
                 confidence=rec["confidence"], x_f_gt=gt["x_f"],

@@ -48,7 +48,7 @@ def _mean(a) -> float:
 def run_metrics(log) -> dict:
     c = log.cols
     manual = log.mode == "manual"
-    h_both_zero = (np.nan_to_num(c["h_xf"], nan=1.0) == 0.0) & (np.nan_to_num(c["h_theta"], nan=1.0) == 0.0)
+    h_both_zero = (np.nan_to_num(c["h_xf"], nan=1.0) == 0.0) & (np.nan_to_num(c["h_thetam"], nan=1.0) == 0.0)
     fnorm = np.hypot(c["f_x"], c["f_y"])
     valid = c["valid"] > 0.5
     return {

@@ -2,7 +2,6 @@
 plus a top-down map of the trajectories; and the video frame (camera view with overlay | top-down view)."""
 from __future__ import annotations
 
-import csv
 import math
 from pathlib import Path
 
@@ -77,7 +76,7 @@ def plot_runs(logs, world, out: Path) -> list[Path]:
     _feature_figure(plt, logs, "x_f", "x_f_gt", "h_xf", "xf_interval", "x_f", p)
     paths.append(p)
     p = out / "fig_theta_m.png"  # Figs. 13 and 18
-    _feature_figure(plt, logs, "theta_m", "theta_m_gt", "h_theta", "theta_interval", "θ_m [rad]", p)
+    _feature_figure(plt, logs, "theta_m", "theta_m_gt", "h_thetam", "theta_interval", "θ_m [rad]", p)
     paths.append(p)
 
     # Figs. 14 and 20: u vs u_op and ω vs ω_op.
@@ -163,12 +162,17 @@ def plot_runs(logs, world, out: Path) -> list[Path]:
 
 
 def write_log_csv(log, path: Path) -> Path:
+    """A simulated run as the chair's frame log (frame_log.FrameLogger: the same columns and writer as ``run``
+    and the ROS node, so ``wheelchair-vs plot`` reads it), plus the simulator's own columns (pose, ground truth,
+    clearance, render time)."""
+    from ..frame_log import COLUMNS, FrameLogger
+
     keys = list(log.cols.keys())
-    with open(path, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(keys + ["status", "safety_state"])
+    with FrameLogger(path, extra_columns=[k for k in keys if k not in COLUMNS]) as out:
         for i in range(len(log.cols["t"])):
-            w.writerow([f"{log.cols[k][i]:.6g}" for k in keys] + [log.status[i], log.safety_state[i]])
+            row = {k: float(log.cols[k][i]) for k in keys}
+            row.update(status=log.status[i], safety_state=log.safety_state[i])
+            out.write(row)
     return Path(path)
 
 

@@ -609,7 +609,7 @@ def run_ros(sc: Scenario, mode: str, bridge: SimBridge, world=None, ready: Optio
         log.add(t=t, x=chair.x, y=chair.y, yaw=chair.yaw, u_chair=chair.u, omega_chair=chair.omega,
                 stick_x=stick.position[0], stick_y=stick.position[1], u_op=u_op, omega_op=omega_op, u=u_cmd,
                 omega=omega_cmd, f_x=force[0], f_y=force[1], h_xf=rec.get("h_xf", nan),
-                h_theta=rec.get("h_thetam", nan), u_c=applied_uc[0], omega_c=applied_uc[1],
+                h_thetam=rec.get("h_thetam", nan), u_c=applied_uc[0], omega_c=applied_uc[1],
                 x_f=rec.get("x_f", nan), theta_m=rec.get("theta_m", nan), valid=float(valid),
                 confidence=rec.get("confidence", nan), x_f_gt=gt["x_f"], theta_m_gt=gt["theta_m"],
                 clearance=clearance, ms_render=ms_render,

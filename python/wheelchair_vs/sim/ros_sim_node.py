@@ -65,7 +65,7 @@ class _Overlay:
         self.trail.append((chair.x, chair.y))
         if image is None or self.pub.get_num_connections() == 0:
             return
-        row = {key: log.rows[key][-1] for key in ("t", "u_op", "omega_op", "u", "omega", "h_xf", "h_theta",
+        row = {key: log.rows[key][-1] for key in ("t", "u_op", "omega_op", "u", "omega", "h_xf", "h_thetam",
                                                   "f_x", "f_y", "clearance")}
         cam = draw_overlay(image, dict(rec, gate=log.safety_state[-1] if log.safety_state else ""))
         label = (f"{log.mode} (ROS node)  t = {row['t']:.1f} s\nu_op {row['u_op']:+.2f}  w_op {row['omega_op']:+.2f}\n"
@@ -75,7 +75,7 @@ class _Overlay:
         top = self.view.draw((chair.x, chair.y, chair.yaw), chair.corners(), self.trail, self.fov,
                              cam_xy=(float(p.position[0]), float(p.position[1])),
                              collided=row["clearance"] <= 0, label=label,
-                             h=(np.nan_to_num(row["h_xf"]), np.nan_to_num(row["h_theta"])),
+                             h=(np.nan_to_num(row["h_xf"]), np.nan_to_num(row["h_thetam"])),
                              force=(row["f_x"], row["f_y"]), people=self.world.people_at(row["t"]))
         if cam.shape[0] != top.shape[0]:
             cam = cv2.resize(cam, (int(cam.shape[1] * top.shape[0] / cam.shape[0]), top.shape[0]))
