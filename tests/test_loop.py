@@ -162,3 +162,15 @@ def test_odometry_reaches_the_supervisor_while_fresh_and_is_ignored_when_old():
     clock.t += 0.5  # odometry 0.5 s old (> odom_timeout): the commands are used again
     loop.on_user(UserCommand(0.5, 0.0, clock.t, OK, received=clock.t))
     assert loop.tick().record["odom_used"] == 0
+
+
+def test_the_supervisors_parameters_seen_from_python_are_copies_that_cannot_change_the_running_law():
+    sup = make_supervisor()
+    sup.params.u_max = 5.0                      # a copy: the cap in force is unchanged
+    sup.controller.params.alpha = 0.01          # likewise for the law
+    assert sup.params.u_max <= 0.8
+    assert sup.controller.params.alpha == pytest.approx(0.9)
+    params = sup.controller.params
+    params.alpha = 0.5                          # live tuning goes through the validated path
+    sup.set_control_params(params)
+    assert sup.controller.params.alpha == pytest.approx(0.5)

@@ -107,7 +107,8 @@ void bind_control(py::module_& m) {
             },
             py::arg("x_f"), py::arg("y_f"), py::arg("theta_m"), py::arg("rho_m"), py::arg("u_op"),
             py::arg("omega_op"), py::arg("user_force") = std::make_pair(0.0, 0.0))
-        .def_property_readonly("params", &AssistanceController::params)
+        .def_property_readonly("params", [](const AssistanceController& c) { return ControlParams(c.params()); },
+                               "a copy: the controller's parameters are fixed at construction (validated)")
         .def_property_readonly("theta_star", &AssistanceController::theta_star)
         .def_property_readonly("xf_interval", &AssistanceController::xf_interval)
         .def_property_readonly("theta_interval", &AssistanceController::theta_interval)

@@ -108,6 +108,9 @@ void bind_safety(py::module_& m) {
         .def("set_control_params", &SafetySupervisor::set_control_params, py::arg("control"),
              "Live tuning: the law's parameters replaced between ticks, the safety state and limits kept.")
         .def_property_readonly("armed", &SafetySupervisor::armed)
-        .def_property_readonly("params", &SafetySupervisor::params)
-        .def_property_readonly("controller", &SafetySupervisor::controller);
+        // Copies, not references: a Python caller must not change the running supervisor's parameters
+        // behind validate() (live tuning goes through set_control_params).
+        .def_property_readonly("params", [](const SafetySupervisor& s) { return SafetyParams(s.params()); })
+        .def_property_readonly("controller",
+                               [](const SafetySupervisor& s) { return AssistanceController(s.controller()); });
 }
