@@ -415,18 +415,31 @@ def test_neutral_stick_gives_zero_cmd_vel_although_the_assistance_would_move(joy
     assert row["theta_m"] == pytest.approx(features.theta_m, abs=1e-9)
 
 
-def test_law_commands_beyond_the_limits_never_reach_cmd_vel(joy_node, camera_file):
-    """On this photo the paper's law asks for tens of m/s (a far-off θ_m at a low confidence); the supervisor
-    treats those features as lost: the chair crawls at the degraded limit, it is not stopped by this rule."""
-    wild = cv2.imread(str(yud() / "P1040795.jpg"))
-    pipe = Pipeline(Camera.from_file(str(camera_file)), ControlParams.paper_defaults())
-    assert abs(pipe.step(wild, t=0.0, u_op=MAX_U, omega_op=0.0).u) > 5.0
-    joy_node.arm(wild)
-    t0, t1 = joy_node.drive(2.0, image=wild, axes=[0.0, 1.0])
-    window = joy_node.cmd.between(t0, t1)
-    assert window and max(abs(m.linear.x) for m in window) <= DEGRADED_U + 1e-9
-    assert max(abs(m.angular.z) for m in window) <= OMEGA_CAP + 1e-9
-    assert max(m.linear.x for m in window) > 0.0
+def test_law_commands_beyond_the_limits_never_reach_cmd_vel(ros, tmp_path, camera_file):
+    """Features at which the law asks for 4.3 m/s and -2.7 rad/s (x_f 0.5, θ_m 1.2 rad: J_s nearly singular,
+    a plausible but extreme reading; the perception's integrity checks refuse the photograph that used to give
+    it, so a fake perception gives it here): cmd_vel stays within the caps, 0.8 m/s and 1 rad/s."""
+    x_f, y_f, theta_m = 0.5, -0.05, 1.2
+    extreme = SimpleNamespace(x_f=x_f, y_f=y_f, theta_m=theta_m,
+                              rho_m=x_f * math.cos(theta_m) + y_f * math.sin(theta_m), confidence=1.0)
+    from wheelchair_vs.config import default_control_params
+
+    raw = AssistanceController(default_control_params()).step(
+        x_f=extreme.x_f, y_f=extreme.y_f, theta_m=extreme.theta_m, rho_m=extreme.rho_m, u_op=MAX_U, omega_op=0.0)
+    assert abs(raw.u) > 2 * U_CAP and abs(raw.omega) > 2 * OMEGA_CAP   # the law alone is beyond the caps
+    node = NodeUnderTest(ros, "/limitstest", [], tmp_path, fake=fake_spec(extreme, camera_file))
+    try:
+        photo = np.full((480, 640, 3), 128, np.uint8)   # the fake perception ignores the pixels
+        node.arm(photo)
+        t0, t1 = node.drive(2.0, image=photo, axes=[0.0, 1.0])
+        window = node.cmd.between(t0, t1)
+        assert len(window) >= CONTROL_RATE * 1.5
+        assert max(abs(m.linear.x) for m in window) <= U_CAP + 1e-9
+        assert max(abs(m.angular.z) for m in window) <= OMEGA_CAP + 1e-9
+        assert max(abs(m.angular.z) for m in window) >= 0.9 * OMEGA_CAP, "the turn-rate cap binds"
+        assert node.alive()
+    finally:
+        node.stop()
 
 
 def test_silent_camera_stops_the_chair_within_half_a_second(joy_node, photo):
@@ -697,7 +710,8 @@ def test_a_wrong_corridor_at_start_up_is_never_driven_on_and_the_right_one_takes
         rows = feature_rows(node.feats, t_right + CONFIRM_S + 0.6, t1)
         assert rows and all(r["omega"] == pytest.approx(omega_right, abs=0.02) for r in rows), (
             [r["omega"] for r in rows], omega_right, omega_wrong)
-        waiting = diag.between(t0 + 0.3, t_right + CONFIRM_S - 0.2)
+        waiting = [m for m in diag.between(t0 + 0.3, t_right + CONFIRM_S - 0.2)   # this node's, not others'
+                   if m.status and m.status[0].name.startswith("/startuptest/")]
         assert waiting and all("features_unconfirmed" in diag_values(m)["safety_reasons"] for m in waiting)
         assert all("confirming the corridor" in m.status[0].message for m in waiting), waiting[0].status[0].message
         diag.sub.unregister()

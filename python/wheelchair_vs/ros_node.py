@@ -561,7 +561,7 @@ class AssistanceNode:
     def diagnostics(self) -> DiagnosticArray:
         values = self.diagnostic_values()
         status = DiagnosticStatus()
-        status.name = "wheelchair_vs: assistance"
+        status.name = f"{rospy.get_name()}: assistance"  # the node's full name: several chairs on one master
         status.hardware_id = self.device_kind
         state = values["safety_state"]
         if state == "active" and not self.tick_errors:
