@@ -12,6 +12,8 @@ from typing import Any, Optional
 
 import yaml
 
+from .devices import AxisScaling
+
 EXAMPLE = """\
 # wheelchair-vs chair configuration. Units: metres, radians, seconds, newtons.
 # Validate with:  wheelchair-vs config --check CHAIR.yaml      Run with:  wheelchair-vs run --config CHAIR.yaml
@@ -252,9 +254,9 @@ class OmniConfig:
 class DeviceConfig:
     backend: str = "joy"
     topic: str = "joy"
-    max_u: float = 0.5
-    max_omega: float = 0.8
-    deadzone: float = 0.05
+    max_u: float = AxisScaling.max_u          # the joystick scaling's defaults (devices.AxisScaling), one place
+    max_omega: float = AxisScaling.max_omega
+    deadzone: float = AxisScaling.deadzone
     timeout: float = 0.2
     constant_u: float = 0.3
     constant_omega: float = 0.0

@@ -104,9 +104,9 @@ class NodeSettings:
     """What the node runs with, after the parameters are read and checked (``read_settings``)."""
     camera_file: str = ""
     device: str = "joy"
-    max_u: float = 0.5                      # in [m/s], at full stick
-    max_omega: float = 0.8                  # in [rad/s]
-    deadzone: float = 0.05
+    max_u: float = dev.AxisScaling.max_u            # in [m/s], at full stick (devices.AxisScaling's defaults)
+    max_omega: float = dev.AxisScaling.max_omega    # in [rad/s]
+    deadzone: float = dev.AxisScaling.deadzone
     device_timeout: float = DEVICE_TIMEOUT  # → SafetyParams.joystick_timeout, in [s]
     camera_timeout: float = CAMERA_TIMEOUT  # → SafetyParams.frame_timeout, in [s]
     omni_name: str = "phantom"

@@ -9,6 +9,8 @@ from . import output_folder
 
 
 def register(subparsers) -> None:
+    from ..devices import AxisScaling
+
     p = subparsers.add_parser(
         "replay", help="run the pipeline offline on a video, image folder or rosbag",
         description="Runs the perception and control on every frame of SOURCE (a video file, a folder of "
@@ -27,8 +29,10 @@ def register(subparsers) -> None:
     p.add_argument("--pattern", default="*", help="file-name pattern of an image folder (default *, e.g. 'rgb_*.png')")
     p.add_argument("--topic", default=None, help="rosbag image topic (default: the first */image_raw)")
     p.add_argument("--joy-topic", default="joy", help="rosbag Joy topic used as the user command (default joy)")
-    p.add_argument("--max-u", type=float, default=0.5, help="Joy full-forward speed [m/s] (default 0.5)")
-    p.add_argument("--max-omega", type=float, default=0.8, help="Joy full-left turn rate [rad/s] (default 0.8)")
+    p.add_argument("--max-u", type=float, default=AxisScaling.max_u,
+                   help="Joy full-forward speed [m/s] (default %(default)s)")
+    p.add_argument("--max-omega", type=float, default=AxisScaling.max_omega,
+                   help="Joy full-left turn rate [rad/s] (default %(default)s)")
     p.add_argument("--max-frames", type=int, default=None, help="stop after N frames")
     p.add_argument("--no-video", action="store_true", help="do not write overlay.mp4")
     p.add_argument("--no-plots", action="store_true", help="do not write the plots")
