@@ -556,8 +556,9 @@ def test_rosbag_and_csv_written_by_the_run_read_back(joy_node, photo, features):
 
     joy_node.arm(photo)
     joy_node.drive(2.5, image=photo, axes=[0.0, 1.0])
-    received = [m for _, m in joy_node.cmd.msgs]
     joy_node.stop()
+    time.sleep(0.5)  # the node's last ticks before it stopped reach the collector too (a race under load)
+    received = [m for _, m in joy_node.cmd.msgs]
     log = read_log(joy_node.out / "run.csv")
     with rosbag.Bag(str(joy_node.out / "run.bag")) as bag:
         cmd = [(m.linear.x, m.angular.z) for _, m, _ in bag.read_messages(topics=["cmd_vel"])]

@@ -13,6 +13,7 @@ from typing import Any, Optional
 import yaml
 
 from .devices import AxisScaling
+from . import topics
 
 EXAMPLE = """\
 # wheelchair-vs chair configuration. Units: metres, radians, seconds, newtons.
@@ -253,7 +254,7 @@ class OmniConfig:
 @dataclass
 class DeviceConfig:
     backend: str = "joy"
-    topic: str = "joy"
+    topic: str = topics.JOY
     max_u: float = AxisScaling.max_u          # the joystick scaling's defaults (devices.AxisScaling), one place
     max_omega: float = AxisScaling.max_omega
     deadzone: float = AxisScaling.deadzone
@@ -266,7 +267,7 @@ class DeviceConfig:
 @dataclass
 class OutputConfig:
     ros: str = "auto"
-    cmd_vel_topic: str = "cmd_vel"
+    cmd_vel_topic: str = topics.CMD_VEL
     log_csv: str = ""
     rosbag: str = ""
 
@@ -455,7 +456,7 @@ def _check(cfg: ChairConfig) -> None:
     except ValueError as exc:
         raise ConfigError(f"device.omni: {exc}") from exc
     if cfg.device.backend == "omni" and cfg.device.topic == "joy":
-        cfg.device.topic = "phantom"  # the driver's default name
+        cfg.device.topic = topics.OMNI  # the driver's default name
     cfg.control_params()  # the core's own checks (θ_m intervals from the width and margins), named "control"
 
 

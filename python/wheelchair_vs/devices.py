@@ -31,6 +31,8 @@ from typing import Callable, Optional, Sequence
 
 import numpy as np
 
+from . import topics
+
 log = logging.getLogger("wheelchair_vs.devices")
 
 OK, STALE, FAULT, NONE = "ok", "stale", "fault", "none"  # UserCommand.state
@@ -272,7 +274,7 @@ class JoyDevice(InputDevice):
     above 1 / timeout, or the stick reads as stale while held still.
     """
 
-    def __init__(self, topic: str = "joy", scaling: Optional[AxisScaling] = None, timeout: float = 0.2,
+    def __init__(self, topic: str = topics.JOY, scaling: Optional[AxisScaling] = None, timeout: float = 0.2,
                  forward_axis: int = 1, turn_axis: int = 0, clock: Callable[[], float] = time.monotonic) -> None:
         super().__init__(timeout, clock)
         import rospy
@@ -329,7 +331,7 @@ class OmniDevice(InputDevice):
 
     has_force = True
 
-    def __init__(self, name: str = "phantom", mapping: Optional[OmniMapping] = None,
+    def __init__(self, name: str = topics.OMNI, mapping: Optional[OmniMapping] = None,
                  scaling: Optional[AxisScaling] = None, timeout: float = 0.2, require_button: bool = False,
                  clock: Callable[[], float] = time.monotonic) -> None:
         super().__init__(timeout, clock)

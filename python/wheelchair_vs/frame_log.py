@@ -20,6 +20,8 @@ from typing import Dict, Iterable, Optional
 
 import numpy as np
 
+from . import topics
+
 COLUMNS = [
     "t", "stamp", "frame",
     "vp_u", "vp_v", "x_f", "y_f", "theta_l", "theta_r", "theta_m", "rho_m", "width_m",
@@ -149,22 +151,22 @@ class BagRecorder:
         twist = Twist()
         twist.linear.x = float(record.get("u") or 0.0)
         twist.angular.z = float(record.get("omega") or 0.0)
-        self._bag.write("cmd_vel", twist, stamp)
-        self._bag.write("features", features_msg(record), stamp)
+        self._bag.write(topics.BAG_CMD_VEL, twist, stamp)
+        self._bag.write(topics.BAG_FEATURES, features_msg(record), stamp)
         force = Vector3Stamped()
         force.header.stamp = stamp
         force.vector.x = float(record.get("f_x") or 0.0)
         force.vector.y = float(record.get("f_y") or 0.0)
-        self._bag.write("force", force, stamp)
+        self._bag.write(topics.BAG_FORCE, force, stamp)
         user = Vector3Stamped()
         user.header.stamp = stamp
         user.vector.x = float(record.get("u_op") or 0.0)
         user.vector.z = float(record.get("omega_op") or 0.0)
-        self._bag.write("joy_command", user, stamp)
+        self._bag.write(topics.BAG_USER, user, stamp)
         if self.images and image is not None:
             from .sources import image_to_msg
 
-            self._bag.write("camera/image_raw", image_to_msg(image, stamp.to_sec()), stamp)
+            self._bag.write(topics.BAG_IMAGE, image_to_msg(image, stamp.to_sec()), stamp)
 
     def close(self) -> None:
         self._bag.close()

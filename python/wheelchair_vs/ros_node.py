@@ -64,6 +64,7 @@ from std_msgs.msg import Float64MultiArray
 
 from . import _core
 from . import devices as dev
+from . import topics
 from . import reconfigure
 from .frame_log import BagRecorder, FrameLogger, features_msg
 from .loop import ChairLoop, make_supervisor
@@ -109,7 +110,7 @@ class NodeSettings:
     deadzone: float = dev.AxisScaling.deadzone
     device_timeout: float = DEVICE_TIMEOUT  # → SafetyParams.joystick_timeout, in [s]
     camera_timeout: float = CAMERA_TIMEOUT  # → SafetyParams.frame_timeout, in [s]
-    omni_name: str = "phantom"
+    omni_name: str = topics.OMNI
     require_button: bool = False
     control_rate: float = DEFAULT_CONTROL_RATE
     diagnostics_rate: float = 1.0
@@ -142,7 +143,7 @@ def read_settings(get_param: Callable, camera_file: Optional[str] = None, device
             src[name] = f"{field_} in {config_file}"
         s.camera_file = config.path(config.camera.calibration)
         if dc.backend == "omni":
-            s.omni_name = dc.topic or "phantom"
+            s.omni_name = dc.topic or topics.OMNI
         s.require_button = bool(dc.omni.require_button)
 
     default_camera_timeout, default_camera_src = s.camera_timeout, src.get("camera_timeout")
@@ -267,7 +268,7 @@ class AssistanceNode:
                                                                 perception_params=perception)
         scaling = dev.AxisScaling(max_u=s.max_u, max_omega=s.max_omega, deadzone=s.deadzone)
         if s.device == "joy":
-            self.device = dev.JoyDevice("joy", scaling=scaling, timeout=s.device_timeout)
+            self.device = dev.JoyDevice(topics.JOY, scaling=scaling, timeout=s.device_timeout)
         else:
             mapping = None
             if self.config is not None:
@@ -307,10 +308,10 @@ class AssistanceNode:
             self._io_thread = threading.Thread(target=self._io_worker, name="wvs-log", daemon=True)
             self._io_thread.start()
 
-        self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
-        self.features_pub = rospy.Publisher("~features", Float64MultiArray, queue_size=1)
-        self.diag_pub = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=1)
-        self.overlay_pub = rospy.Publisher("~overlay", Image, queue_size=1)
+        self.cmd_pub = rospy.Publisher(topics.CMD_VEL, Twist, queue_size=1)
+        self.features_pub = rospy.Publisher(topics.FEATURES, Float64MultiArray, queue_size=1)
+        self.diag_pub = rospy.Publisher(topics.DIAGNOSTICS, DiagnosticArray, queue_size=1)
+        self.overlay_pub = rospy.Publisher(topics.OVERLAY, Image, queue_size=1)
 
         if self.camera_file:
             self.loop = self._make_loop(self.camera_file, None)
@@ -318,14 +319,14 @@ class AssistanceNode:
         self._mailbox = _NewestItem()
         self._worker = threading.Thread(target=self._perception_worker, name="wvs-perception", daemon=True)
         self._worker.start()
-        self.info_sub = rospy.Subscriber("camera/camera_info", CameraInfo, self.on_camera_info, queue_size=1)
-        self.image_sub = rospy.Subscriber("camera/image_raw", Image, self.on_image, queue_size=1,
+        self.info_sub = rospy.Subscriber(topics.CAMERA_INFO, CameraInfo, self.on_camera_info, queue_size=1)
+        self.image_sub = rospy.Subscriber(topics.IMAGE, Image, self.on_image, queue_size=1,
                                           buff_size=2 ** 24)
         self.odom_sub = None
         try:
             from nav_msgs.msg import Odometry
 
-            self.odom_sub = rospy.Subscriber("odom", Odometry, self.on_odom, queue_size=1)
+            self.odom_sub = rospy.Subscriber(topics.ODOM, Odometry, self.on_odom, queue_size=1)
         except ImportError:  # python3-nav-msgs not installed: predictions from the commands
             rospy.logwarn("wheelchair_vs: nav_msgs not installed, odom not read")
         self.odom_messages = 0

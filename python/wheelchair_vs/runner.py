@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 
+from . import topics
 from .devices import UserCommand
 
 log = logging.getLogger("wheelchair_vs.runner")
@@ -106,7 +107,7 @@ def make_device(cfg):
     o = d.omni
     mapping = dev.OmniMapping(o.forward_axis, o.left_axis, o.neutral, o.position_scale, o.full_deflection,
                               o.deadzone, o.max_force)
-    return dev.OmniDevice(d.topic or "phantom", mapping=mapping, scaling=scaling, timeout=d.timeout,
+    return dev.OmniDevice(d.topic or topics.OMNI, mapping=mapping, scaling=scaling, timeout=d.timeout,
                           require_button=o.require_button)
 
 

@@ -28,6 +28,8 @@ import threading
 import time
 from pathlib import Path
 
+from .. import topics
+
 FIRST_FRAME_TIMEOUT = 3.0   # a source must deliver its first frame within this, in [s] (camera start-up)
 CAMERA_INFO_WAIT = 1.0      # after the first ROS frame, wait this long for camera_info, in [s]
 MASTER_WAIT = 1.0           # the ROS master must answer within this, in [s]
@@ -421,7 +423,7 @@ def _check_device(cfg, state, report, no_device=False, **_) -> None:
         topic, what = d.topic or "joy", "sensor_msgs/Joy"
         driver = "rosrun joy joy_node _autorepeat_rate:=20"
     else:
-        topic, what = f"{d.topic or 'phantom'}/pose", "geometry_msgs/PoseStamped"
+        topic, what = f"{d.topic or topics.OMNI}/pose", "geometry_msgs/PoseStamped"
         driver = "roslaunch omni_common omni.launch"
     if not cfg.uses_ros:
         report.fail("device", f"{d.backend} reads {what} on ROS, but output.ros is false: run never starts a ROS "

@@ -46,6 +46,7 @@ import numpy as np
 
 from .. import _core
 from ..devices import OmniMapping
+from .. import topics
 from ..frame_log import FEATURE_FIELDS
 from .camera_source import SimCameraSource
 from .chair import Chair
@@ -60,7 +61,7 @@ ROS_MODES = ("assist", "assist_haptic")  # the modes that go through the node
 # faults injected on the image topic (sim/faults.py): frames not published, the same pixels again, stamps that lie
 ROS_FAULTS = ("dropped_frames", "frozen_camera", "latency_spike", "clock_jump_back", "clock_jump_forward")
 NODE_NAME = "wheelchair_vs"              # ros_node.main's node name
-OMNI = "phantom"                         # the Omni driver's name (its topics: phantom/pose, ...)
+OMNI = topics.OMNI                        # the Omni driver's name (its topics: phantom/pose, ...)
 
 
 # -- the stick and the force as the Omni driver sees them ---------------------------------------------------------
@@ -314,14 +315,14 @@ class SimBridge:
         p = (ns.rstrip("/") + "/") if ns else ""
         classes = omni_msg_classes()
         self._PoseStamped, self._Button = PoseStamped, classes["OmniButtonEvent"]
-        self.image_pub = rospy.Publisher(p + "camera/image_raw", Image, queue_size=2)
-        self.info_pub = rospy.Publisher(p + "camera/camera_info", CameraInfo, queue_size=1, latch=True)
+        self.image_pub = rospy.Publisher(p + topics.IMAGE, Image, queue_size=2)
+        self.info_pub = rospy.Publisher(p + topics.CAMERA_INFO, CameraInfo, queue_size=1, latch=True)
         self.pose_pub = rospy.Publisher(p + f"{OMNI}/pose", PoseStamped, queue_size=2)
         self.button_pub = rospy.Publisher(p + f"{OMNI}/button", classes["OmniButtonEvent"], queue_size=2, latch=True)
         from nav_msgs.msg import Odometry
 
         self._Odometry = Odometry
-        self.odom_pub = rospy.Publisher(p + "odom", Odometry, queue_size=2)
+        self.odom_pub = rospy.Publisher(p + topics.ODOM, Odometry, queue_size=2)
         self._cond = threading.Condition()
         self.cmd: list = []          # _Stamped((u, ω)), every cmd_vel received
         self.force: list = []        # _Stamped((f_x, f_y)), every force_feedback received (force frame)
@@ -330,8 +331,8 @@ class SimBridge:
         self.diagnostics: dict = {}  # the node's newest /diagnostics values (safety_state, ...)
         self._node = "/" + "/".join(x for x in (ns.strip("/"), node_name) if x) if ns else None
         self._subs = [
-            rospy.Subscriber("/diagnostics", DiagnosticArray, self._on_diagnostics, queue_size=20),
-            rospy.Subscriber(p + "cmd_vel", Twist, self._on_cmd, queue_size=100),
+            rospy.Subscriber(topics.DIAGNOSTICS, DiagnosticArray, self._on_diagnostics, queue_size=20),
+            rospy.Subscriber(p + topics.CMD_VEL, Twist, self._on_cmd, queue_size=100),
             rospy.Subscriber(p + f"{OMNI}/force_feedback", classes["OmniFeedback"], self._on_force, queue_size=100),
             rospy.Subscriber(p + f"{node_name}/features", Float64MultiArray, self._on_features, queue_size=100),
         ]
