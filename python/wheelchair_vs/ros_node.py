@@ -65,6 +65,7 @@ from std_msgs.msg import Float64MultiArray
 from . import _core
 from . import devices as dev
 from . import topics
+from .runner import build_device
 from . import reconfigure
 from .frame_log import BagRecorder, FrameLogger, features_msg
 from .loop import ChairLoop, make_supervisor
@@ -266,17 +267,10 @@ class AssistanceNode:
         perception = self.config.perception_params() if self.config is not None else None
         self._make_process = make_process or functools.partial(default_process_factory,
                                                                 perception_params=perception)
-        scaling = dev.AxisScaling(max_u=s.max_u, max_omega=s.max_omega, deadzone=s.deadzone)
-        if s.device == "joy":
-            self.device = dev.JoyDevice(topics.JOY, scaling=scaling, timeout=s.device_timeout)
-        else:
-            mapping = None
-            if self.config is not None:
-                o = self.config.device.omni
-                mapping = dev.OmniMapping(o.forward_axis, o.left_axis, o.neutral, o.position_scale,
-                                          o.full_deflection, o.deadzone, o.max_force)
-            self.device = dev.OmniDevice(s.omni_name, mapping=mapping, scaling=scaling, timeout=s.device_timeout,
-                                         require_button=s.require_button)
+        self.device = build_device(s.device, topics.JOY if s.device == "joy" else s.omni_name, s.max_u,
+                                   s.max_omega, s.deadzone, s.device_timeout,
+                                   omni=self.config.device.omni if self.config is not None else None,
+                                   require_button=s.require_button)
 
         self._loop_lock = threading.Lock()
         self.loop: Optional[ChairLoop] = None

@@ -96,19 +96,33 @@ def make_chair_supervisor(cfg, fps=None):
 def make_device(cfg):
     """The input device of a chair YAML's ``device`` section: what ``run`` drives with and ``config --check``
     checks (one builder, so the check exercises the run's device)."""
+    d = cfg.device
+    if d.backend == "constant":
+        from . import devices as dev
+
+        return dev.ConstantDevice(d.constant_u, d.constant_omega)
+    return build_device(d.backend, d.topic or (topics.JOY if d.backend == "joy" else topics.OMNI), d.max_u,
+                        d.max_omega, d.deadzone, d.timeout, omni=d.omni if d.backend == "omni" else None,
+                        require_button=d.omni.require_button)
+
+
+def build_device(backend: str, topic: str, max_u: float, max_omega: float, deadzone: float, timeout: float,
+                 omni=None, require_button: bool = False):
+    """A ROS input device: ``joy`` on ``topic``, or ``omni`` (the driver named ``topic``; ``omni`` a
+    config.OmniConfig for its mapping, None for the driver's defaults). The one builder of ``run``,
+    ``config --check`` (through make_device) and the ROS node."""
     from . import devices as dev
 
-    d = cfg.device
-    scaling = dev.AxisScaling(max_u=d.max_u, max_omega=d.max_omega, deadzone=d.deadzone)
-    if d.backend == "constant":
-        return dev.ConstantDevice(d.constant_u, d.constant_omega)
-    if d.backend == "joy":
-        return dev.JoyDevice(d.topic or "joy", scaling=scaling, timeout=d.timeout)
-    o = d.omni
-    mapping = dev.OmniMapping(o.forward_axis, o.left_axis, o.neutral, o.position_scale, o.full_deflection,
-                              o.deadzone, o.max_force)
-    return dev.OmniDevice(d.topic or topics.OMNI, mapping=mapping, scaling=scaling, timeout=d.timeout,
-                          require_button=o.require_button)
+    scaling = dev.AxisScaling(max_u=max_u, max_omega=max_omega, deadzone=deadzone)
+    if backend == "joy":
+        return dev.JoyDevice(topic, scaling=scaling, timeout=timeout)
+    if backend != "omni":
+        raise ValueError(f"device backend {backend!r} must be joy, omni or constant")
+    mapping = None
+    if omni is not None:
+        mapping = dev.OmniMapping(omni.forward_axis, omni.left_axis, omni.neutral, omni.position_scale,
+                                  omni.full_deflection, omni.deadzone, omni.max_force)
+    return dev.OmniDevice(topic, mapping=mapping, scaling=scaling, timeout=timeout, require_button=require_button)
 
 
 def make_perception(camera_file=None, camera_info=None, control_params=None, perception_params=None):
