@@ -165,10 +165,12 @@ def test_the_two_real_cmu_frames_as_a_folder(tmp_path):
     r = _json(_eval_video(folder, "--camera", cmu / "ground_truth.json", "--json"))
     _counts_match(r, 2)
     assert r["source"]["kind"] == "folder"
-    assert r["validity"]["vp"]["frames"] == 2
-    assert r["validity"]["both"]["frames"] >= 1  # 0115 sees both walls (0185 after it: the filter's call)
-    assert r["jitter"]["x_f"]["pairs"] == 1
-    assert r["jitter"]["x_f"]["detrended_median"] is None  # one change: no local rate to remove
+    # 0115 looks down the corridor (ok, both walls); 0185 faces a wall 62 deg to the side of its view, which the
+    # integrity checks refuse (not_a_corridor: no valid vanishing point, docs/perception-integrity.md)
+    assert r["validity"]["vp"]["frames"] == 1
+    assert r["validity"]["both"]["frames"] >= 1
+    assert r["status"].get("ok") == 1 and r["status"].get("not_a_corridor") == 1, r["status"]
+    assert r["jitter"]["x_f"]["pairs"] == 0  # no two consecutive frames with a vanishing point
 
 
 def _fake(index, x_f, status="ok", **extra):
