@@ -20,6 +20,7 @@ void FeatureParams::validate() const {
     boundary.validate();
     floor_end.validate();
     check.validate();
+    tracking.validate();
 }
 
 namespace {
@@ -36,7 +37,12 @@ double ms_since(Clock::time_point& t0) {
 }  // namespace
 
 FeatureExtractor::FeatureExtractor(const CameraModel& camera, const FeatureParams& params)
-    : camera_(camera), params_(params), lsd_(params.lsd), vp_(camera, params.vp) {
+    : camera_(camera),
+      params_(params),
+      lsd_(params.lsd),
+      vp_(camera, params.vp),
+      tracker_(camera, params.tracking, params.lsd, params.merger, params.vertical_tolerance_rad, params.vp,
+               params.boundary) {
     camera_.validate();
     params_.validate();
 }
@@ -67,21 +73,34 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
         if (timings) timings->emplace_back(stage, ms);
     };
 
-    const auto raw = downscaled ? lsd_.detect_downscaled(gray, full) : lsd_.detect(gray);
-    det.raw_segments = static_cast<int>(raw.size());
-    record("lsd");
-    det.segments = merge_segments(raw, params_.merger);
-    auto cls = classify_segments(det.segments, params_.vertical_tolerance_rad);
-    det.vertical = std::move(cls.vertical);
-    det.non_vertical = std::move(cls.non_vertical);
-    record("merge");
-
-    det.measurement = vp_.measure(det.non_vertical, det.vertical);
-    // Integrity: the scene's Manhattan frame over the whole horizon (about the vertical the vote used).
+    // Tracking (line_tracker.hpp): segments from strips along the predicted lines, the vanishing point and
+    // the boundaries measured there; on loss the frame is fully detected below.
+    tracked_ = false;
+    if (params_.tracking.enabled) {
+        tracked_ = tracker_.track(gray, vp_.state(), params_.vp.alpha_f, &det.segments, &det.vertical,
+                                  &det.non_vertical, &det.measurement, &det.boundaries, &det.raw_segments);
+        const TrackLoss why = tracker_.loss();
+        if (why != TrackLoss::NotReady && why != TrackLoss::Revalidate) record("track");  // attempted
+    }
+    if (!tracked_) {
+        const auto raw = downscaled ? lsd_.detect_downscaled(gray, full) : lsd_.detect(gray);
+        det.raw_segments = static_cast<int>(raw.size());
+        record("lsd");
+        det.segments = merge_segments(raw, params_.merger);
+        auto cls = classify_segments(det.segments, params_.vertical_tolerance_rad);
+        det.vertical = std::move(cls.vertical);
+        det.non_vertical = std::move(cls.non_vertical);
+        record("merge");
+        det.measurement = vp_.measure(det.non_vertical, det.vertical);
+    }
+    // Integrity: the scene's Manhattan frame over the whole horizon (about the vertical the vote used). A
+    // tracked frame has no whole horizon: it keeps the verdict of the full detection it is tracked from
+    // (which passed, or there would be nothing to track) and its horizon figures; the width check below runs
+    // on every frame.
     CorridorVerdict verdict;
     bool second_vote = false;
     det.horizon = ManhattanHorizon{};
-    if (params_.check.enabled && det.measurement.found) {
+    if (params_.check.enabled && det.measurement.found && !tracked_) {
         det.horizon = estimate_manhattan_horizon(det.non_vertical, det.measurement.prior_vertical, camera_,
                                                  params_.check.manhattan);
         verdict = check_forward_direction(det.measurement.direction, det.horizon, camera_, params_.check);
@@ -104,7 +123,7 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
     VanishingPointMeasurement for_filter = det.measurement;
     if (rejected) for_filter.found = false;  // a wrong point must not anchor the tracking gate
     const VanishingPointState& st = vp_.update(for_filter);
-    record("vanishing_point");
+    if (!tracked_) record("vanishing_point");
 
     CorridorFeatures f;
     f.vp_lines = static_cast<int>(det.non_vertical.size());
@@ -112,7 +131,13 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
     f.vp_directions = det.measurement.directions;
     f.inlier_share = det.measurement.confidence;
     f.second_vote = second_vote;
-    if (det.horizon.found) {
+    if (tracked_) {
+        f.forward_support = held_.forward_support;
+        f.lateral_support = held_.lateral_support;
+        f.forward_agreement_rad = held_.forward_agreement_rad;
+        f.measured_support = held_.measured_support;
+        f.forward_u = held_.forward_u;
+    } else if (det.horizon.found) {
         f.forward_support = det.horizon.forward_support;
         f.lateral_support = det.horizon.lateral_support;
         f.forward_agreement_rad =
@@ -134,6 +159,7 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
         if (!st.valid) {
             det.boundaries = Boundaries{};
             record("boundaries");
+            tracker_.observe(f, det.segments, det.non_vertical, det.vp_inlier, det.boundaries, tracked_);
             return f;
         }
         f.x_f = st.x;
@@ -144,8 +170,11 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
 
     // §4.2 boundaries: candidates are all merged segments (a boundary near a wall is steep, it can be
     // classified vertical), feet are the vertical segments.
-    det.boundaries =
-        detect_boundaries(det.segments, det.vertical, f.vp_u, f.vp_v, camera_, params_.boundary, &gray);
+    // Tracked: the boundaries were found on their lines through the filtered point (unless it moved).
+    const auto& tb = det.boundaries.left.found ? det.boundaries.left.segment : det.boundaries.right.segment;
+    if (!tracked_ || std::hypot(tb[0] - f.vp_u, tb[1] - f.vp_v) > 0.5)
+        det.boundaries =
+            detect_boundaries(det.segments, det.vertical, f.vp_u, f.vp_v, camera_, params_.boundary, &gray);
     const Boundary& L = det.boundaries.left;
     const Boundary& R = det.boundaries.right;
     f.valid_left = L.found;
@@ -190,8 +219,20 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
             f.valid_left = f.valid_right = false;
         }
     }
-    f.confidence = f.valid() ? corridor_confidence(f, params_.check.agree_rad) : 0.0;
+    if (!f.valid()) {
+        f.confidence = 0.0;
+    } else if (tracked_) {
+        // The strips hold few lines (their distinct-line count would understate q_lines): the confidence of
+        // the full detection tracked from, with this frame's sides (q_sides: 1 with both, 0.7 with one).
+        f.confidence = held_.confidence * ((f.valid_left && f.valid_right) ? 1.0 : 0.7) /
+                       ((held_.valid_left && held_.valid_right) ? 1.0 : 0.7);
+        f.confidence = std::min(1.0, f.confidence);
+    } else {
+        f.confidence = corridor_confidence(f, params_.check.agree_rad);
+    }
+    if (!tracked_ && f.valid()) held_ = f;
     record("boundaries");
+    tracker_.observe(f, det.segments, det.non_vertical, det.vp_inlier, det.boundaries, tracked_);
     return f;
 }
 

@@ -106,6 +106,8 @@ PipelineResult Pipeline::perceive(const cv::Mat& image, double t, FeatureDetails
     r.timings_ms.emplace_back("rectify", std::chrono::duration<double, std::milli>(t1 - t0).count());
 
     CorridorFeatures f = extractor_.extract(rectified_, &r.timings_ms, details);
+    r.tracked = extractor_.last_tracked();
+    r.track_loss = to_string(extractor_.last_track_loss());
     // Pixels at the I/O edge: rectified -> input image.
     if (std::isfinite(f.vp_u) && std::isfinite(f.vp_v)) {  // also a rejected point, for display
         const cv::Point2d p = rectifier_.to_input({f.vp_u, f.vp_v});

@@ -23,6 +23,7 @@
 #include "wheelchair_vs/corridor_features.hpp"
 #include "wheelchair_vs/floor_end_detector.hpp"
 #include "wheelchair_vs/line_segment_detector.hpp"
+#include "wheelchair_vs/line_tracker.hpp"
 #include "wheelchair_vs/manhattan_horizon.hpp"
 #include "wheelchair_vs/segment_merger.hpp"
 #include "wheelchair_vs/vanishing_point_estimator.hpp"
@@ -39,6 +40,7 @@ struct FeatureParams {
     BoundaryParams boundary;
     FloorEndParams floor_end;
     CorridorCheckParams check;      // integrity checks (corridor_check.hpp)
+    LineTrackerParams tracking;     // line tracking between full detections (line_tracker.hpp)
 
     void validate() const;  // throws wvs::Error naming the first bad field
 };
@@ -67,19 +69,30 @@ public:
     // full-size rectified pixels here; the Pipeline maps them to input pixels. Appends stage times.
     CorridorFeatures extract(const cv::Mat& gray, StageTimings* timings = nullptr, FeatureDetails* details = nullptr);
 
-    void reset() { vp_.reset(); }
+    void reset() {
+        vp_.reset();
+        tracker_.reset();
+    }
     // W_cor used to infer a missing boundary, in [m] (> 0, finite).
     void set_corridor_width(double width_m);
     // Size of the image LSD runs on: the camera's times lsd.processing_scale, rounded like cv::resize.
     cv::Size processing_size() const;
     const FeatureParams& params() const { return params_; }
     const CameraModel& camera() const { return camera_; }
+    // Whether the last extract() tracked (strips, stage "track") rather than detected (stage "lsd"), and why
+    // it did not track when it did not.
+    bool last_tracked() const { return tracked_; }
+    TrackLoss last_track_loss() const { return tracker_.loss(); }
+    const LineTracker& tracker() const { return tracker_; }
 
 private:
     CameraModel camera_;
     FeatureParams params_;
     LineSegmentDetector lsd_;
     VanishingPointEstimator vp_;
+    LineTracker tracker_;
+    bool tracked_ = false;
+    CorridorFeatures held_;  // the last valid full detection: integrity figures and confidence for tracked frames
 };
 
 }  // namespace wvs

@@ -34,6 +34,8 @@ struct PipelineResult {
     std::string message;         // why, in words
     double t = 0.0;              // timestamp of the frame, in [s]
     StageTimings timings_ms;     // stage -> [ms], plus "total"
+    bool tracked = false;        // features tracked from the last frame (stage "track"), not fully detected
+    std::string track_loss;      // why it was not tracked ("none" when it was; line_tracker.hpp)
 };
 
 class Pipeline {
