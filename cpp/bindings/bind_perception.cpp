@@ -165,6 +165,21 @@ void bind_perception(py::module_& m) {
             "min_confidence", [](const FeatureParams& p) { return p.vp.min_confidence; },
             [](FeatureParams& p, double v) { p.vp.min_confidence = v; })
         .def_property(
+            "tracking", [](const FeatureParams& p) { return p.tracking.enabled; },
+            [](FeatureParams& p, bool v) { p.tracking.enabled = v; },
+            "line tracking between full detections (LSD in bands around the predicted lines)")
+        .def_property(
+            "tracking_revalidate_frames", [](const FeatureParams& p) { return p.tracking.revalidate_frames; },
+            [](FeatureParams& p, int v) { p.tracking.revalidate_frames = v; },
+            "tracked frames in a row before a full detection re-validates")
+        .def_property(
+            "tracking_band_px", [](const FeatureParams& p) { return p.tracking.band_px; },
+            [](FeatureParams& p, double v) { p.tracking.band_px = v; }, "band half-width at the VP, in [px]")
+        .def_property(
+            "tracking_max_vp_jump_rad", [](const FeatureParams& p) { return p.tracking.max_vp_jump_rad; },
+            [](FeatureParams& p, double v) { p.tracking.max_vp_jump_rad = v; },
+            "VP farther than this from its prediction: tracking lost, in [rad]")
+        .def_property(
             "vp_distance_px", [](const FeatureParams& p) { return p.boundary.vp_distance_px; },
             [](FeatureParams& p, double v) { p.boundary.vp_distance_px = v; })
         .def_property(
@@ -268,6 +283,11 @@ void bind_perception(py::module_& m) {
                                "(all but 'ok': stopped)")
         .def_readonly("message", &PipelineResult::message)
         .def_readonly("t", &PipelineResult::t, "[s]")
+        .def_readonly("tracked", &PipelineResult::tracked,
+                      "features tracked from the last frame (timing stage 'track'), not fully detected ('lsd')")
+        .def_readonly("track_loss", &PipelineResult::track_loss,
+                      "why the frame was not tracked: 'none' (tracked), 'not_ready', 'revalidate', 'vp_support', "
+                      "'vp_jump', 'boundary_lost', 'boundary_jump', 'boundary_support'")
         .def_property_readonly(
             "timings_ms",
             [](const PipelineResult& r) {
