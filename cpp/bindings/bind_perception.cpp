@@ -176,6 +176,22 @@ void bind_perception(py::module_& m) {
             "tracking_band_px", [](const FeatureParams& p) { return p.tracking.band_px; },
             [](FeatureParams& p, double v) { p.tracking.band_px = v; }, "band half-width at the VP, in [px]")
         .def_property(
+            "tracking_extra_lines", [](const FeatureParams& p) { return p.tracking.extra_lines; },
+            [](FeatureParams& p, int v) { p.tracking.extra_lines = v; },
+            "vanishing-point lines tracked besides the two boundaries")
+        .def_property(
+            "tracking_vp_window_px", [](const FeatureParams& p) { return p.tracking.vp_window_px; },
+            [](FeatureParams& p, double v) { p.tracking.vp_window_px = v; },
+            "half-size of the window around the predicted VP, in [px] (0: none)")
+        .def_property(
+            "tracking_strip_scale_along", [](const FeatureParams& p) { return p.tracking.strip_scale_along; },
+            [](FeatureParams& p, double v) { p.tracking.strip_scale_along = v; },
+            "strip resolution along the tracked line, in LSD-image pixels per pixel")
+        .def_property(
+            "tracking_strip_scale_across", [](const FeatureParams& p) { return p.tracking.strip_scale_across; },
+            [](FeatureParams& p, double v) { p.tracking.strip_scale_across = v; },
+            "strip resolution across the tracked line, in LSD-image pixels per pixel")
+        .def_property(
             "tracking_max_vp_jump_rad", [](const FeatureParams& p) { return p.tracking.max_vp_jump_rad; },
             [](FeatureParams& p, double v) { p.tracking.max_vp_jump_rad = v; },
             "VP farther than this from its prediction: tracking lost, in [rad]")

@@ -11,7 +11,6 @@
 namespace wvs {
 
 void LineTrackerParams::validate() const {
-    require_in_range("tracking cell_px", cell_px, 8.0, 1024.0);
     require_in_range("tracking band_px", band_px, 1.0, 200.0);
     require_in_range("tracking band_angle_rad", band_angle_rad, 0.0, 0.3);
     require_in_range("tracking extent_margin_px", extent_margin_px, 0.0, 1e4);
@@ -23,6 +22,8 @@ void LineTrackerParams::validate() const {
     require_in_range("tracking max_boundary_jump_rad", max_boundary_jump_rad, 1e-4, 0.5);
     require_in_range("tracking min_support_px", min_support_px, 0.0, 1e4);
     require_in_range("tracking select_sigma_rad", select_sigma_rad, 1e-4, 0.5);
+    require_in_range("tracking strip_scale_along", strip_scale_along, 0.25, 4.0);
+    require_in_range("tracking strip_scale_across", strip_scale_across, 0.25, 4.0);
     require_in_range("tracking revalidate_frames", revalidate_frames, 1, 1e6);
 }
 
@@ -145,23 +146,26 @@ bool LineTracker::track(const cv::Mat& gray, const VanishingPointState& vp, doub
     // a = (cos α̂, sin α̂), n = (-sin α̂, cos α̂), w the half-width at the strip's far end.
     for (const auto& l : pred) {
         const double au = std::cos(l.angle), av = std::sin(l.angle);
-        double r0 = std::max(0.0, l.r_near - params_.extent_margin_px);
-        double r1 = std::min(l.r_far + params_.extent_margin_px, exit_distance(pu, pv, au, av, camera_));
+        const double r0 = std::max(0.0, l.r_near - params_.extent_margin_px);
+        // A boundary's strip runs on to the image border (the chair driving on brings its near part into view).
+        const double border = exit_distance(pu, pv, au, av, camera_);
+        const double r1 = l.kind == TrackedLine::Kind::Other ? std::min(l.r_far + params_.extent_margin_px, border) : border;
         if (r1 - r0 < 16.0) continue;
         const double w = params_.band_px + r1 * tan_band;
-        const double s = 0.5 * (sx + sy);
-        const int cols = static_cast<int>(std::ceil((r1 - r0) * s)), rows = static_cast<int>(std::ceil(2.0 * w * s)) + 1;
+        // Strip pixels per full-resolution pixel along (sa) and across (sn) the line.
+        const double s = 0.5 * (sx + sy), sa = params_.strip_scale_along * s, sn = params_.strip_scale_across * s;
+        const int cols = static_cast<int>(std::ceil((r1 - r0) * sa)), rows = static_cast<int>(std::ceil(2.0 * w * sn)) + 1;
         // Inverse map (strip -> LSD image): q = s (p + 0.5) - 0.5.
         const double ox = sx * (pu + r0 * au + w * av + 0.5) - 0.5, oy = sy * (pv + r0 * av - w * au + 0.5) - 0.5;
-        const cv::Matx23d M(sx / s * au, -sx / s * av, ox, sy / s * av, sy / s * au, oy);
+        const cv::Matx23d M(sx / sa * au, -sx / sn * av, ox, sy / sa * av, sy / sn * au, oy);
         cv::warpAffine(gray, strip_, M, cv::Size(cols, rows), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
                        cv::BORDER_REPLICATE);
         found.clear();
         lsd_->detect(strip_, found);
         for (const auto& f : found) {
-            // Strip (x, y) -> full resolution: p = f̂ + (r0 + x / s) a + (y / s - w) n.
+            // Strip (x, y) -> full resolution: p = f̂ + (r0 + x / sa) a + (y / sn - w) n.
             auto to_full = [&](double x, double y, double* u, double* v) {
-                const double r = r0 + x / s, t = y / s - w;
+                const double r = r0 + x / sa, t = y / sn - w;
                 *u = pu + r * au - t * av;
                 *v = pv + r * av + t * au;
             };
@@ -356,7 +360,7 @@ void LineTracker::observe(const CorridorFeatures& f, const std::vector<LineSegme
         const double len = std::hypot(du, dv);
         if (len < 1e-6) continue;
         l.angle = std::atan2(dv, du);
-        ray_support(segments, u, v, du / len, dv / len, 3.0, &l.r_near, &l.r_far);
+        ray_support(segments, u, v, du / len, dv / len, boundary_params_.vp_distance_px, &l.r_near, &l.r_far);
         if (l.r_far <= l.r_near) {  // no segment on it (inferred geometry): the whole ray
             l.r_near = 0.0;
             l.r_far = len;

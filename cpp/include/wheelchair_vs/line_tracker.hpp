@@ -1,25 +1,29 @@
 // Frame-to-frame tracking of the corridor lines (issue 13): the two wall/floor boundaries and a few other
 // lines through the vanishing point are predicted from the last frames, and LSD (the project's detector,
-// same parameters) runs only on small tiles covering bands around the predicted lines and a window around the
+// same parameters) runs only on narrow strips along the predicted lines and on a small window around the
 // predicted vanishing point, instead of on the whole frame. A full detection initialises the tracker and
 // recovers it whenever the loss rule below fires (FeatureExtractor does both, in the same frame).
 //
 // Prediction (constant velocity, one frame ahead, rectified full-resolution pixels):
 //   f̂_t = f_{t-1} + (f_{t-1} - f_{t-2})          vanishing point (u, v), in [px]
 //   α̂_k = α_k + (α_k - α_k,prev)                 image angle of line k's ray from the VP, atan2(dv, du), [rad]
-// Band of line k: the pixels p with r = (p - f̂)·a_k in [r_near - extent_margin, r_far + extent_margin]
-// (a_k = (cos α̂_k, sin α̂_k), [r_near, r_far] the line's support on the last frame) and perpendicular
-// distance |(p - f̂) × a_k| <= w(r) = band_px + r tan(band_angle_rad). The image is cut into square cells of
-// cell_px; a cell is processed when its centre is within w(r) + cell_px/√2 of a band, or within
-// vp_window_px + cell_px/2 (Chebyshev) of f̂; marked cells of one row are joined into one LSD tile.
+// Band of line k: the points f̂ + r a_k + t n_k (a_k = (cos α̂_k, sin α̂_k), n_k its normal) with r in
+// [r_near - extent_margin_px, r_far + extent_margin_px] ∩ [0, image border] ([r_near, r_far] the line's
+// support on the last frame: its segments within vp_distance_px of the ray; a boundary's band always runs
+// on to the image border) and |t| <= w = band_px + r_max tan(band_angle_rad). The band is resampled
+// (bilinear, at the LSD processing scale) into a strip image whose x axis runs along the line, and LSD runs
+// on the strip: the line stays whole and away from the strip's borders. (Axis-aligned tiles were tried
+// first: they cut a slanted line into pieces, each bent at the tile border, and biased the VP height by
+// 0.17° on the rendered sequence against -0.04° for the full detection.) The VP window is an axis-aligned
+// crop of ±vp_window_px.
 //
-// Measurement on the tile segments (merged, split vertical / non-vertical as in a full detection):
+// Measurement on the strip segments (merged, split vertical / non-vertical as in a full detection):
 //  - vanishing point: the direction d minimising Σ w_i (n_i·d)² over the non-vertical segments' great circles
 //    with |n_i·d| < sin(inlier_rad), iterated from d̂ (the first pass admits |n_i·d̂| < sin(max_vp_jump_rad +
 //    inlier_rad)); the VP parameters' min_inliers, min_distinct_directions, min_confidence apply. The
-//    confidence reported is min(inlier share in the tiles, the last full detection's): the tiles hold mostly
+//    confidence reported is min(inlier share in the strips, the last full detection's): the strips hold mostly
 //    corridor lines, so their share alone would overstate it;
-//  - boundaries: each tracked boundary keeps its identity. Candidates are the tile segments through the
+//  - boundaries: each tracked boundary keeps its identity. Candidates are the strip segments through the
 //    filtered vanishing point (the α_f blend the temporal filter will give; within vp_distance_px), below it,
 //    at least the boundary detector's min_length_px long, whose ray angle about the point is within
 //    max_boundary_jump_rad + select_sigma_rad of the prediction; the one maximising
@@ -29,12 +33,12 @@
 //
 // Loss rule (track() returns false and names the reason; the frame is then fully detected):
 //  1. revalidate: `revalidate_frames` tracked frames in a row (a boundary that appeared, a slow slide);
-//  2. vp_support: the tiles do not give a vanishing point (too few inliers / directions / confidence);
+//  2. vp_support: the strips do not give a vanishing point (too few inliers / directions / confidence);
 //  3. vp_jump: it lies more than max_vp_jump_rad from its prediction (beyond what the chair turns in a frame:
 //     0.7 rad/s at 15 fps is 2.7°, the constant-velocity prediction takes most of it);
 //  4. boundary_lost: a boundary tracked on the last frame is not found in its band;
 //  5. boundary_jump: its normal angle θ moved more than max_boundary_jump_rad from the prediction's;
-//  6. boundary_support: the band's segments lying on it (both ends within 3 px) sum to < min_support_px;
+//  6. boundary_support: the pieces of its line (within 0.5°) sum to less than min_support_px;
 // Full detections are never refused; a frame whose features are not valid (no corridor) resets the tracker.
 #pragma once
 #include <string>
@@ -55,18 +59,19 @@ namespace wvs {
 
 struct LineTrackerParams {
     bool enabled = true;                          // track between full detections (false: detect every frame)
-    double cell_px = 32.0;                        // tile grid cell, full-resolution [px]
-    double band_px = 14.0;                        // band half-width at the vanishing point, in [px]
+    double band_px = 10.0;                        // band half-width at the vanishing point, in [px]
     double band_angle_rad = 1.5 * M_PI / 180.0;   // band widening with the distance from the VP, in [rad]
     double extent_margin_px = 64.0;               // band beyond the last support along the line, in [px]
-    double vp_window_px = 16.0;                   // half-size of the window around the predicted VP, in [px]
-    int extra_lines = 4;                          // VP inlier lines tracked besides the boundaries
+    double vp_window_px = 8.0;                    // half-size of the window around the predicted VP, in [px]
+    int extra_lines = 2;                          // VP inlier lines tracked besides the boundaries
     double extra_min_length_px = 40.0;            // shorter inliers are not tracked as extra lines, in [px]
     double extra_spacing_rad = 10.0 * M_PI / 180.0;  // angle between any two tracked lines, in [rad]
     double max_vp_jump_rad = 2.5 * M_PI / 180.0;  // VP farther from its prediction: lost, in [rad]
     double max_boundary_jump_rad = 3.0 * M_PI / 180.0;  // boundary θ farther from its prediction: lost, [rad]
     double min_support_px = 40.0;                 // edge support of a tracked boundary, in [px]
     double select_sigma_rad = 0.75 * M_PI / 180.0;  // preference for the band line nearest the prediction
+    double strip_scale_along = 1.0;   // strip resolution along the line, in LSD-image pixels per pixel
+    double strip_scale_across = 2.0;  // across it: finer, the line's position is what the VP is made of
     int revalidate_frames = 10;                   // tracked frames in a row before a full detection
 
     void validate() const;  // throws wvs::Error naming the first bad field
@@ -77,7 +82,7 @@ enum class TrackLoss {
     None,
     NotReady,         // nothing to track from (start, or the last frame had no valid features)
     Revalidate,       // revalidate_frames tracked in a row
-    VpSupport,        // too little line support for the vanishing point in the tiles
+    VpSupport,        // too little line support for the vanishing point in the strips
     VpJump,           // vanishing point beyond max_vp_jump_rad of its prediction
     BoundaryLost,     // a tracked boundary not found in its band
     BoundaryJump,     // a boundary beyond max_boundary_jump_rad of its prediction
