@@ -25,6 +25,7 @@ void LineTrackerParams::validate() const {
     require_in_range("tracking strip_scale_along", strip_scale_along, 0.25, 4.0);
     require_in_range("tracking strip_scale_across", strip_scale_across, 0.25, 4.0);
     require_in_range("tracking revalidate_frames", revalidate_frames, 1, 1e6);
+    require_in_range("tracking revalidate_missing_frames", revalidate_missing_frames, 0, 1e6);
 }
 
 const char* to_string(TrackLoss l) {
@@ -121,6 +122,10 @@ bool LineTracker::track(const cv::Mat& gray, const VanishingPointState& vp, doub
                         Boundaries* boundaries, int* raw_segments, TrackFrame* frame) {
     if (!ready_ || !vp.valid || lines_.empty()) return lose(TrackLoss::NotReady);
     if (tracked_in_row_ >= params_.revalidate_frames) return lose(TrackLoss::Revalidate);
+    // A boundary not tracked (hidden, or not found by the last full detection) is looked for sooner.
+    const bool both = std::count_if(lines_.begin(), lines_.end(),
+                                    [](const TrackedLine& l) { return l.kind != TrackedLine::Kind::Other; }) == 2;
+    if (!both && tracked_in_row_ >= params_.revalidate_missing_frames) return lose(TrackLoss::Revalidate);
     if (gray.empty() || gray.type() != CV_8UC1) throw Error("line tracker: image must be 8-bit single channel");
 
     // Prediction (constant velocity), rectified full-resolution pixels.
@@ -328,7 +333,9 @@ void LineTracker::observe(const CorridorFeatures& f, const std::vector<LineSegme
                           const std::vector<LineSegment>& non_vertical, const std::vector<bool>& vp_inlier,
                           const Boundaries& boundaries, bool tracked) {
     if (!f.valid() || !std::isfinite(f.vp_u) || !std::isfinite(f.vp_v)) {
+        const TrackLoss why = loss_;  // this frame's reason stays readable
         reset();
+        loss_ = why;
         return;
     }
     const double u = f.vp_u, v = f.vp_v;

@@ -32,7 +32,8 @@
 //    rather than the skirting top a few degrees away.
 //
 // Loss rule (track() returns false and names the reason; the frame is then fully detected):
-//  1. revalidate: `revalidate_frames` tracked frames in a row (a boundary that appeared, a slow slide);
+//  1. revalidate: `revalidate_frames` tracked frames in a row (a slow slide), or `revalidate_missing_frames`
+//     while only one boundary is tracked (the other hidden by a person or not found: it may be back);
 //  2. vp_support: the strips do not give a vanishing point (too few inliers / directions / confidence);
 //  3. vp_jump: it lies more than max_vp_jump_rad from its prediction (beyond what the chair turns in a frame:
 //     0.7 rad/s at 15 fps is 2.7°, the constant-velocity prediction takes most of it);
@@ -73,6 +74,7 @@ struct LineTrackerParams {
     double strip_scale_along = 1.0;   // strip resolution along the line, in LSD-image pixels per pixel
     double strip_scale_across = 2.0;  // across it: finer, the line's position is what the VP is made of
     int revalidate_frames = 10;                   // tracked frames in a row before a full detection
+    int revalidate_missing_frames = 2;            // the same while one boundary is not tracked
 
     void validate() const;  // throws wvs::Error naming the first bad field
 };

@@ -1,0 +1,186 @@
+// Line tracking (issue 13) on a rendered corridor sequence: the chair weaves down a 1.5 m corridor
+// (heading ψ(t) = 0.25 sin(2π t / 4 s) rad, 0.6 m/s, 15 fps) seen through the simulator's barrel lens
+// (k1 = -0.25, k2 = 0.07) with sensor noise and, turning faster than 0.3 rad/s, motion blur; the same
+// trajectory as python/wheelchair_vs/corridor_sequence.py.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "wheelchair_vs/error.hpp"
+#include "wheelchair_vs/pipeline.hpp"
+#include "wheelchair_vs/sim/corridor_renderer.hpp"
+#include "wheelchair_vs/sim/ground_truth_features.hpp"
+
+using namespace wvs;
+using namespace wvs::sim;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+CameraModel sim_camera() {
+    CameraModel c = CameraModel::from_fov(640, 480, 85.0 * kDeg);
+    c.dist = {-0.25, 0.07, 0.0, 0.0, 0.0};
+    return c;
+}
+
+struct SeqFrame {
+    double t;
+    cv::Mat image;
+    CorridorFeatures truth;
+};
+
+// `n` frames of the weaving chair; frames listed in `blank` are a uniform grey (a cut: no corridor).
+std::vector<SeqFrame> render_sequence(int n, const std::vector<int>& blank = {}) {
+    static const CameraModel cam = sim_camera();
+    CorridorSpec spec;
+    spec.width = 1.5;
+    spec.length = 25.0;
+    spec.seed = 5;
+    const CorridorWorld world(spec);
+    const CorridorRenderer renderer(cam);
+    const CameraMount mount;
+    const double fps = 15.0, dt = 1.0 / fps, speed = 0.6, amp = 0.25, w = 2.0 * M_PI / 4.0, exposure = 0.02;
+    double x = 0.0, y = 0.1;
+    std::vector<SeqFrame> out;
+    for (int k = 0; k < n; ++k) {
+        const double t = k * dt, yaw = amp * std::sin(w * t), omega = amp * w * std::cos(w * t);
+        const CameraPose pose = camera_pose(ChairPose{x, y, yaw}, mount);
+        std::vector<CameraPose> poses{pose};
+        if (std::abs(omega) > 0.3)
+            poses.insert(poses.begin(), camera_pose(ChairPose{x - speed * exposure * std::cos(yaw),
+                                                              y - speed * exposure * std::sin(yaw),
+                                                              yaw - omega * exposure},
+                                                    mount));
+        RenderSettings s;
+        s.noise_seed = static_cast<std::uint32_t>(5 * 7919 + k);
+        cv::Mat img = std::find(blank.begin(), blank.end(), k) != blank.end()
+                          ? cv::Mat(cam.height, cam.width, CV_8UC1, cv::Scalar(128))
+                          : renderer.render(world, poses, t, s);
+        out.push_back({t, img, ground_truth_features(cam, pose, world)});
+        const double mid = amp * std::sin(w * (t + 0.5 * dt));
+        x += speed * std::cos(mid) * dt;
+        y += speed * std::sin(mid) * dt;
+    }
+    return out;
+}
+
+const std::vector<SeqFrame>& sequence() {
+    static const std::vector<SeqFrame> seq = render_sequence(45);
+    return seq;
+}
+
+bool has_stage(const PipelineResult& r, const std::string& stage) {
+    for (const auto& [k, v] : r.timings_ms)
+        if (k == stage) return true;
+    return false;
+}
+
+}  // namespace
+
+TEST(LineTracking, FollowsTheBoundariesAndTheVanishingPointWithinToleranceOfGroundTruth) {
+    // Tolerance: 1° on the boundaries' normal angles and on atan x_f (full detection on this sequence:
+    // boundaries within 0.6°, VP within 0.7°).
+    Pipeline pipe(sim_camera(), ControlParams::paper_defaults());
+    int tracked = 0;
+    for (const auto& f : sequence()) {
+        const PipelineResult r = pipe.perceive(f.image, f.t);
+        ASSERT_TRUE(r.features.valid()) << "t = " << f.t;
+        EXPECT_EQ(r.tracked, has_stage(r, "track") && !has_stage(r, "lsd")) << "t = " << f.t;
+        if (!r.tracked) {
+            EXPECT_TRUE(has_stage(r, "lsd"));
+            continue;
+        }
+        ++tracked;
+        EXPECT_EQ(r.track_loss, "none");
+        EXPECT_NEAR(std::atan(r.features.x_f), std::atan(f.truth.x_f), 1.0 * kDeg) << "t = " << f.t;
+        ASSERT_TRUE(r.features.valid_left && r.features.valid_right) << "t = " << f.t;
+        EXPECT_NEAR(r.features.theta_l, f.truth.theta_l, 1.0 * kDeg) << "t = " << f.t;
+        EXPECT_NEAR(r.features.theta_r, f.truth.theta_r, 1.0 * kDeg) << "t = " << f.t;
+    }
+    // Full detections: the first frame and one every revalidate_frames + 1 (10 tracked in a row).
+    EXPECT_GE(tracked, 36) << "of " << sequence().size();
+}
+
+TEST(LineTracking, TrackingOffDetectsEveryFrame) {
+    FeatureParams p;
+    p.tracking.enabled = false;
+    Pipeline pipe(sim_camera(), ControlParams::paper_defaults(), p);
+    for (int k = 0; k < 4; ++k) {
+        const PipelineResult r = pipe.perceive(sequence()[k].image, sequence()[k].t);
+        EXPECT_FALSE(r.tracked);
+        EXPECT_TRUE(has_stage(r, "lsd"));
+        EXPECT_FALSE(has_stage(r, "track"));
+    }
+}
+
+TEST(LineTracking, DeclaresLossOnAFrameWithNoCorridorAndRecoversByFullDetection) {
+    const std::vector<SeqFrame> seq = render_sequence(12, {6});
+    Pipeline pipe(sim_camera(), ControlParams::paper_defaults());
+    std::vector<PipelineResult> rs;
+    for (const auto& f : seq) rs.push_back(pipe.perceive(f.image, f.t));
+    ASSERT_TRUE(rs[5].tracked);
+    // The cut: tracking tried, found no vanishing point in its strips (a measurement loss, not "not ready"),
+    // the full detection found none either: no features, no motion.
+    EXPECT_FALSE(rs[6].tracked);
+    EXPECT_EQ(rs[6].track_loss, "vp_support");
+    EXPECT_TRUE(has_stage(rs[6], "track"));
+    EXPECT_TRUE(has_stage(rs[6], "lsd"));
+    EXPECT_EQ(rs[6].status, PipelineStatus::NoVanishingPoint);
+    // Back in view: nothing to track from, so a full detection, and tracking from the frame after.
+    EXPECT_FALSE(rs[7].tracked);
+    EXPECT_EQ(rs[7].track_loss, "not_ready");
+    EXPECT_TRUE(rs[7].features.valid());
+    EXPECT_NEAR(std::atan(rs[7].features.x_f), std::atan(seq[7].truth.x_f), 1.0 * kDeg);
+    EXPECT_TRUE(rs[8].tracked);
+    EXPECT_TRUE(rs[9].tracked);
+}
+
+TEST(LineTracking, AnOccludedBoundaryIsLostAndFullyDetected) {
+    // A person close in front of the left half of the frame (a dark rectangle over the left boundary): the
+    // left band has no line any more, tracking declares the loss and the frame is fully detected.
+    Pipeline pipe(sim_camera(), ControlParams::paper_defaults());
+    for (int k = 0; k < 4; ++k) ASSERT_TRUE(pipe.perceive(sequence()[k].image, sequence()[k].t).features.valid());
+    cv::Mat occluded = sequence()[4].image.clone();
+    const int u = static_cast<int>(sequence()[4].truth.vp_u) - 4, v = static_cast<int>(sequence()[4].truth.vp_v) + 4;
+    occluded(cv::Rect(0, v, u, occluded.rows - v)).setTo(cv::Scalar(40));  // everything left of and below the VP
+    const PipelineResult r = pipe.perceive(occluded, sequence()[4].t);
+    EXPECT_FALSE(r.tracked);
+    EXPECT_TRUE(r.track_loss == "boundary_lost" || r.track_loss == "boundary_support" ||
+                r.track_loss == "boundary_jump" || r.track_loss == "vp_support")
+        << r.track_loss;
+    EXPECT_TRUE(has_stage(r, "lsd"));
+    // The next clear frame is detected or tracked from whatever the full detection found, and the one after
+    // is tracked again with both boundaries.
+    pipe.perceive(sequence()[5].image, sequence()[5].t);
+    pipe.perceive(sequence()[6].image, sequence()[6].t);
+    const PipelineResult back = pipe.perceive(sequence()[7].image, sequence()[7].t);
+    EXPECT_TRUE(back.features.valid_left && back.features.valid_right);
+    EXPECT_NEAR(back.features.theta_l, sequence()[7].truth.theta_l, 1.0 * kDeg);
+}
+
+TEST(LineTracking, RevalidatesWithAFullDetectionAfterNTrackedFrames) {
+    FeatureParams p;
+    p.tracking.revalidate_frames = 3;
+    Pipeline pipe(sim_camera(), ControlParams::paper_defaults(), p);
+    std::string pattern;
+    for (int k = 0; k < 9; ++k) pattern += pipe.perceive(sequence()[k].image, sequence()[k].t).tracked ? 'T' : 'D';
+    EXPECT_EQ(pattern, "DTTTDTTTD");
+}
+
+TEST(LineTracking, ParametersAreValidated) {
+    LineTrackerParams p;
+    p.band_px = 0.0;
+    EXPECT_THROW(p.validate(), Error);
+    p = LineTrackerParams{};
+    p.revalidate_frames = 0;
+    EXPECT_THROW(p.validate(), Error);
+    FeatureParams f;
+    f.tracking.max_vp_jump_rad = -1.0;
+    EXPECT_THROW(f.validate(), Error);
+}
