@@ -23,7 +23,8 @@ def _run(camera, frames, **perception):
 def test_tracked_frames_match_full_detection_within_tolerance(sequence):
     # Tolerance: 0.5° on the vanishing point's direction and on θ_m. Measured on these 36 frames: at most 0.33°
     # on atan x_f and 0.30° on θ_m; over 120 frames of the same drive 0.33° and 1.45° (that frame's full
-    # detection was itself 3° off the ground truth on one boundary, the tracked one 0.4°).
+    # detection was itself 3.0° off the ground truth on one boundary and 1.4° on θ_m, the tracked one 0.05°
+    # and 0.04°).
     cam, frames = sequence
     tracked = _run(cam, frames)
     detected = _run(cam, frames, tracking=False)
