@@ -192,6 +192,14 @@ void bind_perception(py::module_& m) {
             [](FeatureParams& p, double v) { p.tracking.strip_scale_across = v; },
             "strip resolution across the tracked line, in LSD-image pixels per pixel")
         .def_property(
+            "tracking_velocity_gain", [](const FeatureParams& p) { return p.tracking.velocity_gain; },
+            [](FeatureParams& p, double v) { p.tracking.velocity_gain = v; },
+            "share of the last frame's motion the prediction extrapolates (1: constant velocity, 0: none)")
+        .def_property(
+            "tracking_min_support_px", [](const FeatureParams& p) { return p.tracking.min_support_px; },
+            [](FeatureParams& p, double v) { p.tracking.min_support_px = v; },
+            "a tracked boundary's line pieces must sum to this, in [px]")
+        .def_property(
             "tracking_max_vp_jump_rad", [](const FeatureParams& p) { return p.tracking.max_vp_jump_rad; },
             [](FeatureParams& p, double v) { p.tracking.max_vp_jump_rad = v; },
             "VP farther than this from its prediction: tracking lost, in [rad]")

@@ -25,6 +25,7 @@ void LineTrackerParams::validate() const {
     require_in_range("tracking strip_scale_along", strip_scale_along, 0.25, 4.0);
     require_in_range("tracking strip_scale_across", strip_scale_across, 0.25, 4.0);
     require_in_range("tracking revalidate_frames", revalidate_frames, 1, 1e6);
+    require_in_range("tracking velocity_gain", velocity_gain, 0.0, 1.0);
     require_in_range("tracking revalidate_missing_frames", revalidate_missing_frames, 0, 1e6);
 }
 
@@ -129,9 +130,10 @@ bool LineTracker::track(const cv::Mat& gray, const VanishingPointState& vp, doub
     if (gray.empty() || gray.type() != CV_8UC1) throw Error("line tracker: image must be 8-bit single channel");
 
     // Prediction (constant velocity), rectified full-resolution pixels.
-    const double pu = vp_u_ + vel_u_, pv = vp_v_ + vel_v_;
+    const double g = params_.velocity_gain;
+    const double pu = vp_u_ + g * vel_u_, pv = vp_v_ + g * vel_v_;
     std::vector<TrackedLine> pred = lines_;
-    for (auto& l : pred) l.angle = wrap_pi(l.angle + l.rate);
+    for (auto& l : pred) l.angle = wrap_pi(l.angle + g * l.rate);
 
     // s = LSD image / full image (the image may be the processing-scale one); pixel centres map as
     // u_img = s (u + 0.5) - 0.5.
@@ -300,7 +302,9 @@ bool LineTracker::track(const cv::Mat& gray, const VanishingPointState& vp, doub
             if (std::max(q1v, q2v) <= boundary_params_.vp_distance_px) continue;  // not below the point
             const double mxx = q1u * q1u + q2u * q2u, myy = q1v * q1v + q2v * q2v, mxy = q1u * q1v + q2u * q2v;
             double a = 0.5 * std::atan2(2.0 * mxy, mxx - myy);
-            if (std::sin(a) < 0) a = wrap_pi(a + M_PI);  // pointing down, away from the point
+            // Pointing away from the point, towards the segment (a nearly horizontal boundary's sign of sin α
+            // is noise).
+            if ((q1u + q2u) * std::cos(a) + (q1v + q2v) * std::sin(a) < 0) a = wrap_pi(a + M_PI);
             const double da = wrap_pi(a - l.angle);
             if (std::abs(da) > angle_window) continue;
             cand.emplace_back(a, &s);

@@ -4,9 +4,10 @@
 // predicted vanishing point, instead of on the whole frame. A full detection initialises the tracker and
 // recovers it whenever the loss rule below fires (FeatureExtractor does both, in the same frame).
 //
-// Prediction (constant velocity, one frame ahead, rectified full-resolution pixels):
-//   f̂_t = f_{t-1} + (f_{t-1} - f_{t-2})          vanishing point (u, v), in [px]
-//   α̂_k = α_k + (α_k - α_k,prev)                 image angle of line k's ray from the VP, atan2(dv, du), [rad]
+// Prediction (one frame ahead, rectified full-resolution pixels):
+//   f̂_t = f_{t-1} + g (f_{t-1} - f_{t-2})        vanishing point (u, v), in [px]
+//   α̂_k = α_k + g (α_k - α_k,prev)               image angle of line k's ray from the VP, atan2(dv, du), [rad]
+// with g = velocity_gain.
 // Band of line k: the points f̂ + r a_k + t n_k (a_k = (cos α̂_k, sin α̂_k), n_k its normal) with r in
 // [r_near - extent_margin_px, r_far + extent_margin_px] ∩ [0, image border] ([r_near, r_far] the line's
 // support on the last frame: its segments within vp_distance_px of the ray; a boundary's band always runs
@@ -73,6 +74,7 @@ struct LineTrackerParams {
     double select_sigma_rad = 0.75 * M_PI / 180.0;  // preference for the band line nearest the prediction
     double strip_scale_along = 1.0;   // strip resolution along the line, in LSD-image pixels per pixel
     double strip_scale_across = 2.0;  // across it: finer, the line's position is what the VP is made of
+    double velocity_gain = 1.0;                   // g of the prediction (1: constant velocity, 0: position)
     int revalidate_frames = 10;                   // tracked frames in a row before a full detection
     int revalidate_missing_frames = 2;            // the same while one boundary is not tracked
 
