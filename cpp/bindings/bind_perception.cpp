@@ -167,7 +167,7 @@ void bind_perception(py::module_& m) {
         .def_property(
             "tracking", [](const FeatureParams& p) { return p.tracking.enabled; },
             [](FeatureParams& p, bool v) { p.tracking.enabled = v; },
-            "line tracking between full detections (LSD in bands around the predicted lines)")
+            "line tracking between full detections (LSD on strips along the predicted lines)")
         .def_property(
             "tracking_revalidate_frames", [](const FeatureParams& p) { return p.tracking.revalidate_frames; },
             [](FeatureParams& p, int v) { p.tracking.revalidate_frames = v; },

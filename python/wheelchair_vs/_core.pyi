@@ -907,6 +907,86 @@ class PerceptionParams:
     def processing_scale(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def tracking(self) -> bool:
+        """
+        line tracking between full detections (LSD on strips along the predicted lines)
+        """
+    @tracking.setter
+    def tracking(self, arg1: bool) -> None:
+        ...
+    @property
+    def tracking_band_px(self) -> float:
+        """
+        band half-width at the VP, in [px]
+        """
+    @tracking_band_px.setter
+    def tracking_band_px(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tracking_extra_lines(self) -> int:
+        """
+        vanishing-point lines tracked besides the two boundaries
+        """
+    @tracking_extra_lines.setter
+    def tracking_extra_lines(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tracking_max_vp_jump_rad(self) -> float:
+        """
+        VP farther than this from its prediction: tracking lost, in [rad]
+        """
+    @tracking_max_vp_jump_rad.setter
+    def tracking_max_vp_jump_rad(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tracking_min_support_px(self) -> float:
+        """
+        a tracked boundary's line pieces must sum to this, in [px]
+        """
+    @tracking_min_support_px.setter
+    def tracking_min_support_px(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tracking_revalidate_frames(self) -> int:
+        """
+        tracked frames in a row before a full detection re-validates
+        """
+    @tracking_revalidate_frames.setter
+    def tracking_revalidate_frames(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tracking_strip_scale_across(self) -> float:
+        """
+        strip resolution across the tracked line, in LSD-image pixels per pixel
+        """
+    @tracking_strip_scale_across.setter
+    def tracking_strip_scale_across(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tracking_strip_scale_along(self) -> float:
+        """
+        strip resolution along the tracked line, in LSD-image pixels per pixel
+        """
+    @tracking_strip_scale_along.setter
+    def tracking_strip_scale_along(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tracking_velocity_gain(self) -> float:
+        """
+        share of the last frame's motion the prediction extrapolates (1: constant velocity, 0: none)
+        """
+    @tracking_velocity_gain.setter
+    def tracking_velocity_gain(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tracking_vp_window_px(self) -> float:
+        """
+        half-size of the window around the predicted VP, in [px] (0: none)
+        """
+    @tracking_vp_window_px.setter
+    def tracking_vp_window_px(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def vertical_tolerance_rad(self) -> float:
         ...
     @vertical_tolerance_rad.setter
@@ -1118,6 +1198,16 @@ class PipelineResult:
     def timings_ms(self) -> dict:
         """
         stage -> [ms], in pipeline order, plus 'total'
+        """
+    @property
+    def track_loss(self) -> str:
+        """
+        why the frame was not tracked: 'none' (tracked), 'not_ready', 'revalidate', 'vp_support', 'vp_jump', 'boundary_lost', 'boundary_jump', 'boundary_support'
+        """
+    @property
+    def tracked(self) -> bool:
+        """
+        features tracked from the last frame (timing stage 'track'), not fully detected ('lsd')
         """
     @property
     def u(self) -> float:
