@@ -311,7 +311,7 @@ void bind_perception(py::module_& m) {
                       "features tracked from the last frame (timing stage 'track'), not fully detected ('lsd')")
         .def_readonly("track_loss", &PipelineResult::track_loss,
                       "why the frame was not tracked: 'none' (tracked), 'not_ready', 'revalidate', 'vp_support', "
-                      "'vp_jump', 'boundary_lost', 'boundary_jump', 'boundary_support'")
+                      "'vp_jump', 'boundary_lost', 'boundary_jump', 'boundary_support', 'inconsistent_width'")
         .def_property_readonly(
             "timings_ms",
             [](const PipelineResult& r) {

@@ -79,6 +79,21 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
     if (params_.tracking.enabled) {
         tracked_ = tracker_.track(gray, vp_.state(), params_.vp.alpha_f, &det.segments, &det.vertical,
                                   &det.non_vertical, &det.measurement, &det.boundaries, &det.raw_segments);
+        if (tracked_ && params_.check.enabled) {
+            // The integrity width check on the tracked boundaries, at the point the filter will hold.
+            const VanishingPointState& s0 = vp_.state();
+            const double a = params_.vp.alpha_f, x = a * s0.x + (1.0 - a) * det.measurement.x;
+            const Boundary& L = det.boundaries.left;
+            const Boundary& R = det.boundaries.right;
+            const CorridorVerdict w = check_corridor_width(x, L.found ? L.theta : CorridorFeatures::nan,
+                                                           R.found ? R.theta : CorridorFeatures::nan,
+                                                           params_.camera_height, params_.corridor_width,
+                                                           params_.check);
+            if (w.check != CorridorCheck::Passed) {
+                tracker_.refuse(TrackLoss::InconsistentWidth);
+                tracked_ = false;
+            }
+        }
         const TrackLoss why = tracker_.loss();
         if (why != TrackLoss::NotReady && why != TrackLoss::Revalidate) record("track");  // attempted
     }

@@ -39,6 +39,7 @@ const char* to_string(TrackLoss l) {
         case TrackLoss::BoundaryLost: return "boundary_lost";
         case TrackLoss::BoundaryJump: return "boundary_jump";
         case TrackLoss::BoundarySupport: return "boundary_support";
+        case TrackLoss::InconsistentWidth: return "inconsistent_width";
     }
     return "unknown";
 }
@@ -272,7 +273,7 @@ bool LineTracker::track(const cv::Mat& gray, const VanishingPointState& vp, doub
     m.x = d.x() / d.z();
     m.y = d.y() / d.z();
     m.directions = directions;
-    m.confidence = std::min(total > 0 ? support / total : 0.0, detected_confidence_);
+    m.confidence = total > 0 ? support / total : 0.0;
     m.found = m.inliers >= vp_params_.min_inliers && directions >= vp_params_.min_distinct_directions &&
               m.confidence >= vp_params_.min_confidence;
     if (!m.found) return lose(TrackLoss::VpSupport);
@@ -409,7 +410,6 @@ void LineTracker::observe(const CorridorFeatures& f, const std::vector<LineSegme
     }
     vp_u_ = u;
     vp_v_ = v;
-    if (!tracked) detected_confidence_ = f.confidence;
     tracked_in_row_ = tracked ? tracked_in_row_ + 1 : 0;
     ready_ = !lines_.empty();
 }

@@ -308,7 +308,9 @@ class AssistanceController:
         ...
     @property
     def params(self) -> ControlParams:
-        ...
+        """
+        a copy: the controller's parameters are fixed at construction (validated)
+        """
     @property
     def theta_interval(self) -> Interval:
         ...
@@ -1202,7 +1204,7 @@ class PipelineResult:
     @property
     def track_loss(self) -> str:
         """
-        why the frame was not tracked: 'none' (tracked), 'not_ready', 'revalidate', 'vp_support', 'vp_jump', 'boundary_lost', 'boundary_jump', 'boundary_support'
+        why the frame was not tracked: 'none' (tracked), 'not_ready', 'revalidate', 'vp_support', 'vp_jump', 'boundary_lost', 'boundary_jump', 'boundary_support', 'inconsistent_width'
         """
     @property
     def tracked(self) -> bool:

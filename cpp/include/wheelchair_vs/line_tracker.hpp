@@ -21,9 +21,9 @@
 // Measurement on the strip segments (merged, split vertical / non-vertical as in a full detection):
 //  - vanishing point: the direction d minimising Σ w_i (n_i·d)² over the non-vertical segments' great circles
 //    with |n_i·d| < sin(inlier_rad), iterated from d̂ (the first pass admits |n_i·d̂| < sin(max_vp_jump_rad +
-//    inlier_rad)); the VP parameters' min_inliers, min_distinct_directions, min_confidence apply. The
-//    confidence reported is min(inlier share in the strips, the last full detection's): the strips hold mostly
-//    corridor lines, so their share alone would overstate it;
+//    inlier_rad)); the VP parameters' min_inliers, min_distinct_directions, min_confidence apply (the
+//    confidence being the inlier share in the strips: they hold mostly corridor lines, so FeatureExtractor
+//    gives a tracked frame the confidence of the full detection it is tracked from, not this share);
 //  - boundaries: each tracked boundary keeps its identity. Candidates are the strip segments through the
 //    filtered vanishing point (the α_f blend the temporal filter will give; within vp_distance_px), below it,
 //    at least the boundary detector's min_length_px long, whose ray angle about the point is within
@@ -41,6 +41,8 @@
 //  4. boundary_lost: a boundary tracked on the last frame is not found in its band;
 //  5. boundary_jump: its normal angle θ moved more than max_boundary_jump_rad from the prediction's;
 //  6. boundary_support: the pieces of its line (within 0.5°) sum to less than min_support_px;
+//  7. inconsistent_width: the caller's integrity width check (corridor_check.hpp) fails on the tracked
+//     boundaries (FeatureExtractor declares it with refuse());
 // Full detections are never refused; a frame whose features are not valid (no corridor) resets the tracker.
 #pragma once
 #include <string>
@@ -91,6 +93,7 @@ enum class TrackLoss {
     BoundaryLost,     // a tracked boundary not found in its band
     BoundaryJump,     // a boundary beyond max_boundary_jump_rad of its prediction
     BoundarySupport,  // a boundary with less than min_support_px of segments on it
+    InconsistentWidth,  // the tracked boundaries fail the integrity width check (declared by the caller)
 };
 const char* to_string(TrackLoss l);
 
@@ -149,6 +152,8 @@ public:
 
     void reset();
     TrackLoss loss() const { return loss_; }
+    // The caller refuses a frame track() accepted (a check it runs on the result): the frame is detected.
+    void refuse(TrackLoss why) { loss_ = why; }
     const LineTrackerParams& params() const { return params_; }
 
 private:
@@ -169,7 +174,6 @@ private:
     TrackLoss loss_ = TrackLoss::NotReady;
     double vp_u_ = 0.0, vp_v_ = 0.0;    // last vanishing point, rectified [px]
     double vel_u_ = 0.0, vel_v_ = 0.0;  // its change over the last frame, in [px/frame]
-    double detected_confidence_ = 0.0;  // confidence of the last full detection, in [0, 1]
     std::vector<TrackedLine> lines_;
 };
 
