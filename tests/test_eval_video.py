@@ -71,8 +71,10 @@ def test_simulate_writes_video_camera_and_truth_and_its_counts_match_the_frames(
     assert len(_read_csv(static.truth)) == STATIC_FRAMES
     assert r["validity"]["vp"]["share"] >= 0.9
     assert list(r["timing_ms"])[-1] == "total" and "lsd" in r["timing_ms"]
-    assert r["tracking"]["indicator"] is None and r["tracking"]["detected"] == STATIC_FRAMES
-    assert "every frame counted as detected" in r["tracking"]["note"]
+    # The pipeline tracks its lines between full detections (line_tracking): both kinds are counted.
+    assert r["tracking"]["indicator"] == "result.tracked"
+    assert r["tracking"]["tracked"] + r["tracking"]["detected"] == STATIC_FRAMES
+    assert r["tracking"]["tracked"] >= 0.5 * STATIC_FRAMES and r["tracking"]["detected"] >= 1
 
 
 def test_a_static_camera_has_small_jitter(static):
@@ -123,7 +125,7 @@ def test_an_unreadable_image_of_a_folder_is_counted_and_skipped_and_overlays_eve
     assert p.returncode == 0, p.stderr
     assert f"frames: {STATIC_FRAMES - 1} evaluated, 1 unreadable skipped" in p.stdout
     assert "frame_000005.png" in p.stdout
-    assert "every frame counted as detected" in p.stdout
+    assert "tracking (result.tracked): " in p.stdout
     assert len(_read_csv(tmp_path / "f.csv")) == STATIC_FRAMES - 1
     overlays = sorted(x.name for x in (tmp_path / "ov").iterdir())
     assert overlays == ["frame_000000.png", "frame_000010.png", "frame_000020.png"]
