@@ -165,6 +165,45 @@ void bind_perception(py::module_& m) {
             "min_confidence", [](const FeatureParams& p) { return p.vp.min_confidence; },
             [](FeatureParams& p, double v) { p.vp.min_confidence = v; })
         .def_property(
+            "tracking", [](const FeatureParams& p) { return p.tracking.enabled; },
+            [](FeatureParams& p, bool v) { p.tracking.enabled = v; },
+            "line tracking between full detections (LSD on strips along the predicted lines)")
+        .def_property(
+            "tracking_revalidate_frames", [](const FeatureParams& p) { return p.tracking.revalidate_frames; },
+            [](FeatureParams& p, int v) { p.tracking.revalidate_frames = v; },
+            "tracked frames in a row before a full detection re-validates")
+        .def_property(
+            "tracking_band_px", [](const FeatureParams& p) { return p.tracking.band_px; },
+            [](FeatureParams& p, double v) { p.tracking.band_px = v; }, "band half-width at the VP, in [px]")
+        .def_property(
+            "tracking_extra_lines", [](const FeatureParams& p) { return p.tracking.extra_lines; },
+            [](FeatureParams& p, int v) { p.tracking.extra_lines = v; },
+            "vanishing-point lines tracked besides the two boundaries")
+        .def_property(
+            "tracking_vp_window_px", [](const FeatureParams& p) { return p.tracking.vp_window_px; },
+            [](FeatureParams& p, double v) { p.tracking.vp_window_px = v; },
+            "half-size of the window around the predicted VP, in [px] (0: none)")
+        .def_property(
+            "tracking_strip_scale_along", [](const FeatureParams& p) { return p.tracking.strip_scale_along; },
+            [](FeatureParams& p, double v) { p.tracking.strip_scale_along = v; },
+            "strip resolution along the tracked line, in LSD-image pixels per pixel")
+        .def_property(
+            "tracking_strip_scale_across", [](const FeatureParams& p) { return p.tracking.strip_scale_across; },
+            [](FeatureParams& p, double v) { p.tracking.strip_scale_across = v; },
+            "strip resolution across the tracked line, in LSD-image pixels per pixel")
+        .def_property(
+            "tracking_velocity_gain", [](const FeatureParams& p) { return p.tracking.velocity_gain; },
+            [](FeatureParams& p, double v) { p.tracking.velocity_gain = v; },
+            "share of the last frame's motion the prediction extrapolates (1: constant velocity, 0: none)")
+        .def_property(
+            "tracking_min_support_px", [](const FeatureParams& p) { return p.tracking.min_support_px; },
+            [](FeatureParams& p, double v) { p.tracking.min_support_px = v; },
+            "a tracked boundary's line pieces must sum to this, in [px]")
+        .def_property(
+            "tracking_max_vp_jump_rad", [](const FeatureParams& p) { return p.tracking.max_vp_jump_rad; },
+            [](FeatureParams& p, double v) { p.tracking.max_vp_jump_rad = v; },
+            "VP farther than this from its prediction: tracking lost, in [rad]")
+        .def_property(
             "vp_distance_px", [](const FeatureParams& p) { return p.boundary.vp_distance_px; },
             [](FeatureParams& p, double v) { p.boundary.vp_distance_px = v; })
         .def_property(
@@ -268,6 +307,11 @@ void bind_perception(py::module_& m) {
                                "(all but 'ok': stopped)")
         .def_readonly("message", &PipelineResult::message)
         .def_readonly("t", &PipelineResult::t, "[s]")
+        .def_readonly("tracked", &PipelineResult::tracked,
+                      "features tracked from the last frame (timing stage 'track'), not fully detected ('lsd')")
+        .def_readonly("track_loss", &PipelineResult::track_loss,
+                      "why the frame was not tracked: 'none' (tracked), 'not_ready', 'revalidate', 'vp_support', "
+                      "'vp_jump', 'boundary_lost', 'boundary_jump', 'boundary_support', 'inconsistent_width'")
         .def_property_readonly(
             "timings_ms",
             [](const PipelineResult& r) {
