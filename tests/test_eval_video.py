@@ -37,7 +37,8 @@ def _read_csv(path):
 def static(tmp_path_factory):
     """A camera standing still: rendered, written to an .avi (MJPG) and, lossless, to a PNG folder."""
     d = tmp_path_factory.mktemp("static")
-    p = _eval_video("--simulate", "--motion", "static", "--frames", STATIC_FRAMES, "--out-video", d / "static.avi",
+    p = _eval_video("--simulate", "--tracking", "on", "--motion", "static", "--frames", STATIC_FRAMES,
+                    "--out-video", d / "static.avi",
                     "--out-frames", d / "png", "--json", "--csv", d / "static.csv")
     return SimpleNamespace(dir=d, report=_json(p), video=d / "static.avi", png=d / "png",
                            camera=d / "static.avi.camera.yaml", truth=d / "static.avi.truth.csv")
@@ -71,7 +72,7 @@ def test_simulate_writes_video_camera_and_truth_and_its_counts_match_the_frames(
     assert len(_read_csv(static.truth)) == STATIC_FRAMES
     assert r["validity"]["vp"]["share"] >= 0.9
     assert list(r["timing_ms"])[-1] == "total" and "lsd" in r["timing_ms"]
-    # The pipeline tracks its lines between full detections (line_tracking): both kinds are counted.
+    # With --tracking on the pipeline tracks its lines between full detections: both kinds are counted.
     assert r["tracking"]["indicator"] == "result.tracked"
     assert r["tracking"]["tracked"] + r["tracking"]["detected"] == STATIC_FRAMES
     assert r["tracking"]["tracked"] >= 0.5 * STATIC_FRAMES and r["tracking"]["detected"] >= 1

@@ -16,7 +16,7 @@ def sequence():
 
 
 def _run(camera, frames, **perception):
-    pipe = Pipeline(camera, ControlParams.paper_defaults(), PerceptionParams(**perception))
+    pipe = Pipeline(camera, ControlParams.paper_defaults(), PerceptionParams(**{"tracking": True, **perception}))
     return [pipe.perceive(f.image, f.t) for f in frames]
 
 
@@ -58,10 +58,11 @@ def test_tracked_flag_and_timing_stages_are_exposed(sequence):
     assert results[0].track_loss == "not_ready"
 
 
-def test_tracking_can_be_switched_off():
-    assert PerceptionParams().tracking is True
-    p = PerceptionParams(tracking=False, tracking_revalidate_frames=5)
-    assert p.tracking is False and p.tracking_revalidate_frames == 5
+def test_tracking_is_off_by_default_and_can_be_switched_on():
+    # off until the closed-loop batches are measured with it (line_tracker.hpp, docs/line-tracking.md)
+    assert PerceptionParams().tracking is False
+    p = PerceptionParams(tracking=True, tracking_revalidate_frames=5)
+    assert p.tracking is True and p.tracking_revalidate_frames == 5
 
 
 def test_a_cut_is_a_declared_loss_then_a_full_detection(sequence):

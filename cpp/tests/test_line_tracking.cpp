@@ -75,6 +75,13 @@ const std::vector<SeqFrame>& sequence() {
     return seq;
 }
 
+// Tracking is off by default (line_tracker.hpp); these tests turn it on.
+FeatureParams tracking_on() {
+    FeatureParams p;
+    p.tracking.enabled = true;
+    return p;
+}
+
 bool has_stage(const PipelineResult& r, const std::string& stage) {
     for (const auto& [k, v] : r.timings_ms)
         if (k == stage) return true;
@@ -86,7 +93,7 @@ bool has_stage(const PipelineResult& r, const std::string& stage) {
 TEST(LineTracking, FollowsTheBoundariesAndTheVanishingPointWithinToleranceOfGroundTruth) {
     // Tolerance: 1° on the boundaries' normal angles and on atan x_f (full detection on this sequence:
     // boundaries within 0.6°, VP within 0.7°).
-    Pipeline pipe(sim_camera(), ControlParams::paper_defaults());
+    Pipeline pipe(sim_camera(), ControlParams::paper_defaults(), tracking_on());
     int tracked = 0;
     for (const auto& f : sequence()) {
         const PipelineResult r = pipe.perceive(f.image, f.t);
@@ -121,7 +128,7 @@ TEST(LineTracking, TrackingOffDetectsEveryFrame) {
 
 TEST(LineTracking, DeclaresLossOnAFrameWithNoCorridorAndRecoversByFullDetection) {
     const std::vector<SeqFrame> seq = render_sequence(12, {6});
-    Pipeline pipe(sim_camera(), ControlParams::paper_defaults());
+    Pipeline pipe(sim_camera(), ControlParams::paper_defaults(), tracking_on());
     std::vector<PipelineResult> rs;
     for (const auto& f : seq) rs.push_back(pipe.perceive(f.image, f.t));
     ASSERT_TRUE(rs[5].tracked);
@@ -144,7 +151,7 @@ TEST(LineTracking, DeclaresLossOnAFrameWithNoCorridorAndRecoversByFullDetection)
 TEST(LineTracking, AnOccludedBoundaryIsLostAndFullyDetected) {
     // A person close in front of the left half of the frame (a dark rectangle over the left boundary): the
     // left band has no line any more, tracking declares the loss and the frame is fully detected.
-    Pipeline pipe(sim_camera(), ControlParams::paper_defaults());
+    Pipeline pipe(sim_camera(), ControlParams::paper_defaults(), tracking_on());
     for (int k = 0; k < 4; ++k) ASSERT_TRUE(pipe.perceive(sequence()[k].image, sequence()[k].t).features.valid());
     cv::Mat occluded = sequence()[4].image.clone();
     const int u = static_cast<int>(sequence()[4].truth.vp_u) - 4, v = static_cast<int>(sequence()[4].truth.vp_v) + 4;
@@ -165,7 +172,7 @@ TEST(LineTracking, AnOccludedBoundaryIsLostAndFullyDetected) {
 }
 
 TEST(LineTracking, RevalidatesWithAFullDetectionAfterNTrackedFrames) {
-    FeatureParams p;
+    FeatureParams p = tracking_on();
     p.tracking.revalidate_frames = 3;
     Pipeline pipe(sim_camera(), ControlParams::paper_defaults(), p);
     std::string pattern;

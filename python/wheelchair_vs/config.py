@@ -31,6 +31,8 @@ camera:
   fps: 90             # requested frame rate [Hz] (also the rate of an image folder)
   fourcc: ""          # requested pixel format of a device, e.g. MJPG for high rates on USB cameras; "" = driver's
   timeout: 0.25       # no frame for this long -> stop the chair [s], 0 < timeout <= 0.3
+  tracking: false     # line tracking between full detections, 2 ms instead of 6 per frame (docs/line-tracking.md);
+                      # off by default until the closed-loop batches are measured with it
 
 mount:                # camera on the chair, paper eq (1)-(2)
   h: 0.8              # camera height above the floor [m]
@@ -201,6 +203,7 @@ class CameraConfig:
     fps: float = 30.0
     fourcc: str = ""
     timeout: float = 0.25
+    tracking: bool = False  # line tracking between full detections (docs/line-tracking.md)
 
 
 @dataclass
@@ -302,6 +305,7 @@ class ChairConfig:
 
         p = PerceptionParams()
         p.level_camera_prior = bool(self.mount.level_camera)
+        p.tracking = bool(self.camera.tracking)
         return p
 
     def control_params(self):
@@ -374,7 +378,8 @@ def config_from_dict(data: Any, base_dir: Optional[Path] = None) -> ChairConfig:
         "height": lambda p, v: _number(p, v, integer=True, minimum=8, maximum=20000),
         "fps": lambda p, v: _number(p, v, maximum=1000.0, **pos),
         "fourcc": _fourcc,
-        "timeout": lambda p, v: _number(p, v, maximum=_caps()["frame_timeout"], **pos)})
+        "timeout": lambda p, v: _number(p, v, maximum=_caps()["frame_timeout"], **pos),
+        "tracking": _boolean})
     _fill(cfg.mount, data.get("mount"), "mount", {
         # Plausible for a camera on a wheelchair, in [m]: 0.2 to 2.5 m above the floor, within 1 m of the
         # chair's centre line, from 1 m behind to 2 m ahead of the axle.

@@ -62,7 +62,10 @@
 namespace wvs {
 
 struct LineTrackerParams {
-    bool enabled = true;                          // track between full detections (false: detect every frame)
+    // Track between full detections (false: detect every frame). Off by default: the closed-loop batches
+    // (docs/simulator.md) and SAFETY.md's fault table are measured with detection on every frame; a chair
+    // YAML turns it on with camera.tracking (docs/line-tracking.md).
+    bool enabled = false;
     double band_px = 10.0;                        // band half-width at the vanishing point, in [px]
     double band_angle_rad = 1.5 * M_PI / 180.0;   // band widening with the distance from the VP, in [rad]
     double extent_margin_px = 64.0;               // band beyond the last support along the line, in [px]

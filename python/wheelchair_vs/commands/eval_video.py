@@ -48,6 +48,9 @@ def register(subparsers) -> None:
                         "camera block, ViSP XML); default: the --config's camera.calibration")
     p.add_argument("--config", metavar="CHAIR.yaml", default=None,
                    help="chair configuration: its mount and corridor width (default: the documented default chair)")
+    p.add_argument("--tracking", choices=("on", "off"), default=None,
+                   help="line tracking between full detections (default: the --config's camera.tracking, else "
+                        "off as on the chair by default; docs/line-tracking.md)")
     p.add_argument("--json", action="store_true", help="one JSON document on stdout instead of the text report")
     p.add_argument("--csv", metavar="FILE", type=Path, default=None, help="per-frame rows to FILE")
     p.add_argument("--overlay", metavar="DIR", type=Path, default=None,
@@ -148,6 +151,11 @@ def _pipeline(args):
             camera_file = cfg.path(cfg.camera.calibration)
     if camera_file is None:
         raise WheelchairVsError("no calibration: give --camera FILE (or a --config with camera.calibration)")
+    if getattr(args, "tracking", None) is not None:
+        from .. import PerceptionParams
+
+        perception = perception if perception is not None else PerceptionParams()
+        perception.tracking = args.tracking == "on"
     return Pipeline(Camera.from_file(camera_file), control, perception), str(camera_file)
 
 
