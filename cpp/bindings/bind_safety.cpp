@@ -16,7 +16,7 @@ void bind_safety(py::module_& m) {
     WVS_FIELD(allow_correction_at_standstill); WVS_FIELD(u_max); WVS_FIELD(u_reverse_max); WVS_FIELD(omega_max);
     WVS_FIELD(accel_max); WVS_FIELD(stop_decel); WVS_FIELD(omega_accel_max); WVS_FIELD(force_max);
     WVS_FIELD(force_rate_max); WVS_FIELD(feature_hold_time); WVS_FIELD(predict_held_features); WVS_FIELD(feature_predict_time);
-    WVS_FIELD(min_confidence); WVS_FIELD(degraded_u_max); WVS_FIELD(degraded_omega_max);
+    WVS_FIELD(min_confidence); WVS_FIELD(degraded_u_max); WVS_FIELD(degraded_omega_max); WVS_FIELD(blind_crawl_time);
     WVS_FIELD(cue_force); WVS_FIELD(cue_hz); WVS_FIELD(absurd_command); WVS_FIELD(max_abs_theta_m);
     WVS_FIELD(max_abs_x_f); WVS_FIELD(feature_jump); WVS_FIELD(feature_rate); WVS_FIELD(prediction_rate);
     WVS_FIELD(feature_confirm_time); WVS_FIELD(feature_reanchor_time); WVS_FIELD(reanchor_time); WVS_FIELD(bad_clock_dt); WVS_FIELD(odom_timeout);
@@ -30,7 +30,8 @@ void bind_safety(py::module_& m) {
         py::arg("stop_decel_min") = SafetyCaps::stop_decel_min, py::arg("omega_accel_max") = SafetyCaps::omega_accel_max,
         py::arg("force_max") = SafetyCaps::force_max, py::arg("force_rate_max") = SafetyCaps::force_rate_max,
         py::arg("degraded_u_max") = SafetyCaps::degraded_u_max,
-        py::arg("degraded_omega_max") = SafetyCaps::degraded_omega_max, py::arg("absurd_command") = SafetyCaps::absurd_command,
+        py::arg("degraded_omega_max") = SafetyCaps::degraded_omega_max,
+        py::arg("blind_crawl_time") = SafetyCaps::blind_crawl_time, py::arg("absurd_command") = SafetyCaps::absurd_command,
         py::arg("feature_confirm_time_min") = SafetyCaps::feature_confirm_time_min);
 
     py::class_<InputClock>(m, "InputClock", "Freshness of one input stream on the loop's clock (input_clock.hpp).")

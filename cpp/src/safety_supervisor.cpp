@@ -34,6 +34,7 @@ void SafetyParams::validate() const {
     require_in_range("min_confidence", min_confidence, 0.0, 1.0);
     require_in_range("degraded_u_max", degraded_u_max, 0.0, std::min(u_max, C::degraded_u_max));
     require_in_range("degraded_omega_max", degraded_omega_max, 0.0, std::min(omega_max, C::degraded_omega_max));
+    require_in_range("blind_crawl_time", blind_crawl_time, 0.0, C::blind_crawl_time);
     require_in_range("cue_force", cue_force, 0.0, force_max);
     require_in_range("cue_hz", cue_hz, 0.1, 100.0);
     require_in_range("absurd_command", absurd_command, 1e-3, C::absurd_command);
@@ -79,6 +80,7 @@ void SafetySupervisor::reset() {
     have_features_ = false;
     have_candidate_ = false;
     ever_trusted_ = false;
+    blind_ = false;
     last_h_ = 0.0;
     frame_clock_.reset();
     joystick_clock_.reset();
@@ -248,6 +250,7 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
             }
         }
         out.state = features_usable ? SafetyState::Active : SafetyState::Degraded;
+        if (features_usable || features_predicted) blind_ = false;
         if (!ever_trusted_) {
             // Rule 5: no corridor trusted since start-up: nothing is known of the walls, so no motion (a
             // chair turning in place in a 1.0 m corridor hits a wall within 0.25 rad).
@@ -262,10 +265,21 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
             const double limit = features_predicted ? p.degraded_u_max : p.degraded_u_max * (1.0 - last_h_);
             if (!features_predicted) {
                 // Blind: the user's command, slower the nearer the wall was, and so is turning (a 0.65 m
-                // chair turning in place in a 1.0 m corridor touches a wall within 0.25 rad).
+                // chair turning in place in a 1.0 m corridor touches a wall within 0.25 rad); for
+                // blind_crawl_time at most, then a stop until a corridor is seen again (a low-vision user
+                // drifting at 0.04 rad/s crawled into a 1.0 m corridor's wall after 2 s blind).
+                if (!blind_) {
+                    blind_ = true;
+                    blind_t_ = now;
+                }
                 target = Eigen::Vector2d(u_op, omega_op);
                 const double omega_limit = p.degraded_omega_max * (1.0 - last_h_);
                 target(1) = std::clamp(target(1), -omega_limit, omega_limit);
+                if (now - blind_t_ > p.blind_crawl_time) {
+                    why |= kBlindStop;
+                    target.setZero();
+                    stopping = true;
+                }
             }
             target(0) = std::clamp(target(0), -limit, limit);
             const double phase = std::fmod(now * p.cue_hz, 1.0);
@@ -347,7 +361,7 @@ std::string SafetyOutput::reasons_string() const {
                                   "reversal_blocked", "limited",       "controller_error", "not_armed",
                                   "feature_outlier", "frozen_frame", "frame_stamp_fault",
                                   "joystick_stamp_fault", "deadman_released", "features_unconfirmed",
-                                  "feature_conflict", "features_reanchored"};
+                                  "feature_conflict", "features_reanchored", "blind_stop"};
     std::string s;
     for (unsigned i = 0; i < sizeof(names) / sizeof(names[0]); ++i)
         if (reasons & (1u << i)) s += (s.empty() ? "" : ",") + std::string(names[i]);

@@ -268,6 +268,7 @@ TEST(Safety, DegradedRunsTheLawOnPredictionsThenSlowsByTheLastActivation) {
         Rig r;
         r.sp.feature_predict_time = 1.0;
         r.sp.predict_held_features = c.predict;
+        r.sp.blind_crawl_time = 3.0;  // the crawl outlasts this test (its stop: BlindTooLongStops...)
         r.sup = SafetySupervisor(r.ctl, r.sp);
         const Interval& th = r.ctl.theta_interval();
         auto at = [&](bool valid) {
@@ -893,6 +894,8 @@ TEST(Safety, LiveControlParamsChangeTheLawNotTheSafetyState) {
 TEST(Safety, BlindTheTurnRateIsLimitedByTheLastActivation) {
     for (const double theta_frac : {-1.0, 1.2}) {
         Rig r;
+        r.sp.blind_crawl_time = 3.0;  // the crawl outlasts this test
+        r.sup = SafetySupervisor(r.ctl, r.sp);
         const Interval& th = r.ctl.theta_interval();
         SafetyInput good = r.in();
         good.theta_m = theta_frac < 0 ? 0.5 * (th.safe_min + th.safe_max)
@@ -928,4 +931,39 @@ TEST(Safety, BlindTheTurnRateIsLimitedByTheLastActivation) {
             EXPECT_GT(o.omega, 0.0) << "blind mid-corridor: a slow turn";
         }
     }
+}
+
+// Rule 5, blind for too long: after blind_crawl_time without the law the chair stops (the low-vision user of
+// the real-error batch, 1.0 m seed 90, crawled into the wall after 2 s blind at 0.04 rad/s), and it moves again
+// only once a corridor has been seen and trusted (feature_confirm_time).
+TEST(Safety, BlindTooLongStopsUntilACorridorIsTrustedAgain) {
+    Rig r;
+    r.arm_and_drive(0.6, 30);
+    const double lost = r.t;
+    SafetyOutput o;
+    double stopped_at = -1.0;
+    for (int k = 0; k < 180; ++k) {  // 6 s blind
+        o = r.tick_without_features(0.6);
+        const double age = r.t - lost;
+        if (age > r.sp.feature_predict_time + r.sp.blind_crawl_time + 0.5) {
+            ASSERT_EQ(o.u, 0.0) << "age " << age;
+            ASSERT_EQ(o.omega, 0.0);
+            ASSERT_TRUE(o.must_stop);
+            ASSERT_TRUE(o.reasons & kBlindStop);
+        } else if (age < r.sp.feature_predict_time + r.sp.blind_crawl_time - 0.1) {
+            ASSERT_FALSE(o.reasons & kBlindStop) << "age " << age;
+        }
+        if (o.u == 0.0 && stopped_at < 0) stopped_at = age;
+    }
+    EXPECT_GE(stopped_at, r.sp.feature_predict_time + r.sp.blind_crawl_time - 1e-9);
+    // The corridor comes back: still stopped while the new track is confirmed, then the chair drives.
+    const double back = r.t;
+    double moving_at = -1.0;
+    for (int k = 0; k < 60; ++k) {
+        o = r.tick(0.6, 0.0);
+        if (o.u > 0.0 && moving_at < 0) moving_at = r.t - kDt - back;
+    }
+    ASSERT_GT(moving_at, 0.0);
+    EXPECT_GE(moving_at, r.sp.feature_confirm_time - 1e-9);
+    EXPECT_EQ(o.state, SafetyState::Active);
 }

@@ -352,6 +352,12 @@ class SafetyParams:
     def bad_clock_dt(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def blind_crawl_time(self) -> float:
+        ...
+    @blind_crawl_time.setter
+    def blind_crawl_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def cue_force(self) -> float:
         ...
     @cue_force.setter
@@ -1671,5 +1677,5 @@ def theta_star(w: typing.SupportsFloat | typing.SupportsIndex, h: typing.Support
     """
     θ_m* = atan(-w/h) (paper-notes item 4).
     """
-SAFETY_CAPS: dict = {'frame_timeout': 0.3, 'joystick_timeout': 0.2, 'u_max': 0.8, 'u_reverse_max': 0.3, 'omega_max': 1.0, 'accel_max': 1.0, 'stop_decel_min': 2.0, 'omega_accel_max': 4.0, 'force_max': 2.31, 'force_rate_max': 30.0, 'degraded_u_max': 0.15, 'degraded_omega_max': 0.5, 'absurd_command': 10.0, 'feature_confirm_time_min': 0.5}
+SAFETY_CAPS: dict = {'frame_timeout': 0.3, 'joystick_timeout': 0.2, 'u_max': 0.8, 'u_reverse_max': 0.3, 'omega_max': 1.0, 'accel_max': 1.0, 'stop_decel_min': 2.0, 'omega_accel_max': 4.0, 'force_max': 2.31, 'force_rate_max': 30.0, 'degraded_u_max': 0.15, 'degraded_omega_max': 0.5, 'blind_crawl_time': 3.0, 'absurd_command': 10.0, 'feature_confirm_time_min': 0.5}
 __version__: str = '0.1.0'

@@ -35,6 +35,7 @@ REASONS = (
                              "the chair drives on them (at start-up it does not move until then)"),
     ("feature_conflict", "the camera's corridor contradicts the one held: no correction, crawling until one "
                          "of them is confirmed"),
+    ("blind_stop", "corridor not seen for too long: stopped until the camera sees it again"),
     ("features_lost", "corridor not seen for longer than the hold time (walls and floor not found)"),
     ("bad_features", "the corridor features are not usable"),
     ("feature_outlier", "the corridor features jumped (outlier held back)"),

@@ -25,7 +25,8 @@
 //     it (the correction still stops a turn into the wall); beyond that the correction is off and the
 //     speed limit is degraded_u_max (1 - h), the turn-rate limit degraded_omega_max (1 - h), h the
 //     largest activation the law last saw: a chair that went blind next to a wall stops, one that went
-//     blind mid-corridor crawls and turns slowly. (SAFETY.md, measured.)
+//     blind mid-corridor crawls and turns slowly, for blind_crawl_time, then stops until a corridor is
+//     seen (and trusted) again. (SAFETY.md, measured.)
 //     Good means valid, finite, confident, physically plausible (|θ_m| <= max_abs_theta_m) and, while
 //     earlier good features are in use (held, or predicted), not further from them than
 //     feature_jump + rate * age, rate = prediction_rate for predicted features (what the prediction can
@@ -73,6 +74,7 @@ struct SafetyCaps {
     static constexpr double force_rate_max = 30.0;
     static constexpr double degraded_u_max = 0.15;
     static constexpr double degraded_omega_max = 0.5;
+    static constexpr double blind_crawl_time = 3.0;
     static constexpr double absurd_command = 10.0;
     static constexpr double feature_confirm_time_min = 0.5;  // at least the mean wrong burst measured (0.53 s)
 };
@@ -97,6 +99,7 @@ struct SafetyParams {
     double min_confidence = 0.2;      // features below this confidence count as lost, in [0, 1]
     double degraded_u_max = 0.15;     // speed limit once features are lost, in [m/s]
     double degraded_omega_max = 0.3;  // turn-rate limit once blind (no law), times (1 - h), in [rad/s]
+    double blind_crawl_time = 1.0;    // blind (no law) this long -> stop until a corridor is seen, in [s]
     double cue_force = 0.8;           // amplitude of the feature-loss cue on f_x, in [N]
     double cue_hz = 4.0;              // its pulse rate, in [Hz]
     double absurd_command = 10.0;     // |u_op| or |ω_op| above this is a device fault, in SI units
@@ -146,6 +149,7 @@ enum SafetyReason : std::uint32_t {
     kFeaturesUnconfirmed = 1u << 17,  // a new feature track is not yet trusted (feature_confirm_time)
     kFeatureConflict = 1u << 18,      // readings agreeing with each other contradict the features held
     kFeaturesReanchored = 1u << 19,   // this tick a contradicting track replaced the features in use
+    kBlindStop = 1u << 20,            // blind (no law) for longer than blind_crawl_time: stopped
 };
 
 struct SafetyInput {
@@ -215,6 +219,8 @@ private:
     Eigen::Vector2d force_{0, 0};
     bool have_features_ = false;
     bool ever_trusted_ = false;  // features have been trusted since start-up (or reset)
+    bool blind_ = false;         // Degraded without the law (no prediction in use) since blind_t_
+    double blind_t_ = 0.0;       // loop clock, in [s]
     double features_t_ = 0.0;
     ControlInput held_;
     // Candidate track (rule 5): consecutive good readings not yet trusted.
