@@ -914,14 +914,15 @@ def test_roslaunch_file_starts_the_node_from_a_chair_config_with_remapped_topics
             time.sleep(0.05)
         t_arm = time.time()
         i = 0
-        while time.time() - t_arm < 3.0:
-            joy_pub.publish(Joy(axes=[0.0, 0.0 if time.time() - t_arm < 0.6 else 1.0]))
+        while time.time() - t_arm < 2.0 + ARM_S:   # neutral for ARM_S: the interlock and the corridor confirmed
+            joy_pub.publish(Joy(axes=[0.0, 0.0 if time.time() - t_arm < ARM_S else 1.0]))
             img_pub.publish(image_to_msg(frame(photo, i)))
             i += 1
             time.sleep(1.0 / RATE)
         u, omega, _, _ = law(features, 0.4, 0.0)                         # full stick = the config's max_u
         t_end = time.time()
-        assert_commands_are_the_supervised_law(cmd.between(t_arm + 2.0, t_end), feature_rows(feats, t_arm + 2.0, t_end),
+        t_law = t_arm + ARM_S + 1.4
+        assert_commands_are_the_supervised_law(cmd.between(t_law, t_end), feature_rows(feats, t_law, t_end),
                                                u, omega, 0.4)
     finally:
         stop_process(launch, signal.SIGINT, timeout=15)
@@ -954,7 +955,7 @@ def test_run_command_with_a_ros_camera_and_joystick_publishes_cmd_vel_and_stops_
         deadline = time.time() + 10
         while node.image_pub.get_num_connections() == 0 and time.time() < deadline:
             time.sleep(0.05)
-        node.drive(0.6, image=photo, axes=[0.0, 0.0])
+        node.drive(ARM_S, image=photo, axes=[0.0, 0.0])   # the interlock, and the corridor confirmed
         t0, t1 = node.drive(2.5, image=photo, axes=[0.0, 1.0])
         window = cmd.between(t0 + 1.2, t1)
         assert window and all(0.0 < m.linear.x <= U_CAP for m in window)
