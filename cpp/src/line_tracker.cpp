@@ -256,18 +256,10 @@ bool LineTracker::track(const cv::Mat& gray, const VanishingPointState& vp, doub
         m.inlier[i] = true;
         ++m.inliers;
         support += w[i];
-        const LineSegment& sg = (*non_vertical)[i];
-        double o = std::atan2(sg.v2 - sg.v1, sg.u2 - sg.u1);
-        if (o < 0) o += M_PI;
-        if (o >= M_PI) o -= M_PI;
-        orient.push_back(o);
+        orient.push_back((*non_vertical)[i].orientation());
     }
-    // Distinct lines among the inliers: orientations sorted, split at gaps (as the full detection counts).
-    std::sort(orient.begin(), orient.end());
-    int directions = orient.empty() ? 0 : 1;
-    for (size_t k = 1; k < orient.size(); ++k)
-        if (orient[k] - orient[k - 1] > vp_params_.distinct_direction_rad) ++directions;
-    if (directions > 1 && orient.front() + M_PI - orient.back() <= vp_params_.distinct_direction_rad) --directions;
+    // Distinct lines among the inliers, counted as the full detection counts them.
+    const int directions = distinct_directions(std::move(orient), vp_params_.distinct_direction_rad);
     if (d.z() <= 1e-6) return lose(TrackLoss::VpSupport);
     m.direction = d;
     m.x = d.x() / d.z();

@@ -205,27 +205,16 @@ VanishingPointMeasurement VanishingPointEstimator::measure(const std::vector<Lin
     for (size_t k = 0; k < circles.size(); ++k) m.inlier[circles[k].index] = inl[k];
     // Distinct lines among the inliers: orientations in [0, π), sorted, split at gaps.
     std::vector<double> orient;
-    for (size_t k = 0; k < circles.size(); ++k) {
-        if (!inl[k]) continue;
-        const LineSegment& sg = non_vertical[circles[k].index];
-        double o = std::atan2(sg.v2 - sg.v1, sg.u2 - sg.u1);
-        if (o < 0) o += M_PI;
-        if (o >= M_PI) o -= M_PI;
-        orient.push_back(o);
-    }
-    std::sort(orient.begin(), orient.end());
-    int directions = orient.empty() ? 0 : 1;
-    for (size_t k = 1; k < orient.size(); ++k)
-        if (orient[k] - orient[k - 1] > params_.distinct_direction_rad) ++directions;
-    if (directions > 1 && orient.front() + M_PI - orient.back() <= params_.distinct_direction_rad) --directions;
-    m.directions = directions;
+    for (size_t k = 0; k < circles.size(); ++k)
+        if (inl[k]) orient.push_back(non_vertical[circles[k].index].orientation());
+    m.directions = distinct_directions(std::move(orient), params_.distinct_direction_rad);
     m.direction = d;
     m.x = d.x() / d.z();
     m.y = d.y() / d.z();
     m.inliers = count;
     m.confidence = total > 0 ? support / total : 0.0;
     m.found = count >= params_.min_inliers && m.confidence >= params_.min_confidence &&
-              directions >= params_.min_distinct_directions;
+              m.directions >= params_.min_distinct_directions;
     return m;
 }
 
@@ -262,6 +251,15 @@ const VanishingPointState& VanishingPointEstimator::update(const VanishingPointM
         state_ = VanishingPointState{};
     }
     return state_;
+}
+
+int distinct_directions(std::vector<double> orient, double gap_rad) {
+    std::sort(orient.begin(), orient.end());
+    int directions = orient.empty() ? 0 : 1;
+    for (size_t k = 1; k < orient.size(); ++k)
+        if (orient[k] - orient[k - 1] > gap_rad) ++directions;
+    if (directions > 1 && orient.front() + M_PI - orient.back() <= gap_rad) --directions;
+    return directions;
 }
 
 }  // namespace wvs

@@ -13,6 +13,12 @@ struct LineSegment {
     double length() const { return std::hypot(u2 - u1, v2 - v1); }  // in [px]
     // Unsigned angle between the segment and the image v axis, in [rad], in [0, π/2].
     double angle_from_vertical() const { return std::atan2(std::abs(u2 - u1), std::abs(v2 - v1)); }
+    // Undirected orientation in the image, in [rad], in [0, π).
+    double orientation() const {
+        double o = std::atan2(v2 - v1, u2 - u1);
+        if (o < 0) o += M_PI;
+        return o >= M_PI ? o - M_PI : o;
+    }
     double mid_u() const { return 0.5 * (u1 + u2); }  // in [px]
     double mid_v() const { return 0.5 * (v1 + v2); }  // in [px]
     // The extremity lower in the image (larger v), in [px].

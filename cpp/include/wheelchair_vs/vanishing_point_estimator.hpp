@@ -117,4 +117,8 @@ private:
     std::vector<bool> in_image_;                 // bin centre projects inside the image
 };
 
+// Distinct lines among orientations in [0, π) (LineSegment::orientation): sorted, split where consecutive
+// ones differ by more than gap_rad, the wrap-around at π joining the first and last groups.
+int distinct_directions(std::vector<double> orientations, double gap_rad);
+
 }  // namespace wvs
