@@ -1,10 +1,10 @@
 // Thin bindings of the control law: ControlParams, AssistanceController, ControlOutput.
 #include "bindings.hpp"
-#include "wheelchair_vs/assistance_controller.hpp"
-#include "wheelchair_vs/continuous_inverse.hpp"
+#include "wheelchair_vs/control/assistance_controller.hpp"
+#include "wheelchair_vs/control/continuous_inverse.hpp"
 #include "wheelchair_vs/error.hpp"
-#include "wheelchair_vs/feature_jacobian.hpp"
-#include "wheelchair_vs/theta_intervals.hpp"
+#include "wheelchair_vs/control/feature_jacobian.hpp"
+#include "wheelchair_vs/control/theta_intervals.hpp"
 
 using namespace wvs;
 

@@ -14,9 +14,9 @@
 
 #include "bindings.hpp"
 #include "wheelchair_vs/camera_model.hpp"
-#include "wheelchair_vs/corridor_features.hpp"
+#include "wheelchair_vs/perception/corridor_features.hpp"
 #include "wheelchair_vs/error.hpp"
-#include "wheelchair_vs/line_segment_detector.hpp"
+#include "wheelchair_vs/perception/line_segment_detector.hpp"
 #include "wheelchair_vs/pipeline.hpp"
 
 using namespace wvs;

@@ -1,8 +1,8 @@
 // Thin bindings of the safety layer.
 #include "bindings.hpp"
 #include "wheelchair_vs/error.hpp"
-#include "wheelchair_vs/input_clock.hpp"
-#include "wheelchair_vs/safety_supervisor.hpp"
+#include "wheelchair_vs/safety/input_clock.hpp"
+#include "wheelchair_vs/safety/safety_supervisor.hpp"
 
 using namespace wvs;
 

@@ -7,7 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "wheelchair_vs/error.hpp"
-#include "wheelchair_vs/overlay.hpp"
+#include "wheelchair_vs/perception/overlay.hpp"
 
 namespace wvs {
 

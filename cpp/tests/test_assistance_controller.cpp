@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "corridor_projection.hpp"
-#include "wheelchair_vs/assistance_controller.hpp"
+#include "wheelchair_vs/control/assistance_controller.hpp"
 #include "wheelchair_vs/error.hpp"
 
 using namespace wvs;

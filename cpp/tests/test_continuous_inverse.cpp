@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "wheelchair_vs/continuous_inverse.hpp"
+#include "wheelchair_vs/control/continuous_inverse.hpp"
 #include "wheelchair_vs/error.hpp"
 
 using namespace wvs;

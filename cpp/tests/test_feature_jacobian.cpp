@@ -5,8 +5,8 @@
 #include <random>
 
 #include "corridor_projection.hpp"
-#include "wheelchair_vs/feature_jacobian.hpp"
-#include "wheelchair_vs/robot_camera_geometry.hpp"
+#include "wheelchair_vs/control/feature_jacobian.hpp"
+#include "wheelchair_vs/control/robot_camera_geometry.hpp"
 
 using namespace wvs;
 using wvs_test::Mount;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "wheelchair_vs/input_clock.hpp"
+#include "wheelchair_vs/safety/input_clock.hpp"
 
 using namespace wvs;
 

@@ -5,7 +5,7 @@
 
 #include "wheelchair_vs/error.hpp"
 #include "wheelchair_vs/interval.hpp"
-#include "wheelchair_vs/theta_intervals.hpp"
+#include "wheelchair_vs/control/theta_intervals.hpp"
 
 using namespace wvs;
 

@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "corridor_projection.hpp"
-#include "wheelchair_vs/control_params.hpp"
-#include "wheelchair_vs/theta_intervals.hpp"
+#include "wheelchair_vs/control/control_params.hpp"
+#include "wheelchair_vs/control/theta_intervals.hpp"
 
 using namespace wvs;
 

@@ -3,9 +3,9 @@
 #include <cmath>
 
 #include "perception_scene.hpp"
-#include "wheelchair_vs/boundary_detector.hpp"
-#include "wheelchair_vs/feature_extractor.hpp"
-#include "wheelchair_vs/floor_end_detector.hpp"
+#include "wheelchair_vs/perception/boundary_detector.hpp"
+#include "wheelchair_vs/perception/feature_extractor.hpp"
+#include "wheelchair_vs/perception/floor_end_detector.hpp"
 
 namespace {
 

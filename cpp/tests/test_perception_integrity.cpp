@@ -6,9 +6,9 @@
 #include <gtest/gtest.h>
 
 #include "perception_scene.hpp"
-#include "wheelchair_vs/corridor_check.hpp"
-#include "wheelchair_vs/feature_extractor.hpp"
-#include "wheelchair_vs/manhattan_horizon.hpp"
+#include "wheelchair_vs/perception/corridor_check.hpp"
+#include "wheelchair_vs/perception/feature_extractor.hpp"
+#include "wheelchair_vs/perception/manhattan_horizon.hpp"
 #include "wheelchair_vs/pipeline.hpp"
 
 namespace {

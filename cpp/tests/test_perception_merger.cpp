@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "wheelchair_vs/error.hpp"
-#include "wheelchair_vs/segment_classifier.hpp"
-#include "wheelchair_vs/segment_merger.hpp"
+#include "wheelchair_vs/perception/segment_classifier.hpp"
+#include "wheelchair_vs/perception/segment_merger.hpp"
 
 using wvs::LineSegment;
 using wvs::merge_segments;

@@ -7,7 +7,7 @@
 #include "perception_scene.hpp"
 #include "wheelchair_vs/error.hpp"
 #include "wheelchair_vs/pipeline.hpp"
-#include "wheelchair_vs/rectifier.hpp"
+#include "wheelchair_vs/perception/rectifier.hpp"
 
 namespace {
 

@@ -7,10 +7,10 @@
 
 #include "perception_scene.hpp"
 #include "wheelchair_vs/error.hpp"
-#include "wheelchair_vs/line_segment_detector.hpp"
-#include "wheelchair_vs/segment_classifier.hpp"
-#include "wheelchair_vs/segment_merger.hpp"
-#include "wheelchair_vs/vanishing_point_estimator.hpp"
+#include "wheelchair_vs/perception/line_segment_detector.hpp"
+#include "wheelchair_vs/perception/segment_classifier.hpp"
+#include "wheelchair_vs/perception/segment_merger.hpp"
+#include "wheelchair_vs/perception/vanishing_point_estimator.hpp"
 
 namespace {
 

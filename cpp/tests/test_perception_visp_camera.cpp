@@ -4,8 +4,8 @@
 #include <visp3/core/vpPixelMeterConversion.h>
 
 #include "wheelchair_vs/error.hpp"
-#include "wheelchair_vs/rectifier.hpp"
-#include "wheelchair_vs/visp_camera.hpp"
+#include "wheelchair_vs/perception/rectifier.hpp"
+#include "wheelchair_vs/perception/visp_camera.hpp"
 
 TEST(VispCamera, ItsDistortedProjectionIsTheRectifiersInputMapping) {
     wvs::CameraModel c = wvs::CameraModel::from_fov(640, 480, 85.0 * M_PI / 180.0);

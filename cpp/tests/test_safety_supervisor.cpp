@@ -8,7 +8,7 @@
 
 #include "corridor_projection.hpp"
 #include "wheelchair_vs/error.hpp"
-#include "wheelchair_vs/safety_supervisor.hpp"
+#include "wheelchair_vs/safety/safety_supervisor.hpp"
 
 using namespace wvs;
 

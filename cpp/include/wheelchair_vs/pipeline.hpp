@@ -10,11 +10,11 @@
 
 #include <opencv2/core.hpp>
 
-#include "wheelchair_vs/assistance_controller.hpp"
-#include "wheelchair_vs/control_params.hpp"
-#include "wheelchair_vs/feature_extractor.hpp"
-#include "wheelchair_vs/overlay.hpp"
-#include "wheelchair_vs/rectifier.hpp"
+#include "wheelchair_vs/control/assistance_controller.hpp"
+#include "wheelchair_vs/control/control_params.hpp"
+#include "wheelchair_vs/perception/feature_extractor.hpp"
+#include "wheelchair_vs/perception/overlay.hpp"
+#include "wheelchair_vs/perception/rectifier.hpp"
 
 namespace wvs {
 

@@ -11,7 +11,7 @@
 // the convention of corridor_features.hpp: tan θ = -X/h for a line X to the right.
 #pragma once
 #include "wheelchair_vs/camera_model.hpp"
-#include "wheelchair_vs/corridor_features.hpp"
+#include "wheelchair_vs/perception/corridor_features.hpp"
 #include "wheelchair_vs/sim/camera_pose.hpp"
 #include "wheelchair_vs/sim/corridor_world.hpp"
 

@@ -1,0 +1,55 @@
+// The visual features of one frame (paper §4): vanishing point f = (x_f, y_f), the wall/floor
+// boundaries (θ_l, θ_r) and the median line (ρ_m, θ_m) of eq (4)-(5).
+// Line convention everywhere: x cos θ + y sin θ = ρ in normalized coordinates (x right, y down).
+// A floor line at lateral offset X from the camera (X > 0 to the right) seen with the camera
+// aligned has tan θ = -X / h (paper-notes item 2).
+#pragma once
+#include <array>
+#include <limits>
+#include <string>
+
+#include "wheelchair_vs/perception/corridor_check.hpp"
+
+namespace wvs {
+
+struct CorridorFeatures {
+    static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+    double x_f = nan;       // vanishing point x, normalized (unitless)
+    double y_f = nan;       // vanishing point y, normalized (unitless)
+    double theta_l = nan;   // normal angle of the left wall/floor boundary, in [rad]
+    double theta_r = nan;   // normal angle of the right wall/floor boundary, in [rad]
+    double theta_m = nan;   // median line normal angle, eq (5), in [rad]
+    double rho_m = nan;     // median line distance, eq (4), normalized
+    double vp_u = nan;      // vanishing point in input-image pixels, in [px]
+    double vp_v = nan;      // vanishing point in input-image pixels, in [px]
+    // Boundary segments in input-image pixels: x1, y1, x2, y2, in [px] (NaN when not valid).
+    std::array<double, 4> left_boundary{nan, nan, nan, nan};
+    std::array<double, 4> right_boundary{nan, nan, nan, nan};
+    double width_m = nan;   // corridor width h (tan θ_l - tan θ_r), in [m] (paper-notes item 2)
+    bool valid_vp = false;      // a corridor vanishing point was found this frame (or held by the filter); false
+                                // when not_a_corridor, with the measured point still in x_f, y_f, vp_u, vp_v
+    bool valid_left = false;    // the left boundary was found (false when inconsistent_width; segment kept)
+    bool valid_right = false;   // the right boundary was found (false when inconsistent_width; segment kept)
+    double confidence = 0.0;    // in [0, 1]: calibrated, higher = lower error (vp_confidence.hpp); 0 when not valid
+    int vp_lines = 0;           // non-vertical segments that voted for the vanishing point this frame
+    int vp_inliers = 0;         // of which passing through it (within the inlier band)
+    int vp_directions = 0;      // distinct lines (orientations) among those inliers
+    bool theta_m_from_width = false;  // one boundary only: the other inferred from the known corridor width
+    double floor_end_v = nan;   // input-image row where the floor ends (far wall or obstacle), in [px]; NaN: none
+    double inlier_share = 0.0;  // inlier length / non-vertical length of the vote, in [0, 1]
+    // Integrity (corridor_check.hpp): the scene's Manhattan frame over the whole horizon.
+    CorridorCheck check = CorridorCheck::Passed;  // Passed, or why the features are not a corridor to follow
+    std::string check_reason;          // in words; empty when passed
+    double forward_support = nan;      // share of the horizon vote on the scene's forward axis, in [0, 1]
+    double lateral_support = nan;      // share on its lateral axis, in [0, 1]
+    double measured_support = nan;     // share of the horizon vote at the vanishing direction's azimuth, in [0, 1]
+    double forward_u = nan;            // column where that forward axis projects, rectified [px] (NaN: behind)
+    double forward_agreement_rad = nan;  // azimuth gap between the vanishing direction and that axis, in [rad]
+    bool second_vote = false;          // the vanishing point comes from the vote gated around the forward axis
+
+    // Both features of the control law (x_f and θ_m) are usable and passed the integrity checks.
+    bool valid() const { return valid_vp && (valid_left || valid_right) && check == CorridorCheck::Passed; }
+};
+
+}  // namespace wvs
