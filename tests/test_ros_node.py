@@ -3,7 +3,7 @@ messages, and what arrives on cmd_vel, the force topic, ~features, ~overlay and 
 the core run offline on the same image. The node is an adapter around the one frame loop (loop.ChairLoop): it
 publishes the SafetySupervisor's output on every control tick (30 Hz), so a silent camera, a stalled
 perception thread and camera stamps that jump or run backwards all reach cmd_vel as the supervisor's stop.
-Also: parameters that would loosen safety are refused, camera_info as the calibration, the Omni's dead-man
+Going blind: the crawl, the blind turn limit and the blind stop. Also: parameters that would loosen safety are refused, camera_info as the calibration, the Omni's dead-man
 button, the rosbag and CSV written by a run, and the roslaunch file.
 
 A real sensor never delivers two bit-identical frames (the supervisor takes that for a frozen driver), so the
@@ -136,7 +136,8 @@ def diag_values(msg) -> dict:
 
 
 # A node with a fake perception (the make_process hook of ros_node.main): constant features from the JSON spec in
-# WVS_FAKE; with "block_after" N it blocks forever in the N+1-th call, after writing the wall time to "marker".
+# WVS_FAKE; with "block_after" N it blocks forever in the N+1-th call, after writing the wall time to "marker";
+# with "blind_file" it reports no corridor (no vanishing point) while that file exists.
 FAKE_NODE = r'''
 import json, os, sys, threading, time
 from types import SimpleNamespace
@@ -160,6 +161,9 @@ def make_process(camera_file, camera_info, control_params):
         elif spec.get("wrong_first") and calls[0] == spec["wrong_first"] + 1:
             with open(spec["marker"], "w") as f:
                 f.write(repr(time.time()))
+        if spec.get("blind_file") and os.path.exists(spec["blind_file"]):   # the camera sees no corridor
+            f = SimpleNamespace(valid=False, valid_vp=False, valid_left=False, valid_right=False, **feats)
+            return SimpleNamespace(features=f, status="no_vanishing_point", timings_ms={"fake": 0.0})
         f = SimpleNamespace(valid=True, valid_vp=True, valid_left=True, valid_right=True, **feats)
         return SimpleNamespace(features=f, status="ok", timings_ms={"fake": 0.0})
     return perceive
@@ -715,6 +719,61 @@ def test_a_wrong_corridor_at_start_up_is_never_driven_on_and_the_right_one_takes
                    if m.status and m.status[0].name.startswith("/startuptest/")]
         assert waiting and all("features_unconfirmed" in diag_values(m)["safety_reasons"] for m in waiting)
         assert all("confirming the corridor" in m.status[0].message for m in waiting), waiting[0].status[0].message
+        diag.sub.unregister()
+    finally:
+        node.stop()
+
+
+PREDICT_S = 3.0      # SafetyParams.feature_predict_time: lost features are predicted from the motion, in [s]
+BLIND_OMEGA = 0.3    # SafetyParams.degraded_omega_max: blind turn-rate limit, times (1 - h), in [rad/s]
+BLIND_CRAWL_S = 1.0  # SafetyParams.blind_crawl_time: blind this long, then a stop, in [s]
+
+
+def test_blind_the_chair_crawls_turning_slowly_then_stops_until_a_corridor_is_trusted_again(ros, tmp_path,
+                                                                                           photo, features,
+                                                                                           camera_file):
+    """Driving straight down the middle of a corridor (x_f = θ_m = 0: the law is silent), the camera stops
+    seeing it (every frame: no vanishing point). The law runs on features predicted from the motion for
+    feature_predict_time; then, blind, the user turns full left (0.8 rad/s asked): cmd_vel is the crawl
+    (<= 0.15 m/s) turning at the blind limit (0.3 rad/s × (1 − h), h = 0 here) for blind_crawl_time; then it is
+    zero on every tick, /diagnostics saying blind_stop, until the corridor is back and has agreed with itself for
+    feature_confirm_time; then the chair drives again."""
+    from diagnostic_msgs.msg import DiagnosticArray
+
+    blind = tmp_path / "blind"
+    centred = SimpleNamespace(x_f=0.0, y_f=features.y_f, theta_m=0.0, rho_m=0.0, confidence=features.confidence)
+    node = NodeUnderTest(ros, "/blindtest", ["_diagnostics_rate:=5"], tmp_path,
+                         fake=fake_spec(centred, camera_file, blind_file=str(blind)))
+    try:
+        diag = Collector(ros, "/diagnostics", DiagnosticArray)
+        node.arm(photo)
+        node.drive(1.2, image=photo, axes=[0.0, 1.0])                   # full forward
+        assert node.moving()
+        blind.touch()
+        t_blind = time.time()
+        node.drive(PREDICT_S + 0.2, image=photo, axes=[0.0, 1.0])
+        predicted = node.cmd.between(t_blind + 0.6, t_blind + PREDICT_S - 0.1)   # after the hold and the ramp
+        assert predicted and all(0.0 < m.linear.x <= DEGRADED_U + 1e-9 for m in predicted)
+        node.drive(BLIND_CRAWL_S + 2.5, image=photo, axes=[1.0, 1.0])   # blind, full left
+        crawl = node.cmd.between(t_blind + PREDICT_S + 0.5, t_blind + PREDICT_S + BLIND_CRAWL_S - 0.1)
+        assert len(crawl) >= CONTROL_RATE * (BLIND_CRAWL_S - 0.6) * 0.7, len(crawl)
+        assert all(0.0 < m.linear.x <= DEGRADED_U + 1e-9 for m in crawl), [m.linear.x for m in crawl]
+        assert all(0.0 <= m.angular.z <= BLIND_OMEGA + 1e-9 for m in crawl), [m.angular.z for m in crawl]
+        assert max(m.angular.z for m in crawl) >= BLIND_OMEGA - 0.02, "the turn limit is not what bound the turn"
+        t_stop_rule = t_blind + PREDICT_S + BLIND_CRAWL_S
+        assert_stops_and_stays_stopped(node.cmd, t_stop_rule, hold=2.0)
+        stopped = [m for m in diag.between(t_stop_rule + STOP_WITHIN, time.time())
+                   if m.status and m.status[0].name.startswith("/blindtest/")]
+        assert stopped and all("blind_stop" in diag_values(m)["safety_reasons"] for m in stopped)
+        assert all("corridor not seen for too long" in m.status[0].message for m in stopped), \
+            stopped[0].status[0].message
+        blind.unlink()                                                  # the corridor is back
+        t_back = time.time()
+        node.drive(CONFIRM_S + 1.5, image=photo, axes=[0.0, 1.0])
+        waiting = node.cmd.between(t_back, t_back + CONFIRM_S - 0.1)
+        assert waiting and all(is_zero(m) for m in waiting), "moved before the corridor was trusted again"
+        late = node.cmd.between(t_back + CONFIRM_S + 0.5)
+        assert late and all(m.linear.x > 0.0 for m in late), "the chair never drove on the trusted corridor"
         diag.sub.unregister()
     finally:
         node.stop()
