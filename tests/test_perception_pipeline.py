@@ -161,6 +161,33 @@ def test_overlay_colours_the_vanishing_point_by_its_activation():
     assert b > 200 and r < 100
 
 
+def test_overlay_draws_the_ground_truth_in_orange_beside_the_measurement():
+    pipe = _pipe()
+    img = render(CAM, Scene(d_left=0.9, d_right=0.9, yaw=0.0))
+    res = pipe.step(img)
+    u, v = res.features.vp_px
+    truth = {"valid_vp": True, "vp_u": u + 60.0, "vp_v": v + 40.0, "valid_left": False, "valid_right": False}
+    plain, drawn = pipe.overlay(img, res), pipe.overlay(img, res, truth=truth)
+    b, g, r = _pixel_color(drawn, u + 60 + 8, v + 40)
+    assert r > 200 and 100 < g < 180 and b < 60          # orange cross at the true vanishing point
+    assert _pixel_color(plain, u + 60 + 8, v + 40) != (b, g, r)
+    assert np.array_equal(drawn[int(v) - 2:int(v) + 3, int(u) + 6:int(u) + 11],
+                          plain[int(v) - 2:int(v) + 3, int(u) + 6:int(u) + 11])  # the measurement as before
+
+
+def test_overlay_without_a_pipeline_draws_a_record_and_refuses_other_types():
+    from wheelchair_vs import Overlay
+
+    img = render(CAM, Scene(d_left=0.9, d_right=0.9, yaw=0.0))
+    overlay = Overlay(CAM)
+    record = {"valid_vp": 1, "vp_u": 320.0, "vp_v": 200.0, "x_f": 0.0, "y_f": -0.1, "theta_m": 0.0}
+    b, g, r = _pixel_color(overlay.draw(img, record, h_xf=0.0, h_theta=0.0), 320 + 8, 200)
+    assert g > 150 and b < 100 and r < 100                # green: h = 0
+    assert overlay.draw(img).shape == (480, 640, 3)       # nothing measured: the panel and the legend only
+    with pytest.raises(WheelchairVsError, match="features must be Features, a dict or None"):
+        overlay.draw(img, [1, 2])
+
+
 def test_perception_params_reject_unknown_and_bad_fields():
     with pytest.raises(WheelchairVsError, match="unknown PerceptionParams field 'scale'"):
         PerceptionParams(scale=0.5)

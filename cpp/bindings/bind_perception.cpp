@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 
 #include "bindings.hpp"
+#include "pipeline_handle.hpp"
 #include "wheelchair_vs/camera_model.hpp"
 #include "wheelchair_vs/perception/corridor_features.hpp"
 #include "wheelchair_vs/error.hpp"
@@ -22,28 +23,6 @@
 using namespace wvs;
 
 namespace {
-
-// A cv::Mat over the numpy buffer (no copy). Throws wvs::Error naming what is wrong.
-cv::Mat mat_view(const py::object& obj, const char* name) {
-    if (!py::isinstance<py::array>(obj))
-        throw Error(std::string(name) + " must be a numpy uint8 array, not " +
-                    std::string(py::str(py::type::handle_of(obj).attr("__name__"))));
-    py::array a = py::reinterpret_borrow<py::array>(obj);
-    if (!a.dtype().is(py::dtype::of<uint8_t>()))
-        throw Error(std::string(name) + " dtype " + std::string(py::str(a.dtype())) + " must be uint8");
-    std::string shape = "(";
-    for (py::ssize_t i = 0; i < a.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a.shape(i));
-    shape += a.ndim() == 1 ? ",)" : ")";
-    if (a.ndim() != 2 && !(a.ndim() == 3 && (a.shape(2) == 3 || a.shape(2) == 1)))
-        throw Error(std::string(name) + " shape " + shape + " must be HxW or HxWx1 (gray) or HxWx3 (BGR)");
-    if (a.size() == 0) throw Error(std::string(name) + " shape " + shape + " is empty");
-    if (!(a.flags() & py::array::c_style))
-        throw Error(std::string(name) + " of shape " + shape +
-                    " is not C-contiguous (pass numpy.ascontiguousarray(image); no silent copy is made)");
-    const int rows = static_cast<int>(a.shape(0)), cols = static_cast<int>(a.shape(1));
-    const int type = (a.ndim() == 2 || a.shape(2) == 1) ? CV_8UC1 : CV_8UC3;
-    return cv::Mat(rows, cols, type, const_cast<void*>(a.data()), static_cast<size_t>(a.strides(0)));
-}
 
 py::object opt_float(double v) { return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none()); }
 
@@ -62,20 +41,6 @@ py::object segment_or_none(bool valid, const std::array<double, 4>& s) {
 py::object vp_or_none(const CorridorFeatures& f) {
     if (!f.valid_vp) return py::none();
     return py::make_tuple(f.vp_u, f.vp_v);
-}
-
-// The Pipeline plus a lock: step() runs without the GIL, two Python threads must not share its state.
-struct PyPipeline {
-    PyPipeline(const CameraModel& c, const ControlParams& p, const FeatureParams& f) : pipe(c, p, f) {}
-    Pipeline pipe;
-    std::mutex mu;
-};
-
-py::array_t<uint8_t> to_numpy(const cv::Mat& bgr) {
-    py::array_t<uint8_t> out({bgr.rows, bgr.cols, 3});
-    for (int r = 0; r < bgr.rows; ++r)
-        std::memcpy(out.mutable_data(r, 0, 0), bgr.ptr(r), static_cast<size_t>(bgr.cols) * 3);
-    return out;
 }
 
 }  // namespace
@@ -352,24 +317,6 @@ void bind_perception(py::module_& m) {
             },
             py::arg("image"), py::arg("t") = 0.0,
             "Features only (control zero): what the chair's loop runs; the SafetySupervisor runs the law.")
-        .def(
-            "overlay",
-            [](PyPipeline& p, const py::object& image, const PipelineResult& r, double h_xf, double h_theta,
-               const std::vector<std::string>& lines) {
-                const cv::Mat view = mat_view(image, "image");
-                OverlayExtras extras{h_xf, h_theta, lines};
-                cv::Mat bgr;
-                {
-                    py::gil_scoped_release release;
-                    std::lock_guard<std::mutex> lock(p.mu);
-                    bgr = p.pipe.overlay(view, r, extras);
-                }
-                return to_numpy(bgr);
-            },
-            py::arg("image"), py::arg("result"), py::arg("h_xf") = std::numeric_limits<double>::quiet_NaN(),
-            py::arg("h_theta") = std::numeric_limits<double>::quiet_NaN(), py::arg("lines") = std::vector<std::string>{},
-            "BGR HxWx3 copy of the image with the features drawn (Figs. 10, 15, 16), the numbers and a legend; "
-            "h_xf/h_theta: the weights the supervisor's law used (perceive reports none), lines: text for the panel.")
         .def("reset", [](PyPipeline& p) {
             std::lock_guard<std::mutex> lock(p.mu);
             p.pipe.reset();

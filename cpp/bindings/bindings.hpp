@@ -32,4 +32,5 @@ void bind_errors(py::module_& m);
 void bind_control(py::module_& m);
 void bind_safety(py::module_& m);
 void bind_perception(py::module_& m);
+void bind_overlay(py::module_& m);  // after bind_perception: adds Pipeline.overlay
 void bind_simulation(py::module_& m);

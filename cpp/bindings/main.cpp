@@ -7,5 +7,6 @@ PYBIND11_MODULE(_core, m) {
     bind_control(m);
     bind_safety(m);
     bind_perception(m);
+    bind_overlay(m);
     bind_simulation(m);
 }

@@ -171,29 +171,16 @@ PipelineResult Pipeline::perceive(const cv::Mat& image, double t, FeatureDetails
 }
 
 cv::Mat Pipeline::overlay(const cv::Mat& image, const PipelineResult& result, const OverlayExtras& extras) const {
-    if (image.empty()) throw Error("image is empty");
-    if (image.depth() != CV_8U) throw Error("overlay: image type " + std::to_string(image.type()) + " is not 8-bit");
-    const CameraModel& cam = rectifier_.camera();
-    if (image.cols != cam.width || image.rows != cam.height)
-        throw Error("overlay: image size " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
-                    " does not match the camera's " + std::to_string(cam.width) + "x" + std::to_string(cam.height));
-    cv::Mat bgr;
-    if (image.channels() == 1)
-        cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
-    else if (image.channels() == 3)
-        bgr = image.clone();
-    else
-        throw Error("overlay: image must have 1 or 3 channels, not " + std::to_string(image.channels()));
     OverlayInput in;
     in.features = result.features;
     in.h_xf = std::isfinite(extras.h_xf) ? extras.h_xf : result.control.h[0];
     in.h_theta = std::isfinite(extras.h_theta) ? extras.h_theta : result.control.h[1];
     in.lines = extras.lines;
+    in.truth = extras.truth;
     in.xf_interval = controller_.xf_interval();
     in.theta_interval = controller_.theta_interval();
     if (result.status != PipelineStatus::Ok) in.status = result.message;
-    draw_overlay(bgr, in, rectifier_);
-    return bgr;
+    return overlay_copy(image, in, rectifier_);
 }
 
 }  // namespace wvs

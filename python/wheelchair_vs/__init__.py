@@ -8,7 +8,7 @@ from importlib.metadata import PackageNotFoundError, version as _version
 from . import _core
 from ._core import AssistanceController, ControlOutput, ControlParams, Interval, WheelchairVsError
 from ._core import SafetyOutput, SafetyParams, SafetySupervisor
-from ._core import Features, PerceptionParams, Pipeline, PipelineResult
+from ._core import Features, Overlay, PerceptionParams, Pipeline, PipelineResult
 from .camera import Camera
 
 try:
@@ -23,6 +23,7 @@ __all__ = [
     "ControlParams",
     "Features",
     "Interval",
+    "Overlay",
     "PerceptionParams",
     "Pipeline",
     "PipelineResult",

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AssistanceController', 'Camera', 'CameraMount', 'CameraPose', 'ChairPose', 'ControlOutput', 'ControlParams', 'CorridorAxis', 'CorridorRenderer', 'CorridorSpec', 'CorridorWorld', 'Features', 'InputClock', 'Interval', 'LineSegmentDetector', 'PerceptionParams', 'Pipeline', 'PipelineResult', 'RenderSettings', 'SAFETY_CAPS', 'SafetyInput', 'SafetyOutput', 'SafetyParams', 'SafetySupervisor', 'Turn', 'Walker', 'WheelchairVsError', 'camera_pose', 'continuous_inverse', 'feature_jacobian', 'ground_truth_features', 'ground_truth_features_axis', 'set_num_threads', 'theta_star']
+__all__: list[str] = ['AssistanceController', 'Camera', 'CameraMount', 'CameraPose', 'ChairPose', 'ControlOutput', 'ControlParams', 'CorridorAxis', 'CorridorRenderer', 'CorridorSpec', 'CorridorWorld', 'Features', 'InputClock', 'Interval', 'LineSegmentDetector', 'Overlay', 'PerceptionParams', 'Pipeline', 'PipelineResult', 'RenderSettings', 'SAFETY_CAPS', 'SafetyInput', 'SafetyOutput', 'SafetyParams', 'SafetySupervisor', 'Turn', 'Walker', 'WheelchairVsError', 'camera_pose', 'continuous_inverse', 'feature_jacobian', 'ground_truth_features', 'ground_truth_features_axis', 'set_num_threads', 'theta_star']
 class WheelchairVsError(ValueError):
     pass
 class Interval:
@@ -1228,9 +1228,9 @@ class Pipeline:
     """
     def __init__(self, camera: Camera, params: ControlParams, perception: typing.Any = None) -> None:
         ...
-    def overlay(self, image: typing.Any, result: PipelineResult, h_xf: typing.SupportsFloat | typing.SupportsIndex = ..., h_theta: typing.SupportsFloat | typing.SupportsIndex = ..., lines: collections.abc.Sequence[str] = []) -> numpy.typing.NDArray[numpy.uint8]:
+    def overlay(self, image: typing.Any, result: PipelineResult, h_xf: typing.SupportsFloat | typing.SupportsIndex = ..., h_theta: typing.SupportsFloat | typing.SupportsIndex = ..., lines: collections.abc.Sequence[str] = [], truth: typing.Any = None) -> numpy.typing.NDArray[numpy.uint8]:
         """
-        BGR HxWx3 copy of the image with the features drawn (Figs. 10, 15, 16), the numbers and a legend; h_xf/h_theta: the weights the supervisor's law used (perceive reports none), lines: text for the panel.
+        BGR HxWx3 copy of the image with the features drawn (Figs. 10, 15, 16), the numbers and a legend; h_xf/h_theta: the weights the supervisor's law used (perceive reports none), lines: text for the panel, truth: the simulator's ground truth (Features or its dict), drawn in orange.
         """
     def perceive(self, image: typing.Any, t: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> PipelineResult:
         """
@@ -1274,6 +1274,16 @@ class LineSegmentDetector:
     def detect(self, image: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
         """
         Segments (N x 4: u1, v1, u2, v2) in full-resolution pixels.
+        """
+class Overlay:
+    """
+    The pipeline's overlay for a camera, without a pipeline: features from a log record or the simulator's ground truth (no interval limits: those are the pipeline's).
+    """
+    def __init__(self, camera: Camera) -> None:
+        ...
+    def draw(self, image: typing.Any, features: typing.Any = None, truth: typing.Any = None, h_xf: typing.SupportsFloat | typing.SupportsIndex = ..., h_theta: typing.SupportsFloat | typing.SupportsIndex = ..., lines: collections.abc.Sequence[str] = [], status: str = '') -> numpy.typing.NDArray[numpy.uint8]:
+        """
+        BGR HxWx3 copy of the image with `features` (Features or a dict: a log record) and `truth` (the simulator's ground truth, orange) drawn, the panel (weights h, lines) and the legend.
         """
 class Turn:
     """

@@ -1,6 +1,7 @@
 #include "wheelchair_vs/perception/overlay.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -15,7 +16,8 @@ namespace wvs {
 
 namespace {
 
-const cv::Scalar kGreen(0, 200, 0), kBlue(255, 64, 0), kMagenta(255, 0, 255), kRed(0, 0, 255), kYellow(0, 220, 255);
+const cv::Scalar kGreen(0, 200, 0), kBlue(255, 64, 0), kMagenta(255, 0, 255), kRed(0, 0, 255), kYellow(0, 220, 255),
+    kOrange(0, 140, 255);
 
 // Points of the line of normal angle θ through the normalized point (x0, y0), from it down to the image
 // border, sampled in rectified pixels and mapped to input pixels (a straight line bends with distortion).
@@ -92,9 +94,10 @@ void draw_panel(cv::Mat& bgr, const OverlayInput& in) {
     const double s = bgr.cols >= 480 ? 0.45 : 0.35;
     text_box(bgr, numbers, cv::Point(4, 16), s);
     if (!in.legend) return;
-    const std::vector<std::pair<std::string, cv::Scalar>> legend = {
+    std::vector<std::pair<std::string, cv::Scalar>> legend = {
         {"green: feature safe (h = 0)", kGreen}, {"blue: assisting (h > 0)", kBlue},
         {"magenta: wall/floor boundary", kMagenta}, {"red: x_f ticks, theta_m limits", kRed}};
+    if (in.truth) legend.emplace_back("orange: ground truth", kOrange);
     int w = 0, base = 0, h = 0;
     for (const auto& l : legend) {
         const cv::Size sz = cv::getTextSize(l.first, cv::FONT_HERSHEY_SIMPLEX, s, 1, &base);
@@ -105,25 +108,40 @@ void draw_panel(cv::Mat& bgr, const OverlayInput& in) {
     text_box(bgr, legend, cv::Point(bgr.cols - w - 12, bgr.rows - rows * (h + 2) - 30), s);
 }
 
+// A boundary segment (x1, y1, x2, y2) in input pixels: straight in the rectified image, so sampled there and
+// drawn bent by the lens.
+void draw_boundary(cv::Mat& bgr, const std::array<double, 4>& s, const Rectifier& rectifier, const cv::Scalar& colour,
+                   int thickness) {
+    const cv::Point2d a = rectifier.to_rectified({s[0], s[1]}), b = rectifier.to_rectified({s[2], s[3]});
+    std::vector<cv::Point> pts;
+    const int samples = rectifier.is_identity() ? 1 : 24;
+    for (int k = 0; k <= samples; ++k) {
+        const cv::Point2d p = rectifier.to_input(a + (b - a) * (static_cast<double>(k) / samples));
+        pts.emplace_back(cvRound(p.x), cvRound(p.y));
+    }
+    cv::polylines(bgr, pts, false, colour, thickness, cv::LINE_AA);
+}
+
+// A vanishing-point cross, 24 px wide, at `at` in input pixels.
+void draw_cross(cv::Mat& bgr, const cv::Point2d& at, const cv::Scalar& colour, int thickness) {
+    cv::line(bgr, at + cv::Point2d(-12, 0), at + cv::Point2d(12, 0), colour, thickness, cv::LINE_AA);
+    cv::line(bgr, at + cv::Point2d(0, -12), at + cv::Point2d(0, 12), colour, thickness, cv::LINE_AA);
+}
+
 }  // namespace
 
 void draw_overlay(cv::Mat& bgr, const OverlayInput& in, const Rectifier& rectifier) {
     if (bgr.empty() || bgr.type() != CV_8UC3) throw Error("overlay: image must be a non-empty 8-bit BGR image");
     const CorridorFeatures& f = in.features;
     const CameraModel& c = rectifier.camera();
-    // Boundaries are straight in the rectified image: sample them there, draw them bent by the lens.
-    auto boundary = [&](const std::array<double, 4>& s) {
-        const cv::Point2d a = rectifier.to_rectified({s[0], s[1]}), b = rectifier.to_rectified({s[2], s[3]});
-        std::vector<cv::Point> pts;
-        const int samples = rectifier.is_identity() ? 1 : 24;
-        for (int k = 0; k <= samples; ++k) {
-            const cv::Point2d p = rectifier.to_input(a + (b - a) * (static_cast<double>(k) / samples));
-            pts.emplace_back(cvRound(p.x), cvRound(p.y));
-        }
-        cv::polylines(bgr, pts, false, kMagenta, 2, cv::LINE_AA);
-    };
-    if (f.valid_left) boundary(f.left_boundary);
-    if (f.valid_right) boundary(f.right_boundary);
+    if (in.truth) {  // under the measurement: where they agree, the measurement is what shows
+        const CorridorFeatures& t = *in.truth;
+        if (t.valid_left) draw_boundary(bgr, t.left_boundary, rectifier, kOrange, 1);
+        if (t.valid_right) draw_boundary(bgr, t.right_boundary, rectifier, kOrange, 1);
+        if (t.valid_vp) draw_cross(bgr, {t.vp_u, t.vp_v}, kOrange, 1);
+    }
+    if (f.valid_left) draw_boundary(bgr, f.left_boundary, rectifier, kMagenta, 2);
+    if (f.valid_right) draw_boundary(bgr, f.right_boundary, rectifier, kMagenta, 2);
 
     if (f.valid_vp) {
         if (in.draw_limits) {
@@ -141,15 +159,30 @@ void draw_overlay(cv::Mat& bgr, const OverlayInput& in, const Rectifier& rectifi
             const auto pts = median_like_line(f.x_f, f.y_f, f.theta_m, rectifier);
             cv::polylines(bgr, pts, false, in.h_theta > 0 ? kBlue : kGreen, 2, cv::LINE_AA);
         }
-        const cv::Point2d vp(f.vp_u, f.vp_v);
-        const cv::Scalar col = in.h_xf > 0 ? kBlue : kGreen;
-        cv::line(bgr, vp + cv::Point2d(-12, 0), vp + cv::Point2d(12, 0), col, 2, cv::LINE_AA);
-        cv::line(bgr, vp + cv::Point2d(0, -12), vp + cv::Point2d(0, 12), col, 2, cv::LINE_AA);
+        draw_cross(bgr, {f.vp_u, f.vp_v}, in.h_xf > 0 ? kBlue : kGreen, 2);
     }
     if (!in.status.empty())
         cv::putText(bgr, in.status, cv::Point(8, bgr.rows - 10), cv::FONT_HERSHEY_SIMPLEX, 0.5, kYellow, 1,
                     cv::LINE_AA);
     draw_panel(bgr, in);
+}
+
+cv::Mat overlay_copy(const cv::Mat& image, const OverlayInput& in, const Rectifier& rectifier) {
+    if (image.empty()) throw Error("image is empty");
+    if (image.depth() != CV_8U) throw Error("overlay: image type " + std::to_string(image.type()) + " is not 8-bit");
+    const CameraModel& cam = rectifier.camera();
+    if (image.cols != cam.width || image.rows != cam.height)
+        throw Error("overlay: image size " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                    " does not match the camera's " + std::to_string(cam.width) + "x" + std::to_string(cam.height));
+    cv::Mat bgr;
+    if (image.channels() == 1)
+        cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
+    else if (image.channels() == 3)
+        bgr = image.clone();
+    else
+        throw Error("overlay: image must have 1 or 3 channels, not " + std::to_string(image.channels()));
+    draw_overlay(bgr, in, rectifier);
+    return bgr;
 }
 
 }  // namespace wvs
