@@ -8,7 +8,7 @@
        rqt_image_view /wheelchair_vs_sim/overlay      (camera + features + top-down view; also /wheelchair_vs/overlay)
      The chair YAML and the calibration of the scenario are written into $(arg workdir) while the launch file is
      read (the <param command=...> below), before either node starts. The same loop, batched and measured:
-     "wheelchair-vs evaluate" with its ros flag (python/wheelchair_vs/sim/ros_sil.py). -->
+     "wheelchair-vs evaluate" with its ros flag (python/wheelchair_vs/ros/sil.py). -->
 <launch>
   <arg name="user" default="jerky" doc="simulated user: ideal, drifting, tremor, jerky, inattentive"/>
   <arg name="width" default="1.5" doc="corridor width [m] (more than 0.75 for the 0.65 m chair: narrower corridors narrow the activation band)"/>

@@ -295,7 +295,7 @@ PUBLISHER = textwrap.dedent("""\
     import sys, time
     import cv2, rospy
     from sensor_msgs.msg import CameraInfo, Joy
-    from wheelchair_vs.sources import image_to_msg
+    from wheelchair_vs.ros.messages import image_to_msg
     rospy.init_node("wvs_check_publisher", anonymous=True, disable_signals=True)
     image = cv2.imread(sys.argv[1])
     images = rospy.Publisher("camera/image_raw", type(image_to_msg(image)), queue_size=1)
@@ -320,7 +320,7 @@ PUBLISHER = textwrap.dedent("""\
 def test_with_a_master_a_ros_camera_and_joystick_pass_and_a_slow_joystick_fails(good):
     if shutil.which("rosmaster") is None:
         pytest.skip("rosmaster not installed (ROS 1)")
-    from wheelchair_vs.sim.ros_sil import RosMaster, stop_process
+    from wheelchair_vs.ros.sil import RosMaster, stop_process
 
     (good / "ros").mkdir(exist_ok=True)
     master = RosMaster(home=str(good / "ros")).start()  # loopback, a free port, stopped by its PID

@@ -11,6 +11,7 @@ from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import Joy
 
 from wheelchair_vs import devices as dev
+from wheelchair_vs.ros import devices as ros_dev
 
 
 def joy(axes, buttons=()):
@@ -58,7 +59,7 @@ def test_joy_non_finite_or_missing_axes_are_rejected():
 
 
 def test_joy_device_reads_the_last_message_then_stale_as_neutral_never_the_last_deflection():
-    d = dev.JoyDevice("test_joy_stale", dev.AxisScaling(max_u=0.5, max_omega=0.8), timeout=0.2)
+    d = ros_dev.JoyDevice("test_joy_stale", dev.AxisScaling(max_u=0.5, max_omega=0.8), timeout=0.2)
     assert d.read().state == dev.NONE and d.read().neutral
     d.on_joy(joy([0.0, 1.0]))
     cmd = d.read()
@@ -69,7 +70,7 @@ def test_joy_device_reads_the_last_message_then_stale_as_neutral_never_the_last_
 
 
 def test_joy_device_non_finite_message_is_a_fault_read_as_neutral_and_counted():
-    d = dev.JoyDevice("test_joy_fault", timeout=1.0)
+    d = ros_dev.JoyDevice("test_joy_fault", timeout=1.0)
     d.on_joy(joy([0.0, 1.0]))
     d.on_joy(joy([math.inf, 1.0]))
     cmd = d.read()
@@ -109,7 +110,7 @@ def test_force_goes_to_the_command_axes_forward_and_right_and_is_capped():
 
 
 def test_omni_device_maps_pose_messages_and_goes_stale_and_faults_to_neutral():
-    d = dev.OmniDevice("test_omni", dev.OmniMapping(full_deflection=0.04, deadzone=0.0),
+    d = ros_dev.OmniDevice("test_omni", dev.OmniMapping(full_deflection=0.04, deadzone=0.0),
                        dev.AxisScaling(max_u=0.5, max_omega=0.8), timeout=0.1)
     d.on_pose(pose(0.0, 0.0, -0.04))
     assert d.read().ok and d.read().u_op == pytest.approx(0.5)
@@ -122,14 +123,14 @@ def test_omni_device_maps_pose_messages_and_goes_stale_and_faults_to_neutral():
 def test_omni_dead_man_button_is_reported_as_enabled_only_while_pressed():
     # The rule (released -> stop) is the supervisor's (Safety.AReleasedDeadManSwitchStops...); the device
     # reports the switch in every reading.
-    classes = dev.omni_msg_classes()
-    d = dev.OmniDevice("test_omni_btn", dev.OmniMapping(deadzone=0.0), require_button=True, timeout=1.0)
+    classes = ros_dev.omni_msg_classes()
+    d = ros_dev.OmniDevice("test_omni_btn", dev.OmniMapping(deadzone=0.0), require_button=True, timeout=1.0)
     d.on_pose(pose(0.0, 0.0, -0.04))
     assert not d.latest().enabled
     d.on_button(classes["OmniButtonEvent"](grey_button=1, white_button=0))
     d.on_pose(pose(0.0, 0.0, -0.04))
     assert d.latest().enabled and not d.read().neutral and d.read().buttons == (1, 0)
-    free = dev.OmniDevice("test_omni_nobtn", dev.OmniMapping(deadzone=0.0), require_button=False, timeout=1.0)
+    free = ros_dev.OmniDevice("test_omni_nobtn", dev.OmniMapping(deadzone=0.0), require_button=False, timeout=1.0)
     free.on_pose(pose(0.0, 0.0, -0.04))
     assert free.latest().enabled
     for x in (d, free):
@@ -140,7 +141,7 @@ def test_omni_dead_man_button_is_reported_as_enabled_only_while_pressed():
 
 
 def test_generated_omni_messages_match_the_driver_type_and_md5():
-    classes = dev.omni_msg_classes()
+    classes = ros_dev.omni_msg_classes()
     fb, btn = classes["OmniFeedback"], classes["OmniButtonEvent"]
     assert fb._type == "omni_msgs/OmniFeedback" and btn._type == "omni_msgs/OmniButtonEvent"
     # MD5 sums of the omni_msgs package of the phantom_omni / Geomagic Touch drivers.

@@ -22,7 +22,7 @@ import pytest
 
 from wheelchair_vs import AssistanceController
 from wheelchair_vs.config import default_control_params
-from wheelchair_vs.reconfigure import TUNABLES, LiveTuning, config_type, current_values, law_with
+from wheelchair_vs.ros.reconfigure import TUNABLES, LiveTuning, config_type, current_values, law_with
 
 U_CAP, OMEGA_CAP, FORCE_CAP = 0.8, 1.0, 2.31  # SafetyCaps
 NS = "/tunetest"
@@ -78,7 +78,7 @@ def test_a_refused_law_change_keeps_the_old_params_and_says_why():
 
 
 # -- the node ----------------------------------------------------------------------------------------------------
-# The node with a fake perception (ros_node.main's make_process hook): constant features from WVS_FAKE.
+# The node with a fake perception (ros.node.main's make_process hook): constant features from WVS_FAKE.
 FAKE_NODE = r'''
 import json, os, sys
 from types import SimpleNamespace
@@ -93,7 +93,7 @@ def make_process(camera_file, camera_info, control_params):
     return perceive
 
 
-from wheelchair_vs import ros_node
+from wheelchair_vs.ros import node as ros_node
 
 sys.exit(ros_node.main(camera_file=spec["camera"], device="omni", argv=["wheelchair_vs"] + sys.argv[1:],
                        make_process=make_process))
@@ -110,8 +110,8 @@ from dynamic_reconfigure.client import Client
 from geometry_msgs.msg import PoseStamped, Twist
 from sensor_msgs.msg import Image
 from std_msgs.msg import Float64MultiArray
-from wheelchair_vs.devices import omni_msg_classes
-from wheelchair_vs.sources import image_to_msg
+from wheelchair_vs.ros.devices import omni_msg_classes
+from wheelchair_vs.ros.messages import image_to_msg
 
 ns, out_path = sys.argv[1], sys.argv[2]
 rospy.init_node("wvs_tuning_probe", anonymous=True, disable_signals=True)
@@ -193,7 +193,7 @@ def run(tmp_path_factory):
     if shutil.which("rosmaster") is None:
         pytest.skip("rosmaster not installed (ROS 1)")
     pytest.importorskip("dynamic_reconfigure.server")
-    from wheelchair_vs.sim.ros_sil import RosMaster, stop_process
+    from wheelchair_vs.ros.sil import RosMaster, stop_process
 
     out = tmp_path_factory.mktemp("tuning")
     (out / "camera.json").write_text("{}")          # the fake perception does not read it

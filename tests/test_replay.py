@@ -133,7 +133,7 @@ def test_offline_tools_run_without_importing_ros(tmp_path):
             f"assert main(['replay', {str(yud())!r}, '--camera', {str(yud() / 'ground_truth.json')!r}, "
             f"'--out', {str(tmp_path)!r}, '--max-frames', '2', '--no-video'])==0\n"
             f"assert main(['plot', {str(tmp_path / 'log.csv')!r}]) == 0\n"
-            "import wheelchair_vs.sources, wheelchair_vs.devices, wheelchair_vs.config, wheelchair_vs.runner\n"
+            "import wheelchair_vs.sources, wheelchair_vs.devices, wheelchair_vs.config, wheelchair_vs.chair\n"
             "import wheelchair_vs.sim, wheelchair_vs.frame_log, wheelchair_vs.plots\n"
             "bad = [m for m in ('rospy', 'rosbag', 'genpy', 'roslib') if m in sys.modules]\n"
             "assert not bad, bad\n")

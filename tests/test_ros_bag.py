@@ -12,8 +12,11 @@ import rosbag
 import rospy
 from sensor_msgs.msg import CameraInfo, Joy
 
-from wheelchair_vs.frame_log import FEATURE_FIELDS, BagRecorder, read_log
-from wheelchair_vs.sources import RosbagSource, image_to_msg, open_source
+from wheelchair_vs.frame_log import FEATURE_FIELDS, read_log
+from wheelchair_vs.ros.bag_recorder import BagRecorder
+from wheelchair_vs.ros.bag_source import RosbagSource
+from wheelchair_vs.ros.messages import image_to_msg
+from wheelchair_vs.sources import open_source
 
 from shared_data import DATA, require
 

@@ -135,7 +135,7 @@ def diag_values(msg) -> dict:
     return {kv.key: kv.value for kv in msg.status[0].values}
 
 
-# A node with a fake perception (the make_process hook of ros_node.main): constant features from the JSON spec in
+# A node with a fake perception (the make_process hook of ros.node.main): constant features from the JSON spec in
 # WVS_FAKE; with "block_after" N it blocks forever in the N+1-th call, after writing the wall time to "marker".
 FAKE_NODE = r'''
 import json, os, sys, threading, time
@@ -165,7 +165,7 @@ def make_process(camera_file, camera_info, control_params):
     return perceive
 
 
-from wheelchair_vs import ros_node
+from wheelchair_vs.ros import node as ros_node
 
 sys.exit(ros_node.main(camera_file=spec.get("camera"), device=spec.get("device"), config_file=spec.get("config"),
                        argv=["wheelchair_vs"] + sys.argv[1:], make_process=make_process))
@@ -181,7 +181,7 @@ class NodeUnderTest:
         from sensor_msgs.msg import CameraInfo, Image, Joy
         from std_msgs.msg import Float64MultiArray
 
-        from wheelchair_vs.devices import omni_msg_classes
+        from wheelchair_vs.ros.devices import omni_msg_classes
 
         self.rospy, self.ns = rospy, ns
         env = dict(os.environ, ROS_NAMESPACE=ns)
@@ -221,7 +221,7 @@ class NodeUnderTest:
         from geometry_msgs.msg import PoseStamped
         from sensor_msgs.msg import Joy
 
-        from wheelchair_vs.sources import image_to_msg
+        from wheelchair_vs.ros.messages import image_to_msg
 
         rospy = self.rospy
         t0 = time.time()
@@ -491,7 +491,7 @@ def test_undecodable_image_messages_are_not_frames_the_chair_stops_and_the_node_
     from diagnostic_msgs.msg import DiagnosticArray
     from sensor_msgs.msg import Joy
 
-    from wheelchair_vs.sources import image_to_msg
+    from wheelchair_vs.ros.messages import image_to_msg
 
     joy_node.arm(photo)
     joy_node.drive(1.0, image=photo, axes=HALF)
@@ -536,7 +536,7 @@ def test_frames_the_perception_rejects_slow_the_chair_to_the_degraded_crawl(joy_
 def test_overlay_image_is_published(joy_node, photo):
     from sensor_msgs.msg import Image
 
-    from wheelchair_vs.sources import image_from_msg
+    from wheelchair_vs.ros.messages import image_from_msg
 
     ov = Collector(joy_node.rospy, "/joytest/wheelchair_vs/overlay", Image)
     time.sleep(0.5)
@@ -773,7 +773,7 @@ def omni_node(ros, tmp_path_factory, camera_file):
 
 
 def test_omni_stylus_drives_and_the_force_goes_back_capped_on_force_feedback(omni_node, photo, features):
-    from wheelchair_vs.devices import omni_msg_classes
+    from wheelchair_vs.ros.devices import omni_msg_classes
 
     fb_cls = omni_msg_classes()["OmniFeedback"]
     forces = Collector(omni_node.rospy, "/omnitest/phantom/force_feedback", fb_cls)
@@ -803,7 +803,7 @@ def test_omni_stylus_drives_and_the_force_goes_back_capped_on_force_feedback(omn
 
 
 def test_omni_stale_stylus_stops_the_chair_and_zeroes_the_force(omni_node, photo):
-    from wheelchair_vs.devices import omni_msg_classes
+    from wheelchair_vs.ros.devices import omni_msg_classes
 
     forces = Collector(omni_node.rospy, "/omnitest/phantom/force_feedback", omni_msg_classes()["OmniFeedback"])
     time.sleep(0.3)
@@ -905,7 +905,7 @@ def test_roslaunch_file_starts_the_node_from_a_chair_config_with_remapped_topics
                         + (tmp_path / "roslaunch.log").read_text())
         from sensor_msgs.msg import Image, Joy
 
-        from wheelchair_vs.sources import image_to_msg
+        from wheelchair_vs.ros.messages import image_to_msg
 
         img_pub = ros.Publisher("/launchtest/cam/image", Image, queue_size=2)
         joy_pub = ros.Publisher("/launchtest/joy", Joy, queue_size=2)
@@ -971,7 +971,9 @@ def test_run_command_with_a_ros_camera_and_joystick_publishes_cmd_vel_and_stops_
 def test_ros_image_source_delivers_stamped_frames_with_camera_info_and_times_out(ros, photo, camera_file):
     from sensor_msgs.msg import CameraInfo, Image
 
-    from wheelchair_vs.sources import RosImageSource, SourceTimeout, image_to_msg
+    from wheelchair_vs.ros.image_source import RosImageSource
+    from wheelchair_vs.ros.messages import image_to_msg
+    from wheelchair_vs.sources import SourceTimeout
 
     img_pub = ros.Publisher("/srctest/camera/image_raw", Image, queue_size=2)
     info_pub = ros.Publisher("/srctest/camera/camera_info", CameraInfo, queue_size=2)

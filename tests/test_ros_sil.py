@@ -1,4 +1,4 @@
-"""Software in the loop over ROS (sim/ros_sil.py, ``wheelchair-vs evaluate --ros``): the chair YAML the node is
+"""Software in the loop over ROS (ros/sil.py, ``wheelchair-vs evaluate --ros``): the chair YAML the node is
 given reproduces the simulator's control parameters; the stick and force mappings invert the node's; a short
 run through a real rosmaster and the real node; the sim launch file names both nodes."""
 from __future__ import annotations
@@ -20,7 +20,7 @@ from wheelchair_vs.config import load_config
 from wheelchair_vs.devices import AxisScaling, OmniMapping, force_to_device, stylus_to_command
 from wheelchair_vs.sim import Scenario, make_control_params
 from wheelchair_vs.sim.closed_loop import make_camera, make_perception_params
-from wheelchair_vs.sim.ros_sil import device_force_to_frame, stick_to_stylus, write_chair_yaml
+from wheelchair_vs.ros.sil import device_force_to_frame, stick_to_stylus, write_chair_yaml
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -37,7 +37,7 @@ def control_fields(params) -> dict:
     Scenario(width_m=1.8, control_overrides={"xf_min": -0.6, "xf_max": 0.6, "lambda": 0.4}),
 ], ids=["1.5", "1.8-clearance", "2.4-paper", "1.8-overrides"])
 def test_chair_yaml_gives_the_node_the_simulators_control_params(sc, tmp_path):
-    """The node's ControlParams (config.load_config(...).control_params(), what ros_node builds) equal
+    """The node's ControlParams (config.load_config(...).control_params(), what ros.node builds) equal
     make_control_params(sc) field by field; the perception, camera, timeouts and stick match the simulator's."""
     cfg = load_config(write_chair_yaml(sc, tmp_path))
     node, sim = control_fields(cfg.control_params()), control_fields(make_control_params(sc))
@@ -60,8 +60,8 @@ def test_chair_yaml_gives_the_node_the_simulators_control_params(sc, tmp_path):
 
 
 def test_node_settings_from_the_chair_yaml(tmp_path):
-    """What the node reads from that YAML (ros_node.read_settings, no explicit parameters)."""
-    ros_node = pytest.importorskip("wheelchair_vs.ros_node")
+    """What the node reads from that YAML (ros.node.read_settings, no explicit parameters)."""
+    ros_node = pytest.importorskip("wheelchair_vs.ros.node")
     sc = Scenario(width_m=1.5)
     path = write_chair_yaml(sc, tmp_path)
     s = ros_node.read_settings(lambda name, default=None: default, config=load_config(path), config_file=str(path))

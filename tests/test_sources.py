@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from wheelchair_vs import sources as src
+from wheelchair_vs.ros import messages as msgs
 
 from shared_data import DATA, require
 
@@ -169,20 +170,20 @@ class _Msg:
 
 def test_ros_image_encodings_convert_without_cv_bridge():
     bgr = cv2.imread(str(sorted(shared_data("yud-indoor").glob("*.jpg"))[0]))
-    assert np.array_equal(src.image_from_msg(_Msg(bgr, "bgr8", pad=8)), bgr)        # padded rows
-    assert np.array_equal(src.image_from_msg(_Msg(bgr[:, :, ::-1], "rgb8")), bgr)
+    assert np.array_equal(msgs.image_from_msg(_Msg(bgr, "bgr8", pad=8)), bgr)        # padded rows
+    assert np.array_equal(msgs.image_from_msg(_Msg(bgr[:, :, ::-1], "rgb8")), bgr)
     bgra = cv2.cvtColor(bgr, cv2.COLOR_BGR2BGRA)
-    assert np.array_equal(src.image_from_msg(_Msg(bgra, "bgra8")), bgr)
+    assert np.array_equal(msgs.image_from_msg(_Msg(bgra, "bgra8")), bgr)
     gray = cv2.cvtColor(bgr, cv2.COLOR_BGR2GRAY)
-    assert np.array_equal(src.image_from_msg(_Msg(gray, "mono8", pad=3)), gray)
-    assert np.array_equal(src.image_from_msg(_Msg(gray.astype(np.uint16) * 256, "mono16")), gray)
+    assert np.array_equal(msgs.image_from_msg(_Msg(gray, "mono8", pad=3)), gray)
+    assert np.array_equal(msgs.image_from_msg(_Msg(gray.astype(np.uint16) * 256, "mono16")), gray)
 
 
 def test_bad_ros_images_are_rejected_with_the_reason():
     img = np.zeros((4, 6, 3), np.uint8)
     with pytest.raises(src.SourceError, match="unsupported image encoding"):
-        src.image_from_msg(_Msg(img, "yuv422"))
+        msgs.image_from_msg(_Msg(img, "yuv422"))
     m = _Msg(img, "bgr8")
     m.data = m.data[:-5]
     with pytest.raises(src.SourceError, match="inconsistent"):
-        src.image_from_msg(m)
+        msgs.image_from_msg(m)

@@ -288,9 +288,9 @@ def calibrate(views: Sequence[View], board: tuple[int, int], square: float, size
 
 
 def camera_info_yaml(cal: Calibration, camera_name: str = "camera", header: Sequence[str] = ()) -> str:
-    """The ROS camera_info YAML (``camera_calibration``'s layout, ``runner.camera_info_yaml``), with ``header``
+    """The ROS camera_info YAML (``camera_calibration``'s layout, ``camera.camera_info_yaml``), with ``header``
     lines as # comments."""
-    from .runner import camera_info_yaml as write
+    from .camera import camera_info_yaml as write
     from .sources import CameraInfoData
 
     if not re.fullmatch(r"[A-Za-z0-9_./-]+", camera_name):

@@ -24,10 +24,12 @@ import math
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
+import numpy as np
+
 from ._core import Camera as _CoreCamera
 from ._core import WheelchairVsError
 
-__all__ = ["Camera"]
+__all__ = ["Camera", "camera_info_yaml"]
 
 
 def _fail(path: Path | str, what: str) -> WheelchairVsError:
@@ -250,3 +252,24 @@ class Camera(_CoreCamera):
         """The JSON camera block."""
         return {"width": self.width, "height": self.height, "fx": self.fx, "fy": self.fy, "cx": self.cx,
                 "cy": self.cy, "distortion": list(self.dist)}
+
+
+def camera_info_yaml(info, camera_name: str = "camera", P=None, header=()) -> str:
+    """A ROS ``camera_info`` YAML text (what camera_calibration writes) for a :class:`sources.CameraInfoData` (or
+    anything with width, height, K, D and distortion_model):
+    ``P`` the 3x4 projection (default [K | 0]), ``header`` lines written first as # comments."""
+    def matrix(name, rows, cols, data):
+        values = ", ".join(repr(float(v)) for v in data)
+        return f"{name}:\n  rows: {rows}\n  cols: {cols}\n  data: [{values}]\n"
+
+    d = list(info.D)[:5] + [0.0] * max(0, 5 - len(info.D))
+    k = list(info.K)
+    p = [k[0], k[1], k[2], 0.0, k[3], k[4], k[5], 0.0, k[6], k[7], k[8], 0.0] if P is None \
+        else [float(v) for v in np.asarray(P, float).ravel()]
+    return ("".join(f"# {h}\n" for h in header)
+            + f"image_width: {int(info.width)}\nimage_height: {int(info.height)}\ncamera_name: {camera_name}\n"
+            + matrix("camera_matrix", 3, 3, k)
+            + f"distortion_model: {info.distortion_model or 'plumb_bob'}\n"
+            + matrix("distortion_coefficients", 1, 5, d)
+            + matrix("rectification_matrix", 3, 3, [1, 0, 0, 0, 1, 0, 0, 0, 1])
+            + matrix("projection_matrix", 3, 4, p))

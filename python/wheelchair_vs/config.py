@@ -13,7 +13,7 @@ from typing import Any, Optional
 import yaml
 
 from .devices import AxisScaling
-from . import topics
+from .ros import topics
 
 EXAMPLE = """\
 # wheelchair-vs chair configuration. Units: metres, radians, seconds, newtons.

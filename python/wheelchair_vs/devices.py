@@ -1,8 +1,8 @@
 """Joystick / haptic devices: one interface to read the user's command (u_op, ω_op) and apply a force.
 
-- :class:`JoyDevice`: a plain joystick through ``sensor_msgs/Joy`` (the paper's "traditional joystick"):
+- ``ros.devices.JoyDevice``: a plain joystick through ``sensor_msgs/Joy`` (the paper's "traditional joystick"):
   ``axes[1]`` forward, ``axes[0]`` turn, +1 = full forward / full left, scaled by the maximum speeds. No force.
-- :class:`OmniDevice`: a Phantom Omni / Geomagic Touch through the ROS 1 driver (``omni_common``):
+- ``ros.devices.OmniDevice``: a Phantom Omni / Geomagic Touch through the ROS 1 driver (``omni_common``):
   ``<name>/pose`` (PoseStamped) and ``<name>/button`` in, ``<name>/force_feedback`` (omni_msgs/OmniFeedback)
   out. Stylus displacement from a neutral point → (u_op, ω_op) with a dead zone; the force (f_x, f_y) of
   eq (14) → device axes, capped.
@@ -16,7 +16,7 @@ loop received it (``received``, on the loop's monotonic clock), and whether its 
 A non-finite value from a device is a **fault** reading (neutral, logged).
 
 The mappings are plain functions (:func:`joy_to_command`, :func:`stylus_to_command`, :func:`force_to_device`),
-ROS-free and testable; rospy is imported only when a ROS device is built.
+ROS-free and testable; the ROS transports of the Joy and the Omni live in ``ros/devices.py``.
 """
 from __future__ import annotations
 
@@ -26,12 +26,9 @@ import threading
 import time
 from collections import deque
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Callable, Optional, Sequence
 
 import numpy as np
-
-from . import topics
 
 log = logging.getLogger("wheelchair_vs.devices")
 
@@ -267,125 +264,6 @@ class ConstantDevice(InputDevice):
         return self.read()
 
 
-class JoyDevice(InputDevice):
-    """``sensor_msgs/Joy`` on ``topic`` (relative, default ``joy``). Needs ``rospy.init_node`` by the caller.
-
-    Joystick drivers publish on change only unless repeating: run ``joy_node`` with ``autorepeat_rate``
-    above 1 / timeout, or the stick reads as stale while held still.
-    """
-
-    def __init__(self, topic: str = topics.JOY, scaling: Optional[AxisScaling] = None, timeout: float = 0.2,
-                 forward_axis: int = 1, turn_axis: int = 0, clock: Callable[[], float] = time.monotonic) -> None:
-        super().__init__(timeout, clock)
-        import rospy
-        from sensor_msgs.msg import Joy
-
-        self.scaling = scaling or AxisScaling()
-        self.scaling.validate()
-        self.forward_axis, self.turn_axis = int(forward_axis), int(turn_axis)
-        self._sub = rospy.Subscriber(topic, Joy, self.on_joy, queue_size=1)
-
-    def on_joy(self, msg) -> None:
-        stamp = _header_stamp(msg)
-        try:
-            u, omega = joy_to_command(msg.axes, self.scaling, self.forward_axis, self.turn_axis)
-        except Exception as exc:  # never let a bad message kill the subscriber, never keep the last deflection
-            self._fault(f"joy: {exc}", stamp)
-            return
-        self._set(u, omega, stamp, tuple(int(b) for b in msg.buttons))
-
-    def close(self) -> None:
-        self._sub.unregister()
-
-
-# --------------------------------------------------------------------------------------------------------------
-_MSG_DIR = Path(__file__).resolve().parent / "msg"
-_omni_classes: dict = {}
-
-
-def omni_msg_classes() -> dict:
-    """``{"OmniFeedback": cls, "OmniButtonEvent": cls}`` generated with genpy from the shipped ``.msg`` files
-    (``wheelchair_vs/msg/omni_msgs``), once per process, into genpy's temporary directory. Their type names
-    and MD5 sums match the driver's ``omni_msgs``, so they talk to a real ``omni_common`` node."""
-    if _omni_classes:
-        return _omni_classes
-    import genpy.dynamic
-    from geometry_msgs.msg import Vector3
-
-    sep = "\n" + "=" * 80 + "\n"
-    for name, deps in (("OmniFeedback", ["MSG: geometry_msgs/Vector3\n" + Vector3._full_text]),
-                       ("OmniButtonEvent", [])):
-        text = (_MSG_DIR / "omni_msgs" / f"{name}.msg").read_text()
-        msg_type = f"omni_msgs/{name}"
-        classes = genpy.dynamic.generate_dynamic(msg_type, sep.join([text] + deps))
-        _omni_classes[name] = classes[msg_type]
-    return _omni_classes
-
-
-class OmniDevice(InputDevice):
-    """A Phantom Omni through its ROS 1 driver, topics under ``name`` (relative, default ``phantom``).
-
-    The pose is the liveness signal (the driver publishes it at its rate, buttons only on change). With
-    ``require_button`` the grey button is a dead-man switch: released = neutral.
-    """
-
-    has_force = True
-
-    def __init__(self, name: str = topics.OMNI, mapping: Optional[OmniMapping] = None,
-                 scaling: Optional[AxisScaling] = None, timeout: float = 0.2, require_button: bool = False,
-                 clock: Callable[[], float] = time.monotonic) -> None:
-        super().__init__(timeout, clock)
-        import rospy
-        from geometry_msgs.msg import PoseStamped
-
-        self.mapping = mapping or OmniMapping()
-        self.mapping.validate()
-        self.scaling = scaling or AxisScaling()
-        self.scaling.validate()
-        self.require_button = bool(require_button)
-        classes = omni_msg_classes()
-        self._Feedback = classes["OmniFeedback"]
-        self._buttons = (0, 0)
-        self.last_force = np.zeros(3)    # last force sent, device frame, in [N]
-        self._subs = [rospy.Subscriber(f"{name}/pose", PoseStamped, self.on_pose, queue_size=1),
-                      rospy.Subscriber(f"{name}/button", classes["OmniButtonEvent"], self.on_button, queue_size=10)]
-        self._pub = rospy.Publisher(f"{name}/force_feedback", self._Feedback, queue_size=1)
-
-    def on_button(self, msg) -> None:
-        self._buttons = (int(msg.grey_button), int(msg.white_button))
-
-    def on_pose(self, msg) -> None:
-        stamp = _header_stamp(msg)
-        p = msg.pose.position
-        try:
-            u, omega = stylus_to_command((p.x, p.y, p.z), self.mapping, self.scaling)
-        except Exception as exc:
-            self._fault(f"omni: {exc}", stamp)
-            return
-        # The dead-man switch is the supervisor's rule: the reading says whether it is held.
-        self._set(u, omega, stamp, self._buttons, enabled=bool(self._buttons[0]) or not self.require_button)
-
-    def apply_force(self, fx: float, fy: float) -> None:
-        if not _finite((fx, fy)):
-            log.error("non-finite force (%s, %s) not sent; zero force instead", fx, fy)
-        f = force_to_device(fx, fy, self.mapping)
-        msg = self._Feedback()
-        msg.force.x, msg.force.y, msg.force.z = (float(v) for v in f)
-        lock = np.asarray(self.mapping.neutral, float) * self.mapping.position_scale * self.mapping.lock_position_scale
-        msg.position.x, msg.position.y, msg.position.z = (float(v) for v in lock)
-        self.last_force = f
-        self._pub.publish(msg)
-
-    def close(self) -> None:
-        try:
-            self.apply_force(0.0, 0.0)
-        except Exception:  # best effort at shutdown
-            pass
-        for sub in self._subs:
-            sub.unregister()
-        self._pub.unregister()
-
-
 class SimulatedJoystickDevice(InputDevice):
     """The simulator's haptic joystick (``wheelchair_vs.sim.joystick.HapticJoystick``) behind the device interface.
 
@@ -430,17 +308,3 @@ class SimulatedJoystickDevice(InputDevice):
 
     def apply_force(self, fx: float, fy: float) -> None:
         self.force = (float(fx), float(fy)) if _finite((fx, fy)) else (0.0, 0.0)
-
-
-def _header_stamp(msg):
-    """A message's header stamp in [s]; None when the sender left it empty (0), as many joystick drivers do."""
-    s = msg.header.stamp
-    return None if (s.secs == 0 and s.nsecs == 0) else s.to_sec()
-
-
-def make_device(kind: str, **kwargs) -> InputDevice:
-    """``"joy"``, ``"omni"`` (ROS) or ``"constant"``."""
-    kinds = {"joy": JoyDevice, "omni": OmniDevice, "constant": ConstantDevice}
-    if kind not in kinds:
-        raise ValueError(f"device must be one of {', '.join(kinds)}; got {kind!r}")
-    return kinds[kind](**kwargs)

@@ -1,4 +1,4 @@
-"""Per-frame log: one CSV row per processed frame (and optionally a rosbag).
+"""Per-frame log: one CSV row per processed frame (a rosbag of the same rows: ``ros/bag_recorder.py``).
 
 Columns (units): ``t`` (s since the first frame), ``stamp`` (capture time, s), the features (``vp_u``, ``vp_v``
 in pixels of the input image; ``x_f``, ``y_f``, ``rho_m`` normalized; ``theta_l``, ``theta_r``, ``theta_m`` in
@@ -8,19 +8,17 @@ the correction ``u_c``, ``omega_c`` (§6.3), the force ``f_x``, ``f_y`` (N), the
 the safety layer's state and reasons, the law's own command ``u_law``, ``omega_law`` (before the safety layer
 and the gate), the latency (ms) and the per-stage timings ``ms_<stage>`` (ms).
 
-:func:`read_log` reads a log back as a dict of numpy arrays (no pandas needed). :class:`BagRecorder` writes
-the same rows as ROS messages (rosbag imported only when used).
+:func:`read_log` reads a log back as a dict of numpy arrays (no pandas needed). ``ros.bag_recorder.BagRecorder`` writes
+the same rows as ROS messages.
 """
 from __future__ import annotations
 
 import csv
 import math
 from pathlib import Path
-from typing import Dict, Iterable, Optional
+from typing import Dict, Iterable
 
 import numpy as np
-
-from . import topics
 
 COLUMNS = [
     "t", "stamp", "frame",
@@ -128,62 +126,3 @@ def feature_vector(record: Dict) -> list:
             v = float("nan")
         out.append(v)
     return out
-
-
-class BagRecorder:
-    """Writes each frame to a rosbag: ``cmd_vel`` (Twist), ``features`` (Float64MultiArray, :data:`FEATURE_FIELDS`),
-    ``force`` (Vector3Stamped, the (f_x, f_y) of eq (14)), ``joy_command`` (Vector3Stamped: u_op, ω_op), and the
-    input image on ``camera/image_raw`` when ``images`` is true."""
-
-    def __init__(self, path, images: bool = False) -> None:
-        import rosbag
-
-        self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._bag = rosbag.Bag(str(self.path), "w")
-        self.images = images
-
-    def write(self, record: Dict, image: Optional[np.ndarray] = None) -> None:
-        import rospy
-        from geometry_msgs.msg import Twist, Vector3Stamped
-
-        stamp = rospy.Time.from_sec(max(float(record.get("stamp") or 0.0), 1e-3))
-        twist = Twist()
-        twist.linear.x = float(record.get("u") or 0.0)
-        twist.angular.z = float(record.get("omega") or 0.0)
-        self._bag.write(topics.BAG_CMD_VEL, twist, stamp)
-        self._bag.write(topics.BAG_FEATURES, features_msg(record), stamp)
-        force = Vector3Stamped()
-        force.header.stamp = stamp
-        force.vector.x = float(record.get("f_x") or 0.0)
-        force.vector.y = float(record.get("f_y") or 0.0)
-        self._bag.write(topics.BAG_FORCE, force, stamp)
-        user = Vector3Stamped()
-        user.header.stamp = stamp
-        user.vector.x = float(record.get("u_op") or 0.0)
-        user.vector.z = float(record.get("omega_op") or 0.0)
-        self._bag.write(topics.BAG_USER, user, stamp)
-        if self.images and image is not None:
-            from .sources import image_to_msg
-
-            self._bag.write(topics.BAG_IMAGE, image_to_msg(image, stamp.to_sec()), stamp)
-
-    def close(self) -> None:
-        self._bag.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
-
-
-def features_msg(record: Dict):
-    """A ``std_msgs/Float64MultiArray`` with :data:`FEATURE_FIELDS`; the layout's label names them."""
-    from std_msgs.msg import Float64MultiArray, MultiArrayDimension
-
-    msg = Float64MultiArray()
-    msg.layout.dim = [MultiArrayDimension(label=",".join(FEATURE_FIELDS), size=len(FEATURE_FIELDS),
-                                          stride=len(FEATURE_FIELDS))]
-    msg.data = feature_vector(record)
-    return msg

@@ -1,8 +1,8 @@
 """``wheelchair-vs config``: print a commented example chair configuration, or check one.
 
 ``config --check CHAIR.yaml`` does what ``run`` would do up to the first frame, with the same builders
-(``load_config``, ``runner.make_camera`` / ``make_perception`` / ``make_chair_supervisor``, ``sources.open_source``,
-the device classes as ``run`` builds them, ``ros_node.master_online``), and prints one line per step:
+(``load_config``, ``chair.make_camera`` / ``make_perception`` / ``make_chair_supervisor`` / ``make_device``,
+``sources.open_source``, ``ros.master.master_online``), and prints one line per step:
 
 1. ``config``       the YAML loads (its errors name the field); if not, nothing else is checked;
 2. ``calibration``  the calibration file loads with run's reader and is plausible (fx, fy, field of view);
@@ -28,7 +28,7 @@ import threading
 import time
 from pathlib import Path
 
-from .. import topics
+from ..ros import topics
 
 FIRST_FRAME_TIMEOUT = 3.0   # a source must deliver its first frame within this, in [s] (camera start-up)
 CAMERA_INFO_WAIT = 1.0      # after the first ROS frame, wait this long for camera_info, in [s]
@@ -138,9 +138,9 @@ def check(path, no_source: bool = False, no_device: bool = False, out=None, err=
                 report.fail(name, f"unexpected error: {type(exc).__name__}: {exc}")
     finally:
         if state.node:
-            import rospy
+            from ..ros import master
 
-            rospy.signal_shutdown("config --check done")
+            master.shutdown("config --check done")
     if report.failed:
         print(f"config --check: {len(report.failed)} of {report.count} steps FAILED ({', '.join(report.failed)}); "
               f"'wheelchair-vs run --config {path}' would not work as configured", file=err)
@@ -160,17 +160,17 @@ def _is_capture(spec: str) -> bool:
 
 
 def _info_topic() -> str:
-    """The camera_info topic a ros: source listens to (open_source's RosImageSource default)."""
+    """The camera_info topic a ros: source listens to (open_source's ros.image_source.RosImageSource default)."""
     import inspect
 
-    from ..sources import RosImageSource
+    from ..ros.image_source import RosImageSource
 
     return inspect.signature(RosImageSource.__init__).parameters["info_topic"].default
 
 
 def _check_calibration(cfg, state, report, **_) -> None:
     from .. import WheelchairVsError
-    from ..runner import make_camera, make_perception
+    from ..chair import make_camera, make_perception
 
     calib = cfg.path(cfg.camera.calibration)
     if not calib:  # load_config allows it only with a ros: source
@@ -236,7 +236,7 @@ def _check_master(cfg, state, report, no_source=False, no_device=False) -> None:
         else:
             report.skip("ros master", "ROS not used (source, device and output are not ROS)")
         return
-    from ..ros_node import master_online
+    from ..ros.master import master_online
 
     uri = os.environ.get("ROS_MASTER_URI") or "http://localhost:11311 (ROS_MASTER_URI unset)"
     answer = {}
@@ -260,9 +260,9 @@ def _check_master(cfg, state, report, no_source=False, no_device=False) -> None:
 
 def _init_node(state) -> None:
     if not state.node:
-        import rospy
+        from ..ros import master
 
-        rospy.init_node("wheelchair_vs_check", anonymous=True, disable_signals=True)
+        master.init_node("wheelchair_vs_check", anonymous=True, disable_signals=True)
         state.node = True
 
 
@@ -357,7 +357,7 @@ def _check_frame(cfg, state, report, no_source=False, **_) -> None:
     """The frame's size against the calibration (the pipeline refuses any other size), one perception pass."""
     c = cfg.camera
     if state.camera_info is not None:  # a ros: source's camera_info is the calibration
-        from ..runner import make_camera, make_perception
+        from ..chair import make_camera, make_perception
 
         try:
             state.camera = make_camera(camera_info=state.camera_info)
@@ -406,7 +406,7 @@ def _check_frame(cfg, state, report, no_source=False, **_) -> None:
 
 
 def _check_device(cfg, state, report, no_device=False, **_) -> None:
-    from ..runner import make_device
+    from ..chair import make_device
 
     d = cfg.device
     if no_device:
@@ -433,11 +433,11 @@ def _check_device(cfg, state, report, no_device=False, **_) -> None:
         report.fail("device", f"{d.backend} on {topic!r} needs the ROS master -> {_master_hint()}")
         return
     _init_node(state)
-    import rospy
+    from ..ros.master import resolve_name
 
     device = make_device(cfg)
     try:
-        name = rospy.resolve_name(topic)
+        name = resolve_name(topic)
         t0 = device.clock()
         time.sleep(DEVICE_WAIT)
         now = device.clock()
@@ -474,6 +474,15 @@ def _writable(path: Path) -> bool:
     return p.is_dir() and os.access(p, os.W_OK | os.X_OK)
 
 
+def _rosbag_missing() -> str:
+    """Why rosbag cannot be imported ("" when it can); ros.master imports rospy, which may be missing too."""
+    try:
+        from ..ros.master import rosbag_missing
+    except ImportError as exc:
+        return str(exc)
+    return rosbag_missing()
+
+
 def _check_output(cfg, state, report, **_) -> None:
     o = cfg.output
     parts, bad = [], []
@@ -487,10 +496,9 @@ def _check_output(cfg, state, report, **_) -> None:
         p = Path(cfg.path(value))
         (parts if _writable(p.parent) else bad).append(f"output.{name} {p}")
     if o.rosbag:
-        try:
-            import rosbag  # noqa: F401
-        except ImportError as exc:
-            bad.append(f"output.rosbag needs the rosbag module ({exc})")
+        missing = _rosbag_missing()
+        if missing:
+            bad.append(f"output.rosbag needs the rosbag module ({missing})")
     if bad:
         report.fail("output", f"cannot be written: {'; '.join(bad)} -> give a folder you can write to")
     else:
@@ -498,8 +506,8 @@ def _check_output(cfg, state, report, **_) -> None:
 
 
 def derived_parameters(cfg) -> dict:
-    """The parameters run uses, from the SafetySupervisor that run builds (``runner.make_chair_supervisor``)."""
-    from ..runner import make_chair_supervisor
+    """The parameters run uses, from the SafetySupervisor that run builds (``chair.make_chair_supervisor``)."""
+    from ..chair import make_chair_supervisor
 
     sup = make_chair_supervisor(cfg)
     ctl = sup.controller

@@ -464,7 +464,7 @@ def simulate_sequence(out_video: Path, frames: int, motion: str, seed: int, walk
     import cv2
 
     from .. import WheelchairVsError, _core
-    from ..runner import camera_info_yaml
+    from ..camera import camera_info_yaml
     from ..sim.closed_loop import Scenario, make_camera, make_world
     from ..sources import CameraInfoData
     from . import output_folder

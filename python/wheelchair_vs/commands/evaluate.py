@@ -5,7 +5,7 @@ S + i, each in the three modes (manual, assist, assist_haptic) — the same user
 Writes ``metrics.json`` (the demo's format, aggregated over runs, plus every run) and ``report.md`` with the
 table overall and per user model; prints the table.
 
-With ``--ros``: the same draws with the real ROS node in the loop (sim/ros_sil.py): a rosmaster on loopback,
+With ``--ros``: the same draws with the real ROS node in the loop (ros/sil.py): a rosmaster on loopback,
 per run and assisted mode ``wheelchair-vs ros --config CHAIR.yaml`` as a subprocess fed with the rendered frames
 and the simulated Omni stick, its cmd_vel driving the simulated chair, paced in real time; ``metrics.json`` has
 ``"transport": "ros"``. With ``--ros --faults``: dropped/frozen frames and lying stamps on the image topic.
@@ -60,7 +60,7 @@ def register(subparsers) -> None:
                    help="software in the loop over ROS: a rosmaster on loopback and, per run, the real node "
                         "(wheelchair-vs ros) between the simulator and the chair for assist and assist_haptic "
                         "(manual in-process), paced in real time; metrics.json gets \"transport\": \"ros\" "
-                        "(sim/ros_sil.py)")
+                        "(ros/sil.py)")
     p.add_argument("--jobs", type=int, default=None,
                    help="parallel processes over draws (default: the cores); a batch interrupted and run again "
                         "with the same --out resumes from its finished draws (DIR/draws/)")
@@ -226,7 +226,7 @@ def _run(args) -> int:
     users = [u.strip() for u in args.users.split(",") if u.strip()]
     if args.ros:
         from ..config import ControlConfig
-        from ..sim import ros_sil
+        from ..ros import sil as ros_sil
 
         if args.law != ControlConfig.law or args.set or args.perception_error != "none":
             # the node reads its parameters from its chair YAML: the run would silently measure the defaults

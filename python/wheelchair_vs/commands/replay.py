@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 import sys
 
+import numpy as np
+
 from . import output_folder
 
 
@@ -44,13 +46,12 @@ def register(subparsers) -> None:
 
 
 def _run(args) -> int:
-    import numpy as np
     from tqdm import tqdm
 
+    from .. import Overlay
+    from ..chair import Chair
     from ..devices import OK, AxisScaling, UserCommand, joy_to_command
-    from ..frame_log import BagRecorder, FrameLogger
-    from ..loop import ChairLoop, make_supervisor
-    from ..runner import draw_overlay, make_perception, record_from_result
+    from ..frame_log import FrameLogger
     from ..sources import open_source
     from ..status import overlay_extras
 
@@ -70,13 +71,12 @@ def _run(args) -> int:
     camera_info = getattr(source, "camera_info", None)
     if args.camera is None and camera_info is None:
         raise ValueError("no calibration: give --camera FILE (the source has no camera_info)")
-    pipe = make_perception(camera_file=args.camera, camera_info=None if args.camera else camera_info,
-                           control_params=control, perception_params=perception)
     fps = source.info.fps or args.fps or 15.0
     # The replay's clock: each frame is received at its own stamp (offline, no wall time).
     replay_clock = [0.0]
-    loop = ChairLoop(pipe.perceive, make_supervisor(control, fps=fps), clock=lambda: replay_clock[0]) \
-        if args.safety else None
+    chair = Chair(control_params=control, perception_params=perception, fps=fps, clock=lambda: replay_clock[0])
+    pipe = chair.pipeline(camera_file=args.camera, camera_info=None if args.camera else camera_info)
+    loop = chair.loop(perceive=pipe.perceive) if args.safety else None  # else pipe.step: the raw law
     raw_errors, raw_first_error = 0, None
     scaling = AxisScaling(max_u=args.max_u, max_omega=args.max_omega)
     use_joy = bool(getattr(source, "joy", None))
@@ -89,8 +89,12 @@ def _run(args) -> int:
              "the paper's law alone, UNBOUNDED (offline only: a chair always runs the SafetySupervisor)"),
           file=sys.stderr)
 
-    writer = None
-    bag = BagRecorder(out / "log.bag") if args.bag else None
+    writer = fallback = None
+    bag = None
+    if args.bag:
+        from ..ros.bag_recorder import BagRecorder
+
+        bag = BagRecorder(out / "log.bag")
     n = valid = 0
     ms = []
     skipped: list = []  # unreadable frames of a folder: (path or index, why)
@@ -144,8 +148,10 @@ def _run(args) -> int:
                         overlay = pipe.overlay(frame.image, result, **overlay_extras(record))
                     except Exception:
                         overlay = None
-                if overlay is None:
-                    overlay = draw_overlay(frame.image, record)
+                if overlay is None:  # the pipeline failed on this frame: the record's numbers
+                    fallback = fallback or Overlay(pipe.camera)
+                    overlay = fallback.draw(frame.image, record, status=str(record.get("gate", "")),
+                                            **overlay_extras(record))
                 if writer is None:
                     import imageio
 
@@ -197,3 +203,72 @@ def _readable_frames(source, skipped: list):
         if frame is None:
             return
         yield frame
+
+
+# -- the raw law's log record (replay without --safety) --------------------------------------------------------
+def _get(obj, *names, default=math.nan):
+    for name in names:
+        if obj is None:
+            return default
+        if isinstance(obj, dict) and name in obj:
+            return obj[name]
+        if hasattr(obj, name):
+            return getattr(obj, name)
+    return default
+
+
+def _pair(value):
+    if value is None:
+        return math.nan, math.nan
+    try:
+        a = np.asarray(value, dtype=float).ravel()
+    except (TypeError, ValueError):
+        return math.nan, math.nan
+    return (float(a[0]), float(a[1])) if a.size >= 2 else (math.nan, math.nan)
+
+
+def _float(value) -> float:
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def record_from_result(result, stamp: float, cmd) -> dict:
+    """The log fields of a processing result (pipeline's step); missing fields are NaN. The control fields
+    are read from the result itself or from its ``control`` member; ``cmd`` is the devices.UserCommand."""
+    feats = _get(result, "features", default=None)
+    control = _get(result, "control", default=None)
+
+    def ctl(name):
+        value = _get(result, name, default=None)
+        return _get(control, name, default=None) if value is None else value
+
+    vp_u, vp_v = _float(_get(feats, "vp_u")), _float(_get(feats, "vp_v"))
+    if not math.isfinite(vp_u):
+        vp_u, vp_v = _pair(_get(feats, "vp_px", default=None))
+    h_xf, h_th = _pair(ctl("h"))
+    f_x, f_y = _pair(ctl("force"))
+    u_c, omega_c = _pair(ctl("u_c"))
+    rec = {
+        "stamp": stamp,
+        "vp_u": vp_u, "vp_v": vp_v,
+        "x_f": _float(_get(feats, "x_f")), "y_f": _float(_get(feats, "y_f")),
+        "theta_l": _float(_get(feats, "theta_l")), "theta_r": _float(_get(feats, "theta_r")),
+        "theta_m": _float(_get(feats, "theta_m")), "rho_m": _float(_get(feats, "rho_m")),
+        "width_m": _float(_get(feats, "width_m")),
+        "valid_vp": int(bool(_get(feats, "valid_vp", default=False))),
+        "valid_left": int(bool(_get(feats, "valid_left", default=False))),
+        "valid_right": int(bool(_get(feats, "valid_right", default=False))),
+        "confidence": _float(_get(feats, "confidence")),
+        "h_xf": h_xf, "h_thetam": h_th,
+        "u_op": cmd.u_op, "omega_op": cmd.omega_op, "device_state": cmd.state,
+        "u": _float(ctl("u")), "omega": _float(ctl("omega")),
+        "u_c": u_c, "omega_c": omega_c, "f_x": f_x, "f_y": f_y,
+        "status": str(_get(result, "status", default="")),
+    }
+    timings = _get(result, "timings_ms", default=None)
+    if isinstance(timings, dict):
+        for k, v in timings.items():
+            rec[f"ms_{k}"] = _float(v)
+    return rec

@@ -1,4 +1,4 @@
-"""``wheelchair-vs ros``: the ROS 1 node (see wheelchair_vs.ros_node for topics and parameters)."""
+"""``wheelchair-vs ros``: the ROS 1 node (see wheelchair_vs.ros.node for topics and parameters)."""
 from __future__ import annotations
 
 
@@ -26,7 +26,7 @@ def register(subparsers) -> None:
 
 
 def _run(args) -> int:
-    from .. import ros_node  # rospy is imported only here
+    from ..ros import node  # rospy is imported only here
 
-    return ros_node.main(camera_file=args.camera, device=args.device, config_file=args.config,
+    return node.main(camera_file=args.camera, device=args.device, config_file=args.config,
                          argv=["wheelchair_vs"] + list(args.ros_args))

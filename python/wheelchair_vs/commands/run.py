@@ -31,27 +31,23 @@ def _run(args) -> int:
 
 
 def run(cfg, max_frames=None, duration=None, realtime=False, control_rate: float = 30.0) -> int:
-    from ..runner import make_device
-    from ..frame_log import BagRecorder, FrameLogger
-    from ..loop import ChairLoop
-    from ..runner import make_chair_supervisor, make_perception
+    from ..chair import build_chair
+    from ..frame_log import FrameLogger
     from ..sources import ImageFolderSource, SourceError, SourceTimeout, open_source
 
     ros = cfg.uses_ros
-    cmd_pub = None
+    cmd_pub = master = None
     if ros:
-        import rospy
-        from geometry_msgs.msg import Twist
+        from ..ros import master
 
-        from ..ros_node import master_online
-
-        if not master_online():
+        if not master.master_online():
             return 2
-        rospy.init_node("wheelchair_vs_run", anonymous=False, disable_signals=False)
-        cmd_pub = rospy.Publisher(cfg.output.cmd_vel_topic or "cmd_vel", Twist, queue_size=1)
+        master.init_node("wheelchair_vs_run", anonymous=False, disable_signals=False)
+        cmd_pub = master.cmd_vel_publisher(cfg.output.cmd_vel_topic or "cmd_vel")
 
     d = cfg.device
-    device = make_device(cfg)  # the same builder as config --check
+    chair = build_chair(cfg)  # the same builders as config --check
+    device = chair.device
 
     c = cfg.camera
     source = open_source(c.source, fps=c.fps, width=c.width, height=c.height, timeout=c.timeout,
@@ -61,20 +57,17 @@ def run(cfg, max_frames=None, duration=None, realtime=False, control_rate: float
     print(f"run: {source.info.summary()}; device {d.backend}; ros {'on' if ros else 'off'}", file=sys.stderr)
     calibration = cfg.path(c.calibration)
 
-    def make_loop(**camera):
-        return ChairLoop(make_perception(control_params=cfg.control_params(),
-                                         perception_params=cfg.perception_params(), **camera).perceive,
-                         make_chair_supervisor(cfg))
-
-    loop = make_loop(camera_file=calibration) if calibration else None
+    loop = chair.loop(camera_file=calibration) if calibration else None
     logger = FrameLogger(cfg.path(cfg.output.log_csv)) if cfg.output.log_csv else None
-    bag = BagRecorder(cfg.path(cfg.output.rosbag)) if cfg.output.rosbag else None
+    bag = None
+    if cfg.output.rosbag:
+        from ..ros.bag_recorder import BagRecorder
+
+        bag = BagRecorder(cfg.path(cfg.output.rosbag))
 
     def publish(u, omega):
         if cmd_pub is not None:
-            twist = Twist()
-            twist.linear.x, twist.angular.z = u, omega
-            cmd_pub.publish(twist)
+            cmd_pub(u, omega)
 
     n = stops = 0
     skipped: list = []  # unreadable images of a folder source
@@ -85,7 +78,7 @@ def run(cfg, max_frames=None, duration=None, realtime=False, control_rate: float
     t_end = time.monotonic() + duration if duration else None
     try:
         while True:
-            if ros and rospy.is_shutdown():
+            if ros and master.is_shutdown():
                 break
             if (max_frames and n >= max_frames) or (t_end and time.monotonic() > t_end):
                 break
@@ -106,7 +99,7 @@ def run(cfg, max_frames=None, duration=None, realtime=False, control_rate: float
             if loop is None:  # calibration from the ROS camera_info of the source
                 publish(0.0, 0.0)
                 if frame and frame.camera_info is not None:
-                    loop = make_loop(camera_info=frame.camera_info)
+                    loop = chair.loop(camera_info=frame.camera_info)
                 continue
             if frame:
                 loop.on_frame(frame.image, frame.stamp if stamped else None, frame.received)

@@ -7,8 +7,8 @@ from typing import Optional
 
 import numpy as np
 
-from .frame_source import CameraInfoData, Frame, FrameSource, SourceError, SourceInfo, _check_image
-from .ros_image import camera_info_from_msg, image_from_msg, _stamp_of
+from ..sources.frame_source import CameraInfoData, Frame, FrameSource, SourceError, SourceInfo, _check_image
+from .messages import camera_info_from_msg, image_from_msg, stamp_or
 
 class RosbagSource(FrameSource):
     """The images of one topic of a rosbag (``sensor_msgs/Image`` or ``CompressedImage``), in bag order.
@@ -50,7 +50,7 @@ class RosbagSource(FrameSource):
         self.joy: list = []  # (stamp, axes) sorted by stamp
         if joy_topic and joy_topic in topics and topics[joy_topic].msg_type == "sensor_msgs/Joy":
             for _, msg, t in self._bag.read_messages(topics=[joy_topic]):
-                self.joy.append((_stamp_of(msg, t.to_sec()), tuple(msg.axes)))
+                self.joy.append((stamp_or(msg, t.to_sec()), tuple(msg.axes)))
             self.joy.sort(key=lambda item: item[0])
         self._messages = self._bag.read_messages(topics=[topic])
 
@@ -69,7 +69,7 @@ class RosbagSource(FrameSource):
                 image = cv2.imdecode(np.frombuffer(msg.data, np.uint8), cv2.IMREAD_COLOR)
             else:
                 image = image_from_msg(msg)
-            return Frame(image=_check_image(image, self.info.description), stamp=_stamp_of(msg, t.to_sec()),
+            return Frame(image=_check_image(image, self.info.description), stamp=stamp_or(msg, t.to_sec()),
                          index=self._next_index(), received=time.monotonic(), camera_info=self.camera_info)
         return None
 

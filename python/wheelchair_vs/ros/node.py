@@ -47,13 +47,11 @@ exit 2).
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 import queue
 import threading
 import time
 from collections import deque
-from dataclasses import dataclass
 from typing import Callable, Optional
 
 import rospy
@@ -62,157 +60,17 @@ from geometry_msgs.msg import Twist
 from sensor_msgs.msg import CameraInfo, Image
 from std_msgs.msg import Float64MultiArray
 
-from . import _core
-from . import devices as dev
-from . import topics
-from .runner import build_device
-from . import reconfigure
-from .frame_log import BagRecorder, FrameLogger, features_msg
-from .loop import ChairLoop, make_supervisor
-from .sources import _NewestItem, camera_info_from_msg, image_from_msg, image_to_msg
-from .status import explain, overlay_extras
-
-CAPS = dict(_core.SAFETY_CAPS)
-DEVICE_TIMEOUT = CAPS["joystick_timeout"]   # default and cap of ~device_timeout, in [s]
-CAMERA_TIMEOUT = CAPS["frame_timeout"]      # default and cap of ~camera_timeout, in [s]
-MIN_CONTROL_RATE = 10.0                     # in [Hz]: a stop reaches cmd_vel within one period (0.1 s)
-DEFAULT_CONTROL_RATE = 30.0                 # in [Hz]
-
-
-# -- parameters -------------------------------------------------------------------------------------------------
-def _as_bool(name: str, value) -> bool:
-    """A parameter as a boolean, strictly: "false" (a string from a launch file) is false, not a truthy str."""
-    if isinstance(value, bool):
-        return value
-    if isinstance(value, (int, float)) and value in (0, 1):
-        return bool(value)
-    if isinstance(value, str) and value.strip().lower() in ("true", "false", "1", "0", "yes", "no"):
-        return value.strip().lower() in ("true", "1", "yes")
-    raise ValueError(f"{name}: must be true or false, got {value!r}")
-
-
-def _as_float(name: str, value) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: must be a number, got {value!r}") from None
-    if not math.isfinite(v):
-        raise ValueError(f"{name}: must be finite, got {value!r}")
-    return v
-
-
-@dataclass
-class NodeSettings:
-    """What the node runs with, after the parameters are read and checked (``read_settings``)."""
-    camera_file: str = ""
-    device: str = "joy"
-    max_u: float = dev.AxisScaling.max_u            # in [m/s], at full stick (devices.AxisScaling's defaults)
-    max_omega: float = dev.AxisScaling.max_omega    # in [rad/s]
-    deadzone: float = dev.AxisScaling.deadzone
-    device_timeout: float = DEVICE_TIMEOUT  # → SafetyParams.joystick_timeout, in [s]
-    camera_timeout: float = CAMERA_TIMEOUT  # → SafetyParams.frame_timeout, in [s]
-    omni_name: str = topics.OMNI
-    require_button: bool = False
-    control_rate: float = DEFAULT_CONTROL_RATE
-    diagnostics_rate: float = 1.0
-    publish_overlay: bool = True
-    overlay_every: int = 1
-    log_csv: str = ""
-    rosbag: str = ""
-    rosbag_images: bool = False
-
-
-_MISSING = object()
-
-
-def read_settings(get_param: Callable, camera_file: Optional[str] = None, device: Optional[str] = None,
-                  config=None, config_file: str = "") -> NodeSettings:
-    """The node's settings from its private parameters (``get_param(name, default)``, names with ``~``) over
-    the chair YAML's values (``config``, a ChairConfig). Raises ValueError, one line naming the parameter and
-    its bound, for any value that would loosen safety."""
-    s = NodeSettings()
-    src = {}  # parameter -> where its value came from, for the error message
-
-    if config is not None:  # load_config has refused looser values than the caps already
-        dc = config.device
-        if dc.backend in ("joy", "omni"):
-            s.device = dc.backend
-        s.max_u, s.max_omega, s.deadzone = float(dc.max_u), float(dc.max_omega), float(dc.deadzone)
-        s.device_timeout, s.camera_timeout = float(dc.timeout), float(config.camera.timeout)
-        for name, field_ in (("max_u", "device.max_u"), ("max_omega", "device.max_omega"),
-                             ("device_timeout", "device.timeout"), ("camera_timeout", "camera.timeout")):
-            src[name] = f"{field_} in {config_file}"
-        s.camera_file = config.path(config.camera.calibration)
-        if dc.backend == "omni":
-            s.omni_name = dc.topic or topics.OMNI
-        s.require_button = bool(dc.omni.require_button)
-
-    default_camera_timeout, default_camera_src = s.camera_timeout, src.get("camera_timeout")
-
-    def param(name):
-        """The explicit parameter, or _MISSING; an empty string (an unset launch argument) is missing."""
-        v = get_param(f"~{name}", _MISSING)
-        return _MISSING if (v is _MISSING or v == "" or v is None) else v
-
-    # Switches that would loosen safety: refused whatever else is set.
-    v = param("safety")
-    if v is not _MISSING and not _as_bool("~safety", v):
-        raise ValueError("~safety: false is refused: there is no switch that sends the raw law to a chair "
-                         "(the SafetySupervisor always runs; true is accepted and changes nothing)")
-    v = param("allow_neutral_motion")
-    if v is not _MISSING and _as_bool("~allow_neutral_motion", v):
-        raise ValueError("~allow_neutral_motion: true is refused: a neutral stick always stops the chair "
-                         "(ISO 7176-14 practice); only false is accepted")
-
-    given = camera_file or (param("camera_file") if param("camera_file") is not _MISSING else "")
-    if given:
-        s.camera_file = str(given)
-    given = device or (param("device") if param("device") is not _MISSING else "")
-    if given:
-        s.device = str(given)
-    if s.device not in ("joy", "omni"):
-        raise ValueError(f"~device: must be 'joy' or 'omni', got {s.device!r}")
-    for name in ("max_u", "max_omega", "deadzone", "device_timeout", "camera_timeout", "control_rate",
-                 "diagnostics_rate"):
-        v = param(name)
-        if v is not _MISSING:
-            setattr(s, name, _as_float(f"~{name}", v))
-            src[name] = f"~{name}"
-    for name in ("omni_name", "log_csv", "rosbag"):
-        v = param(name)
-        if v is not _MISSING:
-            setattr(s, name, str(v))
-    for name in ("require_button", "publish_overlay", "rosbag_images"):
-        v = param(name)
-        if v is not _MISSING:
-            setattr(s, name, _as_bool(f"~{name}", v))
-    v = param("overlay_every")
-    if v is not _MISSING:
-        s.overlay_every = max(1, int(_as_float("~overlay_every", v)))
-    if src.get("camera_timeout") == "~camera_timeout" and s.camera_timeout == 0.0:
-        s.camera_timeout = default_camera_timeout  # 0: the default (the YAML's camera.timeout, else 0.3 s)
-        src["camera_timeout"] = default_camera_src
-
-    def bound(name, value, cap, unit, cap_name):
-        where = src.get(name, f"~{name}")
-        origin = "" if where == f"~{name}" else f" (from {where})"
-        if not (value > 0 and value <= cap):
-            raise ValueError(f"~{name}: {value:g} {unit}{origin} is refused: it must be in (0, {cap:g}] {unit} "
-                             f"(SafetyCaps.{cap_name}; a smaller value tightens it)")
-
-    bound("device_timeout", s.device_timeout, DEVICE_TIMEOUT, "s", "joystick_timeout")
-    bound("camera_timeout", s.camera_timeout, CAMERA_TIMEOUT, "s", "frame_timeout")
-    bound("max_u", s.max_u, CAPS["u_max"], "m/s", "u_max")
-    bound("max_omega", s.max_omega, CAPS["omega_max"], "rad/s", "omega_max")
-    if not (0.0 <= s.deadzone < 1.0):
-        raise ValueError(f"~deadzone: must be in [0, 1), got {s.deadzone:g}")
-    if s.control_rate < MIN_CONTROL_RATE:
-        raise ValueError(f"~control_rate: {s.control_rate:g} Hz is refused: it must be >= {MIN_CONTROL_RATE:g} Hz "
-                         "(a stop reaches cmd_vel within one control period)")
-    if not s.diagnostics_rate > 0:
-        raise ValueError(f"~diagnostics_rate: must be > 0 Hz, got {s.diagnostics_rate:g}")
-    return s
-
+from .. import _core
+from ..chair import Chair, build_device
+from ..frame_log import FrameLogger
+from ..loop import ChairLoop
+from ..sources.live import _NewestItem
+from ..status import explain, overlay_extras
+from . import reconfigure, topics
+from .bag_recorder import BagRecorder
+from .master import master_online
+from .messages import camera_info_from_msg, features_msg, header_stamp, image_from_msg, image_to_msg, twist
+from .node_settings import CAPS, read_settings
 
 # -- the node -----------------------------------------------------------------------------------------------------
 class _Rate:
@@ -237,12 +95,6 @@ class _Rate:
         return (len(recent) - 1) / span if span > 0 else 0.0
 
 
-def _stamp_of(msg) -> Optional[float]:
-    """The header stamp in [s]; None when the sender left it zero."""
-    s = msg.header.stamp
-    return None if (s.secs == 0 and s.nsecs == 0) else s.to_sec()
-
-
 class AssistanceNode:
     """The node. ``make_process(camera_file, camera_info, control_params)`` builds the perception, a callable
     ``(image, t) -> result`` with ``.features`` (x_f, y_f, theta_m, rho_m, confidence, valid, valid_vp,
@@ -251,27 +103,45 @@ class AssistanceNode:
 
     def __init__(self, camera_file: Optional[str] = None, device: Optional[str] = None,
                  config_file: Optional[str] = None, make_process: Optional[Callable] = None) -> None:
+        self._read_settings(camera_file, device, config_file)
+        self._build_chair(make_process)
+        self._init_state()
+        self._open_logs()
+        self._advertise()
+        if self.camera_file:
+            self.loop = self._make_loop(self.camera_file, None)
+        self._start_perception()
+        self._subscribe()
+        self._start_tuning()
+        self._start_timers()
+
+    # -- start-up, in order ---------------------------------------------------------------------------------------
+    def _read_settings(self, camera_file, device, config_file) -> None:
+        """The chair YAML (``~config``) gives the defaults; explicit private parameters still win (node_settings)."""
         config_file = config_file if config_file is not None else rospy.get_param("~config", "")
         self.config = None
-        self.control_params = None
-        if config_file:  # the chair YAML gives the defaults; explicit private parameters still win
-            from .config import load_config
+        if config_file:
+            from ..config import load_config
 
             self.config = load_config(config_file)
-            self.control_params = self.config.control_params()
         self.settings = s = read_settings(rospy.get_param, camera_file, device, self.config, config_file or "")
         self.camera_file, self.device_kind = s.camera_file, s.device
-        # The supervisor is built here once (its checks run at start, not at the first camera_info).
-        make_supervisor(self.control_params, joystick_timeout=s.device_timeout, frame_timeout=s.camera_timeout)
 
-        perception = self.config.perception_params() if self.config is not None else None
-        self._make_process = make_process or functools.partial(default_process_factory,
-                                                                perception_params=perception)
-        self.device = build_device(s.device, topics.JOY if s.device == "joy" else s.omni_name, s.max_u,
-                                   s.max_omega, s.deadzone, s.device_timeout,
-                                   omni=self.config.device.omni if self.config is not None else None,
-                                   require_button=s.require_button)
+    def _build_chair(self, make_process) -> None:
+        """The chair (chair.Chair) with the node's timeouts and device. Its supervisor is built here once, before
+        the device: its checks run at start, not at the first camera_info."""
+        s, cfg = self.settings, self.config
+        self.chair = Chair(control_params=cfg.control_params() if cfg is not None else None,
+                           perception_params=cfg.perception_params() if cfg is not None else None,
+                           supervisor_fields={"joystick_timeout": s.device_timeout, "frame_timeout": s.camera_timeout},
+                           clock=time.monotonic, make_process=make_process)
+        self.chair.supervisor()
+        self.chair.device = self.device = build_device(
+            s.device, topics.JOY if s.device == "joy" else s.omni_name, s.max_u, s.max_omega, s.deadzone,
+            s.device_timeout, omni=cfg.device.omni if cfg is not None else None, require_button=s.require_button)
 
+    def _init_state(self) -> None:
+        s = self.settings
         self._loop_lock = threading.Lock()
         self.loop: Optional[ChairLoop] = None
         self.tuning = reconfigure.LiveTuning(self._law_params, self.apply_control_params, self.apply_speed_scaling,
@@ -290,9 +160,13 @@ class AssistanceNode:
         self.first_tick_error: Optional[str] = None
         self.io_errors = 0
         self.log_dropped = 0
+        self.odom_messages = 0
         self._images: deque = deque(maxlen=4)   # (reading, image) of the recent frames, for the bag
         self._closed = False
 
+    def _open_logs(self) -> None:
+        """The CSV log and the rosbag, written by their own thread (a slow disk never delays cmd_vel)."""
+        s = self.settings
         self.logger = FrameLogger(s.log_csv, extra_columns=("frame_freshness", "joystick_freshness", "new_frame",
                                                             *self.tuning.values)) if s.log_csv else None
         self.bag = BagRecorder(s.rosbag, images=s.rosbag_images) if s.rosbag else None
@@ -302,17 +176,18 @@ class AssistanceNode:
             self._io_thread = threading.Thread(target=self._io_worker, name="wvs-log", daemon=True)
             self._io_thread.start()
 
+    def _advertise(self) -> None:
         self.cmd_pub = rospy.Publisher(topics.CMD_VEL, Twist, queue_size=1)
         self.features_pub = rospy.Publisher(topics.FEATURES, Float64MultiArray, queue_size=1)
         self.diag_pub = rospy.Publisher(topics.DIAGNOSTICS, DiagnosticArray, queue_size=1)
         self.overlay_pub = rospy.Publisher(topics.OVERLAY, Image, queue_size=1)
 
-        if self.camera_file:
-            self.loop = self._make_loop(self.camera_file, None)
-
+    def _start_perception(self) -> None:
         self._mailbox = _NewestItem()
         self._worker = threading.Thread(target=self._perception_worker, name="wvs-perception", daemon=True)
         self._worker.start()
+
+    def _subscribe(self) -> None:
         self.info_sub = rospy.Subscriber(topics.CAMERA_INFO, CameraInfo, self.on_camera_info, queue_size=1)
         self.image_sub = rospy.Subscriber(topics.IMAGE, Image, self.on_image, queue_size=1,
                                           buff_size=2 ** 24)
@@ -323,12 +198,16 @@ class AssistanceNode:
             self.odom_sub = rospy.Subscriber(topics.ODOM, Odometry, self.on_odom, queue_size=1)
         except ImportError:  # python3-nav-msgs not installed: predictions from the commands
             rospy.logwarn("wheelchair_vs: nav_msgs not installed, odom not read")
-        self.odom_messages = 0
+
+    def _start_tuning(self) -> None:
         try:  # live tuning; values already on the parameter server apply now, before the first tick
             self.reconfigure_server = reconfigure.start_server(self.tuning)
         except ImportError:
             rospy.logwarn("wheelchair_vs: dynamic_reconfigure not installed (python3-dynamic-reconfigure): "
                           "no live tuning")
+
+    def _start_timers(self) -> None:
+        s = self.settings
         self.control_timer = rospy.Timer(rospy.Duration(1.0 / s.control_rate), self.on_control)
         self.diag_timer = rospy.Timer(rospy.Duration(1.0 / s.diagnostics_rate), self.on_diagnostics)
         rospy.on_shutdown(self.shutdown)
@@ -338,20 +217,22 @@ class AssistanceNode:
                       self.camera_file or "from camera_info", s.control_rate, s.camera_timeout,
                       s.device_timeout, s.max_u, s.max_omega)
 
+    @property
+    def control_params(self):
+        """The law's parameters the loop is built with (None: the product's defaults); live tuning changes them."""
+        return self.chair.control_params
+
     def _make_loop(self, camera_file, camera_info) -> ChairLoop:
-        s = self.settings
-        perceive = self._make_process(camera_file, camera_info, self.control_params)
+        perceive = self.chair.perceive(camera_file, camera_info)
         owner = getattr(perceive, "__self__", None)
         self._overlay_owner = owner if hasattr(owner, "overlay") else None
-        supervisor = make_supervisor(self.control_params, joystick_timeout=s.device_timeout,
-                                     frame_timeout=s.camera_timeout)
-        return ChairLoop(perceive, supervisor, clock=time.monotonic)
+        return self.chair.loop(perceive=perceive)
 
     # -- live tuning (reconfigure.py) ----------------------------------------------------------------------------
     def _law_params(self):
         """The law's parameters in force (the loop's, or those it will be built with)."""
         if self.control_params is None:
-            from .config import default_control_params
+            from ..config import default_control_params
 
             return default_control_params()
         return self.control_params
@@ -364,7 +245,7 @@ class AssistanceNode:
                 self.loop.set_control_params(params)
             else:
                 _core.AssistanceController(params)  # the same checks; nothing to replace yet
-            self.control_params = params
+            self.chair.control_params = params
 
     def apply_speed_scaling(self, max_u: float, max_omega: float) -> None:
         """Live tuning: the device's full-stick speeds, from its next message on; ValueError above a cap."""
@@ -412,7 +293,7 @@ class AssistanceNode:
             rospy.logwarn_throttle(5.0, "wheelchair_vs: no calibration yet (no ~camera_file, no camera_info): "
                                         "cmd_vel stays zero")
             return
-        self._mailbox.put((image, _stamp_of(msg), received, msg.header.frame_id))
+        self._mailbox.put((image, header_stamp(msg), received, msg.header.frame_id))
 
     def _perception_worker(self) -> None:
         """Takes the newest frame, runs the loop's perception on it (older unread frames were dropped)."""
@@ -449,9 +330,7 @@ class AssistanceNode:
 
     # -- the control tick ---------------------------------------------------------------------------------------
     def _send(self, u: float, omega: float, fx: float, fy: float) -> None:
-        twist = Twist()
-        twist.linear.x, twist.angular.z = u, omega
-        self.cmd_pub.publish(twist)
+        self.cmd_pub.publish(twist(u, omega))
         self.cmd_rate.tick()
         try:
             self.device.apply_force(fx, fy)
@@ -625,37 +504,6 @@ class AssistanceNode:
 
 def _tuning_log(level: str, text: str) -> None:
     (rospy.loginfo if level == "info" else rospy.logwarn)(f"wheelchair_vs: {text}")
-
-
-def default_process_factory(camera_file, camera_info, control_params, perception_params=None):
-    """``Pipeline(camera, control_params, perception_params).perceive`` (features only; the SafetySupervisor
-    runs the law). A bound method, so that ``.__self__.overlay`` draws the pipeline's overlay."""
-    from .runner import make_perception
-
-    return make_perception(camera_file, camera_info, control_params, perception_params).perceive
-
-
-def master_online(wait_s: float = 3.0, out=None) -> bool:
-    """True when the ROS master answers within ``wait_s``; else one line on stderr naming roscore and
-    ROS_MASTER_URI (rospy.init_node would otherwise retry for ever)."""
-    import os
-    import sys
-
-    import rosgraph
-
-    uri = os.environ.get("ROS_MASTER_URI", "http://localhost:11311 (ROS_MASTER_URI unset)")
-    deadline = time.monotonic() + wait_s
-    while True:
-        try:
-            if rosgraph.is_master_online():
-                return True
-        except Exception:
-            pass
-        if time.monotonic() > deadline:
-            print(f"wheelchair-vs: no ROS master at {uri}: start one with 'roscore' (or set ROS_MASTER_URI to "
-                  "the running master) and try again", file=out or sys.stderr)
-            return False
-        time.sleep(0.2)
 
 
 def main(camera_file: Optional[str] = None, device: Optional[str] = None, config_file: Optional[str] = None,

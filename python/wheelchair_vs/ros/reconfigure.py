@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from types import SimpleNamespace
 from typing import Callable, Dict, Optional
 
-from . import _core
+from .. import _core
 
 __all__ = ["Tunable", "TUNABLES", "LAW", "SPEED", "config_type", "current_values", "law_with", "LiveTuning",
            "start_server"]

@@ -46,11 +46,11 @@ import numpy as np
 
 from .. import _core
 from ..devices import OmniMapping
-from .. import topics
+from . import topics
 from ..frame_log import FEATURE_FIELDS
-from .camera_source import SimCameraSource
-from .chair import Chair
-from .closed_loop import (MODES, RunLog, Scenario, SimClock, advance_physics, make_camera, make_control_params,
+from ..sim.camera_source import SimCameraSource
+from ..sim.chair import Chair
+from ..sim.closed_loop import (MODES, RunLog, Scenario, SimClock, advance_physics, make_camera, make_control_params,
                           make_rig, make_world, run)
 
 __all__ = ["RosMaster", "SimBridge", "NodeProcess", "write_chair_yaml", "write_camera_yaml", "run_ros",
@@ -60,7 +60,7 @@ __all__ = ["RosMaster", "SimBridge", "NodeProcess", "write_chair_yaml", "write_c
 ROS_MODES = ("assist", "assist_haptic")  # the modes that go through the node
 # faults injected on the image topic (sim/faults.py): frames not published, the same pixels again, stamps that lie
 ROS_FAULTS = ("dropped_frames", "frozen_camera", "latency_spike", "clock_jump_back", "clock_jump_forward")
-NODE_NAME = "wheelchair_vs"              # ros_node.main's node name
+NODE_NAME = "wheelchair_vs"              # ros.node.main's node name
 OMNI = topics.OMNI                        # the Omni driver's name (its topics: phantom/pose, ...)
 
 
@@ -101,8 +101,8 @@ def _camera_info(sc: Scenario):
 
 
 def write_camera_yaml(sc: Scenario, path) -> Path:
-    """The simulated camera as a ROS camera_info YAML (``runner.camera_info_yaml``)."""
-    from ..runner import camera_info_yaml
+    """The simulated camera as a ROS camera_info YAML (``camera.camera_info_yaml``)."""
+    from ..camera import camera_info_yaml
 
     path = Path(path)
     path.write_text(camera_info_yaml(_camera_info(sc)))
@@ -163,7 +163,7 @@ def write_chair_yaml(sc: Scenario, folder) -> Path:
     folder.mkdir(parents=True, exist_ok=True)
     write_camera_yaml(sc, folder / "camera.yaml")
     path = folder / "chair.yaml"
-    text = ("# wheelchair-vs SIL: the simulated chair (sim/ros_sil.py chair_config_dict)\n"
+    text = ("# wheelchair-vs SIL: the simulated chair (ros/sil.py chair_config_dict)\n"
             + yaml.safe_dump(chair_config_dict(sc, "camera.yaml"), sort_keys=False))
     path.write_text(text)
     return path
@@ -308,7 +308,7 @@ class SimBridge:
         from diagnostic_msgs.msg import DiagnosticArray
         from std_msgs.msg import Float64MultiArray
 
-        from ..devices import omni_msg_classes
+        from .devices import omni_msg_classes
 
         self.rospy = rospy
         self.mapping = mapping or OmniMapping()
@@ -713,7 +713,7 @@ def evaluate_ros(runs: int, seed: int, out, users, widths, length: float = 20.0,
 
     from .. import WheelchairVsError
     from ..commands.evaluate import _prepare
-    from .metrics import json_ready, print_batch, run_metrics, summarize_batch, write_batch
+    from ..sim.metrics import json_ready, print_batch, run_metrics, summarize_batch, write_batch
 
     if oracle:
         raise ValueError("--ros runs the node's real perception on rendered frames; --oracle does not apply")
@@ -793,9 +793,9 @@ def evaluate_ros_faults(runs: int, seed: int, out, users, widths, length: float 
     from tqdm import tqdm
 
     from ..commands.evaluate import _prepare
-    from .fault_eval import format_fault_table, rule_stop_latency, stop_latency, unsafe_motion_events
-    from .faults import Fault
-    from .metrics import json_ready
+    from ..sim.fault_eval import format_fault_table, rule_stop_latency, stop_latency, unsafe_motion_events
+    from ..sim.faults import Fault
+    from ..sim.metrics import json_ready
 
     names = list(names or ROS_FAULTS)
     for n in names:

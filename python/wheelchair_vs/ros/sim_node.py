@@ -3,7 +3,7 @@
     export ROS_PACKAGE_PATH=$PWD/ros:$ROS_PACKAGE_PATH
     roslaunch launch/sim.launch user:=drifting width:=1.8 seed:=3      # then: rqt_image_view /wheelchair_vs_sim/overlay
 
-It runs one scenario of the closed-loop simulator in real time (``ros_sil.run_ros``: render, publish
+It runs one scenario of the closed-loop simulator in real time (``ros.sil.run_ros``: render, publish
 ``camera/image_raw`` + ``camera/camera_info`` and the simulated stick as the Omni driver on ``phantom/pose`` /
 ``phantom/button``; drive the simulated chair with the node's ``cmd_vel``; in ``assist_haptic`` the node's
 ``phantom/force_feedback`` pushes the simulated stick), then starts over (``~repeat``) with the next seed.
@@ -14,7 +14,7 @@ Publishes ``~overlay`` (bgr8: the camera frame with the node's features and comm
 the chair, its footprint and trail), drawn only while someone subscribes.
 
 ``--write-config DIR [--user U --width W --seed S --length L]`` (no ROS): writes the chair YAML and the camera
-calibration the assistance node must run with for that scenario (``ros_sil.write_chair_yaml``) and prints the
+calibration the assistance node must run with for that scenario (``ros.sil.write_chair_yaml``) and prints the
 chair YAML's path; ``sim.launch`` runs it from a ``<param command=...>`` so the file exists before the nodes start.
 """
 from __future__ import annotations
@@ -29,25 +29,28 @@ import numpy as np
 
 
 def _scenario(user: str, width: float, seed: int, length: float):
-    from .closed_loop import Scenario
+    from ..sim.closed_loop import Scenario
 
     return Scenario(user=str(user), width_m=float(width), seed=int(seed), length_m=float(length))
 
 
 def write_config(folder, user="jerky", width=1.5, seed=7, length=20.0) -> Path:
-    from .ros_sil import write_chair_yaml
+    from .sil import write_chair_yaml
 
     return write_chair_yaml(_scenario(user, width, seed, length), folder)
 
 
 class _Overlay:
-    """Camera frame + the node's features (runner.draw_overlay) beside a top-down view (sim/topdown.py)."""
+    """Camera frame + the node's features (the core's Overlay) beside a top-down view (sim/topdown.py)."""
 
     def __init__(self, rospy, world, sc):
         from sensor_msgs.msg import Image
 
-        from .topdown import TopDownView
+        from .. import Overlay
+        from ..sim.closed_loop import make_camera
+        from ..sim.topdown import TopDownView
 
+        self.overlay = Overlay(make_camera(sc))
         self.pub = rospy.Publisher("~overlay", Image, queue_size=1)
         self.view = TopDownView(world, width_px=320, height_px=480)
         self.world, self.sc, self.trail = world, sc, []
@@ -57,8 +60,8 @@ class _Overlay:
         import cv2
 
         from .. import _core
-        from ..runner import draw_overlay
-        from ..sources import image_to_msg
+        from ..status import overlay_extras
+        from .messages import image_to_msg
 
         if k == 0:
             self.trail.clear()
@@ -67,7 +70,8 @@ class _Overlay:
             return
         row = {key: log.rows[key][-1] for key in ("t", "u_op", "omega_op", "u", "omega", "h_xf", "h_thetam",
                                                   "f_x", "f_y", "clearance")}
-        cam = draw_overlay(image, dict(rec, gate=log.safety_state[-1] if log.safety_state else ""))
+        state = log.safety_state[-1] if log.safety_state else ""
+        cam = self.overlay.draw(image, rec, **overlay_extras(dict(rec, safety_state=state)))
         label = (f"{log.mode} (ROS node)  t = {row['t']:.1f} s\nu_op {row['u_op']:+.2f}  w_op {row['omega_op']:+.2f}\n"
                  f"u    {row['u']:+.2f}  w    {row['omega']:+.2f}\nclearance {row['clearance']:.2f} m\n"
                  f"{log.safety_state[-1] if log.safety_state else ''}")
@@ -85,7 +89,7 @@ class _Overlay:
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if "--write-config" in argv:
-        p = argparse.ArgumentParser(prog="ros_sim_node --write-config")
+        p = argparse.ArgumentParser(prog="wheelchair_vs.ros.sim_node --write-config")
         p.add_argument("--write-config", metavar="DIR", required=True)
         p.add_argument("--user", default="jerky")
         p.add_argument("--width", type=float, default=1.5)
@@ -97,9 +101,9 @@ def main(argv=None) -> int:
 
     import rospy
 
-    from .closed_loop import make_world
-    from .metrics import run_metrics
-    from .ros_sil import ROS_MODES, SimBridge, _camera_info, _warm_up, make_camera, run_ros
+    from ..sim.closed_loop import make_world
+    from ..sim.metrics import run_metrics
+    from .sil import ROS_MODES, SimBridge, _camera_info, _warm_up, make_camera, run_ros
 
     rospy.init_node("wheelchair_vs_sim", argv=["wheelchair_vs_sim"] + argv)
     user = str(rospy.get_param("~user", "jerky"))

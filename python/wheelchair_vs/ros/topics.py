@@ -20,7 +20,7 @@ FEATURES = "~features"           # std_msgs/Float64MultiArray, frame_log.FEATURE
 OVERLAY = "~overlay"             # sensor_msgs/Image, the perception overlay
 DIAGNOSTICS = "/diagnostics"
 
-# The topics of a rosbag written by a run (frame_log.BagRecorder), relative to the bag.
+# The topics of a rosbag written by a run (ros.bag_recorder.BagRecorder), relative to the bag.
 BAG_CMD_VEL = CMD_VEL
 BAG_FEATURES = "features"
 BAG_FORCE = "force"

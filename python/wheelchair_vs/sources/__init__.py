@@ -9,21 +9,21 @@ Every source yields :class:`Frame` objects (image + capture timestamp) through `
 
 Backends: :class:`CaptureSource` (OpenCV capture from a device index or a V4L2 path),
 :class:`GStreamerSource` (a GStreamer pipeline through PyGObject), :class:`VideoFileSource`,
-:class:`ImageFolderSource` (sorted images at a fixed rate), :class:`RosImageSource` (a ``sensor_msgs/Image``
-topic, + ``CameraInfo``) and :class:`RosbagSource`. :func:`open_source` picks one from a string.
+:class:`ImageFolderSource` (sorted images at a fixed rate), and the two ROS backends of the ``ros`` package:
+``ros.image_source.RosImageSource`` (a ``sensor_msgs/Image`` topic, + ``CameraInfo``) and
+``ros.bag_source.RosbagSource``. :func:`open_source` picks one from a string.
 
-ROS is imported lazily, only by the ROS backends: the other sources work on a machine without ROS.
+The ROS backends are imported by :func:`open_source` only when asked for: the other sources work on a machine
+without ROS.
 
 One file per backend: :mod:`.frame_source` (the interface), :mod:`.live` (the mailbox of the live sources),
-:mod:`.capture`, :mod:`.gstreamer`, :mod:`.video_file`, :mod:`.image_folder`, :mod:`.ros_image`, :mod:`.bag`;
-:func:`open_source` here.
+:mod:`.capture`, :mod:`.gstreamer`, :mod:`.video_file`, :mod:`.image_folder`; :func:`open_source` here.
 """
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Optional
 
-from .bag import RosbagSource
 from .capture import CaptureSource
 from .frame_source import (IMAGE_EXTENSIONS, VIDEO_EXTENSIONS, CameraInfoData, Frame, FrameSource, SourceError,
                            SourceInfo, SourceTimeout, read_image_file)
@@ -31,13 +31,11 @@ from .gstreamer import (GST_APT_PACKAGES, GST_BGR_TAIL, GST_SINK_NAME, GStreamer
                         gstreamer_available, image_from_sample)
 from .image_folder import ImageFolderSource
 from .live import _NewestItem  # noqa: F401  (tests feed it directly)
-from .ros_image import RosImageSource, camera_info_from_msg, image_from_msg, image_to_msg
 from .video_file import VideoFileSource
 
 __all__ = ["IMAGE_EXTENSIONS", "VIDEO_EXTENSIONS", "CameraInfoData", "CaptureSource", "Frame", "FrameSource",
-           "GST_APT_PACKAGES", "GStreamerSource", "ImageFolderSource", "RosImageSource", "RosbagSource", "SourceError",
-           "SourceInfo", "SourceTimeout", "VideoFileSource", "camera_info_from_msg", "gst_modules",
-           "gstreamer_available", "image_from_msg", "image_from_sample", "image_to_msg", "open_source",
+           "GST_APT_PACKAGES", "GStreamerSource", "ImageFolderSource", "SourceError", "SourceInfo", "SourceTimeout",
+           "VideoFileSource", "gst_modules", "gstreamer_available", "image_from_sample", "open_source",
            "read_image_file"]
 
 
@@ -47,8 +45,8 @@ def open_source(spec, fps: Optional[float] = None, width: Optional[int] = None, 
     """A source from a string:
 
     ``0`` / ``/dev/video0`` → :class:`CaptureSource`; a string with ``!`` → :class:`GStreamerSource`;
-    ``ros:TOPIC`` → :class:`RosImageSource`; a ``.bag`` file → :class:`RosbagSource`; a folder →
-    :class:`ImageFolderSource`; any other file → :class:`VideoFileSource`.
+    ``ros:TOPIC`` → ``ros.image_source.RosImageSource``; a ``.bag`` file → ``ros.bag_source.RosbagSource``;
+    a folder → :class:`ImageFolderSource`; any other file → :class:`VideoFileSource`.
     """
     if isinstance(spec, int):
         return CaptureSource(spec, width, height, fps, timeout, fourcc=fourcc)
@@ -58,6 +56,8 @@ def open_source(spec, fps: Optional[float] = None, width: Optional[int] = None, 
     if "!" in spec:
         return GStreamerSource(spec, timeout)
     if spec.startswith("ros:"):
+        from ..ros.image_source import RosImageSource
+
         return RosImageSource(spec[4:] or "camera/image_raw", timeout=timeout)
     path = Path(spec)
     if path.is_dir():
@@ -65,5 +65,7 @@ def open_source(spec, fps: Optional[float] = None, width: Optional[int] = None, 
     if not path.exists():
         raise FileNotFoundError(f"camera source not found: {spec}")
     if path.suffix.lower() == ".bag":
+        from ..ros.bag_source import RosbagSource
+
         return RosbagSource(path, topic=topic)
     return VideoFileSource(path, fps=fps, realtime=realtime)

@@ -1,0 +1,52 @@
+"""A run's frames as a rosbag (the CSV log's rows as ROS messages, frame_log.py has the columns): what ``run``,
+``replay --bag`` and the node's ``~rosbag`` write, and ``replay`` of a bag reads back (ros/bag_source.py)."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Dict, Optional
+
+import numpy as np
+import rosbag
+import rospy
+from geometry_msgs.msg import Vector3Stamped
+
+from . import topics
+from .messages import features_msg, image_to_msg, twist
+
+
+class BagRecorder:
+    """Writes each frame to a rosbag: ``cmd_vel`` (Twist), ``features`` (Float64MultiArray, :data:`FEATURE_FIELDS`),
+    ``force`` (Vector3Stamped, the (f_x, f_y) of eq (14)), ``joy_command`` (Vector3Stamped: u_op, ω_op), and the
+    input image on ``camera/image_raw`` when ``images`` is true."""
+
+    def __init__(self, path, images: bool = False) -> None:
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._bag = rosbag.Bag(str(self.path), "w")
+        self.images = images
+
+    def write(self, record: Dict, image: Optional[np.ndarray] = None) -> None:
+        stamp = rospy.Time.from_sec(max(float(record.get("stamp") or 0.0), 1e-3))
+        self._bag.write(topics.BAG_CMD_VEL, twist(record.get("u") or 0.0, record.get("omega") or 0.0), stamp)
+        self._bag.write(topics.BAG_FEATURES, features_msg(record), stamp)
+        force = Vector3Stamped()
+        force.header.stamp = stamp
+        force.vector.x = float(record.get("f_x") or 0.0)
+        force.vector.y = float(record.get("f_y") or 0.0)
+        self._bag.write(topics.BAG_FORCE, force, stamp)
+        user = Vector3Stamped()
+        user.header.stamp = stamp
+        user.vector.x = float(record.get("u_op") or 0.0)
+        user.vector.z = float(record.get("omega_op") or 0.0)
+        self._bag.write(topics.BAG_USER, user, stamp)
+        if self.images and image is not None:
+            self._bag.write(topics.BAG_IMAGE, image_to_msg(image, stamp.to_sec()), stamp)
+
+    def close(self) -> None:
+        self._bag.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

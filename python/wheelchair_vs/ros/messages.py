@@ -1,0 +1,100 @@
+"""Conversions between ROS messages and the package's types: ``sensor_msgs/Image`` to and from numpy
+(np.frombuffer, no cv_bridge), ``CameraInfo`` to :class:`sources.CameraInfoData`, header stamps, the features
+and Twist messages. rospy and the message types are imported inside the functions that build messages: the
+conversions from a message work on any object with its fields."""
+from __future__ import annotations
+
+import time
+from typing import Dict, Optional
+
+import numpy as np
+
+from ..frame_log import FEATURE_FIELDS, feature_vector
+from ..sources.frame_source import CameraInfoData, SourceError
+
+_ENCODINGS = {  # encoding -> (channels, dtype)
+    "mono8": (1, np.uint8), "8UC1": (1, np.uint8), "bgr8": (3, np.uint8), "rgb8": (3, np.uint8),
+    "8UC3": (3, np.uint8), "bgra8": (4, np.uint8), "rgba8": (4, np.uint8), "8UC4": (4, np.uint8),
+    "mono16": (1, np.uint16), "16UC1": (1, np.uint16),
+}
+
+
+def image_from_msg(msg) -> np.ndarray:
+    """``sensor_msgs/Image`` → HxW uint8 gray or HxWx3 uint8 BGR (a copy owned by numpy)."""
+    enc = msg.encoding
+    if enc not in _ENCODINGS:
+        raise SourceError(f"unsupported image encoding {enc!r} (supported: {', '.join(_ENCODINGS)})")
+    channels, dtype = _ENCODINGS[enc]
+    h, w, step = int(msg.height), int(msg.width), int(msg.step)
+    itemsize = np.dtype(dtype).itemsize
+    if h <= 0 or w <= 0 or step < w * channels * itemsize or len(msg.data) < h * step:
+        raise SourceError(f"inconsistent image message: {w}x{h}, step {step}, {len(msg.data)} bytes, {enc}")
+    rows = np.frombuffer(msg.data, np.uint8, count=h * step).reshape(h, step)
+    pixels = rows[:, : w * channels * itemsize]
+    if itemsize > 1:
+        big = bool(msg.is_bigendian)
+        pixels = pixels.copy().view(np.dtype(dtype).newbyteorder(">" if big else "<")).reshape(h, w)
+        return (pixels >> 8).astype(np.uint8)
+    image = pixels.reshape(h, w, channels) if channels > 1 else pixels.reshape(h, w)
+    if enc == "rgb8":
+        image = image[:, :, ::-1]
+    elif enc in ("bgra8", "8UC4"):
+        image = image[:, :, :3]
+    elif enc == "rgba8":
+        image = image[:, :, 2::-1]
+    return np.ascontiguousarray(image)
+
+
+def image_to_msg(image: np.ndarray, stamp: Optional[float] = None, frame_id: str = "camera"):
+    """HxW uint8 (mono8) or HxWx3 uint8 BGR (bgr8) → ``sensor_msgs/Image``."""
+    import rospy
+    from sensor_msgs.msg import Image
+
+    image = np.ascontiguousarray(image)
+    if image.dtype != np.uint8 or image.ndim not in (2, 3):
+        raise SourceError(f"image_to_msg: expected uint8 HxW or HxWx3, got {image.dtype} {image.shape}")
+    msg = Image()
+    msg.header.stamp = rospy.Time.from_sec(time.time() if stamp is None else stamp)
+    msg.header.frame_id = frame_id
+    msg.height, msg.width = int(image.shape[0]), int(image.shape[1])
+    msg.encoding = "mono8" if image.ndim == 2 else "bgr8"
+    msg.is_bigendian = 0
+    msg.step = int(image.shape[1] * (1 if image.ndim == 2 else image.shape[2]))
+    msg.data = image.tobytes()
+    return msg
+
+
+def camera_info_from_msg(msg) -> CameraInfoData:
+    return CameraInfoData(width=int(msg.width), height=int(msg.height), K=tuple(float(v) for v in msg.K),
+                          D=tuple(float(v) for v in msg.D), distortion_model=msg.distortion_model or "plumb_bob")
+
+
+def stamp_or(msg, fallback: float) -> float:
+    stamp = msg.header.stamp.to_sec() if getattr(msg, "header", None) is not None else 0.0
+    return stamp if stamp > 0 else fallback
+
+
+def header_stamp(msg) -> Optional[float]:
+    """A message's header stamp in [s]; None when the sender left it zero, as many joystick drivers do."""
+    s = msg.header.stamp
+    return None if (s.secs == 0 and s.nsecs == 0) else s.to_sec()
+
+
+def features_msg(record: Dict):
+    """A ``std_msgs/Float64MultiArray`` with :data:`FEATURE_FIELDS`; the layout's label names them."""
+    from std_msgs.msg import Float64MultiArray, MultiArrayDimension
+
+    msg = Float64MultiArray()
+    msg.layout.dim = [MultiArrayDimension(label=",".join(FEATURE_FIELDS), size=len(FEATURE_FIELDS),
+                                          stride=len(FEATURE_FIELDS))]
+    msg.data = feature_vector(record)
+    return msg
+
+
+def twist(u: float, omega: float):
+    """A ``geometry_msgs/Twist`` with linear.x = u [m/s] and angular.z = omega [rad/s], the rest zero."""
+    from geometry_msgs.msg import Twist
+
+    msg = Twist()
+    msg.linear.x, msg.angular.z = float(u), float(omega)
+    return msg
