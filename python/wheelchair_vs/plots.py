@@ -1,13 +1,24 @@
-"""Paper-layout figures from a frame log (matplotlib, Agg backend, no display needed):
+"""The paper-layout figures, in one module (matplotlib, Agg backend, no display needed).
+
+From one frame log (:func:`plot_log`, :func:`plot_records`: ``replay`` and ``plot``):
 
 - ``features.png``: x_f with h_xf and θ_m with h_θm (the paper's Figs. 17-18: feature on the left axis, its
   activation weight on the right axis, the safe and tolerated bounds as horizontal lines when given);
 - ``force.png``: f_x and f_y (Fig. 19);
 - ``velocities.png``: u_op vs u and ω_op vs ω (Fig. 20);
 - ``correction.png``: u_c and ω_c (Fig. 21).
+
+From simulated runs, one row or one line per mode (:func:`plot_runs`; the demo report, sim/report.py, adds
+its top-down map):
+
+- ``fig_xf.png``, ``fig_theta_m.png``: the feature measured and its ground truth, the intervals and the
+  activation h (Figs. 12-13 and 17-18);
+- ``fig_velocities.png``: u vs u_op and ω vs ω_op (Figs. 14 and 20);
+- ``fig_forces.png``: the force on the stick (Fig. 19); ``fig_corrections.png``: u_c and ω_c (Fig. 21).
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Dict, List, Optional
 
@@ -15,8 +26,11 @@ import numpy as np
 
 from .frame_log import read_log
 
+MODE_COLOURS = {"manual": "tab:red", "assist": "tab:blue", "assist_haptic": "tab:green"}
 
-def _plt():
+
+def pyplot():
+    """matplotlib.pyplot on the Agg backend (files only, no display)."""
     import matplotlib
 
     matplotlib.use("Agg", force=True)
@@ -39,20 +53,25 @@ def plot_log(log_path, out_dir, bounds: Optional[dict] = None) -> List[Path]:
     return plot_records(log, out_dir, bounds=bounds, title=Path(log_path).name)
 
 
-def _save(plt, fig, axes, path: Path, paths: List[Path]) -> None:
-    """Grid and legend on each of `axes`, then write `path` (100 dpi), close the figure, record the path."""
-    for ax in axes:
-        ax.grid(True, alpha=0.3)
-        ax.legend()
+def save_figure(plt, fig, path: Path, paths: List[Path], dpi: int = 100) -> None:
+    """Lay the figure out, write `path`, close the figure, record the path."""
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    fig.savefig(path, dpi=dpi)
     plt.close(fig)
     paths.append(path)
 
 
+def _save(plt, fig, axes, path: Path, paths: List[Path]) -> None:
+    """Grid and legend on each of `axes`, then write `path` (100 dpi)."""
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend()
+    save_figure(plt, fig, path, paths)
+
+
 def plot_records(log: Dict[str, np.ndarray], out_dir, bounds: Optional[dict] = None,
                  title: str = "") -> List[Path]:
-    plt = _plt()
+    plt = pyplot()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     t = log["t"].astype(float)
@@ -75,10 +94,7 @@ def plot_records(log: Dict[str, np.ndarray], out_dir, bounds: Optional[dict] = N
         ax2.set_ylabel(wlabel, color="r")
     axes[0].set_title(f"Visual features and activation (Figs. 17-18) {title}".strip())
     axes[1].set_xlabel("t [s]")
-    fig.tight_layout()
-    paths.append(out / "features.png")
-    fig.savefig(paths[-1], dpi=100)
-    plt.close(fig)
+    save_figure(plt, fig, out / "features.png", paths)
 
     fig, ax = plt.subplots(figsize=(8, 3.5))
     ax.plot(t, _col(log, "f_x", n), label="$f_x$")
@@ -107,4 +123,101 @@ def plot_records(log: Dict[str, np.ndarray], out_dir, bounds: Optional[dict] = N
     axes[1].set_xlabel("t [s]")
     axes[0].set_title("Automatic correction $u_c = -\\lambda J^{\\oplus H} e$ (Fig. 21)")
     _save(plt, fig, axes, out / "correction.png", paths)
+    return paths
+
+
+# -- simulated runs, one per mode (the demo report) --------------------------------------------------------------
+def _save_pair(plt, fig, axes, path, paths) -> None:
+    """The time axis and legends of a two-row figure, then write `path` (110 dpi)."""
+    axes[1].set_xlabel("t [s]")
+    for a in axes:
+        a.legend(loc="upper right", fontsize=7)
+    save_figure(plt, fig, path, paths, dpi=110)
+
+
+def _interval_band(ax, iv, colour="tab:gray"):
+    if iv is None:
+        return
+    ax.axhspan(iv.safe_min, iv.safe_max, color="tab:green", alpha=0.08, lw=0)
+    for v, ls in ((iv.min, "-"), (iv.safe_min, "--"), (iv.safe_max, "--"), (iv.max, "-")):
+        ax.axhline(v, color=colour, ls=ls, lw=0.8)
+
+
+def _feature_figure(plt, logs, key, gt_key, h_key, iv_attr, label, path, paths):
+    fig, axes = plt.subplots(len(logs), 1, figsize=(10, 2.6 * len(logs)), sharex=True, squeeze=False)
+    for ax, log in zip(axes[:, 0], logs):
+        c = log.cols
+        ax.plot(c["t"], c[key], color="k", lw=1.2, label=f"{label} (measured)")
+        ax.plot(c["t"], c[gt_key], color="tab:orange", lw=1.0, ls="--", label=f"{label} (ground truth)")
+        _interval_band(ax, getattr(log, iv_attr))
+        if iv_attr == "theta_interval" and math.isfinite(log.theta_star):
+            ax.axhline(log.theta_star, color="tab:purple", lw=0.8, ls=":", label="θ_m*")
+        iv = getattr(log, iv_attr)
+        lo, hi = iv.min - 0.25 * (iv.max - iv.min), iv.max + 0.25 * (iv.max - iv.min)
+        ax.set_ylim(lo, hi)
+        ax.set_ylabel(label)
+        ax2 = ax.twinx()
+        ax2.fill_between(c["t"], 0, np.nan_to_num(c[h_key]), color="tab:blue", alpha=0.25, step="mid",
+                         label=f"h ({label})")
+        ax2.set_ylim(0, 1.05)
+        ax2.set_ylabel("activation h")
+        ax.set_title(f"{log.mode}: {label} with its activation factor h")
+        ax.legend(loc="upper left", fontsize=7, ncol=3)
+    axes[-1, 0].set_xlabel("t [s]")
+    save_figure(plt, fig, path, paths, dpi=110)
+
+
+def plot_runs(logs, out) -> List[Path]:
+    """Writes the figures of simulated runs (sim.RunLog, one per mode: ``cols``, ``mode``, the intervals,
+    ``theta_star``) into `out`; returns their paths."""
+    plt = pyplot()
+    out = Path(out)
+    paths = []
+
+    _feature_figure(plt, logs, "x_f", "x_f_gt", "h_xf", "xf_interval", "x_f", out / "fig_xf.png", paths)  # Figs. 12, 17
+    _feature_figure(plt, logs, "theta_m", "theta_m_gt", "h_thetam", "theta_interval", "θ_m [rad]",
+                    out / "fig_theta_m.png", paths)  # Figs. 13 and 18
+
+    # Figs. 14 and 20: u vs u_op and ω vs ω_op.
+    fig, axes = plt.subplots(len(logs), 2, figsize=(12, 2.5 * len(logs)), sharex=True, squeeze=False)
+    for row, log in zip(axes, logs):
+        c = log.cols
+        row[0].plot(c["t"], c["u_op"], color="tab:orange", lw=1.0, label="u_op (user)")
+        row[0].plot(c["t"], c["u"], color="k", lw=1.0, label="u (sent)")
+        row[0].set_ylabel("[m/s]")
+        row[0].set_title(f"{log.mode}: u and u_op")
+        row[1].plot(c["t"], c["omega_op"], color="tab:orange", lw=1.0, label="ω_op (user)")
+        row[1].plot(c["t"], c["omega"], color="k", lw=1.0, label="ω (sent)")
+        row[1].set_ylabel("[rad/s]")
+        row[1].set_title(f"{log.mode}: ω and ω_op")
+        for a in row:
+            a.legend(loc="upper right", fontsize=7)
+    for a in axes[-1]:
+        a.set_xlabel("t [s]")
+    save_figure(plt, fig, out / "fig_velocities.png", paths, dpi=110)
+
+    # Fig. 19: forces on the stick (haptic runs); Fig. 21: corrections u_c, ω_c (assisted runs).
+    assisted = [lg for lg in logs if lg.mode != "manual"]
+    if assisted:
+        fig, axes = plt.subplots(2, 1, figsize=(10, 5), sharex=True)
+        for log in assisted:
+            c = log.cols
+            col = MODE_COLOURS.get(log.mode, "k")
+            axes[0].plot(c["t"], c["f_x"], color=col, lw=1.0, label=f"{log.mode} f_x")
+            axes[1].plot(c["t"], c["f_y"], color=col, lw=1.0, label=f"{log.mode} f_y")
+        axes[0].set_ylabel("f_x [N] (forward)")
+        axes[1].set_ylabel("f_y [N] (right)")
+        axes[0].set_title("Force applied on the joystick (Fig. 19); zero without a haptic device")
+        _save_pair(plt, fig, axes, out / "fig_forces.png", paths)
+
+        fig, axes = plt.subplots(2, 1, figsize=(10, 5), sharex=True)
+        for log in assisted:
+            c = log.cols
+            col = MODE_COLOURS.get(log.mode, "k")
+            axes[0].plot(c["t"], c["omega_c"], color=col, lw=1.0, label=log.mode)
+            axes[1].plot(c["t"], c["u_c"], color=col, lw=1.0, label=log.mode)
+        axes[0].set_ylabel("ω_c [rad/s]")
+        axes[1].set_ylabel("u_c [m/s]")
+        axes[0].set_title("Corrective velocities u_c = -λ J^⊕H e (Fig. 21)")
+        _save_pair(plt, fig, axes, out / "fig_corrections.png", paths)
     return paths

@@ -42,28 +42,31 @@ def _video_writer(path: Path, fps: float):
                               ffmpeg_log_level="error", output_params=["-preset", "veryfast"])
 
 
-def _frame_writer(writer, world, fov):
+def _frame_writer(writer, world, fov, camera):
     import cv2
     import numpy as np
 
-    from ..sim.report import draw_gt_overlay
-    from ..status import overlay_extras
+    from .. import Overlay
     from ..sim.topdown import TopDownView
+    from ..status import overlay_extras
 
     view = TopDownView(world, width_px=320, height_px=480)
     trail = []
+    oracle = []  # the Overlay of the oracle runs' camera (no pipeline): the ground truth in orange
 
     def on_frame(log, k, image, result, pipeline, chair):
         if k == 0:
             trail.clear()
         trail.append((chair.x, chair.y))
+        last = {key: log.rows[key][-1] for key in ("u", "omega", "u_op", "omega_op", "f_x", "f_y", "h_xf",
+                                                   "h_thetam")}
+        last.update(safety_state=log.safety_state[-1] if log.safety_state else "")
         if pipeline is not None:
-            last = {key: log.rows[key][-1] for key in ("u", "omega", "u_op", "omega_op", "f_x", "f_y", "h_xf",
-                                                       "h_thetam")}
-            last.update(safety_state=log.safety_state[-1] if log.safety_state else "")
             cam_img = pipeline.overlay(image, result, **overlay_extras(last))
-        else:
-            cam_img = draw_gt_overlay(image, result)
+        else:  # the oracle: the law ran on the ground truth, nothing was measured
+            if not oracle:
+                oracle.append(Overlay(camera))
+            cam_img = oracle[0].draw(image, None, truth=result, **overlay_extras(last))
         row = {key: log.rows[key][-1] for key in ("t", "u_op", "omega_op", "u", "omega", "h_xf", "h_thetam", "f_x", "f_y")}
         label = (f"{log.mode}  t = {row['t']:.1f} s\nu_op {row['u_op']:+.2f}  w_op {row['omega_op']:+.2f}\n"
                  f"u    {row['u']:+.2f}  w    {row['omega']:+.2f}\nh = ({row['h_xf']:.2f}, {row['h_thetam']:.2f})\n"
@@ -92,7 +95,7 @@ def run_demo(out: Path, user: str = "drifting", width: float = 1.2, length: floa
              size: str = "640x480", lighting: float = 1.0) -> dict:
     from tqdm import tqdm
 
-    from ..sim import MODES, Scenario, aggregate, format_table, make_world, run, run_metrics
+    from ..sim import MODES, Scenario, aggregate, format_table, make_camera, make_world, run, run_metrics
     from ..sim.metrics import json_ready
     from ..sim.report import plot_runs, write_log_csv
 
@@ -108,7 +111,7 @@ def run_demo(out: Path, user: str = "drifting", width: float = 1.2, length: floa
     est_frames = int(goal / (sc.joystick.u_max * 0.75) * fps) + 1
     bar = tqdm(total=est_frames * len(MODES), unit="frame", disable=quiet, desc="simulating")
     writer = _video_writer(out / "demo.mp4", fps) if video else None
-    on_frame = _frame_writer(writer, world, math.radians(sc.hfov_deg)) if writer else None
+    on_frame = _frame_writer(writer, world, math.radians(sc.hfov_deg), make_camera(sc)) if writer else None
     logs, modes = [], {}
     t0 = time.perf_counter()
     try:
