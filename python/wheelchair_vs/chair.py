@@ -49,7 +49,8 @@ def _supervisor_fields(cfg, fps=None) -> dict:
 
 def make_chair_supervisor(cfg, fps=None):
     """The SafetySupervisor of a chair YAML (config.ChairConfig): its control parameters and timeouts. A looser
-    value than the caps is an error naming the field (the config loader checks it first)."""
+    value than the caps is an error naming the field (the config loader checks it first). ``run``'s own
+    (build_chair's) unless ``fps`` gives another frame rate for the frame timeout."""
     return make_supervisor(cfg.control_params(), **_supervisor_fields(cfg, fps))
 
 

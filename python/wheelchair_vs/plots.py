@@ -167,6 +167,20 @@ def _feature_figure(plt, logs, key, gt_key, h_key, iv_attr, label, path, paths):
     save_figure(plt, fig, path, paths, dpi=110)
 
 
+def _modes_figure(plt, logs, rows, title, path, paths) -> None:
+    """Two rows, one line per mode: ``rows`` = ((column, y label, line label after the mode), (...))."""
+    fig, axes = plt.subplots(2, 1, figsize=(10, 5), sharex=True)
+    for log in logs:
+        c = log.cols
+        col = MODE_COLOURS.get(log.mode, "k")
+        for ax, (key, _, suffix) in zip(axes, rows):
+            ax.plot(c["t"], c[key], color=col, lw=1.0, label=f"{log.mode}{suffix}")
+    for ax, (_, ylabel, _) in zip(axes, rows):
+        ax.set_ylabel(ylabel)
+    axes[0].set_title(title)
+    _save_pair(plt, fig, axes, path, paths)
+
+
 def plot_runs(logs, out) -> List[Path]:
     """Writes the figures of simulated runs (sim.RunLog, one per mode: ``cols``, ``mode``, the intervals,
     ``theta_star``) into `out`; returns their paths."""
@@ -199,25 +213,9 @@ def plot_runs(logs, out) -> List[Path]:
     # Fig. 19: forces on the stick (haptic runs); Fig. 21: corrections u_c, ω_c (assisted runs).
     assisted = [lg for lg in logs if lg.mode != "manual"]
     if assisted:
-        fig, axes = plt.subplots(2, 1, figsize=(10, 5), sharex=True)
-        for log in assisted:
-            c = log.cols
-            col = MODE_COLOURS.get(log.mode, "k")
-            axes[0].plot(c["t"], c["f_x"], color=col, lw=1.0, label=f"{log.mode} f_x")
-            axes[1].plot(c["t"], c["f_y"], color=col, lw=1.0, label=f"{log.mode} f_y")
-        axes[0].set_ylabel("f_x [N] (forward)")
-        axes[1].set_ylabel("f_y [N] (right)")
-        axes[0].set_title("Force applied on the joystick (Fig. 19); zero without a haptic device")
-        _save_pair(plt, fig, axes, out / "fig_forces.png", paths)
-
-        fig, axes = plt.subplots(2, 1, figsize=(10, 5), sharex=True)
-        for log in assisted:
-            c = log.cols
-            col = MODE_COLOURS.get(log.mode, "k")
-            axes[0].plot(c["t"], c["omega_c"], color=col, lw=1.0, label=log.mode)
-            axes[1].plot(c["t"], c["u_c"], color=col, lw=1.0, label=log.mode)
-        axes[0].set_ylabel("ω_c [rad/s]")
-        axes[1].set_ylabel("u_c [m/s]")
-        axes[0].set_title("Corrective velocities u_c = -λ J^⊕H e (Fig. 21)")
-        _save_pair(plt, fig, axes, out / "fig_corrections.png", paths)
+        _modes_figure(plt, assisted, (("f_x", "f_x [N] (forward)", " f_x"), ("f_y", "f_y [N] (right)", " f_y")),
+                      "Force applied on the joystick (Fig. 19); zero without a haptic device", out / "fig_forces.png",
+                      paths)
+        _modes_figure(plt, assisted, (("omega_c", "ω_c [rad/s]", ""), ("u_c", "u_c [m/s]", "")),
+                      "Corrective velocities u_c = -λ J^⊕H e (Fig. 21)", out / "fig_corrections.png", paths)
     return paths

@@ -474,15 +474,6 @@ def _writable(path: Path) -> bool:
     return p.is_dir() and os.access(p, os.W_OK | os.X_OK)
 
 
-def _rosbag_missing() -> str:
-    """Why rosbag cannot be imported ("" when it can); ros.master imports rospy, which may be missing too."""
-    try:
-        from ..ros.master import rosbag_missing
-    except ImportError as exc:
-        return str(exc)
-    return rosbag_missing()
-
-
 def _check_output(cfg, state, report, **_) -> None:
     o = cfg.output
     parts, bad = [], []
@@ -496,7 +487,9 @@ def _check_output(cfg, state, report, **_) -> None:
         p = Path(cfg.path(value))
         (parts if _writable(p.parent) else bad).append(f"output.{name} {p}")
     if o.rosbag:
-        missing = _rosbag_missing()
+        from ..ros.bag_recorder import rosbag_missing
+
+        missing = rosbag_missing()
         if missing:
             bad.append(f"output.rosbag needs the rosbag module ({missing})")
     if bad:

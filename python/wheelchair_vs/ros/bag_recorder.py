@@ -1,17 +1,25 @@
 """A run's frames as a rosbag (the CSV log's rows as ROS messages, frame_log.py has the columns): what ``run``,
-``replay --bag`` and the node's ``~rosbag`` write, and ``replay`` of a bag reads back (ros/bag_source.py)."""
+``replay --bag`` and the node's ``~rosbag`` write, and ``replay`` of a bag reads back (ros/bag_source.py).
+rosbag and rospy are imported when a recorder is made, so that ``config --check`` can ask :func:`rosbag_missing`
+on a machine without ROS."""
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Dict, Optional
 
 import numpy as np
-import rosbag
-import rospy
-from geometry_msgs.msg import Vector3Stamped
 
 from . import topics
 from .messages import features_msg, image_to_msg, twist
+
+
+def rosbag_missing() -> str:
+    """Why ``rosbag`` cannot be imported, or "" when it can (``config --check`` of ``output.rosbag``)."""
+    try:
+        import rosbag  # noqa: F401  (only whether it imports)
+    except ImportError as exc:
+        return str(exc)
+    return ""
 
 
 class BagRecorder:
@@ -20,12 +28,17 @@ class BagRecorder:
     input image on ``camera/image_raw`` when ``images`` is true."""
 
     def __init__(self, path, images: bool = False) -> None:
+        import rosbag
+
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._bag = rosbag.Bag(str(self.path), "w")
         self.images = images
 
     def write(self, record: Dict, image: Optional[np.ndarray] = None) -> None:
+        import rospy
+        from geometry_msgs.msg import Vector3Stamped
+
         stamp = rospy.Time.from_sec(max(float(record.get("stamp") or 0.0), 1e-3))
         self._bag.write(topics.BAG_CMD_VEL, twist(record.get("u") or 0.0, record.get("omega") or 0.0), stamp)
         self._bag.write(topics.BAG_FEATURES, features_msg(record), stamp)

@@ -1,5 +1,5 @@
 """This process and the ROS master: is the master online, start this process's node (``run``, ``config --check``;
-the node's own ``init_node`` is in ``ros.node.main``), resolve a name, shut the node down, is rosbag importable."""
+the node's own ``init_node`` is in ``ros.node.main``), resolve a name, shut the node down, publish cmd_vel."""
 from __future__ import annotations
 
 import os
@@ -52,12 +52,3 @@ def cmd_vel_publisher(topic: str):
     """``publish(u, omega)`` on ``topic`` (geometry_msgs/Twist, queue 1): ``run``'s output to the chair's base."""
     pub = rospy.Publisher(topic, Twist, queue_size=1)
     return lambda u, omega: pub.publish(twist(u, omega))
-
-
-def rosbag_missing() -> str:
-    """Why ``rosbag`` cannot be imported, or "" when it can (``config --check`` of ``output.rosbag``)."""
-    try:
-        import rosbag  # noqa: F401  (only whether it imports)
-    except ImportError as exc:
-        return str(exc)
-    return ""
