@@ -1,15 +1,16 @@
-"""A ``sensor_msgs/Image`` topic (+ ``CameraInfo``), and the image/message conversions (np.frombuffer, no
-cv_bridge). ROS is imported inside the functions: the package works without ROS."""
+"""Conversions between ROS messages and the package's types: ``sensor_msgs/Image`` to and from numpy
+(np.frombuffer, no cv_bridge), ``CameraInfo`` to :class:`sources.CameraInfoData`, header stamps, the features
+and Twist messages. rospy and the message types are imported inside the functions that build messages: the
+conversions from a message work on any object with its fields."""
 from __future__ import annotations
 
-import queue
 import time
-from typing import Optional
+from typing import Dict, Optional
 
 import numpy as np
 
-from .frame_source import CameraInfoData, Frame, FrameSource, SourceError, SourceInfo, SourceTimeout
-from .live import _NewestItem
+from ..frame_log import FEATURE_FIELDS, feature_vector
+from ..sources.frame_source import CameraInfoData, SourceError
 
 _ENCODINGS = {  # encoding -> (channels, dtype)
     "mono8": (1, np.uint8), "8UC1": (1, np.uint8), "bgr8": (3, np.uint8), "rgb8": (3, np.uint8),
@@ -68,57 +69,32 @@ def camera_info_from_msg(msg) -> CameraInfoData:
                           D=tuple(float(v) for v in msg.D), distortion_model=msg.distortion_model or "plumb_bob")
 
 
-def _stamp_of(msg, fallback: float) -> float:
+def stamp_or(msg, fallback: float) -> float:
     stamp = msg.header.stamp.to_sec() if getattr(msg, "header", None) is not None else 0.0
     return stamp if stamp > 0 else fallback
 
 
-class RosImageSource(FrameSource):
-    """A ``sensor_msgs/Image`` topic (+ ``CameraInfo``). Needs ``rospy.init_node`` done by the caller.
+def header_stamp(msg) -> Optional[float]:
+    """A message's header stamp in [s]; None when the sender left it zero, as many joystick drivers do."""
+    s = msg.header.stamp
+    return None if (s.secs == 0 and s.nsecs == 0) else s.to_sec()
 
-    Stamps are the message header stamps (receive time when the header is zero). Keeps the newest frame only.
-    """
 
-    def __init__(self, topic: str = "camera/image_raw", info_topic: Optional[str] = "camera/camera_info",
-                 timeout: float = 0.3) -> None:
-        super().__init__()
-        import rospy
-        from sensor_msgs.msg import CameraInfo, Image
+def features_msg(record: Dict):
+    """A ``std_msgs/Float64MultiArray`` with :data:`FEATURE_FIELDS`; the layout's label names them."""
+    from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
-        if timeout <= 0:
-            raise ValueError(f"timeout must be > 0 s, got {timeout}")
-        self.timeout = float(timeout)
-        self.camera_info: Optional[CameraInfoData] = None
-        self._frames = _NewestItem()
-        self._subs = [rospy.Subscriber(topic, Image, self._on_image, queue_size=1, buff_size=2 ** 24)]
-        if info_topic:
-            self._subs.append(rospy.Subscriber(info_topic, CameraInfo, self._on_info, queue_size=1))
-        self.info = SourceInfo(kind="ros", description=rospy.resolve_name(topic))
+    msg = Float64MultiArray()
+    msg.layout.dim = [MultiArrayDimension(label=",".join(FEATURE_FIELDS), size=len(FEATURE_FIELDS),
+                                          stride=len(FEATURE_FIELDS))]
+    msg.data = feature_vector(record)
+    return msg
 
-    def _on_info(self, msg) -> None:
-        self.camera_info = camera_info_from_msg(msg)
 
-    def _on_image(self, msg) -> None:
-        import rospy
+def twist(u: float, omega: float):
+    """A ``geometry_msgs/Twist`` with linear.x = u [m/s] and angular.z = omega [rad/s], the rest zero."""
+    from geometry_msgs.msg import Twist
 
-        try:
-            now = time.monotonic()  # receipt, on the loop's clock; the header stamp travels beside it
-            frame = Frame(image=image_from_msg(msg), stamp=_stamp_of(msg, None), index=-1, received=now,
-                          camera_info=self.camera_info)
-        except Exception as exc:  # a bad message must not kill the subscriber thread
-            rospy.logerr_throttle(1.0, f"{self.info.description}: dropped image: {exc}")
-            return
-        self._frames.put(frame)
-
-    def read(self, timeout: Optional[float] = None) -> Optional[Frame]:
-        wait = self.timeout if timeout is None else float(timeout)
-        try:
-            frame = self._frames.take(wait)
-        except queue.Empty:
-            raise SourceTimeout(f"{self.info.description}: no image within {wait:.3f} s") from None
-        frame.index = self._next_index()
-        return frame
-
-    def close(self) -> None:
-        for sub in self._subs:
-            sub.unregister()
+    msg = Twist()
+    msg.linear.x, msg.angular.z = float(u), float(omega)
+    return msg
