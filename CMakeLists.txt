@@ -24,7 +24,7 @@ endif()
 
 # One static library per layer, each folder cpp/{include/wheelchair_vs,src}/<layer>; a layer links only the
 # layers below it, so a wrong-way include fails to link (docs/architecture.md):
-#   wvs_base (error, camera model, interval)
+#   wvs_base (error, camera model, interval, the feature vector s, the camera mount)
 #     <- wvs_perception (image -> corridor features, §4)   <- wvs_control (the law, §5)   <- wvs_safety
 #     <- wvs_core (the per-frame pipeline: perception + law)
 #   wvs_sim (the simulator's world, renderer and ground truth), linked by the tests and the bindings only.
@@ -37,7 +37,8 @@ function(wvs_layer name)
 endfunction()
 
 file(GLOB WVS_BASE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/error.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/camera_model.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/interval.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/camera_model.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/interval.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/features.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/camera_mount.cpp)
 wvs_layer(wvs_base SOURCES ${WVS_BASE_SOURCES} DEPS ${OpenCV_LIBS} Eigen3::Eigen)
 # ViSP and OpenCV headers are third-party: include them as system headers so our warnings stay ours.
 target_include_directories(wvs_base SYSTEM PUBLIC ${VISP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})

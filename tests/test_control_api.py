@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import wheelchair_vs
-from wheelchair_vs import AssistanceController, ControlParams, WheelchairVsError
+from wheelchair_vs import AssistanceController, ControlInput, ControlParams, Features, WheelchairVsError
 
 
 def test_package_is_installed_not_the_source_tree():
@@ -26,7 +26,7 @@ def test_paper_defaults_are_the_papers_values():
 
 def test_step_returns_command_force_weights_and_projector():
     ctl = AssistanceController(ControlParams.paper_defaults())
-    out = ctl.step(x_f=0.1, y_f=-0.05, theta_m=-0.4, rho_m=0.2, u_op=0.5, omega_op=0.0)
+    out = ctl.step(ControlInput(Features(x_f=0.1, y_f=-0.05, theta_m=-0.4, rho_m=0.2), u_op=0.5, omega_op=0.0))
     assert isinstance(out.force, np.ndarray) and out.force.shape == (2,)
     assert np.asarray(out.h).shape == (2,)
     assert np.asarray(out.projector).shape == (2, 2)
@@ -41,7 +41,8 @@ def test_activated_features_correct_the_user_and_push_the_stick():
     ctl = AssistanceController(ControlParams.paper_defaults())
     t = ctl.theta_interval
     theta = 0.5 * (t.safe_max + t.max)  # near the right wall
-    out = ctl.step(x_f=0.0, y_f=-0.05, theta_m=theta, rho_m=-0.05 * math.sin(theta), u_op=0.5, omega_op=0.0)
+    s = Features(x_f=0.0, y_f=-0.05, theta_m=theta, rho_m=-0.05 * math.sin(theta))
+    out = ctl.step(ControlInput(s, u_op=0.5, omega_op=0.0))
     assert 0.0 < out.h[1] < 1.0
     assert out.omega > 0.0, "turns left, away from the right wall"
     assert out.force[1] < 0.0, "pushes the stick to the left"
@@ -53,8 +54,9 @@ def test_non_finite_input_raises_value_error_naming_it(name):
     ctl = AssistanceController(ControlParams.paper_defaults())
     kw = dict(x_f=0.1, y_f=-0.05, theta_m=-0.4, rho_m=0.2, u_op=0.5, omega_op=0.0)
     kw[name] = float("nan")
+    s = Features(**{k: kw[k] for k in ("x_f", "y_f", "theta_m", "rho_m")})
     with pytest.raises(ValueError, match=rf"\b{name} = nan"):
-        ctl.step(**kw)
+        ctl.step(ControlInput(s, u_op=kw["u_op"], omega_op=kw["omega_op"]))
 
 
 def test_invalid_params_raise_value_error_naming_the_field():
@@ -87,7 +89,7 @@ def test_continuous_inverse_general_k_matches_binary_pseudo_inverse():
     h = np.array([1.0, 0.0, 1.0])
     H = np.diag(h)
     expected = np.linalg.pinv(H @ J) @ H
-    np.testing.assert_allclose(wheelchair_vs._core.continuous_inverse(J, h), expected, atol=1e-12)
+    np.testing.assert_allclose(wheelchair_vs.continuous_inverse(J, h), expected, atol=1e-12)
 
 
 def test_console_script_version_and_help():

@@ -7,7 +7,10 @@ from hypothesis import given, settings, strategies as st
 
 from wheelchair_vs import (
     AssistanceController,
+    ControlInput,
     ControlParams,
+    Features,
+    SafetyInput,
     SafetyParams,
     SafetySupervisor,
     WheelchairVsError,
@@ -39,7 +42,8 @@ def test_controller_step_is_finite_or_names_the_bad_input(x_f, y_f, theta_m, rho
     kw = dict(x_f=x_f, y_f=y_f, theta_m=theta_m, rho_m=rho_m, u_op=u_op, omega_op=omega_op)
     bad = [k for k, v in kw.items() if not math.isfinite(v)]
     try:
-        out = ctl.step(**kw)
+        out = ctl.step(ControlInput(Features(x_f=x_f, y_f=y_f, theta_m=theta_m, rho_m=rho_m), u_op=u_op,
+                                    omega_op=omega_op))
     except WheelchairVsError as exc:
         assert bad or "not finite" in str(exc), str(exc)
         if bad:
@@ -61,8 +65,9 @@ def test_safety_supervisor_outputs_always_finite_and_within_limits(ticks):
     for u_op, omega_op, x_f, theta_m, valid, conf, jitter in ticks:
         t += 1 / 30
         frame_t = t if not math.isfinite(jitter) or abs(jitter) < 1 else t - abs(jitter)
-        out = sup.step(t=t, frame_t=frame_t, joystick_t=t, u_op=u_op, omega_op=omega_op, features_valid=valid,
-                       confidence=conf, x_f=x_f, y_f=0.0, theta_m=theta_m, rho_m=0.0)
+        out = sup.step(SafetyInput(t=t, frame_t=frame_t, joystick_t=t, u_op=u_op, omega_op=omega_op,
+                                   features_valid=valid, confidence=conf,
+                                   s=Features(x_f=x_f, y_f=0.0, theta_m=theta_m, rho_m=0.0)))
         assert np.isfinite([out.u, out.omega, *out.force]).all()
         assert -sp.u_reverse_max - 1e-12 <= out.u <= sp.u_max + 1e-12
         assert abs(out.omega) <= sp.omega_max + 1e-12
@@ -88,8 +93,9 @@ def test_neutral_stick_through_python_stops_the_chair():
     out = None
     for k in range(60):
         tk = k / 30
-        out = sup.step(t=tk, frame_t=tk, joystick_t=tk, u_op=0.0, omega_op=0.0, features_valid=True,
-                       confidence=1.0, x_f=0.0, y_f=-0.05, theta_m=theta, rho_m=-0.05 * math.sin(theta))
+        out = sup.step(SafetyInput(t=tk, frame_t=tk, joystick_t=tk, u_op=0.0, omega_op=0.0, features_valid=True,
+                                   confidence=1.0,
+                                   s=Features(x_f=0.0, y_f=-0.05, theta_m=theta, rho_m=-0.05 * math.sin(theta))))
     assert out.law_ran and abs(out.control.omega) > 1e-3
     assert out.u == 0.0 and out.omega == 0.0 and np.all(out.force == 0.0)
     assert "neutral_stick" in out.reason_names

@@ -38,7 +38,7 @@ def test_tracked_frames_match_full_detection_within_tolerance(sequence):
         assert math.degrees(abs(math.atan(r.features.x_f) - math.atan(d.features.x_f))) < 0.5, f.t
         assert math.degrees(abs(r.features.theta_m - d.features.theta_m)) < 0.5, f.t
         # and against the ground truth
-        assert math.degrees(abs(math.atan(r.features.x_f) - math.atan(f.truth["x_f"]))) < 1.0, f.t
+        assert math.degrees(abs(math.atan(r.features.x_f) - math.atan(f.truth.x_f))) < 1.0, f.t
     assert n >= 0.75 * len(frames)
 
 

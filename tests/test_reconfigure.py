@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from wheelchair_vs import AssistanceController
+from wheelchair_vs import AssistanceController, ControlInput, Features
 from wheelchair_vs.config import default_control_params
 from wheelchair_vs.reconfigure import TUNABLES, LiveTuning, config_type, current_values, law_with
 
@@ -38,8 +38,9 @@ def features() -> dict:
 def law(alpha: float, u_op: float):
     """The law offline on these features, with the node's default parameters and this alpha."""
     f = features()
+    s = Features(**{k: f[k] for k in ("x_f", "y_f", "theta_m", "rho_m")})
     return AssistanceController(law_with(default_control_params(), {"alpha": alpha})).step(
-        x_f=f["x_f"], y_f=f["y_f"], theta_m=f["theta_m"], rho_m=f["rho_m"], u_op=u_op, omega_op=0.0)
+        ControlInput(s, u_op=u_op, omega_op=0.0))
 
 
 # -- ROS-free: the table and the change logic ----------------------------------------------------------------------

@@ -26,7 +26,7 @@ import cv2
 import numpy as np
 import pytest
 
-from wheelchair_vs import AssistanceController, Camera, ControlParams, Pipeline
+from wheelchair_vs import AssistanceController, Camera, ControlInput, ControlParams, Features, Pipeline
 
 REPO = Path(__file__).resolve().parents[1]
 from shared_data import DATA, require  # noqa: E402
@@ -313,8 +313,8 @@ def law(features, u_op, omega_op):
     from wheelchair_vs.config import default_control_params
 
     f = features
-    out = AssistanceController(default_control_params()).step(
-        x_f=f.x_f, y_f=f.y_f, theta_m=f.theta_m, rho_m=f.rho_m, u_op=u_op, omega_op=omega_op)
+    s = Features(x_f=f.x_f, y_f=f.y_f, theta_m=f.theta_m, rho_m=f.rho_m)
+    out = AssistanceController(default_control_params()).step(ControlInput(s, u_op=u_op, omega_op=omega_op))
     force = np.asarray(out.force, float)
     norm = np.linalg.norm(force)
     return (min(max(out.u, -0.3), U_CAP), min(max(out.omega, -OMEGA_CAP), OMEGA_CAP),
@@ -424,8 +424,8 @@ def test_law_commands_beyond_the_limits_never_reach_cmd_vel(ros, tmp_path, camer
                               rho_m=x_f * math.cos(theta_m) + y_f * math.sin(theta_m), confidence=1.0)
     from wheelchair_vs.config import default_control_params
 
-    raw = AssistanceController(default_control_params()).step(
-        x_f=extreme.x_f, y_f=extreme.y_f, theta_m=extreme.theta_m, rho_m=extreme.rho_m, u_op=MAX_U, omega_op=0.0)
+    s = Features(x_f=extreme.x_f, y_f=extreme.y_f, theta_m=extreme.theta_m, rho_m=extreme.rho_m)
+    raw = AssistanceController(default_control_params()).step(ControlInput(s, u_op=MAX_U, omega_op=0.0))
     assert abs(raw.u) > 2 * U_CAP and abs(raw.omega) > 2 * OMEGA_CAP   # the law alone is beyond the caps
     node = NodeUnderTest(ros, "/limitstest", [], tmp_path, fake=fake_spec(extreme, camera_file))
     try:

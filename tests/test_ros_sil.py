@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from wheelchair_vs import Camera, _core
+from wheelchair_vs import Camera, CameraMount, SafetyParams
 from wheelchair_vs.config import load_config
 from wheelchair_vs.devices import AxisScaling, OmniMapping, force_to_device, stylus_to_command
 from wheelchair_vs.sim import Scenario, make_control_params
@@ -50,8 +50,8 @@ def test_chair_yaml_gives_the_node_the_simulators_control_params(sc, tmp_path):
         assert getattr(cam, k) == getattr(sim_cam, k), k
     assert list(cam.dist) == list(sim_cam.dist)
     assert cfg.camera.source == "ros:camera/image_raw" and cfg.camera.fps == sc.fps
-    assert cfg.camera.timeout == _core.SafetyParams.for_frame_rate(sc.fps).frame_timeout
-    mount = _core.CameraMount()
+    assert cfg.camera.timeout == SafetyParams.for_frame_rate(sc.fps).frame_timeout
+    mount = CameraMount()
     assert (cfg.mount.h, cfg.mount.w, cfg.mount.l) == (mount.h, mount.w, mount.l)
     d = cfg.device
     assert (d.backend, d.max_u, d.max_omega, d.deadzone, d.timeout) == (

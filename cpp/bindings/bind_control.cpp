@@ -1,4 +1,4 @@
-// Thin bindings of the control law: ControlParams, AssistanceController, ControlOutput.
+// Thin bindings of the control law: ControlParams, ControlInput, AssistanceController, ControlOutput.
 #include "bindings.hpp"
 #include "wheelchair_vs/control/assistance_controller.hpp"
 #include "wheelchair_vs/control/continuous_inverse.hpp"
@@ -50,15 +50,22 @@ void bind_control(py::module_& m) {
             "'paper' (eq 9 on the measured features, constant λ) or 'reach' (activation on the predicted "
             "features too, gain growing with the activation)")
         .def("theta_interval", [](const ControlParams& p) {
-            return theta_intervals(p.corridor_width, p.h, p.margin_l, p.margin_r, p.margin_act);
+            return theta_intervals(p.corridor_width, p.mount.h, p.margin_l, p.margin_r, p.margin_act);
         }, "θ_m intervals of eq (17)-(18), corrected (theta_intervals.hpp)")
         .def("xf_interval", [](const ControlParams& p) {
             return Interval{p.xf_min, p.xf_safe_min, p.xf_safe_max, p.xf_max};
         });
+    // The mount is one CameraMount; h, w, l forward to it (ControlParams(h=...), params.h: the callers' names).
+    cp.def_readwrite("mount", &ControlParams::mount, "the camera mount (h, w, l)");
+#define WVS_MOUNT(name, doc)                                                                       \
+    cp.def_property(                                                                               \
+        #name, [](const ControlParams& p) { return p.mount.name; },                                \
+        [](ControlParams& p, double v) { p.mount.name = v; }, doc " (mount." #name ")")
+    WVS_MOUNT(h, "camera height above the floor [m]");
+    WVS_MOUNT(w, "camera offset to the LEFT of the chair centre [m]");
+    WVS_MOUNT(l, "camera ahead of the wheel axle [m]");
+#undef WVS_MOUNT
 #define WVS_FIELD(name, doc) cp.def_readwrite(#name, &ControlParams::name, doc)
-    WVS_FIELD(h, "camera height above the floor [m]");
-    WVS_FIELD(w, "camera offset to the LEFT of the chair centre [m]");
-    WVS_FIELD(l, "camera ahead of the wheel axle [m]");
     WVS_FIELD(fov, "horizontal field of view [rad]");
     WVS_FIELD(xf_min, "x_f tolerated lower limit");
     WVS_FIELD(xf_safe_min, "x_f safe lower bound");
@@ -95,18 +102,23 @@ void bind_control(py::module_& m) {
                    std::to_string(o.h(0)) + ", " + std::to_string(o.h(1)) + "))";
         });
 
+    py::class_<ControlInput>(m, "ControlInput", "One step's inputs of the law: the features s and the user's command.")
+        .def(py::init([](const Features& s, double u_op, double omega_op, double user_force_x, double user_force_y) {
+                 return ControlInput{s, u_op, omega_op, user_force_x, user_force_y};
+             }),
+             py::arg("s") = Features{}, py::arg("u_op") = 0.0, py::arg("omega_op") = 0.0, py::arg("user_force_x") = 0.0,
+             py::arg("user_force_y") = 0.0)
+        .def_readwrite("s", &ControlInput::s, "the features (x_f, y_f, theta_m, rho_m are read)")
+        .def_readwrite("u_op", &ControlInput::u_op, "user's forward velocity [m/s]")
+        .def_readwrite("omega_op", &ControlInput::omega_op, "user's angular velocity, positive left [rad/s]")
+        .def_readwrite("user_force_x", &ControlInput::user_force_x, "hand on the device, force frame [N] (passive)")
+        .def_readwrite("user_force_y", &ControlInput::user_force_y, "[N]");
+
     py::class_<AssistanceController>(m, "AssistanceController",
                                      "The paper's law: eq (12)-(16) and autonomous corridor following.")
         .def(py::init<const ControlParams&>(), py::arg("params"))
-        .def(
-            "step",
-            [](const AssistanceController& c, double x_f, double y_f, double theta_m, double rho_m, double u_op,
-               double omega_op, std::pair<double, double> user_force) {
-                ControlInput in{x_f, y_f, theta_m, rho_m, u_op, omega_op, user_force.first, user_force.second};
-                return c.step(in);
-            },
-            py::arg("x_f"), py::arg("y_f"), py::arg("theta_m"), py::arg("rho_m"), py::arg("u_op"),
-            py::arg("omega_op"), py::arg("user_force") = std::make_pair(0.0, 0.0))
+        .def("step", &AssistanceController::step, py::arg("input"),
+             "One step of the law; raises WheelchairVsError naming a non-finite input.")
         .def_property_readonly("params", [](const AssistanceController& c) { return ControlParams(c.params()); },
                                "a copy: the controller's parameters are fixed at construction (validated)")
         .def_property_readonly("theta_star", &AssistanceController::theta_star)
@@ -115,9 +127,7 @@ void bind_control(py::module_& m) {
         .def("set_corridor_width", &AssistanceController::set_corridor_width, py::arg("width_m"));
 
     m.def("continuous_inverse", &continuous_inverse, py::arg("J"), py::arg("h"), "J^⊕H of eq (10), any k.");
-    m.def("feature_jacobian", [](double x_f, double y_f, double theta_m, double rho_m, double w, double h, double l) {
-        return feature_jacobian(FeatureState{x_f, y_f, theta_m, rho_m}, w, h, l);
-    }, py::arg("x_f"), py::arg("y_f"), py::arg("theta_m"), py::arg("rho_m"), py::arg("w"), py::arg("h"), py::arg("l"),
-       "J_s = L_s cWr rJr (eq 7) through ViSP.");
+    m.def("feature_jacobian", &feature_jacobian, py::arg("s"), py::arg("mount"),
+          "J_s = L_s cWr rJr (eq 7) through ViSP, of the features s (x_f, y_f, theta_m, rho_m).");
     m.def("theta_star", &theta_star, py::arg("w"), py::arg("h"), "θ_m* = atan(-w/h) (paper-notes item 4).");
 }

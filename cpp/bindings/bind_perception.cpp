@@ -1,4 +1,4 @@
-// Perception bindings: Camera, PerceptionParams, Features, PipelineResult, Pipeline, LineSegmentDetector.
+// Perception bindings: Camera, PerceptionParams, CorridorFeatures, PipelineResult, Pipeline, LineSegmentDetector.
 // Images: numpy uint8 HxW (gray) or HxWx3 (BGR), C-contiguous, wrapped in a cv::Mat without a copy; the GIL
 // is released while C++ works on them.
 #include <cmath>
@@ -227,13 +227,12 @@ void bind_perception(py::module_& m) {
             "implied corridor width vs W_cor, relative; 0: no width check (unknown h and W_cor)")
         .def("validate", &FeatureParams::validate);
 
-    py::class_<CorridorFeatures>(m, "Features", "The visual features of one frame (§4); pixels of the input image.")
-        .def_readonly("x_f", &CorridorFeatures::x_f, "vanishing point x, normalized (NaN when not valid)")
-        .def_readonly("y_f", &CorridorFeatures::y_f, "vanishing point y, normalized")
-        .def_readonly("theta_l", &CorridorFeatures::theta_l, "left boundary normal angle [rad]")
-        .def_readonly("theta_r", &CorridorFeatures::theta_r, "right boundary normal angle [rad]")
-        .def_readonly("theta_m", &CorridorFeatures::theta_m, "median line normal angle, eq (5) [rad]")
-        .def_readonly("rho_m", &CorridorFeatures::rho_m, "median line distance, eq (4), normalized")
+    // The features s (inherited from Features: x_f ... rho_m, NaN when not measured) and how they were measured.
+    py::class_<CorridorFeatures, Features>(m, "CorridorFeatures",
+                                           "The visual features of one frame (§4) as measured; pixels of the input "
+                                           "image.")
+        .def_readonly("vp_u", &CorridorFeatures::vp_u, "vanishing point column, input pixels [px] (NaN: none)")
+        .def_readonly("vp_v", &CorridorFeatures::vp_v, "vanishing point row, input pixels [px] (NaN: none)")
         .def_property_readonly("vp_px", &vp_or_none, "(u, v) in input pixels, or None")
         .def_property_readonly(
             "measured_vp_px",
@@ -289,7 +288,7 @@ void bind_perception(py::module_& m) {
                       "the vanishing point came from the vote gated around the scene's forward axis")
         .def("__repr__", [](const CorridorFeatures& f) {
             std::ostringstream os;
-            os << "Features(valid=" << (f.valid() ? "True" : "False") << ", x_f=" << f.x_f << ", y_f=" << f.y_f
+            os << "CorridorFeatures(valid=" << (f.valid() ? "True" : "False") << ", x_f=" << f.x_f << ", y_f=" << f.y_f
                << ", theta_m=" << f.theta_m << ", rho_m=" << f.rho_m << ", left=" << f.valid_left
                << ", right=" << f.valid_right << ", confidence=" << f.confidence << ")";
             return os.str();

@@ -48,19 +48,16 @@ void bind_safety(py::module_& m) {
         .def_property_readonly("offset", &InputClock::offset)
         .def("reset", &InputClock::reset);
 
-    py::class_<SafetyInput>(m, "SafetyInput", "One tick's inputs of the safety layer (safety_supervisor.hpp).")
-        .def(py::init<>())
-        .def_readwrite("t", &SafetyInput::t).def_readwrite("frame_t", &SafetyInput::frame_t)
-        .def_readwrite("joystick_t", &SafetyInput::joystick_t).def_readwrite("frame_stamp", &SafetyInput::frame_stamp)
-        .def_readwrite("joystick_stamp", &SafetyInput::joystick_stamp)
-        .def_readwrite("frame_digest", &SafetyInput::frame_digest).def_readwrite("enabled", &SafetyInput::enabled)
-        .def_readwrite("u_op", &SafetyInput::u_op).def_readwrite("omega_op", &SafetyInput::omega_op)
-        .def_readwrite("features_valid", &SafetyInput::features_valid)
-        .def_readwrite("confidence", &SafetyInput::confidence).def_readwrite("x_f", &SafetyInput::x_f)
-        .def_readwrite("y_f", &SafetyInput::y_f).def_readwrite("theta_m", &SafetyInput::theta_m)
-        .def_readwrite("rho_m", &SafetyInput::rho_m)
-        .def_readwrite("odom_t", &SafetyInput::odom_t).def_readwrite("odom_u", &SafetyInput::odom_u)
-        .def_readwrite("odom_omega", &SafetyInput::odom_omega);
+    py::class_<SafetyInput> si(m, "SafetyInput",
+                               "One tick's inputs of the safety layer (safety_supervisor.hpp); times on the loop's "
+                               "clock [s], stamps on the sources' clocks [s].");
+    si.def(py::init([](const py::kwargs& kw) { return with_kwargs<SafetyInput>(kw, "SafetyInput"); }),
+           "SafetyInput(**fields): the defaults (no frame, no joystick reading, features NaN) with the given fields.");
+#define WVS_FIELD(name) si.def_readwrite(#name, &SafetyInput::name)
+    WVS_FIELD(t); WVS_FIELD(frame_t); WVS_FIELD(joystick_t); WVS_FIELD(frame_stamp); WVS_FIELD(joystick_stamp);
+    WVS_FIELD(frame_digest); WVS_FIELD(enabled); WVS_FIELD(odom_t); WVS_FIELD(odom_u); WVS_FIELD(odom_omega);
+    WVS_FIELD(u_op); WVS_FIELD(omega_op); WVS_FIELD(s); WVS_FIELD(features_valid); WVS_FIELD(confidence);
+#undef WVS_FIELD
 
     py::class_<SafetyOutput>(m, "SafetyOutput", "One tick of the safety layer: what goes to the motors and device.")
         .def_readonly("u", &SafetyOutput::u, "[m/s]")
@@ -84,27 +81,6 @@ void bind_safety(py::module_& m) {
              py::arg("params") = SafetyParams{})
         .def("step", &SafetySupervisor::step, py::arg("input"),
              "One tick from a SafetyInput; never raises for bad values, outputs always finite and within the limits.")
-        .def(
-            "step",
-            [](SafetySupervisor& s, double t, double frame_t, double joystick_t, double u_op, double omega_op,
-               bool features_valid, double confidence, double x_f, double y_f, double theta_m, double rho_m,
-               std::optional<double> frame_stamp, std::optional<double> joystick_stamp, std::uint64_t frame_digest,
-               bool enabled) {
-                SafetyInput in;
-                in.t = t; in.frame_t = frame_t; in.joystick_t = joystick_t; in.u_op = u_op; in.omega_op = omega_op;
-                in.features_valid = features_valid; in.confidence = confidence;
-                in.x_f = x_f; in.y_f = y_f; in.theta_m = theta_m; in.rho_m = rho_m;
-                in.frame_stamp = frame_stamp; in.joystick_stamp = joystick_stamp;
-                in.frame_digest = frame_digest; in.enabled = enabled;
-                return s.step(in);
-            },
-            py::arg("t"), py::arg("frame_t"), py::arg("joystick_t"), py::arg("u_op"), py::arg("omega_op"),
-            py::arg("features_valid") = false, py::arg("confidence") = 0.0, py::arg("x_f") = 0.0,
-            py::arg("y_f") = 0.0, py::arg("theta_m") = 0.0, py::arg("rho_m") = 0.0,
-            py::arg("frame_stamp") = py::none(), py::arg("joystick_stamp") = py::none(),
-            py::arg("frame_digest") = 0, py::arg("enabled") = true,
-            "One tick (t, frame_t, joystick_t on the loop's clock; stamps on the sources' clocks); never raises "
-            "for bad values, outputs always finite and within the limits.")
         .def("reset", &SafetySupervisor::reset)
         .def("set_control_params", &SafetySupervisor::set_control_params, py::arg("control"),
              "Live tuning: the law's parameters replaced between ticks, the safety state and limits kept.")

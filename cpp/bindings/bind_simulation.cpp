@@ -1,7 +1,6 @@
-// The simulator's C++ half: corridor world, renderer, ground-truth features.
-// Cameras are taken by duck typing (any object with width, height, fx, fy, cx, cy, dist), so the
-// perception's camera type, whoever binds it, works here without a second registration; features come
-// back as dicts for the same reason.
+// The simulator's C++ half: corridor world, renderer, ground-truth features. Cameras are the bound Camera
+// (validated when it was built); ground truth comes back as the bound CorridorFeatures, the type perception
+// returns, so measured and true features compare field by field.
 #include <cmath>
 #include <cstring>
 
@@ -14,50 +13,6 @@
 
 using namespace wvs;
 using namespace wvs::sim;
-
-namespace {
-
-CameraModel camera_from(const py::object& o) {
-    CameraModel c;
-    try {
-        c.width = o.attr("width").cast<int>();
-        c.height = o.attr("height").cast<int>();
-        c.fx = o.attr("fx").cast<double>();
-        c.fy = o.attr("fy").cast<double>();
-        c.cx = o.attr("cx").cast<double>();
-        c.cy = o.attr("cy").cast<double>();
-        auto d = o.attr("dist").cast<std::vector<double>>();
-        if (d.size() > 5) throw Error("camera dist has " + std::to_string(d.size()) + " coefficients, at most 5");
-        for (std::size_t i = 0; i < d.size(); ++i) c.dist[i] = d[i];
-    } catch (const py::error_already_set& e) {
-        throw Error(std::string("camera must have width, height, fx, fy, cx, cy, dist: ") + e.what());
-    } catch (const py::cast_error& e) {
-        throw Error(std::string("camera fields have the wrong type: ") + e.what());
-    }
-    c.validate();
-    return c;
-}
-
-py::dict features_dict(const CorridorFeatures& f) {
-    py::dict d;
-    d["x_f"] = f.x_f;
-    d["y_f"] = f.y_f;
-    d["theta_l"] = f.theta_l;
-    d["theta_r"] = f.theta_r;
-    d["theta_m"] = f.theta_m;
-    d["rho_m"] = f.rho_m;
-    d["vp_u"] = f.vp_u;
-    d["vp_v"] = f.vp_v;
-    d["left_boundary"] = f.left_boundary;
-    d["right_boundary"] = f.right_boundary;
-    d["width_m"] = f.width_m;
-    d["valid_vp"] = f.valid_vp;
-    d["valid_left"] = f.valid_left;
-    d["valid_right"] = f.valid_right;
-    return d;
-}
-
-}  // namespace
 
 void bind_simulation(py::module_& m) {
     py::enum_<Turn>(m, "Turn", "Optional L-turn at the end of the corridor's first leg.")
@@ -72,17 +27,6 @@ void bind_simulation(py::module_& m) {
         .def_readwrite("y", &ChairPose::y)
         .def_readwrite("yaw", &ChairPose::yaw)
         .def("__repr__", [](const ChairPose& p) { return to_string(p); });
-
-    py::class_<CameraMount>(m, "CameraMount", "Camera on the chair: h above the floor, w left of centre, l ahead of the axle [m].")
-        .def(py::init([](double h, double w, double l) {
-                 CameraMount c{h, w, l};
-                 c.validate();
-                 return c;
-             }),
-             py::arg("h") = 0.8, py::arg("w") = 0.32, py::arg("l") = 0.4)
-        .def_readwrite("h", &CameraMount::h)
-        .def_readwrite("w", &CameraMount::w)
-        .def_readwrite("l", &CameraMount::l);
 
     py::class_<CameraPose>(m, "CameraPose", "Camera optical centre [m] and world_R_cam (columns: camera axes in the world).")
         .def_readonly("position", &CameraPose::position)
@@ -104,13 +48,7 @@ void bind_simulation(py::module_& m) {
         .def_readwrite("vy", &Walker::vy);
 
     py::class_<CorridorSpec> spec(m, "CorridorSpec", "Corridor geometry, decoration and lighting (see corridor_world.hpp).");
-    spec.def(py::init([](const py::kwargs& kw) {
-                 CorridorSpec s;
-                 py::object o = py::cast(&s, py::return_value_policy::reference);
-                 for (auto item : kw) o.attr(item.first) = item.second;
-                 s.validate();
-                 return s;
-             }),
+    spec.def(py::init([](const py::kwargs& kw) { return from_kwargs<CorridorSpec>(kw, "CorridorSpec"); }),
              "CorridorSpec(**fields): defaults overridden by the given fields, validated.")
         .def("validate", &CorridorSpec::validate);
 #define WVS_SPEC(name, doc) spec.def_readwrite(#name, &CorridorSpec::name, doc)
@@ -183,7 +121,7 @@ void bind_simulation(py::module_& m) {
 
     py::class_<CorridorRenderer>(m, "CorridorRenderer",
                                  "Ray-cast renderer of the chair camera's view (distorted by the camera's model).")
-        .def(py::init([](const py::object& cam) { return CorridorRenderer(camera_from(cam)); }), py::arg("camera"))
+        .def(py::init<const CameraModel&>(), py::arg("camera"))
         .def(
             "render",
             [](const CorridorRenderer& r, const CorridorWorld& world, const std::vector<CameraPose>& poses, double t,
@@ -200,17 +138,12 @@ void bind_simulation(py::module_& m) {
             py::arg("world"), py::arg("poses"), py::arg("t") = 0.0, py::arg("settings") = RenderSettings{},
             "8-bit grey frame (H, W) at time t [s]; several poses are averaged (motion blur).");
 
-    m.def(
-        "ground_truth_features",
-        [](const py::object& cam, const CameraPose& pose, const CorridorWorld& world) {
-            return features_dict(ground_truth_features(camera_from(cam), pose, world));
-        },
-        py::arg("camera"), py::arg("pose"), py::arg("world"),
-        "Exact x_f, y_f, θ_l, θ_r, θ_m, ρ_m (eq 4-5) of a camera pose in the leg it stands in, as a dict.");
-    m.def(
-        "ground_truth_features_axis",
-        [](const py::object& cam, const CameraPose& pose, const CorridorAxis& axis) {
-            return features_dict(ground_truth_features(camera_from(cam), pose, axis));
-        },
-        py::arg("camera"), py::arg("pose"), py::arg("axis"), "ground_truth_features for a given leg axis.");
+    m.def("ground_truth_features",
+          py::overload_cast<const CameraModel&, const CameraPose&, const CorridorWorld&>(&ground_truth_features),
+          py::arg("camera"), py::arg("pose"), py::arg("world"),
+          "Exact features (x_f, y_f, θ_l, θ_r, θ_m, ρ_m of eq 4-5, pixels, validity) of a camera pose in the leg "
+          "it stands in, as CorridorFeatures.");
+    m.def("ground_truth_features_axis",
+          py::overload_cast<const CameraModel&, const CameraPose&, const CorridorAxis&>(&ground_truth_features),
+          py::arg("camera"), py::arg("pose"), py::arg("axis"), "ground_truth_features for a given leg axis.");
 }

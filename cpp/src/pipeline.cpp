@@ -25,7 +25,7 @@ const char* to_string(PipelineStatus s) {
 namespace {
 
 FeatureParams with_control(FeatureParams f, const ControlParams& c) {
-    f.camera_height = c.h;
+    f.camera_height = c.mount.h;
     f.corridor_width = c.corridor_width;
     return f;
 }
@@ -58,12 +58,8 @@ PipelineResult Pipeline::step(const cv::Mat& image, double t, double u_op, doubl
     PipelineResult r = perceive(image, t, details);
     const auto t0 = Clock::now();
     if (r.status == PipelineStatus::Ok) {
-        const CorridorFeatures& f = r.features;
         ControlInput in;
-        in.x_f = f.x_f;
-        in.y_f = f.y_f;
-        in.theta_m = f.theta_m;
-        in.rho_m = f.rho_m;
+        in.s = r.features;  // the feature vector of the measurement
         in.u_op = u_op;
         in.omega_op = omega_op;
         r.control = controller_.step(in);

@@ -4,18 +4,29 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "wheelchair_vs/camera_mount.hpp"
+#include "wheelchair_vs/features.hpp"
+
 namespace wvs_test {
+
+using wvs::CameraMount;
+
+// The features the law reads (boundaries left NaN).
+inline wvs::Features law_features(double x_f, double y_f, double theta_m, double rho_m) {
+    wvs::Features s;
+    s.x_f = x_f;
+    s.y_f = y_f;
+    s.theta_m = theta_m;
+    s.rho_m = rho_m;
+    return s;
+}
 
 struct Pose {
     double x, y, psi;  // chair mid-axle on the floor, world frame (x along the corridor, y left), heading [rad]
 };
 
-struct Mount {
-    double w, h, l;
-};
-
 // Camera-frame coordinates (x right, y down, z forward) of a world point.
-inline Eigen::Vector3d to_camera(const Pose& p, const Mount& m, const Eigen::Vector3d& Pw) {
+inline Eigen::Vector3d to_camera(const Pose& p, const CameraMount& m, const Eigen::Vector3d& Pw) {
     const double c = std::cos(p.psi), s = std::sin(p.psi);
     // Camera centre: robot frame (l, w, h) -> world.
     const Eigen::Vector3d C(p.x + c * m.l - s * m.w, p.y + s * m.l + c * m.w, m.h);
@@ -32,7 +43,7 @@ inline Eigen::Vector2d vanishing_point(const Pose& p) {
 }
 
 // (rho, theta) of the image of the floor line y_world = Y, theta in (-pi/2, pi/2].
-inline Eigen::Vector2d floor_line(const Pose& p, const Mount& m, double Y) {
+inline Eigen::Vector2d floor_line(const Pose& p, const CameraMount& m, double Y) {
     const Eigen::Vector3d a = to_camera(p, m, Eigen::Vector3d(p.x + 5.0, Y, 0.0));
     const Eigen::Vector3d b = to_camera(p, m, Eigen::Vector3d(p.x + 9.0, Y, 0.0));
     const Eigen::Vector2d ia(a.x() / a.z(), a.y() / a.z()), ib(b.x() / b.z(), b.y() / b.z());

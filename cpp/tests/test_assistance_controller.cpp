@@ -13,7 +13,8 @@ using namespace wvs;
 namespace {
 ControlInput at(double x_f, double theta_m, double u_op = 0.5, double omega_op = 0.1) {
     const double y_f = -0.05;
-    return ControlInput{x_f, y_f, theta_m, x_f * std::cos(theta_m) + y_f * std::sin(theta_m), u_op, omega_op, 0, 0};
+    return ControlInput{wvs_test::law_features(x_f, y_f, theta_m, x_f * std::cos(theta_m) + y_f * std::sin(theta_m)),
+                        u_op, omega_op, 0, 0};
 }
 }  // namespace
 
@@ -158,7 +159,7 @@ TEST(AssistanceController, NonFiniteInputIsAnErrorNamingTheInput) {
         EXPECT_NE(std::string(e.what()).find("u_op"), std::string::npos) << e.what();
     }
     in = at(0.0, -0.3);
-    in.theta_m = INFINITY;
+    in.s.theta_m = INFINITY;
     EXPECT_THROW(c.step(in), Error);
 }
 
@@ -175,7 +176,7 @@ TEST(ControlParams, ValidationNamesTheField) {
     p.xf_safe_min = -0.95;
     EXPECT_THROW(p.validate(), Error);
     p = ControlParams::paper_defaults();
-    p.h = std::nan("");
+    p.mount.h = std::nan("");
     EXPECT_THROW(AssistanceController{p}, Error);
 }
 
@@ -184,13 +185,13 @@ TEST(AutonomousMode, FollowsTheCorridorCentreFromAnOffsetStart) {
     p.mode = ControlMode::Autonomous;
     p.u_star = 0.5;
     const AssistanceController c(p);
-    const wvs_test::Mount m{p.w, p.h, p.l};
+    const CameraMount& m = p.mount;
     wvs_test::Pose pose{0.0, 0.35, -0.2};  // 0.35 m left of the centre line, turned right
     const double dt = 1.0 / 30.0;
     for (int k = 0; k < 30 * 40; ++k) {
         const Eigen::Vector2d vp = wvs_test::vanishing_point(pose);
         const Eigen::Vector2d med = wvs_test::floor_line(pose, m, 0.0);
-        const ControlOutput o = c.step(ControlInput{vp.x(), vp.y(), med.y(), med.x(), 0, 0, 0, 0});
+        const ControlOutput o = c.step(ControlInput{wvs_test::law_features(vp.x(), vp.y(), med.y(), med.x()), 0, 0, 0, 0});
         pose.x += o.u * std::cos(pose.psi) * dt;
         pose.y += o.u * std::sin(pose.psi) * dt;
         pose.psi += o.omega * dt;

@@ -7,9 +7,9 @@
 #include "corridor_projection.hpp"
 #include "wheelchair_vs/control/feature_jacobian.hpp"
 #include "wheelchair_vs/control/robot_camera_geometry.hpp"
+#include "wheelchair_vs/features.hpp"
 
 using namespace wvs;
-using wvs_test::Mount;
 using wvs_test::Pose;
 
 TEST(RobotCameraGeometry, CameraTwistOfRobotMotionIsClosedForm) {
@@ -26,16 +26,17 @@ TEST(FeatureJacobian, ViSPProductEqualsEquation8OverRandomInputs) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> U(-1.0, 1.0);
     for (int k = 0; k < 1000; ++k) {
-        const FeatureState s{U(rng), 0.3 * U(rng), 1.2 * U(rng), 0.5 * U(rng)};
+        const double x_f = U(rng), y_f = 0.3 * U(rng), theta_m = 1.2 * U(rng), rho_m = 0.5 * U(rng);
+        const Features s = wvs_test::law_features(x_f, y_f, theta_m, rho_m);
         const double w = 0.5 * U(rng), h = 0.5 + 0.5 * (U(rng) + 1.0), l = U(rng);
-        const Eigen::Matrix2d a = feature_jacobian(s, w, h, l);
-        const Eigen::Matrix2d b = feature_jacobian_closed_form(s, w, h, l);
+        const Eigen::Matrix2d a = feature_jacobian(s, CameraMount{h, w, l});
+        const Eigen::Matrix2d b = feature_jacobian_closed_form(s, CameraMount{h, w, l});
         ASSERT_LT((a - b).cwiseAbs().maxCoeff(), 1e-12) << "sample " << k;
     }
 }
 
 TEST(FeatureJacobian, MatchesFiniteDifferenceOfReprojectedCorridor) {
-    const Mount m{0.32, 0.8, 0.4};
+    const CameraMount m{0.8, 0.32, 0.4};
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> U(-1.0, 1.0);
     const double dt = 1e-6;
@@ -54,7 +55,7 @@ TEST(FeatureJacobian, MatchesFiniteDifferenceOfReprojectedCorridor) {
         };
         const Eigen::Vector4d s0 = features(p);
         const Eigen::Vector4d ds = (features(moved(+1)) - features(moved(-1))) / (2 * dt);
-        const Eigen::Matrix2d J = feature_jacobian(FeatureState{s0(0), s0(1), s0(2), s0(3)}, m.w, m.h, m.l);
+        const Eigen::Matrix2d J = feature_jacobian(wvs_test::law_features(s0(0), s0(1), s0(2), s0(3)), m);
         const Eigen::Vector2d pred = J * Eigen::Vector2d(u, om);
         EXPECT_NEAR(ds(0), pred(0), 1e-5) << "x_f, sample " << k;
         EXPECT_NEAR(ds(2), pred(1), 1e-5) << "theta_m, sample " << k;
@@ -62,7 +63,7 @@ TEST(FeatureJacobian, MatchesFiniteDifferenceOfReprojectedCorridor) {
 }
 
 TEST(MedianLine, Equation5HoldsForAnyHeadingAndOffset) {
-    const Mount m{0.32, 0.8, 0.4};
+    const CameraMount m{0.8, 0.32, 0.4};
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> U(-1.0, 1.0);
     for (int k = 0; k < 200; ++k) {
@@ -71,8 +72,9 @@ TEST(MedianLine, Equation5HoldsForAnyHeadingAndOffset) {
         const double tl = wvs_test::floor_line(p, m, yl).y(), tr = wvs_test::floor_line(p, m, yr).y();
         const Eigen::Vector2d med = wvs_test::floor_line(p, m, 0.0);
         const Eigen::Vector2d vp = wvs_test::vanishing_point(p);
-        EXPECT_NEAR(std::atan((std::tan(tl) + std::tan(tr)) / 2.0), med.y(), 1e-9);        // eq (5)
-        EXPECT_NEAR(vp.x() * std::cos(med.y()) + vp.y() * std::sin(med.y()), med.x(), 1e-9);  // eq (4)
+        const MedianLine ml = median_line(vp.x(), vp.y(), tl, tr);  // the one implementation of eq (4)-(5)
+        EXPECT_NEAR(ml.theta_m, med.y(), 1e-9);                      // eq (5)
+        EXPECT_NEAR(ml.rho_m, med.x(), 1e-9);                        // eq (4)
         // width = h (tan θ_l - tan θ_r) cos ψ, cos ψ = 1 / sqrt(1 + x_f²) (paper-notes item 2, with heading)
         EXPECT_NEAR(m.h * (std::tan(tl) - std::tan(tr)) / std::sqrt(1 + vp.x() * vp.x()), W, 1e-9);
     }

@@ -16,8 +16,8 @@ TEST(MarginsFromFootprint, ChairSideIsAtTheClearanceWhenThetaReachesEachLimit) {
     p.corridor_width = W;
     p.set_margins_from_footprint(chair_w, clearance);
     p.validate();
-    const Interval iv = theta_intervals(W, p.h, p.margin_l, p.margin_r, p.margin_act);
-    const wvs_test::Mount m{p.w, p.h, p.l};
+    const Interval iv = theta_intervals(W, p.mount.h, p.margin_l, p.margin_r, p.margin_act);
+    const CameraMount& m = p.mount;
     // An aligned chair at lateral offset y (chair centre, left positive): find where the projected
     // median line has θ = θ_m⁺ and θ_m⁻ by bisection, then measure the chair's side clearances.
     auto theta_at = [&](double y) { return wvs_test::floor_line(wvs_test::Pose{0, y, 0}, m, 0.0).y(); };
@@ -34,6 +34,6 @@ TEST(MarginsFromFootprint, ChairSideIsAtTheClearanceWhenThetaReachesEachLimit) {
     EXPECT_NEAR(W / 2 - (y_left + chair_w / 2), clearance, 1e-9) << "left side at θ_m⁻";
     // The paper's margins on the same chair leave it touching the right wall at θ_m⁺.
     ControlParams paper = ControlParams::paper_defaults();
-    const Interval ip = theta_intervals(W, paper.h, paper.margin_l, paper.margin_r, paper.margin_act);
+    const Interval ip = theta_intervals(W, paper.mount.h, paper.margin_l, paper.margin_r, paper.margin_act);
     EXPECT_LT((solve(ip.max) - chair_w / 2) - (-W / 2), 0.0);
 }

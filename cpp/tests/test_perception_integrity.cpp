@@ -67,7 +67,7 @@ TEST(CorridorIntegrity, ThePipelineStopsWithTheReasonWhenTheChecksFail) {
     wvs_test::Scene s;
     s.yaw = -0.96;
     wvs::ControlParams c;
-    c.h = s.h;
+    c.mount.h = s.h;
     c.corridor_width = s.d_left + s.d_right;
     wvs::Pipeline pipe(kCam, c);
     cv::Mat img = wvs_test::render(kCam, s);

@@ -29,10 +29,10 @@ struct Rig {
         i.features_valid = true;
         i.confidence = 1.0;
         const Interval& th = ctl.theta_interval();
-        i.theta_m = 0.5 * (th.safe_max + th.max);
-        i.x_f = 0.0;
-        i.y_f = -0.05;
-        i.rho_m = i.y_f * std::sin(i.theta_m);
+        i.s.theta_m = 0.5 * (th.safe_max + th.max);
+        i.s.x_f = 0.0;
+        i.s.y_f = -0.05;
+        i.s.rho_m = i.s.y_f * std::sin(i.s.theta_m);
         return i;
     }
     SafetyOutput tick(SafetyInput i) {
@@ -179,9 +179,9 @@ TEST(Safety, CorrectionNeverTurnsForwardIntoReverse) {
     // Both features far out, near the left wall and heading into it: the law's u is the correction
     // alone and negative (it backs away).
     SafetyInput i = r.in();
-    i.x_f = 0.95;
-    i.theta_m = r.ctl.theta_interval().min - 0.2;
-    i.rho_m = i.x_f * std::cos(i.theta_m) + i.y_f * std::sin(i.theta_m);
+    i.s.x_f = 0.95;
+    i.s.theta_m = r.ctl.theta_interval().min - 0.2;
+    i.s.rho_m = i.s.x_f * std::cos(i.s.theta_m) + i.s.y_f * std::sin(i.s.theta_m);
     r.confirm(i);  // neutral, the same features: arms and trusts them
     i.u_op = 0.3;
     SafetyOutput o;
@@ -216,9 +216,9 @@ TEST(Safety, ForceIsCappedAndRisesAtBoundedRate) {
     r.sp.force_max = 1.0;
     r.sup = SafetySupervisor(r.ctl, r.sp);
     SafetyInput i = r.in();
-    i.x_f = 0.95;
-    i.theta_m = r.ctl.theta_interval().min - 0.2;  // law force (-2.31, 2.31) N, norm 3.27 N
-    i.rho_m = i.x_f * std::cos(i.theta_m) + i.y_f * std::sin(i.theta_m);
+    i.s.x_f = 0.95;
+    i.s.theta_m = r.ctl.theta_interval().min - 0.2;  // law force (-2.31, 2.31) N, norm 3.27 N
+    i.s.rho_m = i.s.x_f * std::cos(i.s.theta_m) + i.s.y_f * std::sin(i.s.theta_m);
     r.confirm(i);  // neutral, the same features: arms and trusts them
     i.u_op = 0.3;
     double prev = 0.0;
@@ -273,9 +273,9 @@ TEST(Safety, DegradedRunsTheLawOnPredictionsThenSlowsByTheLastActivation) {
         const Interval& th = r.ctl.theta_interval();
         auto at = [&](bool valid) {
             SafetyInput i = r.in();
-            i.theta_m = c.theta_frac < 0 ? 0.5 * (th.safe_min + th.safe_max)
+            i.s.theta_m = c.theta_frac < 0 ? 0.5 * (th.safe_min + th.safe_max)
                                          : th.safe_max + c.theta_frac * (th.max - th.safe_max);
-            i.rho_m = i.y_f * std::sin(i.theta_m);
+            i.s.rho_m = i.s.y_f * std::sin(i.s.theta_m);
             i.u_op = 0.6;
             i.features_valid = valid;
             return i;
@@ -331,14 +331,14 @@ TEST(Safety, AnOutlierIsRejectedWhileFeaturesArePredictedAndAConsistentOneAccept
     const double predicted = o.control.error(1) + r.ctl.theta_star();
     SafetyInput bad = r.in();
     bad.u_op = 0.5;
-    bad.theta_m = predicted - 0.5;
-    bad.rho_m = bad.y_f * std::sin(bad.theta_m);
+    bad.s.theta_m = predicted - 0.5;
+    bad.s.rho_m = bad.s.y_f * std::sin(bad.s.theta_m);
     o = r.tick(bad);
     EXPECT_TRUE(o.reasons & kFeatureOutlier);
     EXPECT_EQ(o.state, SafetyState::Degraded) << "an outlier does not re-arm the law";
     SafetyInput near = bad;
-    near.theta_m = predicted + 0.05;
-    near.rho_m = near.y_f * std::sin(near.theta_m);
+    near.s.theta_m = predicted + 0.05;
+    near.s.rho_m = near.s.y_f * std::sin(near.s.theta_m);
     near.frame_t = near.joystick_t = r.t;
     o = r.tick(near);
     EXPECT_FALSE(o.reasons & kFeatureOutlier);
@@ -371,7 +371,7 @@ TEST(Safety, LowConfidenceAndNonFiniteFeaturesCountAsLost) {
         SafetyInput i = r.in();
         i.u_op = 0.6;
         if (k % 2) i.confidence = 0.05;
-        else i.theta_m = NAN;
+        else i.s.theta_m = NAN;
         o = r.tick(i);
     }
     EXPECT_EQ(o.state, SafetyState::Degraded);
@@ -387,34 +387,34 @@ TEST(Safety, AnOutlierFrameIsNeverHeldAndGoodFeaturesAreReacquired) {
     // One frame marked valid but far off (the simulator saw θ_m = -1.34 for a true -0.58), then lost frames.
     SafetyInput bad = r.in();
     bad.u_op = 0.5;
-    bad.theta_m = good.theta_m - 0.9;
-    bad.rho_m = bad.y_f * std::sin(bad.theta_m);
+    bad.s.theta_m = good.s.theta_m - 0.9;
+    bad.s.rho_m = bad.s.y_f * std::sin(bad.s.theta_m);
     SafetyOutput o = r.tick(bad);
     EXPECT_TRUE(o.reasons & kFeatureOutlier);
     ASSERT_TRUE(o.law_ran);
-    EXPECT_NEAR(o.control.error(1), good.theta_m - r.ctl.theta_star(), 1e-12) << "the held features are the good ones";
+    EXPECT_NEAR(o.control.error(1), good.s.theta_m - r.ctl.theta_star(), 1e-12) << "the held features are the good ones";
     for (int k = 0; k < 5; ++k) {
         o = r.tick_without_features(0.5);
         ASSERT_TRUE(o.law_ran);
-        EXPECT_NEAR(o.control.error(1), good.theta_m - r.ctl.theta_star(), 1e-12);
+        EXPECT_NEAR(o.control.error(1), good.s.theta_m - r.ctl.theta_star(), 1e-12);
     }
     // Implausible values are rejected even without earlier features; after the hold time a new, consistent
     // reading is accepted again.
     Rig fresh;
     SafetyInput wild = fresh.in();
-    wild.theta_m = 1.44;
+    wild.s.theta_m = 1.44;
     fresh.tick(0.0, 0.0);
     EXPECT_TRUE(fresh.tick(wild).reasons & kFeatureOutlier);
     SafetyInput moved = r.in();
     moved.u_op = 0.5;
-    moved.theta_m = good.theta_m - 0.5;
-    moved.rho_m = moved.y_f * std::sin(moved.theta_m);
+    moved.s.theta_m = good.s.theta_m - 0.5;
+    moved.s.rho_m = moved.s.y_f * std::sin(moved.s.theta_m);
     for (int k = 0; k < 30; ++k) {
         moved.frame_t = moved.joystick_t = r.t;
         o = r.tick(moved);
     }
     EXPECT_FALSE(o.reasons & kFeatureOutlier);
-    EXPECT_NEAR(o.control.error(1), moved.theta_m - r.ctl.theta_star(), 1e-12);
+    EXPECT_NEAR(o.control.error(1), moved.s.theta_m - r.ctl.theta_star(), 1e-12);
 }
 
 // Rule 5, prediction: while features are lost, the held ones follow the commanded motion. Checked against
@@ -424,7 +424,7 @@ namespace {
 // x_f, y_f, θ_m, ρ_m of the corridor's centre line seen from chair pose q (corridor_projection.hpp).
 Eigen::Vector4d features_of(const wvs_test::Pose& q) {
     const ControlParams cp = ControlParams::paper_defaults();
-    const wvs_test::Mount m{cp.w, cp.h, cp.l};
+    const CameraMount& m = cp.mount;
     const Eigen::Vector2d vp = wvs_test::vanishing_point(q);
     const Eigen::Vector2d line = wvs_test::floor_line(q, m, 0.0);  // the corridor's centre line
     return Eigen::Vector4d(vp.x(), vp.y(), line.y(), line.x());    // x_f, y_f, θ_m, ρ_m
@@ -439,7 +439,7 @@ SafetyInput seen_from(const Rig& r, const wvs_test::Pose& pose, double u_op, dou
     i.omega_op = w_op;
     i.features_valid = valid;
     i.confidence = 1.0;
-    i.x_f = s(0), i.y_f = s(1), i.theta_m = s(2), i.rho_m = s(3);
+    i.s.x_f = s(0), i.s.y_f = s(1), i.s.theta_m = s(2), i.s.rho_m = s(3);
     return i;
 }
 }  // namespace
@@ -496,10 +496,10 @@ TEST(Safety, FuzzedInputsGiveFiniteBoundedOutputsAndNeverThrow) {
         i.omega_op = val();
         i.features_valid = pick(rng) < 7;
         i.confidence = val();
-        i.x_f = val();
-        i.y_f = val();
-        i.theta_m = val();
-        i.rho_m = val();
+        i.s.x_f = val();
+        i.s.y_f = val();
+        i.s.theta_m = val();
+        i.s.rho_m = val();
         SafetyOutput o;
         ASSERT_NO_THROW(o = r.sup.step(i));
         ASSERT_TRUE(std::isfinite(o.u) && std::isfinite(o.omega) && o.force.allFinite());
@@ -752,9 +752,9 @@ SafetyInput reading(const Rig& r, bool wrong, double u_op) {
     SafetyInput i = r.in();
     i.u_op = u_op;
     if (wrong) {
-        i.x_f += 0.9;
-        i.theta_m -= 0.5;
-        i.rho_m = i.x_f * std::cos(i.theta_m) + i.y_f * std::sin(i.theta_m);
+        i.s.x_f += 0.9;
+        i.s.theta_m -= 0.5;
+        i.s.rho_m = i.s.x_f * std::cos(i.s.theta_m) + i.s.y_f * std::sin(i.s.theta_m);
     }
     return i;
 }
@@ -774,7 +774,7 @@ TEST(Safety, AWrongBurstAtStartUpIsNeverActedOnAndTheRightCorridorTakesOver) {
         const SafetyOutput o = r.sup.step(i);
         r.t += kDt15;
         if (o.law_ran) {
-            ASSERT_NEAR(law_x_f(o), r.in().x_f, 1e-9) << "the law ran on a wrong reading at t " << i.t;
+            ASSERT_NEAR(law_x_f(o), r.in().s.x_f, 1e-9) << "the law ran on a wrong reading at t " << i.t;
         }
         if (o.state != SafetyState::Active) {
             ASSERT_EQ(o.state, SafetyState::Degraded);
@@ -816,7 +816,7 @@ TEST(Safety, AWrongCorridorConfirmedFirstIsReplacedAndNeitherSteersWhileTheyDisa
             reanchored = true;
             t_reanchor = i.t;
             ASSERT_TRUE(o.law_ran);
-            EXPECT_NEAR(law_x_f(o), r.in().x_f, 1e-9) << "the right corridor replaced the wrong one";
+            EXPECT_NEAR(law_x_f(o), r.in().s.x_f, 1e-9) << "the right corridor replaced the wrong one";
         }
     }
     ASSERT_TRUE(wrong_trusted) << "the scenario must confirm the wrong corridor first";
@@ -838,7 +838,7 @@ TEST(Safety, AShortWrongBurstAgainstTrustedFeaturesIsRefusedAndTheyResume) {
         r.t += kDt15;
         ASSERT_FALSE(o.reasons & kFeaturesReanchored) << "t " << i.t - t0;
         if (o.law_ran) {
-            ASSERT_LT(std::abs(law_x_f(o) - r.in().x_f), 0.2) << "the law ran on the wrong burst, t " << i.t - t0;
+            ASSERT_LT(std::abs(law_x_f(o) - r.in().s.x_f), 0.2) << "the law ran on the wrong burst, t " << i.t - t0;
         }
         if (i.t < t_back) {
             ASSERT_TRUE(o.reasons & kFeatureOutlier);
@@ -898,9 +898,9 @@ TEST(Safety, BlindTheTurnRateIsLimitedByTheLastActivation) {
         r.sup = SafetySupervisor(r.ctl, r.sp);
         const Interval& th = r.ctl.theta_interval();
         SafetyInput good = r.in();
-        good.theta_m = theta_frac < 0 ? 0.5 * (th.safe_min + th.safe_max)
+        good.s.theta_m = theta_frac < 0 ? 0.5 * (th.safe_min + th.safe_max)
                                       : th.safe_max + theta_frac * (th.max - th.safe_max);
-        good.rho_m = good.y_f * std::sin(good.theta_m);
+        good.s.rho_m = good.s.y_f * std::sin(good.s.theta_m);
         r.confirm(good);
         SafetyOutput o;
         double h_last = 0.0;

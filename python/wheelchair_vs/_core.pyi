@@ -6,9 +6,102 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AssistanceController', 'Camera', 'CameraMount', 'CameraPose', 'ChairPose', 'ControlOutput', 'ControlParams', 'CorridorAxis', 'CorridorRenderer', 'CorridorSpec', 'CorridorWorld', 'Features', 'InputClock', 'Interval', 'LineSegmentDetector', 'PerceptionParams', 'Pipeline', 'PipelineResult', 'RenderSettings', 'SAFETY_CAPS', 'SafetyInput', 'SafetyOutput', 'SafetyParams', 'SafetySupervisor', 'Turn', 'Walker', 'WheelchairVsError', 'camera_pose', 'continuous_inverse', 'feature_jacobian', 'ground_truth_features', 'ground_truth_features_axis', 'set_num_threads', 'theta_star']
+__all__: list[str] = ['AssistanceController', 'Camera', 'CameraMount', 'CameraPose', 'ChairPose', 'ControlInput', 'ControlOutput', 'ControlParams', 'CorridorAxis', 'CorridorFeatures', 'CorridorRenderer', 'CorridorSpec', 'CorridorWorld', 'Features', 'InputClock', 'Interval', 'LineSegmentDetector', 'PerceptionParams', 'Pipeline', 'PipelineResult', 'RenderSettings', 'SAFETY_CAPS', 'SafetyInput', 'SafetyOutput', 'SafetyParams', 'SafetySupervisor', 'Turn', 'Walker', 'WheelchairVsError', 'camera_pose', 'continuous_inverse', 'feature_jacobian', 'ground_truth_features', 'ground_truth_features_axis', 'line_rho_through', 'median_line', 'set_num_threads', 'theta_star']
 class WheelchairVsError(ValueError):
     pass
+class Features:
+    """
+    The visual feature vector s (features.hpp): vanishing point, boundaries, median line of eq (4)-(5); normalized image coordinates, angles in [rad]; NaN: not measured.
+    """
+    def __init__(self, x_f: typing.SupportsFloat | typing.SupportsIndex = ..., y_f: typing.SupportsFloat | typing.SupportsIndex = ..., theta_l: typing.SupportsFloat | typing.SupportsIndex = ..., theta_r: typing.SupportsFloat | typing.SupportsIndex = ..., theta_m: typing.SupportsFloat | typing.SupportsIndex = ..., rho_m: typing.SupportsFloat | typing.SupportsIndex = ...) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def rho_m(self) -> float:
+        """
+        median line distance, eq (4), normalized
+        """
+    @rho_m.setter
+    def rho_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def theta_l(self) -> float:
+        """
+        left boundary normal angle [rad]
+        """
+    @theta_l.setter
+    def theta_l(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def theta_m(self) -> float:
+        """
+        median line normal angle, eq (5) [rad]
+        """
+    @theta_m.setter
+    def theta_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def theta_r(self) -> float:
+        """
+        right boundary normal angle [rad]
+        """
+    @theta_r.setter
+    def theta_r(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def x_f(self) -> float:
+        """
+        vanishing point x, normalized
+        """
+    @x_f.setter
+    def x_f(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def y_f(self) -> float:
+        """
+        vanishing point y, normalized
+        """
+    @y_f.setter
+    def y_f(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class CameraMount:
+    """
+    Camera on the chair: h above the floor, w left of centre, l ahead of the axle [m].
+    """
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: CameraMount) -> bool:
+        ...
+    def __init__(self, h: typing.SupportsFloat | typing.SupportsIndex = 0.8, w: typing.SupportsFloat | typing.SupportsIndex = 0.32, l: typing.SupportsFloat | typing.SupportsIndex = 0.4) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def validate(self) -> None:
+        ...
+    @property
+    def h(self) -> float:
+        """
+        camera height above the floor [m]
+        """
+    @h.setter
+    def h(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def l(self) -> float:
+        """
+        camera ahead of the wheel axle [m]
+        """
+    @l.setter
+    def l(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def w(self) -> float:
+        """
+        camera offset to the LEFT of the chair centre [m]
+        """
+    @w.setter
+    def w(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class Interval:
     """
     Tolerated [min, max] and safe [safe_min, safe_max] bounds of eq (9).
@@ -119,18 +212,18 @@ class ControlParams:
     @property
     def h(self) -> float:
         """
-        camera height above the floor [m]
+        camera height above the floor [m] (mount.h)
         """
     @h.setter
-    def h(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def h(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def l(self) -> float:
         """
-        camera ahead of the wheel axle [m]
+        camera ahead of the wheel axle [m] (mount.l)
         """
     @l.setter
-    def l(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def l(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     # 'lambda' (a Python keyword) is a property too: getattr(obj, 'lambda')
     @property
@@ -174,6 +267,14 @@ class ControlParams:
     def mode(self, arg1: str) -> None:
         ...
     @property
+    def mount(self) -> CameraMount:
+        """
+        the camera mount (h, w, l)
+        """
+    @mount.setter
+    def mount(self, arg0: CameraMount) -> None:
+        ...
+    @property
     def passive_gain_omega(self) -> float:
         """
         passive mode (eq 16) [(rad/s)/N]
@@ -208,10 +309,10 @@ class ControlParams:
     @property
     def w(self) -> float:
         """
-        camera offset to the LEFT of the chair centre [m]
+        camera offset to the LEFT of the chair centre [m] (mount.w)
         """
     @w.setter
-    def w(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def w(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def xf_max(self) -> float:
@@ -296,6 +397,52 @@ class ControlOutput:
         """
         correction -λ J^⊕H e (u, ω)
         """
+class ControlInput:
+    """
+    One step's inputs of the law: the features s and the user's command.
+    """
+    def __init__(self, s: Features = ..., u_op: typing.SupportsFloat | typing.SupportsIndex = 0.0, omega_op: typing.SupportsFloat | typing.SupportsIndex = 0.0, user_force_x: typing.SupportsFloat | typing.SupportsIndex = 0.0, user_force_y: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    @property
+    def omega_op(self) -> float:
+        """
+        user's angular velocity, positive left [rad/s]
+        """
+    @omega_op.setter
+    def omega_op(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def s(self) -> Features:
+        """
+        the features (x_f, y_f, theta_m, rho_m are read)
+        """
+    @s.setter
+    def s(self, arg0: Features) -> None:
+        ...
+    @property
+    def u_op(self) -> float:
+        """
+        user's forward velocity [m/s]
+        """
+    @u_op.setter
+    def u_op(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def user_force_x(self) -> float:
+        """
+        hand on the device, force frame [N] (passive)
+        """
+    @user_force_x.setter
+    def user_force_x(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def user_force_y(self) -> float:
+        """
+        [N]
+        """
+    @user_force_y.setter
+    def user_force_y(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class AssistanceController:
     """
     The paper's law: eq (12)-(16) and autonomous corridor following.
@@ -304,8 +451,10 @@ class AssistanceController:
         ...
     def set_corridor_width(self, width_m: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
-    def step(self, x_f: typing.SupportsFloat | typing.SupportsIndex, y_f: typing.SupportsFloat | typing.SupportsIndex, theta_m: typing.SupportsFloat | typing.SupportsIndex, rho_m: typing.SupportsFloat | typing.SupportsIndex, u_op: typing.SupportsFloat | typing.SupportsIndex, omega_op: typing.SupportsFloat | typing.SupportsIndex, user_force: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex] = (0.0, 0.0)) -> ControlOutput:
-        ...
+    def step(self, input: ControlInput) -> ControlOutput:
+        """
+        One step of the law; raises WheelchairVsError naming a non-finite input.
+        """
     @property
     def params(self) -> ControlParams:
         """
@@ -539,12 +688,15 @@ class InputClock:
         ...
 class SafetyInput:
     """
-    One tick's inputs of the safety layer (safety_supervisor.hpp).
+    One tick's inputs of the safety layer (safety_supervisor.hpp); times on the loop's clock [s], stamps on the sources' clocks [s].
     """
     enabled: bool
     features_valid: bool
-    def __init__(self) -> None:
-        ...
+    s: Features
+    def __init__(self, **kwargs) -> None:
+        """
+        SafetyInput(**fields): the defaults (no frame, no joystick reading, features NaN) with the given fields.
+        """
     @property
     def confidence(self) -> float:
         ...
@@ -606,40 +758,16 @@ class SafetyInput:
     def omega_op(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def rho_m(self) -> float:
-        ...
-    @rho_m.setter
-    def rho_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
     def t(self) -> float:
         ...
     @t.setter
     def t(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def theta_m(self) -> float:
-        ...
-    @theta_m.setter
-    def theta_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
     def u_op(self) -> float:
         ...
     @u_op.setter
     def u_op(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def x_f(self) -> float:
-        ...
-    @x_f.setter
-    def x_f(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def y_f(self) -> float:
-        ...
-    @y_f.setter
-    def y_f(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class SafetyOutput:
     """
@@ -706,15 +834,9 @@ class SafetySupervisor:
         """
         Live tuning: the law's parameters replaced between ticks, the safety state and limits kept.
         """
-    @typing.overload
     def step(self, input: SafetyInput) -> SafetyOutput:
         """
         One tick from a SafetyInput; never raises for bad values, outputs always finite and within the limits.
-        """
-    @typing.overload
-    def step(self, t: typing.SupportsFloat | typing.SupportsIndex, frame_t: typing.SupportsFloat | typing.SupportsIndex, joystick_t: typing.SupportsFloat | typing.SupportsIndex, u_op: typing.SupportsFloat | typing.SupportsIndex, omega_op: typing.SupportsFloat | typing.SupportsIndex, features_valid: bool = False, confidence: typing.SupportsFloat | typing.SupportsIndex = 0.0, x_f: typing.SupportsFloat | typing.SupportsIndex = 0.0, y_f: typing.SupportsFloat | typing.SupportsIndex = 0.0, theta_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, rho_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, frame_stamp: typing.SupportsFloat | typing.SupportsIndex | None = None, joystick_stamp: typing.SupportsFloat | typing.SupportsIndex | None = None, frame_digest: typing.SupportsInt | typing.SupportsIndex = 0, enabled: bool = True) -> SafetyOutput:
-        """
-        One tick (t, frame_t, joystick_t on the loop's clock; stamps on the sources' clocks); never raises for bad values, outputs always finite and within the limits.
         """
     @property
     def armed(self) -> bool:
@@ -1014,9 +1136,9 @@ class PerceptionParams:
     @width_tolerance.setter
     def width_tolerance(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
-class Features:
+class CorridorFeatures(Features):
     """
-    The visual features of one frame (§4); pixels of the input image.
+    The visual features of one frame (§4) as measured; pixels of the input image.
     """
     def __repr__(self) -> str:
         ...
@@ -1081,11 +1203,6 @@ class Features:
         (u, v) in input pixels of the measured point, also when the integrity check rejected it, or None
         """
     @property
-    def rho_m(self) -> float:
-        """
-        median line distance, eq (4), normalized
-        """
-    @property
     def right_boundary(self) -> typing.Any:
         ...
     @property
@@ -1094,24 +1211,9 @@ class Features:
         the vanishing point came from the vote gated around the scene's forward axis
         """
     @property
-    def theta_l(self) -> float:
-        """
-        left boundary normal angle [rad]
-        """
-    @property
-    def theta_m(self) -> float:
-        """
-        median line normal angle, eq (5) [rad]
-        """
-    @property
     def theta_m_from_width(self) -> bool:
         """
         one boundary only: θ_m used the known corridor width
-        """
-    @property
-    def theta_r(self) -> float:
-        """
-        right boundary normal angle [rad]
         """
     @property
     def valid(self) -> bool:
@@ -1148,19 +1250,19 @@ class Features:
         (u, v) in input pixels, or None
         """
     @property
+    def vp_u(self) -> float:
+        """
+        vanishing point column, input pixels [px] (NaN: none)
+        """
+    @property
+    def vp_v(self) -> float:
+        """
+        vanishing point row, input pixels [px] (NaN: none)
+        """
+    @property
     def width_m(self) -> typing.Any:
         """
         corridor width h |tan θ_l - tan θ_r| [m] (both boundaries), or None
-        """
-    @property
-    def x_f(self) -> float:
-        """
-        vanishing point x, normalized (NaN when not valid)
-        """
-    @property
-    def y_f(self) -> float:
-        """
-        vanishing point y, normalized
         """
 class PipelineResult:
     """
@@ -1172,7 +1274,7 @@ class PipelineResult:
     def control(self) -> ControlOutput:
         ...
     @property
-    def features(self) -> Features:
+    def features(self) -> CorridorFeatures:
         ...
     @property
     def force(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
@@ -1350,30 +1452,6 @@ class ChairPose:
         ...
     @yaw.setter
     def yaw(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-class CameraMount:
-    """
-    Camera on the chair: h above the floor, w left of centre, l ahead of the axle [m].
-    """
-    def __init__(self, h: typing.SupportsFloat | typing.SupportsIndex = 0.8, w: typing.SupportsFloat | typing.SupportsIndex = 0.32, l: typing.SupportsFloat | typing.SupportsIndex = 0.4) -> None:
-        ...
-    @property
-    def h(self) -> float:
-        ...
-    @h.setter
-    def h(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def l(self) -> float:
-        ...
-    @l.setter
-    def l(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def w(self) -> float:
-        ...
-    @w.setter
-    def w(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class CameraPose:
     """
@@ -1643,7 +1721,7 @@ class CorridorRenderer:
     """
     Ray-cast renderer of the chair camera's view (distorted by the camera's model).
     """
-    def __init__(self, camera: typing.Any) -> None:
+    def __init__(self, camera: Camera) -> None:
         ...
     def render(self, world: CorridorWorld, poses: collections.abc.Sequence[CameraPose], t: typing.SupportsFloat | typing.SupportsIndex = 0.0, settings: RenderSettings = ...) -> numpy.typing.NDArray[numpy.uint8]:
         """
@@ -1657,17 +1735,25 @@ def continuous_inverse(J: typing.Annotated[numpy.typing.ArrayLike, numpy.float64
     """
     J^⊕H of eq (10), any k.
     """
-def feature_jacobian(x_f: typing.SupportsFloat | typing.SupportsIndex, y_f: typing.SupportsFloat | typing.SupportsIndex, theta_m: typing.SupportsFloat | typing.SupportsIndex, rho_m: typing.SupportsFloat | typing.SupportsIndex, w: typing.SupportsFloat | typing.SupportsIndex, h: typing.SupportsFloat | typing.SupportsIndex, l: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 2]"]:
+def feature_jacobian(s: Features, mount: CameraMount) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 2]"]:
     """
-    J_s = L_s cWr rJr (eq 7) through ViSP.
+    J_s = L_s cWr rJr (eq 7) through ViSP, of the features s (x_f, y_f, theta_m, rho_m).
     """
-def ground_truth_features(camera: typing.Any, pose: CameraPose, world: CorridorWorld) -> dict:
+def ground_truth_features(camera: Camera, pose: CameraPose, world: CorridorWorld) -> CorridorFeatures:
     """
-    Exact x_f, y_f, θ_l, θ_r, θ_m, ρ_m (eq 4-5) of a camera pose in the leg it stands in, as a dict.
+    Exact features (x_f, y_f, θ_l, θ_r, θ_m, ρ_m of eq 4-5, pixels, validity) of a camera pose in the leg it stands in, as CorridorFeatures.
     """
-def ground_truth_features_axis(camera: typing.Any, pose: CameraPose, axis: CorridorAxis) -> dict:
+def ground_truth_features_axis(camera: Camera, pose: CameraPose, axis: CorridorAxis) -> CorridorFeatures:
     """
     ground_truth_features for a given leg axis.
+    """
+def line_rho_through(x_f: typing.SupportsFloat | typing.SupportsIndex, y_f: typing.SupportsFloat | typing.SupportsIndex, theta: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    """
+    eq (4): rho = x_f cos(theta) + y_f sin(theta) of the line of normal angle theta [rad] through (x_f, y_f).
+    """
+def median_line(x_f: typing.SupportsFloat | typing.SupportsIndex, y_f: typing.SupportsFloat | typing.SupportsIndex, theta_l: typing.SupportsFloat | typing.SupportsIndex, theta_r: typing.SupportsFloat | typing.SupportsIndex) -> tuple[float, float]:
+    """
+    (theta_m, rho_m) of eq (5) and (4) from the boundaries [rad] and the vanishing point (normalized).
     """
 def set_num_threads(n: typing.SupportsInt | typing.SupportsIndex) -> None:
     """

@@ -24,8 +24,7 @@ import math
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
-from ._core import Camera as _CoreCamera
-from ._core import WheelchairVsError
+from . import WheelchairVsError, _CoreCamera
 
 __all__ = ["Camera"]
 

@@ -12,6 +12,7 @@ from typing import Any, Optional
 
 import yaml
 
+from . import SAFETY_CAPS, CameraMount
 from .devices import AxisScaling
 from . import topics
 
@@ -169,9 +170,7 @@ def _string(path: str, value: Any) -> str:
 
 def _caps() -> dict:
     """The supervisor's bounds that no configuration can loosen (safety_supervisor.hpp SafetyCaps)."""
-    from . import _core
-
-    return dict(_core.SAFETY_CAPS)
+    return dict(SAFETY_CAPS)
 
 
 def _refused_false(path: str, value: Any) -> bool:
@@ -206,16 +205,23 @@ class CameraConfig:
     tracking: bool = False  # line tracking between full detections (docs/line-tracking.md)
 
 
+_MOUNT = CameraMount()  # the core's defaults: the mount is declared once, in camera_mount.hpp
+
+
 @dataclass
 class MountConfig:
-    h: float = 0.8
-    w: float = 0.32
-    l: float = 0.4
+    h: float = _MOUNT.h  # camera height above the floor [m]
+    w: float = _MOUNT.w  # camera offset to the LEFT of the chair's centre [m]
+    l: float = _MOUNT.l  # camera ahead of the wheel axle [m]
     # > 0: margins from the footprint (ControlParams.set_margins_from_footprint); 0: control.margin_l/margin_r.
     # The default chair is 0.65 m wide (the simulated one): no entry point uses the paper's bare margins, which
     # put such a chair's side at the wall (SAFETY.md).
     chair_width: float = 0.65
     level_camera: bool = False  # PerceptionParams.level_camera_prior
+
+    def camera_mount(self) -> CameraMount:
+        """The core's CameraMount of this section (validated by the core)."""
+        return CameraMount(h=self.h, w=self.w, l=self.l)
 
 
 @dataclass
@@ -313,14 +319,14 @@ class ChairConfig:
         from . import ControlParams
 
         c = self.control
-        kwargs = {"h": self.mount.h, "w": self.mount.w, "l": self.mount.l, "mode": c.mode,
+        kwargs = {"mode": c.mode,
                   "corridor_width": c.corridor_width, "margin_l": c.margin_l, "margin_r": c.margin_r,
                   "margin_act": c.margin_act, "xf_min": c.xf_min, "xf_safe_min": c.xf_safe_min,
                   "xf_safe_max": c.xf_safe_max, "xf_max": c.xf_max, "lambda": c.lambda_, "alpha": c.alpha,
                   "f_max": c.f_max, "force_sign": c.force_sign, "u_star": c.u_star, "law": c.law,
                   "response_time": c.response_time, "gain_boost": c.gain_boost}
         try:
-            params = ControlParams(**kwargs)
+            params = ControlParams(mount=self.mount.camera_mount(), **kwargs)
             if self.mount.chair_width > 0:
                 params.set_margins_from_footprint(self.mount.chair_width, c.wall_clearance)
                 params.validate()

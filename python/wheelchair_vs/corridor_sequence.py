@@ -15,8 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _core
-
+from . import Camera, CameraMount, CorridorFeatures
+from .sim.core import (camera_pose, ChairPose, CorridorRenderer, CorridorSpec, CorridorWorld, ground_truth_features,
+                       RenderSettings, Walker)
 __all__ = ["SequenceFrame", "sequence_camera", "render_sequence"]
 
 
@@ -24,7 +25,7 @@ __all__ = ["SequenceFrame", "sequence_camera", "render_sequence"]
 class SequenceFrame:
     t: float             # capture time, in [s]
     image: np.ndarray    # HxW uint8 gray, distorted as the camera says
-    truth: dict          # ground_truth_features: x_f, y_f, theta_l, theta_r, theta_m, valid_* ...
+    truth: CorridorFeatures  # ground_truth_features: x_f, y_f, theta_l, theta_r, theta_m, valid_* ...
     pose: object         # the ChairPose
 
 
@@ -32,7 +33,7 @@ def sequence_camera(width: int = 640, height: int = 480, hfov_deg: float = 85.0,
                     distortion=(-0.25, 0.07, 0.0, 0.0, 0.0)):
     """The simulator's chair camera: centred principal point, square pixels, a barrel lens."""
     f = width / (2.0 * math.tan(math.radians(hfov_deg) / 2.0))
-    return _core.Camera(width, height, f, f, width / 2.0, height / 2.0, list(distortion))
+    return Camera(width, height, f, f, width / 2.0, height / 2.0, list(distortion))
 
 
 def render_sequence(n_frames: int = 90, fps: float = 15.0, speed: float = 0.6, yaw_amplitude: float = 0.25,
@@ -41,10 +42,10 @@ def render_sequence(n_frames: int = 90, fps: float = 15.0, speed: float = 0.6, y
     """(camera, [SequenceFrame]) of the chair weaving down a 1.5 m corridor. ``blank_frames``: indices whose
     image is replaced by a uniform grey frame (a cut: no corridor in view)."""
     cam = camera if camera is not None else sequence_camera()
-    people = [_core.Walker(6.0 + 2.0 * k, 0.3 - 0.4 * k, 0.6, 0.1, 0.5, 1.75, 0.25) for k in range(walkers)]
-    world = _core.CorridorWorld(_core.CorridorSpec(width=1.5, length=25.0, seed=seed, walkers=people))
-    renderer = _core.CorridorRenderer(cam)
-    mount = _core.CameraMount()
+    people = [Walker(6.0 + 2.0 * k, 0.3 - 0.4 * k, 0.6, 0.1, 0.5, 1.75, 0.25) for k in range(walkers)]
+    world = CorridorWorld(CorridorSpec(width=1.5, length=25.0, seed=seed, walkers=people))
+    renderer = CorridorRenderer(cam)
+    mount = CameraMount()
     x, y = 0.0, start_y
     w = 2.0 * math.pi / turn_period
     dt = 1.0 / fps
@@ -54,19 +55,19 @@ def render_sequence(n_frames: int = 90, fps: float = 15.0, speed: float = 0.6, y
         t = k * dt
         yaw = yaw_amplitude * math.sin(w * t)
         omega = yaw_amplitude * w * math.cos(w * t)
-        chair = _core.ChairPose(x, y, yaw)
-        pose = _core.camera_pose(chair, mount)
+        chair = ChairPose(x, y, yaw)
+        pose = camera_pose(chair, mount)
         poses = [pose]
         if abs(omega) > 0.3:
-            start = _core.ChairPose(x - speed * exposure * math.cos(yaw), y - speed * exposure * math.sin(yaw),
+            start = ChairPose(x - speed * exposure * math.cos(yaw), y - speed * exposure * math.sin(yaw),
                                     yaw - omega * exposure)
-            poses = [_core.camera_pose(start, mount), pose]
-        settings = _core.RenderSettings(noise_sigma=noise_sigma, noise_seed=seed * 7919 + k)
+            poses = [camera_pose(start, mount), pose]
+        settings = RenderSettings(noise_sigma=noise_sigma, noise_seed=seed * 7919 + k)
         if k in blank_frames:
             image = np.full((cam.height, cam.width), 128, np.uint8)
         else:
             image = renderer.render(world, poses, t, settings)
-        frames.append(SequenceFrame(t, image, _core.ground_truth_features(cam, pose, world), chair))
+        frames.append(SequenceFrame(t, image, ground_truth_features(cam, pose, world), chair))
         mid = yaw_amplitude * math.sin(w * (t + 0.5 * dt))  # midpoint heading over the frame
         x += speed * math.cos(mid) * dt
         y += speed * math.sin(mid) * dt

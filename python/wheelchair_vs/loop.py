@@ -24,7 +24,7 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from . import _core
+from . import AssistanceController, Features, SafetyInput, SafetyParams, SafetySupervisor
 from .devices import FAULT, OK, UserCommand
 
 log = logging.getLogger("wheelchair_vs.loop")
@@ -72,8 +72,8 @@ class LoopOutput:
 def make_supervisor(control_params=None, fps: Optional[float] = None, **fields):
     """The core's SafetySupervisor over an AssistanceController with these control parameters; ``fps`` sets its
     frame timeout (3 frame periods, at most 0.3 s). ``fields`` may tighten SafetyParams; a looser value than the
-    caps (``_core.SAFETY_CAPS``) is a WheelchairVsError naming the field and the bound."""
-    params = _core.SafetyParams.for_frame_rate(fps) if fps else _core.SafetyParams()
+    caps (``SAFETY_CAPS``) is a WheelchairVsError naming the field and the bound."""
+    params = SafetyParams.for_frame_rate(fps) if fps else SafetyParams()
     for k, v in fields.items():
         if not hasattr(params, k) or k.startswith("_"):
             raise ValueError(f"unknown SafetyParams field {k!r}")
@@ -84,7 +84,7 @@ def make_supervisor(control_params=None, fps: Optional[float] = None, **fields):
 
         control_params = default_control_params()
     control = control_params
-    return _core.SafetySupervisor(_core.AssistanceController(control), params)
+    return SafetySupervisor(AssistanceController(control), params)
 
 
 def _f(value, default=math.nan) -> float:
@@ -174,7 +174,7 @@ class ChairLoop:
             reading, cmd, cmd_received, odom = self._reading, self._cmd, self._cmd_received, self._odom
         new_frame = reading is not None and reading is not self._last_seen
         self._last_seen = reading
-        si = _core.SafetyInput()
+        si = SafetyInput()
         si.t = _f(now)
         feats = reading.features if reading is not None else None
         if reading is not None:
@@ -182,11 +182,13 @@ class ChairLoop:
             si.frame_stamp = reading.stamp
             si.frame_digest = int(reading.digest)
             valid = bool(getattr(feats, "valid", False)) if feats is not None else False
-            values = [_f(getattr(feats, k, math.nan)) for k in ("x_f", "y_f", "theta_m", "rho_m", "confidence")]
-            finite = all(math.isfinite(v) for v in values)
+            law = {k: _f(getattr(feats, k, math.nan)) for k in ("x_f", "y_f", "theta_m", "rho_m")}
+            confidence = _f(getattr(feats, "confidence", math.nan))
+            finite = all(math.isfinite(v) for v in law.values()) and math.isfinite(confidence)
             si.features_valid = valid and finite
             if finite:
-                si.x_f, si.y_f, si.theta_m, si.rho_m, si.confidence = values
+                si.s = Features(**law)
+                si.confidence = confidence
             else:
                 si.confidence = 0.0
         if cmd.state in (OK, FAULT):

@@ -265,27 +265,28 @@ def evaluate_synthetic(width_m: float = 1.8, ys=(-0.45, -0.25, 0.0, 0.25, 0.45),
     frames of the simulator's renderer (distorted lens, noise, a person walking ahead; issue 4).
     None when the simulator is not available."""
     try:
-        from . import _core
+        from . import CameraMount
+        from .sim.core import camera_pose, ChairPose, CorridorRenderer, ground_truth_features, RenderSettings
         from .sim.closed_loop import Scenario, make_camera, make_world
     except Exception:
         return None
     sc = Scenario(width_m=width_m, length_m=30.0, walkers=1)
     cam = make_camera(sc)
     world = make_world(sc)
-    renderer = _core.CorridorRenderer(cam)
-    mount = _core.CameraMount()
+    renderer = CorridorRenderer(cam)
+    mount = CameraMount()
     params = ControlParams.paper_defaults()
     params.corridor_width = width_m
     pipe = Pipeline(Camera(cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy, list(cam.dist)), params, perception)
     rows = []
     for y in ys:
         for yaw in yaws:
-            pose = _core.camera_pose(_core.ChairPose(2.0, y, yaw), mount)
-            gt = _core.ground_truth_features(cam, pose, world)
-            img = renderer.render(world, [pose], 0.0, _core.RenderSettings(noise_seed=7))
+            pose = camera_pose(ChairPose(2.0, y, yaw), mount)
+            gt = ground_truth_features(cam, pose, world)
+            img = renderer.render(world, [pose], 0.0, RenderSettings(noise_seed=7))
             pipe.reset()
             f = pipe.step(img, t=0.0).features
-            ok = bool(f.valid) and bool(gt["valid_vp"])
-            rows.append(SyntheticRow(y, yaw, ok, abs(f.x_f - gt["x_f"]) if ok else float("nan"),
-                                     abs(f.theta_m - gt["theta_m"]) if ok else float("nan")))
+            ok = bool(f.valid) and bool(gt.valid_vp)
+            rows.append(SyntheticRow(y, yaw, ok, abs(f.x_f - gt.x_f) if ok else float("nan"),
+                                     abs(f.theta_m - gt.theta_m) if ok else float("nan")))
     return rows

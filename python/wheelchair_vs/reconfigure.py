@@ -22,15 +22,14 @@ from dataclasses import dataclass
 from types import SimpleNamespace
 from typing import Callable, Dict, Optional
 
-from . import _core
-
+from . import ControlParams, SAFETY_CAPS
 __all__ = ["Tunable", "TUNABLES", "LAW", "SPEED", "config_type", "current_values", "law_with", "LiveTuning",
            "start_server"]
 
 LAW = 1     # dynamic_reconfigure level bit: the control law's parameters (ControlParams)
 SPEED = 2   # level bit: the joystick's full-stick speeds (the device's AxisScaling)
 
-_CAPS = dict(_core.SAFETY_CAPS)
+_CAPS = dict(SAFETY_CAPS)
 
 
 @dataclass(frozen=True)
@@ -77,7 +76,7 @@ def law_with(params, changes: Optional[Dict[str, float]] = None):
     raises WheelchairVsError naming a bad field)."""
     values = {k: getattr(params, k) for k in _CONTROL_FIELDS}
     values.update(changes or {})
-    return _core.ControlParams(**values)
+    return ControlParams(**values)
 
 
 def current_values(control_params, max_u: float, max_omega: float) -> Dict[str, float]:

@@ -41,7 +41,7 @@ images, so that ``wheelchair-vs replay`` can rerun the ride).
 Refused at start (ValueError naming the parameter and its bound; ``main`` logs it with logfatal and returns
 2): ``~safety`` false (there is no switch that sends the raw law to a chair; true changes nothing),
 ``~allow_neutral_motion`` true, a ``~device_timeout``, ``~camera_timeout``, ``~max_u`` or ``~max_omega`` above
-its cap (``_core.SAFETY_CAPS``); ``config.load_config`` refuses the same in the chair YAML (ConfigError, also
+its cap (``SAFETY_CAPS``); ``config.load_config`` refuses the same in the chair YAML (ConfigError, also
 exit 2).
 """
 from __future__ import annotations
@@ -62,7 +62,7 @@ from geometry_msgs.msg import Twist
 from sensor_msgs.msg import CameraInfo, Image
 from std_msgs.msg import Float64MultiArray
 
-from . import _core
+from . import AssistanceController, SAFETY_CAPS
 from . import devices as dev
 from . import topics
 from .runner import build_device
@@ -72,7 +72,7 @@ from .loop import ChairLoop, make_supervisor
 from .sources import _NewestItem, camera_info_from_msg, image_from_msg, image_to_msg
 from .status import explain, overlay_extras
 
-CAPS = dict(_core.SAFETY_CAPS)
+CAPS = dict(SAFETY_CAPS)
 DEVICE_TIMEOUT = CAPS["joystick_timeout"]   # default and cap of ~device_timeout, in [s]
 CAMERA_TIMEOUT = CAPS["frame_timeout"]      # default and cap of ~camera_timeout, in [s]
 MIN_CONTROL_RATE = 10.0                     # in [Hz]: a stop reaches cmd_vel within one period (0.1 s)
@@ -363,7 +363,7 @@ class AssistanceNode:
             if self.loop is not None:
                 self.loop.set_control_params(params)
             else:
-                _core.AssistanceController(params)  # the same checks; nothing to replace yet
+                AssistanceController(params)  # the same checks; nothing to replace yet
             self.control_params = params
 
     def apply_speed_scaling(self, max_u: float, max_omega: float) -> None:

@@ -14,9 +14,9 @@ namespace wvs {
 AssistanceController::AssistanceController(const ControlParams& params) : params_(params) {
     params_.validate();
     xf_ = Interval{params_.xf_min, params_.xf_safe_min, params_.xf_safe_max, params_.xf_max};
-    theta_ = theta_intervals(params_.corridor_width, params_.h, params_.margin_l, params_.margin_r,
+    theta_ = theta_intervals(params_.corridor_width, params_.mount.h, params_.margin_l, params_.margin_r,
                              params_.margin_act);
-    theta_star_ = wvs::theta_star(params_.w, params_.h);
+    theta_star_ = wvs::theta_star(params_.mount.w, params_.mount.h);
 }
 
 void AssistanceController::set_corridor_width(double width_m) {
@@ -26,10 +26,11 @@ void AssistanceController::set_corridor_width(double width_m) {
 }
 
 ControlOutput AssistanceController::step(const ControlInput& in) const {
-    require_finite("x_f", in.x_f);
-    require_finite("y_f", in.y_f);
-    require_finite("theta_m", in.theta_m);
-    require_finite("rho_m", in.rho_m);
+    const Features& s = in.s;
+    require_finite("x_f", s.x_f);
+    require_finite("y_f", s.y_f);
+    require_finite("theta_m", s.theta_m);
+    require_finite("rho_m", s.rho_m);
     require_finite("u_op", in.u_op);
     require_finite("omega_op", in.omega_op);
     require_finite("user_force_x", in.user_force_x);
@@ -37,9 +38,8 @@ ControlOutput AssistanceController::step(const ControlInput& in) const {
 
     const ControlParams& p = params_;
     ControlOutput out;
-    const FeatureState s{in.x_f, in.y_f, in.theta_m, in.rho_m};
-    out.jacobian = feature_jacobian(s, p.w, p.h, p.l);                 // eq (7)-(8)
-    out.error = Eigen::Vector2d(in.x_f - 0.0, in.theta_m - theta_star_);  // e = s - s*, s* = (0, θ_m*)
+    out.jacobian = feature_jacobian(s, p.mount);                       // eq (7)-(8)
+    out.error = Eigen::Vector2d(s.x_f - 0.0, s.theta_m - theta_star_);  // e = s - s*, s* = (0, θ_m*)
     const Eigen::Vector2d u_op(in.u_op, in.omega_op);
 
     if (p.mode == ControlMode::Autonomous) {
@@ -56,11 +56,11 @@ ControlOutput AssistanceController::step(const ControlInput& in) const {
         return out;
     }
 
-    out.h = Eigen::Vector2d(xf_.weight(in.x_f), theta_.weight(in.theta_m));       // eq (9)
+    out.h = Eigen::Vector2d(xf_.weight(s.x_f), theta_.weight(s.theta_m));       // eq (9)
     double lambda = p.lambda;
     if (p.law == ControlLaw::Reach) {
         // The features where the user's command takes them within the response time: ṡ = J_s u_op (eq 7).
-        const Eigen::Vector2d s_pred = Eigen::Vector2d(in.x_f, in.theta_m) + p.response_time * (out.jacobian * u_op);
+        const Eigen::Vector2d s_pred = Eigen::Vector2d(s.x_f, s.theta_m) + p.response_time * (out.jacobian * u_op);
         out.h(0) = std::max(out.h(0), xf_.weight(s_pred(0)));
         out.h(1) = std::max(out.h(1), theta_.weight(s_pred(1)));
         lambda *= 1.0 + p.gain_boost * out.h.maxCoeff();
@@ -84,8 +84,8 @@ ControlOutput AssistanceController::step(const ControlInput& in) const {
     out.u = u(0);
     out.omega = u(1);
     if (!std::isfinite(out.u) || !std::isfinite(out.omega) || !out.force.allFinite())
-        throw Error("control output is not finite for x_f = " + std::to_string(in.x_f) +
-                    ", theta_m = " + std::to_string(in.theta_m) + ", rho_m = " + std::to_string(in.rho_m));
+        throw Error("control output is not finite for x_f = " + std::to_string(s.x_f) +
+                    ", theta_m = " + std::to_string(s.theta_m) + ", rho_m = " + std::to_string(s.rho_m));
     return out;
 }
 

@@ -10,12 +10,10 @@
 namespace wvs {
 
 void ControlParams::validate() const {
-    require_positive("h", h);
-    require_finite("w", w);
-    require_finite("l", l);
+    mount.validate();
     require_in_range("fov", fov, 1e-3, 3.1);
     Interval{xf_min, xf_safe_min, xf_safe_max, xf_max}.validate("xf");
-    theta_intervals(corridor_width, h, margin_l, margin_r, margin_act);
+    theta_intervals(corridor_width, mount.h, margin_l, margin_r, margin_act);
     require_positive("lambda", lambda);
     require_in_range("alpha", alpha, 0.0, 1.0);
     require_in_range("f_max", f_max, 0.0, 1e3);
@@ -30,10 +28,10 @@ void ControlParams::validate() const {
 void ControlParams::set_margins_from_footprint(double chair_width_m, double wall_clearance_m) {
     require_in_range("chair_width", chair_width_m, 0.0, 5.0);
     require_in_range("wall_clearance", wall_clearance_m, 0.0, 5.0);
-    require_finite("w", w);
+    require_finite("mount.w", mount.w);
     const double half = chair_width_m / 2.0;
-    margin_l = std::max(0.0, half - w) + wall_clearance_m;
-    margin_r = std::max(0.0, half + w) + wall_clearance_m;
+    margin_l = std::max(0.0, half - mount.w) + wall_clearance_m;
+    margin_r = std::max(0.0, half + mount.w) + wall_clearance_m;
 }
 
 ControlParams ControlParams::paper_defaults() {
@@ -44,7 +42,7 @@ ControlParams ControlParams::paper_defaults() {
 
 std::string ControlParams::to_string() const {
     std::ostringstream os;
-    os << "ControlParams(h=" << h << ", w=" << w << ", l=" << l << ", fov=" << fov << ", xf=[" << xf_min << ", "
+    os << "ControlParams(h=" << mount.h << ", w=" << mount.w << ", l=" << mount.l << ", fov=" << fov << ", xf=[" << xf_min << ", "
        << xf_safe_min << ", " << xf_safe_max << ", " << xf_max << "], corridor_width=" << corridor_width
        << ", margin_l=" << margin_l << ", margin_r=" << margin_r << ", margin_act=" << margin_act
        << ", lambda=" << lambda << ", alpha=" << alpha << ", f_max=" << f_max

@@ -8,7 +8,7 @@
 
 namespace wvs {
 
-vpMatrix interaction_matrix(const FeatureState& s, double h) {
+vpMatrix interaction_matrix(const Features& s, double h) {
     vpFeatureVanishingPoint vp;
     vp.buildFrom(s.x_f, s.y_f);
     vpFeatureLine median;
@@ -23,15 +23,16 @@ vpMatrix interaction_matrix(const FeatureState& s, double h) {
     return L;
 }
 
-Eigen::Matrix2d feature_jacobian(const FeatureState& s, double w, double h, double l) {
-    const vpMatrix cWr(camera_W_robot(w, h, l));
-    const vpMatrix J = interaction_matrix(s, h) * cWr * robot_J_robot();  // eq (7)
+Eigen::Matrix2d feature_jacobian(const Features& s, const CameraMount& mount) {
+    const vpMatrix cWr(camera_W_robot(mount.w, mount.h, mount.l));
+    const vpMatrix J = interaction_matrix(s, mount.h) * cWr * robot_J_robot();  // eq (7)
     Eigen::Matrix2d out;
     out << J[0][0], J[0][1], J[1][0], J[1][1];
     return out;
 }
 
-Eigen::Matrix2d feature_jacobian_closed_form(const FeatureState& s, double w, double h, double l) {
+Eigen::Matrix2d feature_jacobian_closed_form(const Features& s, const CameraMount& mount) {
+    const double w = mount.w, h = mount.h, l = mount.l;
     const double lt = std::cos(s.theta_m) / h;  // λ_θm
     Eigen::Matrix2d J;
     J << 0.0, 1.0 + s.x_f * s.x_f,

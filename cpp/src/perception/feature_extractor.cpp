@@ -204,27 +204,25 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
     }
     // Level camera turned by ψ from the corridor (x_f = tan ψ): a floor line at lateral offset X has
     // tan θ = -X / (h cos ψ), cos ψ = 1/sqrt(1 + x_f²); aligned (x_f = 0) this is paper-notes item 2.
+    // A hidden boundary is inferred from the known width: X_r = X_l + W.
     const double h = params_.camera_height, W = params_.corridor_width;
     const double sec_psi = std::sqrt(1.0 + f.x_f * f.x_f);
-    double tl = 0, tr = 0;
+    double theta_l = L.theta, theta_r = R.theta;
     if (L.found && R.found) {
-        tl = std::tan(L.theta);
-        tr = std::tan(R.theta);
-        f.width_m = h * std::abs(tl - tr) / sec_psi;  // W = h |tan θ_l - tan θ_r| cos ψ
+        f.width_m = h * std::abs(std::tan(theta_l) - std::tan(theta_r)) / sec_psi;  // W = h |tan θ_l - tan θ_r| cos ψ
     } else if (L.found) {
-        tl = std::tan(L.theta);
-        tr = tl - W * sec_psi / h;  // X_r = X_l + W
+        theta_r = std::atan(std::tan(theta_l) - W * sec_psi / h);
         f.theta_m_from_width = true;
     } else if (R.found) {
-        tr = std::tan(R.theta);
-        tl = tr + W * sec_psi / h;
+        theta_l = std::atan(std::tan(theta_r) + W * sec_psi / h);
         f.theta_m_from_width = true;
     }
     if (L.found || R.found) {
         f.floor_end_v =
             detect_floor_end(det.non_vertical, f.vp_u, f.vp_v, det.boundaries, camera_, params_.floor_end, &gray);
-        f.theta_m = std::atan(0.5 * (tl + tr));                             // eq (5)
-        f.rho_m = f.x_f * std::cos(f.theta_m) + f.y_f * std::sin(f.theta_m);  // eq (4)
+        const MedianLine median = median_line(f.x_f, f.y_f, theta_l, theta_r);  // eq (4)-(5)
+        f.theta_m = median.theta_m;
+        f.rho_m = median.rho_m;
         const CorridorVerdict w = check_corridor_width(f.x_f, L.found ? L.theta : CorridorFeatures::nan,
                                                        R.found ? R.theta : CorridorFeatures::nan, h, W, params_.check);
         if (w.check != CorridorCheck::Passed && f.check == CorridorCheck::Passed) {

@@ -164,12 +164,15 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
     const double u_moved = odom_fresh ? in.odom_u : u_, omega_moved = odom_fresh ? in.odom_omega : omega_;
     out.odom_used = odom_fresh && have_features_;
     if (have_features_ && p.predict_held_features && dt > 0.0 && !bad_time &&
-        !predict_features(held_, u_moved, omega_moved, dt, controller_.params()))
+        !predict_features(held_, u_moved, omega_moved, dt, controller_.params().mount))
         have_features_ = false;
-    const bool finite_features = std::isfinite(in.x_f) && std::isfinite(in.y_f) && std::isfinite(in.theta_m) &&
-                                 std::isfinite(in.rho_m) && std::isfinite(in.confidence);
+    const Features& reading = in.s;
+    const bool finite_features = std::isfinite(reading.x_f) && std::isfinite(reading.y_f) &&
+                                 std::isfinite(reading.theta_m) && std::isfinite(reading.rho_m) &&
+                                 std::isfinite(in.confidence);
     if (in.features_valid && !finite_features) why |= kBadFeatures;
-    bool plausible = finite_features && std::abs(in.theta_m) <= p.max_abs_theta_m && std::abs(in.x_f) <= p.max_abs_x_f;
+    bool plausible = finite_features && std::abs(reading.theta_m) <= p.max_abs_theta_m &&
+                     std::abs(reading.x_f) <= p.max_abs_x_f;
     if (in.features_valid && finite_features && !plausible) why |= kFeatureOutlier;
     const double in_use_for = p.predict_held_features ? std::max(p.feature_hold_time, p.feature_predict_time)
                                                       : p.feature_hold_time;
@@ -179,11 +182,11 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
         // Continuity with the held (predicted) features: the chair cannot move them faster than this.
         const double rate = p.predict_held_features ? p.prediction_rate : p.feature_rate;
         const double allowed = p.feature_jump + rate * (now - features_t_);
-        continuous = std::abs(in.x_f - held_.x_f) <= allowed && std::abs(in.theta_m - held_.theta_m) <= allowed;
+        continuous =
+            std::abs(reading.x_f - held_.x_f) <= allowed && std::abs(reading.theta_m - held_.theta_m) <= allowed;
     }
     const bool good_reading =
         new_frame && !stale_frame && in.features_valid && plausible && in.confidence >= p.min_confidence;
-    const ControlInput reading{in.x_f, in.y_f, in.theta_m, in.rho_m, 0, 0, 0, 0};
     if (have_candidate_ && now - candidate_t_ > p.feature_hold_time) have_candidate_ = false;  // a gap ends it
     if (good_reading && anchored && continuous) {
         held_ = reading;
@@ -193,8 +196,8 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
         // A candidate track: extended by a reading that agrees with its newest one (what the chair can
         // move the features in the time between), else started again from this reading.
         const double allowed = p.feature_jump + p.feature_rate * (now - candidate_t_);
-        if (have_candidate_ && std::abs(in.x_f - candidate_x_f_) <= allowed &&
-            std::abs(in.theta_m - candidate_theta_m_) <= allowed) {
+        if (have_candidate_ && std::abs(reading.x_f - candidate_x_f_) <= allowed &&
+            std::abs(reading.theta_m - candidate_theta_m_) <= allowed) {
             ++candidate_n_;
         } else {
             have_candidate_ = true;
@@ -202,8 +205,8 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
             candidate_n_ = 1;
         }
         candidate_t_ = now;
-        candidate_x_f_ = in.x_f;
-        candidate_theta_m_ = in.theta_m;
+        candidate_x_f_ = reading.x_f;
+        candidate_theta_m_ = reading.theta_m;
         const double needed = anchored ? p.feature_reanchor_time : p.feature_confirm_time;
         if (now - candidate_t0_ >= needed) {
             if (anchored) why |= kFeaturesReanchored;
@@ -234,7 +237,8 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
     if (armed_) {
         const bool run_law = features_usable || features_predicted;
         if (run_law) {
-            ControlInput ci = held_;
+            ControlInput ci;
+            ci.s = held_;
             ci.u_op = u_op;
             ci.omega_op = omega_op;
             try {

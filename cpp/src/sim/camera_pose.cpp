@@ -7,12 +7,6 @@
 
 namespace wvs::sim {
 
-void CameraMount::validate() const {
-    require_positive("mount h", h);
-    require_finite("mount w", w);
-    require_finite("mount l", l);
-}
-
 CameraPose CameraPose::level(const Eigen::Vector3d& position, double yaw) {
     CameraPose p;
     p.position = position;

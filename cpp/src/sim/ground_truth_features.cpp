@@ -76,8 +76,7 @@ CorridorFeatures ground_truth_features(const CameraModel& camera, const CameraPo
     const double D_l = axis.width / 2 - Y, D_r = -axis.width / 2 - Y;
     f.theta_l = std::atan(D_l / (h * c));
     f.theta_r = std::atan(D_r / (h * c));
-    f.theta_m = std::atan((std::tan(f.theta_l) + std::tan(f.theta_r)) / 2.0);  // eq (5)
-    f.rho_m = f.x_f * std::cos(f.theta_m) + f.y_f * std::sin(f.theta_m);      // eq (4)
+    set_median_line(f);  // θ_m, ρ_m: eq (4)-(5)
     f.width_m = h * (std::tan(f.theta_l) - std::tan(f.theta_r));
     distort_point(camera, f.x_f, f.y_f, &f.vp_u, &f.vp_v);
     f.valid_vp = true;

@@ -92,9 +92,9 @@ def _stats(values) -> dict:
 def _errors(result, truth):
     """VP direction error and the boundaries' errors, in [deg], against the renderer's ground truth."""
     f = result.features
-    vp = math.degrees(abs(math.atan(f.x_f) - math.atan(truth["x_f"]))) if f.valid_vp else None
-    bnd = [math.degrees(abs(getattr(f, "theta_" + s) - truth["theta_" + s]))
-           for s, v in (("l", "valid_left"), ("r", "valid_right")) if getattr(f, v) and truth[v]]
+    vp = math.degrees(abs(math.atan(f.x_f) - math.atan(truth.x_f))) if f.valid_vp else None
+    bnd = [math.degrees(abs(getattr(f, "theta_" + s) - getattr(truth, "theta_" + s)))
+           for s, v in (("l", "valid_left"), ("r", "valid_right")) if getattr(f, v) and getattr(truth, v)]
     return vp, bnd
 
 
@@ -103,11 +103,11 @@ def _run_sequence(args, perception_kw: dict) -> dict:
     OpenCV's LSD alone on each frame right after it, accuracy on the ground truth."""
     import cv2
 
-    from .. import ControlParams, PerceptionParams, Pipeline, _core
+    from .. import ControlParams, LineSegmentDetector, PerceptionParams, Pipeline
     from ..corridor_sequence import render_sequence
 
     cam, frames = render_sequence(n_frames=args.frames)
-    lsd_full = _core.LineSegmentDetector(processing_scale=1.0)  # OpenCV's LSD, default parameters
+    lsd_full = LineSegmentDetector(processing_scale=1.0)  # OpenCV's LSD, default parameters
     out = {"frames": len(frames), "source": "rendered corridor sequence (corridor_sequence.render_sequence), "
            f"{cam.width}x{cam.height}, k1 {cam.dist[0]:g}, noise, motion blur, 15 fps"}
     lsd_ms = []
@@ -191,9 +191,8 @@ def _print_sequence(seq: dict) -> None:
 def run(args) -> int:
     import cv2
 
-    from .. import Camera, ControlParams, PerceptionParams, Pipeline, _core
-
-    _core.set_num_threads(1)
+    from .. import Camera, ControlParams, PerceptionParams, Pipeline, set_num_threads
+    set_num_threads(1)
     cv2.setNumThreads(1)
     perception_kw = {"processing_scale": args.scale} if args.scale is not None else {}
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
@@ -218,8 +217,7 @@ def run(args) -> int:
 def _run_stills(args, perception_kw: dict) -> dict:
     import cv2
 
-    from .. import Camera, ControlParams, PerceptionParams, Pipeline, _core
-
+    from .. import Camera, ControlParams, LineSegmentDetector, PerceptionParams, Pipeline
     frames = _frames(args.data)
     source = f"{len(frames)} photographs from {args.data}"
     if not frames:
@@ -231,7 +229,7 @@ def _run_stills(args, perception_kw: dict) -> dict:
                   for c, img in frames]
     pipes = {}
     stages: dict = {"tracked": {}, "detected": {}}
-    lsd_full = _core.LineSegmentDetector(processing_scale=1.0)  # OpenCV's LSD, default parameters
+    lsd_full = LineSegmentDetector(processing_scale=1.0)  # OpenCV's LSD, default parameters
     lsd_ms = []
     n_tracked = n_later = 0
     dx, dth = [], []

@@ -25,7 +25,8 @@ def register(subparsers) -> None:
 def _run(args) -> int:
     import numpy as np
 
-    from .. import _core
+    from .. import CameraMount, set_num_threads
+    from ..sim.core import camera_pose, ChairPose, CorridorRenderer, RenderSettings
     from ..sim.closed_loop import Scenario, make_camera, make_world
 
     try:
@@ -36,8 +37,8 @@ def _run(args) -> int:
         raise ValueError(f"--frames = {args.frames} must be >= 1")
     sc = Scenario(image_width=w, image_height=h)
     cam, world = make_camera(sc), make_world(sc)
-    renderer = _core.CorridorRenderer(cam)
-    mount = _core.CameraMount()
+    renderer = CorridorRenderer(cam)
+    mount = CameraMount()
     import os
 
     before = os.cpu_count() or 1
@@ -45,12 +46,12 @@ def _run(args) -> int:
           f"90 fps 11.1 ms)")
     for step in (1, 2):
         for threads in sorted({1, max(1, before)}):
-            _core.set_num_threads(threads)  # the core's OpenCV (Debian's), not the cv2 module's
+            set_num_threads(threads)  # the core's OpenCV (Debian's), not the cv2 module's
             ms = []
             for k in range(args.frames):
                 t = k / sc.fps
-                pose = _core.camera_pose(_core.ChairPose(0.5 * t, 0.1 * math.sin(t), 0.1 * math.cos(t)), mount)
-                settings = _core.RenderSettings(exposure=1.0, noise_sigma=sc.noise_sigma, noise_seed=k,
+                pose = camera_pose(ChairPose(0.5 * t, 0.1 * math.sin(t), 0.1 * math.cos(t)), mount)
+                settings = RenderSettings(exposure=1.0, noise_sigma=sc.noise_sigma, noise_seed=k,
                                                 shading_step=step)
                 t0 = time.perf_counter()
                 renderer.render(world, [pose], t, settings)
@@ -60,7 +61,7 @@ def _run(args) -> int:
                   f"{1000.0 / np.median(a):.0f} frames/s")
     if not args.no_loop:
         _loop_cost(before)
-    _core.set_num_threads(-1)  # OpenCV's default
+    set_num_threads(-1)  # OpenCV's default
     return 0
 
 
@@ -70,10 +71,10 @@ def _loop_cost(cores: int) -> None:
     200 draws (two rendered modes of about 460 frames each, 20 m) takes on this machine's cores."""
     import numpy as np
 
-    from .. import _core
+    from .. import set_num_threads
     from ..sim import Scenario, run
 
-    _core.set_num_threads(1)
+    set_num_threads(1)
     print("loop (one assisted run, drifting user, 1.2 m, 8 m, real perception, 1 thread):")
     for step in (1, 2):
         sc = Scenario(user="drifting", width_m=1.2, length_m=8.0, seed=3, render_step=step)

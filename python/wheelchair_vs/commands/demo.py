@@ -81,9 +81,9 @@ def _frame_writer(writer, world, fov):
 
 
 def _core_camera_xy(chair):
-    from .. import _core
-
-    p = _core.camera_pose(_core.ChairPose(chair.x, chair.y, chair.yaw), _core.CameraMount())
+    from .. import CameraMount
+    from ..sim.core import camera_pose, ChairPose
+    p = camera_pose(ChairPose(chair.x, chair.y, chair.yaw), CameraMount())
     return float(p.position[0]), float(p.position[1])
 
 

@@ -463,7 +463,8 @@ def simulate_sequence(out_video: Path, frames: int, motion: str, seed: int, walk
     ``<video>.truth.csv``; returns their paths (camera, truth)."""
     import cv2
 
-    from .. import WheelchairVsError, _core
+    from .. import CameraMount, WheelchairVsError
+    from ..sim.core import camera_pose, ChairPose, CorridorRenderer, ground_truth_features, RenderSettings
     from ..runner import camera_info_yaml
     from ..sim.closed_loop import Scenario, make_camera, make_world
     from ..sources import CameraInfoData
@@ -477,7 +478,7 @@ def simulate_sequence(out_video: Path, frames: int, motion: str, seed: int, walk
     sc = Scenario(width_m=SIM_WIDTH_M, length_m=max(20.0, 1.0 + 0.5 * duration + 15.0), walkers=walkers, seed=seed,
                   fps=SIM_FPS)
     cam, world = make_camera(sc), make_world(sc)
-    renderer, mount = _core.CorridorRenderer(cam), _core.CameraMount()
+    renderer, mount = CorridorRenderer(cam), CameraMount()
     out_video.parent.mkdir(parents=True, exist_ok=True)
     writer = cv2.VideoWriter(str(out_video), cv2.VideoWriter_fourcc(*fourcc), SIM_FPS, (cam.width, cam.height))
     if not writer.isOpened():
@@ -500,21 +501,21 @@ def simulate_sequence(out_video: Path, frames: int, motion: str, seed: int, walk
                       disable=not sys.stderr.isatty()):
             t = k / SIM_FPS
             # motion blur: three poses over the exposure ending at t; the truth is the middle one
-            poses = [_core.camera_pose(_core.ChairPose(*sim_pose(motion, t - s * SIM_EXPOSURE_S)), mount)
+            poses = [camera_pose(ChairPose(*sim_pose(motion, t - s * SIM_EXPOSURE_S)), mount)
                      for s in (1.0, 0.5, 0.0)]
             exposure = 1.0 + sc.exposure_drift * math.sin(2 * math.pi * t / sc.exposure_period_s)
-            settings = _core.RenderSettings(exposure=exposure, noise_sigma=sc.noise_sigma,
+            settings = RenderSettings(exposure=exposure, noise_sigma=sc.noise_sigma,
                                             noise_seed=seed * 7919 + k)
             image = renderer.render(world, poses, t, settings)
             bgr = cv2.cvtColor(image, cv2.COLOR_GRAY2BGR)
             writer.write(bgr)
             if out_frames is not None:
                 cv2.imwrite(str(Path(out_frames) / f"frame_{k:06d}.png"), image)
-            gt = _core.ground_truth_features(cam, poses[1], world)
+            gt = ground_truth_features(cam, poses[1], world)
             x, y, yaw = sim_pose(motion, t - 0.5 * SIM_EXPOSURE_S)
             w.writerow([k, f"{t:.6f}", f"{x:.6f}", f"{y:.6f}", f"{yaw:.6f}"]
-                       + [f"{gt[key]:.9g}" for key in TRUTH_KEYS]
-                       + [int(bool(gt[key])) for key in ("valid_vp", "valid_left", "valid_right")])
+                       + [f"{getattr(gt, key):.9g}" for key in TRUTH_KEYS]
+                       + [int(bool(getattr(gt, key))) for key in ("valid_vp", "valid_left", "valid_right")])
     writer.release()
     return str(camera_path), truth_path
 

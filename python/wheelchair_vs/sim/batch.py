@@ -36,9 +36,8 @@ def task_key(task: dict) -> str:
 
 
 def _worker_init() -> None:
-    from .. import _core
-
-    _core.set_num_threads(1)
+    from .. import set_num_threads
+    set_num_threads(1)
 
 
 def run_batch(fn: Callable[[dict], dict], tasks: list, jobs: int = 1, cache_dir: Optional[Path] = None,

@@ -11,7 +11,8 @@ import math
 import time
 from typing import Optional
 
-from .. import _core
+from .. import CameraMount
+from .core import camera_pose, ChairPose, CorridorRenderer, ground_truth_features, RenderSettings
 from ..sources import Frame, FrameSource, SourceInfo
 
 __all__ = ["SimCameraSource"]
@@ -21,19 +22,19 @@ class SimCameraSource(FrameSource):
     def __init__(self, world, camera, scenario, chair, clock, render: bool = True) -> None:
         super().__init__()
         self.world, self.camera, self.sc, self.chair, self.clock = world, camera, scenario, chair, clock
-        self.mount = _core.CameraMount()
-        self.renderer = _core.CorridorRenderer(camera) if render else None
+        self.mount = CameraMount()
+        self.renderer = CorridorRenderer(camera) if render else None
         self.info = SourceInfo(kind="sim", description="simulated corridor camera", fps=scenario.fps,
                                granted={"width": camera.width, "height": camera.height, "fps": scenario.fps})
         self.last_render_ms = math.nan
 
     def pose(self):
         c = self.chair
-        return _core.camera_pose(_core.ChairPose(c.x, c.y, c.yaw), self.mount)
+        return camera_pose(ChairPose(c.x, c.y, c.yaw), self.mount)
 
-    def ground_truth(self) -> dict:
-        """The true features of the current pose (ground_truth_features)."""
-        return _core.ground_truth_features(self.camera, self.pose(), self.world)
+    def ground_truth(self):
+        """The true features of the current pose (ground_truth_features: a CorridorFeatures)."""
+        return ground_truth_features(self.camera, self.pose(), self.world)
 
     def read(self, timeout: Optional[float] = None) -> Optional[Frame]:
         t = self.clock()
@@ -49,10 +50,10 @@ class SimCameraSource(FrameSource):
                 # the pose at the start of the exposure, from the current velocities
                 x0 = chair.x - chair.u * sc.exposure_s * math.cos(chair.yaw)
                 y0 = chair.y - chair.u * sc.exposure_s * math.sin(chair.yaw)
-                start = _core.ChairPose(x0, y0, chair.yaw - chair.omega * sc.exposure_s)
-                poses = [_core.camera_pose(start, self.mount), pose]
+                start = ChairPose(x0, y0, chair.yaw - chair.omega * sc.exposure_s)
+                poses = [camera_pose(start, self.mount), pose]
             exposure = 1.0 + sc.exposure_drift * math.sin(2 * math.pi * t / sc.exposure_period_s)
-            settings = _core.RenderSettings(exposure=exposure, noise_sigma=sc.noise_sigma,
+            settings = RenderSettings(exposure=exposure, noise_sigma=sc.noise_sigma,
                                             noise_seed=sc.seed * 7919 + k, shading_step=sc.render_step)
             image = self.renderer.render(self.world, poses, t, settings)
             self.last_render_ms = (time.perf_counter() - t0) * 1e3

@@ -25,7 +25,8 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from .. import _core
+from .. import AssistanceController, Camera, ControlParams, PerceptionParams, Pipeline
+from .core import CorridorSpec, CorridorWorld, Walker
 from ..devices import SimulatedJoystickDevice
 from ..loop import ChairLoop, make_supervisor
 from .camera_source import SimCameraSource
@@ -94,7 +95,7 @@ class Scenario:
 def make_camera(sc: Scenario):
     """The simulated camera (distorted lens): what the perception is given as calibration too."""
     f = sc.image_width / (2.0 * math.tan(math.radians(sc.hfov_deg) / 2.0))
-    return _core.Camera(sc.image_width, sc.image_height, f, f, sc.image_width / 2.0, sc.image_height / 2.0,
+    return Camera(sc.image_width, sc.image_height, f, f, sc.image_width / 2.0, sc.image_height / 2.0,
                         list(sc.distortion))
 
 
@@ -102,19 +103,19 @@ def make_world(sc: Scenario):
     rng = np.random.default_rng(sc.seed + 1000)
     walkers = []
     for i in range(sc.walkers):
-        walkers.append(_core.Walker(x=float(4.0 + 3.0 * i + rng.uniform(0, 2)),
+        walkers.append(Walker(x=float(4.0 + 3.0 * i + rng.uniform(0, 2)),
                                     y=float(rng.uniform(-0.3, 0.3) * sc.width_m / 1.5),
                                     vx=float(rng.uniform(1.2, 1.5)), vy=0.0,
                                     albedo=float(rng.uniform(0.15, 0.6))))
-    spec = _core.CorridorSpec(width=sc.width_m, length=sc.length_m, lighting=sc.lighting, lights_off=sc.lights_off,
+    spec = CorridorSpec(width=sc.width_m, length=sc.length_m, lighting=sc.lighting, lights_off=sc.lights_off,
                               seed=sc.seed, walkers=walkers)
-    return _core.CorridorWorld(spec)
+    return CorridorWorld(spec)
 
 
 def make_perception_params():
     """The perception of the simulated chair: its camera is mounted level (camera_pose has no pitch), so the
     vanishing-point search may use the level camera's vertical when blur skews the measured one."""
-    perception = _core.PerceptionParams()
+    perception = PerceptionParams()
     perception.level_camera_prior = True
     return perception
 
@@ -127,7 +128,7 @@ def make_control_params(sc: Scenario):
     if sc.margins == "footprint":
         params.set_margins_from_footprint(sc.chair.width_m, sc.wall_clearance_m)
     elif sc.margins == "paper":
-        paper = _core.ControlParams.paper_defaults()
+        paper = ControlParams.paper_defaults()
         params.margin_l, params.margin_r = paper.margin_l, paper.margin_r
     else:
         raise ValueError(f"margins {sc.margins!r} must be 'footprint' or 'paper'")
@@ -191,12 +192,12 @@ class SimClock:
 class _OracleResult:
     """Ground-truth features in the shape of a perception result (the oracle perception)."""
 
-    def __init__(self, gt: dict) -> None:
+    def __init__(self, gt) -> None:
         self.features = SimpleNamespace(
-            x_f=gt["x_f"], y_f=gt["y_f"], theta_m=gt["theta_m"], rho_m=gt["rho_m"], confidence=1.0,
-            valid=bool(gt["valid_vp"]), valid_vp=bool(gt["valid_vp"]), valid_left=bool(gt["valid_vp"]),
-            valid_right=bool(gt["valid_vp"]))
-        self.status = "ok" if gt["valid_vp"] else "no_vanishing_point"
+            x_f=gt.x_f, y_f=gt.y_f, theta_m=gt.theta_m, rho_m=gt.rho_m, confidence=1.0,
+            valid=bool(gt.valid_vp), valid_vp=bool(gt.valid_vp), valid_left=bool(gt.valid_vp),
+            valid_right=bool(gt.valid_vp))
+        self.status = "ok" if gt.valid_vp else "no_vanishing_point"
         self.timings_ms = {}
 
 
@@ -237,7 +238,7 @@ def make_rig(sc: Scenario, mode: str, world=None, render: bool = True) -> SimRig
     world = world or make_world(sc)
     cam = make_camera(sc)
     params = make_control_params(sc)
-    controller = _core.AssistanceController(params)
+    controller = AssistanceController(params)
     chair = Chair(sc.chair, x=0.0, y=sc.start_y_m, yaw=sc.start_yaw_rad)
     stick = HapticJoystick(sc.joystick)
     log = RunLog(mode, sc)
@@ -307,9 +308,9 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
     rig.log.perceived = perceives
     params, stick, chair, log = rig.params, rig.stick, rig.chair, rig.log
     clock, camera, device, dt_frame = rig.clock, rig.camera, rig.device, rig.dt_frame
-    pipeline = _core.Pipeline(rig.cam, params, make_perception_params()) if use_pipeline else None
-    gt_now: dict = {}
-    perceive = pipeline.perceive if use_pipeline else (lambda image, t: _OracleResult(gt_now))
+    pipeline = Pipeline(rig.cam, params, make_perception_params()) if use_pipeline else None
+    gt_now: list = [None]  # the current pose's ground truth (CorridorFeatures), for the oracle perception
+    perceive = pipeline.perceive if use_pipeline else (lambda image, t: _OracleResult(gt_now[0]))
     if perceives and sc.perception_error != "none":
         # seeded by the draw: the same errors, frame by frame, in both assisted modes
         perceive = RealErrorPerception(perceive, load_error_model(sc.perception_error), seed=sc.seed * 7 + 3,
@@ -327,8 +328,7 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
         t = k * dt_frame
         clock.t = t
         gt = camera.ground_truth()
-        gt_now.clear()
-        gt_now.update(gt)
+        gt_now[0] = gt
         frame = camera.read()
         ms_render = camera.last_render_ms
         if fault is not None:
@@ -371,8 +371,8 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
                 omega=omega_cmd, f_x=force[0], f_y=force[1], h_xf=rec["h_xf"], h_thetam=rec["h_thetam"],
                 u_c=applied_uc[0], omega_c=applied_uc[1], x_f=rec["x_f"] if perceives else math.nan,
                 theta_m=rec["theta_m"] if perceives else math.nan, valid=float(valid),
-                confidence=rec["confidence"], x_f_gt=gt["x_f"],
-                theta_m_gt=gt["theta_m"], clearance=clearance, ms_render=ms_render, ms_perception=ms_perception,
+                confidence=rec["confidence"], x_f_gt=gt.x_f,
+                theta_m_gt=gt.theta_m, clearance=clearance, ms_render=ms_render, ms_perception=ms_perception,
                 hand_x=math.nan, hand_y=math.nan, must_stop=float(out.must_stop and mode != "manual"),
                 fault_active=float(fault is not None and fault.active(t)), frame_age=frame_age)
         log.status.append(rec["status"] if out.new_frame or reading is None else "no_new_frame")

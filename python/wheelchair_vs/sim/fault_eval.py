@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from .. import _core
+from .. import SafetyParams
 from .closed_loop import Scenario, run
 from .faults import FAULTS, Fault
 
@@ -96,7 +96,7 @@ def fault_run(task: dict) -> dict:
     sc = Scenario(user=task["user"], width_m=task["width_m"], length_m=task["length_m"], seed=task["seed"],
                   fault=fault, max_time_s=45.0)
     log = run(sc, "assist_haptic")
-    sp = _core.SafetyParams.for_frame_rate(sc.fps)  # what closed_loop's make_supervisor uses
+    sp = SafetyParams.for_frame_rate(sc.fps)  # what closed_loop's make_supervisor uses
     return {
         "user": task["user"], "width_m": task["width_m"], "seed": task["seed"], "collision": bool(log.collision),
         "unsafe_motion_events": unsafe_motion_events(log, sp),

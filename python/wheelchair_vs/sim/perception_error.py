@@ -16,7 +16,7 @@ error of about 1 deg, with a wrong reading now and then. :class:`RealErrorPercep
   uniform in ``[wrong_x_f_min, wrong_x_f_max]`` (resp. θ_m) and random sign; the features stay valid (the
   perception does not know it is wrong) and the status is unchanged.
 
-``rho_m`` is recomputed from the perturbed x_f, θ_m with eq (4) (``rho_m = x_f cos θ_m + y_f sin θ_m``). Features
+``rho_m`` is recomputed from the perturbed x_f, θ_m with eq (4) (``line_rho_through``: ``x_f cos θ_m + y_f sin θ_m``). Features
 that were invalid stay invalid and are passed through unchanged. The fitted values are in ``perception_error.yaml``
 beside this file (written by ``wheelchair-vs fit-perception-error``; docs/perception-error.md).
 """
@@ -29,6 +29,8 @@ from types import SimpleNamespace
 from typing import Callable, Optional, Union
 
 import numpy as np
+
+from .. import line_rho_through
 
 __all__ = ["ErrorModel", "RealErrorPerception", "DEFAULT_PATH", "DROPOUT_STATUS", "load_error_model"]
 
@@ -256,7 +258,7 @@ class RealErrorPerception:
             f.theta_m = max(-1.5, min(1.5, th))       # a boundary normal angle stays within (-pi/2, pi/2)
             applied["dtheta_m"] = f.theta_m - float(getattr(f_in, "theta_m"))
         if (applied["dx_f"] or applied["dtheta_m"]) and _finite(f.x_f, f.y_f, f.theta_m):
-            f.rho_m = float(f.x_f) * math.cos(f.theta_m) + float(f.y_f) * math.sin(f.theta_m)   # eq (4)
+            f.rho_m = line_rho_through(float(f.x_f), float(f.y_f), float(f.theta_m))  # eq (4)
         if wrong and f.valid_vp:
             applied["wrong"] = True
             self.counts["wrong"] += 1

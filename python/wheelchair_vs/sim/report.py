@@ -176,16 +176,17 @@ def write_log_csv(log, path: Path) -> Path:
     return Path(path)
 
 
-def draw_gt_overlay(image_gray, gt: dict):
-    """BGR copy of a frame with the ground-truth features drawn (oracle runs: no perception overlay)."""
+def draw_gt_overlay(image_gray, gt):
+    """BGR copy of a frame with the ground-truth features (CorridorFeatures) drawn (oracle runs: no perception
+    overlay)."""
     import cv2
 
     bgr = cv2.cvtColor(image_gray, cv2.COLOR_GRAY2BGR)
-    if gt.get("valid_vp"):
-        u, v = int(round(gt["vp_u"])), int(round(gt["vp_v"]))
+    if gt.valid_vp:
+        u, v = int(round(gt.vp_u)), int(round(gt.vp_v))
         cv2.drawMarker(bgr, (u, v), (0, 200, 0), cv2.MARKER_CROSS, 18, 2)
-    for key, col in (("left_boundary", (255, 0, 255)), ("right_boundary", (255, 0, 255))):
-        seg = gt.get(key)
-        if seg is not None and all(math.isfinite(s) for s in seg):
-            cv2.line(bgr, (int(seg[0]), int(seg[1])), (int(seg[2]), int(seg[3])), col, 2, cv2.LINE_AA)
+    for seg, col in ((gt.left_boundary, (255, 0, 255)), (gt.right_boundary, (255, 0, 255))):
+        if seg is not None:  # [[u1, v1], [u2, v2]], None when not valid
+            (u1, v1), (u2, v2) = seg
+            cv2.line(bgr, (int(u1), int(v1)), (int(u2), int(v2)), col, 2, cv2.LINE_AA)
     return bgr

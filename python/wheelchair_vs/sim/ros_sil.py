@@ -44,7 +44,7 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from .. import _core
+from .. import AssistanceController, CameraMount, SafetyParams
 from ..devices import OmniMapping
 from .. import topics
 from ..frame_log import FEATURE_FIELDS
@@ -122,7 +122,7 @@ def chair_config_dict(sc: Scenario, calibration: str = "camera.yaml") -> dict:
     ``make_control_params``, or the paper's margins with ``margins="paper"``); the Omni backend with no dead
     zones and the simulated stick's full-deflection speeds."""
     params = make_control_params(sc)  # validates the scenario's control (overrides included)
-    mount = _core.CameraMount()
+    mount = CameraMount()
     for name in ("h", "w", "l"):
         if getattr(params, name) != getattr(mount, name):
             raise ValueError(f"control {name} = {getattr(params, name)} differs from the simulated CameraMount's "
@@ -139,7 +139,7 @@ def chair_config_dict(sc: Scenario, calibration: str = "camera.yaml") -> dict:
     else:
         chair_width = 0.0
         control["margin_l"], control["margin_r"] = float(params.margin_l), float(params.margin_r)
-    frame_timeout = float(_core.SafetyParams.for_frame_rate(sc.fps).frame_timeout)
+    frame_timeout = float(SafetyParams.for_frame_rate(sc.fps).frame_timeout)
     js = sc.joystick
     return {
         "camera": {"source": "ros:camera/image_raw", "calibration": calibration, "width": int(sc.image_width),
@@ -612,7 +612,7 @@ def run_ros(sc: Scenario, mode: str, bridge: SimBridge, world=None, ready: Optio
                 omega=omega_cmd, f_x=force[0], f_y=force[1], h_xf=rec.get("h_xf", nan),
                 h_thetam=rec.get("h_thetam", nan), u_c=applied_uc[0], omega_c=applied_uc[1],
                 x_f=rec.get("x_f", nan), theta_m=rec.get("theta_m", nan), valid=float(valid),
-                confidence=rec.get("confidence", nan), x_f_gt=gt["x_f"], theta_m_gt=gt["theta_m"],
+                confidence=rec.get("confidence", nan), x_f_gt=gt.x_f, theta_m_gt=gt.theta_m,
                 clearance=clearance, ms_render=ms_render,
                 ms_perception=round_trips[-1] if feats is not None else nan,  # publish → features, over ROS
                 hand_x=nan, hand_y=nan, must_stop=float(state == "stopping"),
@@ -733,7 +733,7 @@ def evaluate_ros(runs: int, seed: int, out, users, widths, length: float = 20.0,
             try:
                 world = make_world(sc)
                 # a width the margins do not allow (theta_intervals): skipped before any node starts, as in evaluate
-                _core.AssistanceController(make_control_params(sc))
+                AssistanceController(make_control_params(sc))
                 for mode in MODES:
                     bar.set_postfix_str(f"{user} {width:.2f} m {mode}")
                     if mode == "manual":
@@ -818,7 +818,7 @@ def evaluate_ros_faults(runs: int, seed: int, out, users, widths, length: float 
                 width = widths[(i // len(users)) % len(widths)]
                 fault = Fault(name=name, seed=seed + i, start_s=3.0 + (i % 3) * 0.7, duration_s=1.5)
                 sc = Scenario(user=user, width_m=width, length_m=length, seed=seed + i, fault=fault, max_time_s=45.0)
-                sp = _core.SafetyParams.for_frame_rate(sc.fps)
+                sp = SafetyParams.for_frame_rate(sc.fps)
                 bar.set_postfix_str(f"{name} {user}")
                 log = run_with_node(sc, "assist_haptic", out / "ros" / f"{name}_{i:03d}", f"{name}_{i}")
                 rows.append({

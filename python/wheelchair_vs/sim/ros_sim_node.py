@@ -56,7 +56,8 @@ class _Overlay:
     def __call__(self, log, k, image, rec, chair):
         import cv2
 
-        from .. import _core
+        from .. import CameraMount
+        from .core import camera_pose, ChairPose
         from ..runner import draw_overlay
         from ..sources import image_to_msg
 
@@ -71,7 +72,7 @@ class _Overlay:
         label = (f"{log.mode} (ROS node)  t = {row['t']:.1f} s\nu_op {row['u_op']:+.2f}  w_op {row['omega_op']:+.2f}\n"
                  f"u    {row['u']:+.2f}  w    {row['omega']:+.2f}\nclearance {row['clearance']:.2f} m\n"
                  f"{log.safety_state[-1] if log.safety_state else ''}")
-        p = _core.camera_pose(_core.ChairPose(chair.x, chair.y, chair.yaw), _core.CameraMount())
+        p = camera_pose(ChairPose(chair.x, chair.y, chair.yaw), CameraMount())
         top = self.view.draw((chair.x, chair.y, chair.yaw), chair.corners(), self.trail, self.fov,
                              cam_xy=(float(p.position[0]), float(p.position[1])),
                              collided=row["clearance"] <= 0, label=label,

@@ -109,10 +109,10 @@ def row_overrides(row: dict, law: str) -> dict:
 
 def _check_params(width: float, overrides: dict) -> None:
     """Raises the core's error when these parameters are refused in a corridor of this width."""
-    from .. import _core
+    from .. import AssistanceController
     from .closed_loop import Scenario, make_control_params
 
-    _core.AssistanceController(make_control_params(Scenario(width_m=width, control_overrides=overrides)))
+    AssistanceController(make_control_params(Scenario(width_m=width, control_overrides=overrides)))
 
 
 def validate(values: dict, widths, law: str, rows: list) -> None:

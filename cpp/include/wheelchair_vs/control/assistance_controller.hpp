@@ -6,15 +6,13 @@
 #include <Eigen/Dense>
 
 #include "wheelchair_vs/control/control_params.hpp"
+#include "wheelchair_vs/features.hpp"
 #include "wheelchair_vs/interval.hpp"
 
 namespace wvs {
 
 struct ControlInput {
-    double x_f = 0.0;        // vanishing point x, normalized
-    double y_f = 0.0;        // vanishing point y, normalized
-    double theta_m = 0.0;    // median line normal angle, in [rad]
-    double rho_m = 0.0;      // median line distance, normalized
+    Features s;              // the features; the law reads x_f, y_f, θ_m, ρ_m (all must be finite)
     double u_op = 0.0;       // user's forward velocity, in [m/s]
     double omega_op = 0.0;   // user's angular velocity (positive = left), in [rad/s]
     double user_force_x = 0.0;  // force of the hand against the device, force frame, in [N] (passive mode only)

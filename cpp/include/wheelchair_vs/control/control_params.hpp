@@ -3,6 +3,8 @@
 #pragma once
 #include <string>
 
+#include "wheelchair_vs/camera_mount.hpp"
+
 namespace wvs {
 
 // How the joystick force of eq (14) takes its signs.
@@ -27,10 +29,7 @@ enum class ControlLaw {
 };
 
 struct ControlParams {
-    // Camera mount, eq (1)-(2): c_t_r = (w, h, -l) in the camera frame.
-    double h = 0.8;             // camera height above the floor, in [m]
-    double w = 0.32;            // lateral offset of the camera, positive to the LEFT of the chair's centre, in [m]
-    double l = 0.4;             // camera ahead of the wheel axle, in [m]
+    CameraMount mount;          // camera mount (h, w, l), eq (1)-(2): c_t_r = (w, h, -l) in the camera frame
     double fov = 1.4835298641951802;  // horizontal field of view, in [rad] (85°)
 
     // x_f intervals of eq (9): tolerated [xf_min, xf_max], safe [xf_safe_min, xf_safe_max] (normalized).

@@ -10,20 +10,20 @@
 #include <Eigen/Dense>
 #include <visp3/core/vpMatrix.h>
 
+#include "wheelchair_vs/camera_mount.hpp"
+#include "wheelchair_vs/features.hpp"
+
 namespace wvs {
 
-struct FeatureState {
-    double x_f, y_f;      // vanishing point, normalized
-    double theta_m, rho_m;  // median line (rad, normalized)
-};
+// Of the features s only x_f, y_f, θ_m and ρ_m are read (the boundaries enter through θ_m, ρ_m).
 
-// L_s (2x6) built from ViSP's features.
-vpMatrix interaction_matrix(const FeatureState& s, double h_m);
+// L_s (2x6) built from ViSP's features, camera height h_m in [m].
+vpMatrix interaction_matrix(const Features& s, double h_m);
 
 // J_s = L_s cWr rJr (eq 7), through ViSP.
-Eigen::Matrix2d feature_jacobian(const FeatureState& s, double w_m, double h_m, double l_m);
+Eigen::Matrix2d feature_jacobian(const Features& s, const CameraMount& mount);
 
 // eq (8), closed form.
-Eigen::Matrix2d feature_jacobian_closed_form(const FeatureState& s, double w_m, double h_m, double l_m);
+Eigen::Matrix2d feature_jacobian_closed_form(const Features& s, const CameraMount& mount);
 
 }  // namespace wvs

@@ -3,13 +3,13 @@
 // point keeps its height) and ρ_m = x_f cos θ_m + y_f sin θ_m (eq 4). Checked against an independent
 // reprojection of the corridor in test_safety_supervisor.cpp.
 #pragma once
-#include "wheelchair_vs/control/assistance_controller.hpp"
-#include "wheelchair_vs/control/control_params.hpp"
+#include "wheelchair_vs/camera_mount.hpp"
+#include "wheelchair_vs/features.hpp"
 
 namespace wvs {
 
-// Advances `s` by dt [s] at u [m/s], ω [rad/s] for the mount (w, h, l) of `c`. Returns false, leaving `s`
-// unchanged, when the prediction is not finite.
-bool predict_features(ControlInput& s, double u, double omega, double dt, const ControlParams& c);
+// Advances x_f, θ_m, ρ_m of `s` by dt [s] at u [m/s], ω [rad/s] for the camera `mount` (the boundaries θ_l,
+// θ_r are left as they were). Returns false, leaving `s` unchanged, when the prediction is not finite.
+bool predict_features(Features& s, double u, double omega, double dt, const CameraMount& mount);
 
 }  // namespace wvs

@@ -1,26 +1,18 @@
-// The visual features of one frame (paper §4): vanishing point f = (x_f, y_f), the wall/floor
-// boundaries (θ_l, θ_r) and the median line (ρ_m, θ_m) of eq (4)-(5).
-// Line convention everywhere: x cos θ + y sin θ = ρ in normalized coordinates (x right, y down).
-// A floor line at lateral offset X from the camera (X > 0 to the right) seen with the camera
-// aligned has tan θ = -X / h (paper-notes item 2).
+// The visual features of one frame as perception measured them (paper §4): the feature vector s
+// (features.hpp: vanishing point f = (x_f, y_f), boundaries (θ_l, θ_r), median line (ρ_m, θ_m) of eq (4)-(5))
+// plus how it was measured: pixels, validity, confidence, the integrity verdict. The simulator's ground truth
+// fills the same type.
 #pragma once
 #include <array>
-#include <limits>
 #include <string>
 
+#include "wheelchair_vs/features.hpp"
 #include "wheelchair_vs/perception/corridor_check.hpp"
 
 namespace wvs {
 
-struct CorridorFeatures {
-    static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-    double x_f = nan;       // vanishing point x, normalized (unitless)
-    double y_f = nan;       // vanishing point y, normalized (unitless)
-    double theta_l = nan;   // normal angle of the left wall/floor boundary, in [rad]
-    double theta_r = nan;   // normal angle of the right wall/floor boundary, in [rad]
-    double theta_m = nan;   // median line normal angle, eq (5), in [rad]
-    double rho_m = nan;     // median line distance, eq (4), normalized
+// Features (x_f, y_f, θ_l, θ_r, θ_m, ρ_m) and the measurement's details.
+struct CorridorFeatures : Features {
     double vp_u = nan;      // vanishing point in input-image pixels, in [px]
     double vp_v = nan;      // vanishing point in input-image pixels, in [px]
     // Boundary segments in input-image pixels: x1, y1, x2, y2, in [px] (NaN when not valid).

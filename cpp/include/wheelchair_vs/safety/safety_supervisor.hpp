@@ -54,6 +54,7 @@
 #include <string>
 
 #include "wheelchair_vs/control/assistance_controller.hpp"
+#include "wheelchair_vs/features.hpp"
 #include "wheelchair_vs/safety/input_clock.hpp"
 
 namespace wvs {
@@ -167,9 +168,9 @@ struct SafetyInput {
     double odom_omega = 0.0;     // in [rad/s]
     double u_op = 0.0;         // user's forward command, in [m/s]
     double omega_op = 0.0;     // user's angular command, in [rad/s]
-    bool features_valid = false;  // the newest frame gave both features
+    Features s;                // the newest features (x_f, y_f, θ_m, ρ_m are read; NaN: not measured)
+    bool features_valid = false;  // the newest frame gave both features of the law (x_f and θ_m)
     double confidence = 0.0;   // their confidence, in [0, 1]
-    double x_f = 0.0, y_f = 0.0, theta_m = 0.0, rho_m = 0.0;  // the newest features
 };
 
 struct SafetyOutput {
@@ -222,7 +223,7 @@ private:
     bool blind_ = false;         // Degraded without the law (no prediction in use) since blind_t_
     double blind_t_ = 0.0;       // loop clock, in [s]
     double features_t_ = 0.0;
-    ControlInput held_;
+    Features held_;  // the last good features, predicted from the motion since (rule 5)
     // Candidate track (rule 5): consecutive good readings not yet trusted.
     bool have_candidate_ = false;
     double candidate_t0_ = 0.0, candidate_t_ = 0.0;  // its first and newest reading, loop clock, in [s]

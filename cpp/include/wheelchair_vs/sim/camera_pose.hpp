@@ -1,5 +1,5 @@
 // Poses of the simulator: the chair on the floor (planar, about the mid-axle) and the camera rigidly
-// mounted on it (paper §3, c_t_r = (w, h, -l)).
+// mounted on it (paper §3, c_t_r = (w, h, -l); the mount is wvs::CameraMount, camera_mount.hpp).
 //
 // World frame: x along the first corridor leg, y to the left, z up, floor at z = 0.
 // Robot frame: x forward, y left, z up, origin mid-axle on the floor; yaw about z (positive = left).
@@ -9,21 +9,14 @@
 #include <Eigen/Dense>
 #include <string>
 
+#include "wheelchair_vs/camera_mount.hpp"
+
 namespace wvs::sim {
 
 struct ChairPose {
     double x = 0.0;    // mid-axle position in the world, in [m]
     double y = 0.0;    // mid-axle position in the world (left positive), in [m]
     double yaw = 0.0;  // heading about z, 0 along world x, positive to the left, in [rad]
-};
-
-struct CameraMount {
-    double h = 0.8;    // camera height above the floor, in [m]
-    double w = 0.32;   // camera to the LEFT of the chair's centre line, in [m]
-    double l = 0.4;    // camera ahead of the wheel axle, in [m]
-
-    // Throws wvs::Error naming the field unless h > 0 and all finite.
-    void validate() const;
 };
 
 struct CameraPose {
