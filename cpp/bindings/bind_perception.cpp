@@ -78,6 +78,20 @@ py::array_t<uint8_t> to_numpy(const cv::Mat& bgr) {
     return out;
 }
 
+// CorridorFeatures.<name>: a read-only float that is None in Python where the C++ field is NaN (not measured).
+void or_none(py::class_<CorridorFeatures, Features>& c, const char* name, double CorridorFeatures::*field,
+             const char* doc) {
+    c.def_property_readonly(name, [field](const CorridorFeatures& f) { return opt_float(f.*field); }, doc);
+}
+
+// FeatureParams.<name>: the plain field `field` of its nested struct `sub`, read and written in place.
+template <class Sub, class T>
+void nested(py::class_<FeatureParams>& c, const char* name, Sub FeatureParams::*sub, T Sub::*field, const char* doc) {
+    c.def_property(
+        name, [sub, field](const FeatureParams& p) { return p.*sub.*field; },
+        [sub, field](FeatureParams& p, T v) { (p.*sub).*field = v; }, doc);
+}
+
 }  // namespace
 
 void bind_perception(py::module_& m) {
@@ -114,124 +128,84 @@ void bind_perception(py::module_& m) {
         .def_static("from_fov", &CameraModel::from_fov, py::arg("width"), py::arg("height"), py::arg("hfov_rad"))
         .def("__repr__", &CameraModel::to_string);
 
-    py::class_<FeatureParams>(m, "PerceptionParams", "Knobs of the feature extraction (§4); units in the names.")
-        .def(py::init([](const py::kwargs& kw) { return from_kwargs<FeatureParams>(kw, "PerceptionParams"); }),
+    py::class_<FeatureParams> fp(m, "PerceptionParams", "Knobs of the feature extraction (§4); units in the names.");
+    fp.def(py::init([](const py::kwargs& kw) { return from_kwargs<FeatureParams>(kw, "PerceptionParams"); }),
              "PerceptionParams(**fields): defaults overridden by the given fields, validated.")
         .def_readwrite("vertical_tolerance_rad", &FeatureParams::vertical_tolerance_rad)
-        .def_property(
-            "processing_scale", [](const FeatureParams& p) { return p.lsd.processing_scale; },
-            [](FeatureParams& p, double v) { p.lsd.processing_scale = v; }, "scale LSD runs at, in (0, 1]")
-        .def_property(
-            "lsd_refine", [](const FeatureParams& p) { return p.lsd.refine; },
-            [](FeatureParams& p, bool v) { p.lsd.refine = v; })
-        .def_property(
-            "min_length_px", [](const FeatureParams& p) { return p.lsd.min_length_px; },
-            [](FeatureParams& p, double v) { p.lsd.min_length_px = v; })
-        .def_property(
-            "alpha_f", [](const FeatureParams& p) { return p.vp.alpha_f; },
-            [](FeatureParams& p, double v) { p.vp.alpha_f = v; }, "temporal filter α_f of §4.1")
-        .def_property(
-            "inlier_rad", [](const FeatureParams& p) { return p.vp.inlier_rad; },
-            [](FeatureParams& p, double v) { p.vp.inlier_rad = v; })
-        .def_property(
-            "horizon_sigma_rad", [](const FeatureParams& p) { return p.vp.horizon_sigma_rad; },
-            [](FeatureParams& p, double v) { p.vp.horizon_sigma_rad = v; }, "Manhattan prior; 0 disables it")
-        .def_property(
-            "level_camera_prior", [](const FeatureParams& p) { return p.vp.level_camera_prior; },
-            [](FeatureParams& p, bool v) { p.vp.level_camera_prior = v; },
-            "the Manhattan prior uses a level camera's vertical (0, 1, 0) unless one is measured near it")
-        .def_property(
-            "max_tilt_rad", [](const FeatureParams& p) { return p.vp.max_tilt_rad; },
-            [](FeatureParams& p, double v) { p.vp.max_tilt_rad = v; }, "in [rad]")
-        .def_property(
-            "gate_rad", [](const FeatureParams& p) { return p.vp.gate_rad; },
-            [](FeatureParams& p, double v) { p.vp.gate_rad = v; })
-        .def_property(
-            "outside_gate_weight", [](const FeatureParams& p) { return p.vp.outside_gate_weight; },
-            [](FeatureParams& p, double v) { p.vp.outside_gate_weight = v; })
-        .def_property(
-            "outside_image_weight", [](const FeatureParams& p) { return p.vp.outside_image_weight; },
-            [](FeatureParams& p, double v) { p.vp.outside_image_weight = v; })
-        .def_property(
-            "min_distinct_directions", [](const FeatureParams& p) { return p.vp.min_distinct_directions; },
-            [](FeatureParams& p, int v) { p.vp.min_distinct_directions = v; })
-        .def_property(
-            "min_confirmed_frames", [](const FeatureParams& p) { return p.vp.min_confirmed_frames; },
-            [](FeatureParams& p, int v) { p.vp.min_confirmed_frames = v; })
-        .def_property(
-            "max_held_frames", [](const FeatureParams& p) { return p.vp.max_held_frames; },
-            [](FeatureParams& p, int v) { p.vp.max_held_frames = v; })
-        .def_property(
-            "min_confidence", [](const FeatureParams& p) { return p.vp.min_confidence; },
-            [](FeatureParams& p, double v) { p.vp.min_confidence = v; })
-        .def_property(
-            "tracking", [](const FeatureParams& p) { return p.tracking.enabled; },
-            [](FeatureParams& p, bool v) { p.tracking.enabled = v; },
-            "line tracking between full detections (LSD on strips along the predicted lines)")
-        .def_property(
-            "tracking_revalidate_frames", [](const FeatureParams& p) { return p.tracking.revalidate_frames; },
-            [](FeatureParams& p, int v) { p.tracking.revalidate_frames = v; },
-            "tracked frames in a row before a full detection re-validates")
-        .def_property(
-            "tracking_band_px", [](const FeatureParams& p) { return p.tracking.band_px; },
-            [](FeatureParams& p, double v) { p.tracking.band_px = v; }, "band half-width at the VP, in [px]")
-        .def_property(
-            "tracking_extra_lines", [](const FeatureParams& p) { return p.tracking.extra_lines; },
-            [](FeatureParams& p, int v) { p.tracking.extra_lines = v; },
-            "vanishing-point lines tracked besides the two boundaries")
-        .def_property(
-            "tracking_vp_window_px", [](const FeatureParams& p) { return p.tracking.vp_window_px; },
-            [](FeatureParams& p, double v) { p.tracking.vp_window_px = v; },
-            "half-size of the window around the predicted VP, in [px] (0: none)")
-        .def_property(
-            "tracking_strip_scale_along", [](const FeatureParams& p) { return p.tracking.strip_scale_along; },
-            [](FeatureParams& p, double v) { p.tracking.strip_scale_along = v; },
-            "strip resolution along the tracked line, in LSD-image pixels per pixel")
-        .def_property(
-            "tracking_strip_scale_across", [](const FeatureParams& p) { return p.tracking.strip_scale_across; },
-            [](FeatureParams& p, double v) { p.tracking.strip_scale_across = v; },
-            "strip resolution across the tracked line, in LSD-image pixels per pixel")
-        .def_property(
-            "tracking_velocity_gain", [](const FeatureParams& p) { return p.tracking.velocity_gain; },
-            [](FeatureParams& p, double v) { p.tracking.velocity_gain = v; },
-            "share of the last frame's motion the prediction extrapolates (1: constant velocity, 0: none)")
-        .def_property(
-            "tracking_min_support_px", [](const FeatureParams& p) { return p.tracking.min_support_px; },
-            [](FeatureParams& p, double v) { p.tracking.min_support_px = v; },
-            "a tracked boundary's line pieces must sum to this, in [px]")
-        .def_property(
-            "tracking_max_vp_jump_rad", [](const FeatureParams& p) { return p.tracking.max_vp_jump_rad; },
-            [](FeatureParams& p, double v) { p.tracking.max_vp_jump_rad = v; },
-            "VP farther than this from its prediction: tracking lost, in [rad]")
-        .def_property(
-            "vp_distance_px", [](const FeatureParams& p) { return p.boundary.vp_distance_px; },
-            [](FeatureParams& p, double v) { p.boundary.vp_distance_px = v; })
-        .def_property(
-            "foot_distance_px", [](const FeatureParams& p) { return p.boundary.foot_distance_px; },
-            [](FeatureParams& p, double v) { p.boundary.foot_distance_px = v; })
-        .def_property(
-            "integrity_checks", [](const FeatureParams& p) { return p.check.enabled; },
-            [](FeatureParams& p, bool v) { p.check.enabled = v; },
-            "corridor integrity checks (not_a_corridor, inconsistent_width); False: every frame passes")
-        .def_property(
-            "forward_margin", [](const FeatureParams& p) { return p.check.forward_margin; },
-            [](FeatureParams& p, double v) { p.check.forward_margin = v; },
-            "the scene's forward axis may project this fraction of the image width outside it")
-        .def_property(
-            "agree_rad", [](const FeatureParams& p) { return p.check.agree_rad; },
-            [](FeatureParams& p, double v) { p.check.agree_rad = v; },
-            "azimuth gap allowed between the vanishing direction and the scene's forward axis, in [rad]")
-        .def_property(
-            "width_tolerance", [](const FeatureParams& p) { return p.check.width_tolerance; },
-            [](FeatureParams& p, double v) { p.check.width_tolerance = v; },
-            "implied corridor width vs W_cor, relative; 0: no width check (unknown h and W_cor)")
         .def("validate", &FeatureParams::validate);
+    // Flat names over the nested parameter structs (PerceptionParams(alpha_f=0.5)): each a read-write
+    // attribute of one plain field, as def_readwrite binds one of the struct's own.
+    nested(fp, "processing_scale", &FeatureParams::lsd, &LineSegmentDetectorParams::processing_scale,
+           "scale LSD runs at, in (0, 1]");
+    nested(fp, "lsd_refine", &FeatureParams::lsd, &LineSegmentDetectorParams::refine,
+           "");
+    nested(fp, "min_length_px", &FeatureParams::lsd, &LineSegmentDetectorParams::min_length_px,
+           "");
+    nested(fp, "alpha_f", &FeatureParams::vp, &VanishingPointParams::alpha_f,
+           "temporal filter α_f of §4.1");
+    nested(fp, "inlier_rad", &FeatureParams::vp, &VanishingPointParams::inlier_rad,
+           "");
+    nested(fp, "horizon_sigma_rad", &FeatureParams::vp, &VanishingPointParams::horizon_sigma_rad,
+           "Manhattan prior; 0 disables it");
+    nested(fp, "level_camera_prior", &FeatureParams::vp, &VanishingPointParams::level_camera_prior,
+           "the Manhattan prior uses a level camera's vertical (0, 1, 0) unless one is measured near it");
+    nested(fp, "max_tilt_rad", &FeatureParams::vp, &VanishingPointParams::max_tilt_rad,
+           "in [rad]");
+    nested(fp, "gate_rad", &FeatureParams::vp, &VanishingPointParams::gate_rad,
+           "");
+    nested(fp, "outside_gate_weight", &FeatureParams::vp, &VanishingPointParams::outside_gate_weight,
+           "");
+    nested(fp, "outside_image_weight", &FeatureParams::vp, &VanishingPointParams::outside_image_weight,
+           "");
+    nested(fp, "min_distinct_directions", &FeatureParams::vp, &VanishingPointParams::min_distinct_directions,
+           "");
+    nested(fp, "min_confirmed_frames", &FeatureParams::vp, &VanishingPointParams::min_confirmed_frames,
+           "");
+    nested(fp, "max_held_frames", &FeatureParams::vp, &VanishingPointParams::max_held_frames,
+           "");
+    nested(fp, "min_confidence", &FeatureParams::vp, &VanishingPointParams::min_confidence,
+           "");
+    nested(fp, "tracking", &FeatureParams::tracking, &LineTrackerParams::enabled,
+           "line tracking between full detections (LSD on strips along the predicted lines)");
+    nested(fp, "tracking_revalidate_frames", &FeatureParams::tracking, &LineTrackerParams::revalidate_frames,
+           "tracked frames in a row before a full detection re-validates");
+    nested(fp, "tracking_band_px", &FeatureParams::tracking, &LineTrackerParams::band_px,
+           "band half-width at the VP, in [px]");
+    nested(fp, "tracking_extra_lines", &FeatureParams::tracking, &LineTrackerParams::extra_lines,
+           "vanishing-point lines tracked besides the two boundaries");
+    nested(fp, "tracking_vp_window_px", &FeatureParams::tracking, &LineTrackerParams::vp_window_px,
+           "half-size of the window around the predicted VP, in [px] (0: none)");
+    nested(fp, "tracking_strip_scale_along", &FeatureParams::tracking, &LineTrackerParams::strip_scale_along,
+           "strip resolution along the tracked line, in LSD-image pixels per pixel");
+    nested(fp, "tracking_strip_scale_across", &FeatureParams::tracking, &LineTrackerParams::strip_scale_across,
+           "strip resolution across the tracked line, in LSD-image pixels per pixel");
+    nested(fp, "tracking_velocity_gain", &FeatureParams::tracking, &LineTrackerParams::velocity_gain,
+           "share of the last frame's motion the prediction extrapolates (1: constant velocity, 0: none)");
+    nested(fp, "tracking_min_support_px", &FeatureParams::tracking, &LineTrackerParams::min_support_px,
+           "a tracked boundary's line pieces must sum to this, in [px]");
+    nested(fp, "tracking_max_vp_jump_rad", &FeatureParams::tracking, &LineTrackerParams::max_vp_jump_rad,
+           "VP farther than this from its prediction: tracking lost, in [rad]");
+    nested(fp, "vp_distance_px", &FeatureParams::boundary, &BoundaryParams::vp_distance_px,
+           "");
+    nested(fp, "foot_distance_px", &FeatureParams::boundary, &BoundaryParams::foot_distance_px,
+           "");
+    nested(fp, "integrity_checks", &FeatureParams::check, &CorridorCheckParams::enabled,
+           "corridor integrity checks (not_a_corridor, inconsistent_width); False: every frame passes");
+    nested(fp, "forward_margin", &FeatureParams::check, &CorridorCheckParams::forward_margin,
+           "the scene's forward axis may project this fraction of the image width outside it");
+    nested(fp, "agree_rad", &FeatureParams::check, &CorridorCheckParams::agree_rad,
+           "azimuth gap allowed between the vanishing direction and the scene's forward axis, in [rad]");
+    nested(fp, "width_tolerance", &FeatureParams::check, &CorridorCheckParams::width_tolerance,
+           "implied corridor width vs W_cor, relative; 0: no width check (unknown h and W_cor)");
 
     // The features s (inherited from Features: x_f ... rho_m, NaN when not measured) and how they were measured.
-    py::class_<CorridorFeatures, Features>(m, "CorridorFeatures",
-                                           "The visual features of one frame (§4) as measured; pixels of the input "
-                                           "image.")
-        .def_readonly("vp_u", &CorridorFeatures::vp_u, "vanishing point column, input pixels [px] (NaN: none)")
+    // Plain fields are def_readonly; a lambda only where Python gets another shape than the C++ field: None for
+    // an invalid point or segment, [[u1, v1], [u2, v2]] for a segment, a string for the check enum (and
+    // or_none below: None for a NaN).
+    py::class_<CorridorFeatures, Features> cf(m, "CorridorFeatures",
+                                              "The visual features of one frame (§4) as measured; pixels of the "
+                                              "input image.");
+    cf.def_readonly("vp_u", &CorridorFeatures::vp_u, "vanishing point column, input pixels [px] (NaN: none)")
         .def_readonly("vp_v", &CorridorFeatures::vp_v, "vanishing point row, input pixels [px] (NaN: none)")
         .def_property_readonly("vp_px", &vp_or_none, "(u, v) in input pixels, or None")
         .def_property_readonly(
@@ -247,12 +221,6 @@ void bind_perception(py::module_& m) {
         .def_property_readonly(
             "right_boundary",
             [](const CorridorFeatures& f) { return segment_or_none(f.valid_right, f.right_boundary); })
-        .def_property_readonly(
-            "width_m", [](const CorridorFeatures& f) { return opt_float(f.width_m); },
-            "corridor width h |tan θ_l - tan θ_r| [m] (both boundaries), or None")
-        .def_property_readonly(
-            "floor_end_v", [](const CorridorFeatures& f) { return opt_float(f.floor_end_v); },
-            "input-image row where the floor ends (far wall or obstacle) [px], or None")
         .def_readonly("valid_vp", &CorridorFeatures::valid_vp)
         .def_readonly("valid_left", &CorridorFeatures::valid_left)
         .def_readonly("valid_right", &CorridorFeatures::valid_right)
@@ -269,21 +237,6 @@ void bind_perception(py::module_& m) {
             "check", [](const CorridorFeatures& f) { return std::string(to_string(f.check)); },
             "integrity: 'passed', 'not_a_corridor' or 'inconsistent_width'")
         .def_readonly("check_reason", &CorridorFeatures::check_reason, "why the check failed, in words")
-        .def_property_readonly(
-            "forward_support", [](const CorridorFeatures& f) { return opt_float(f.forward_support); },
-            "share of the whole-horizon vote on the scene's forward axis, or None")
-        .def_property_readonly(
-            "lateral_support", [](const CorridorFeatures& f) { return opt_float(f.lateral_support); },
-            "share of the whole-horizon vote on the scene's lateral axis, or None")
-        .def_property_readonly(
-            "measured_support", [](const CorridorFeatures& f) { return opt_float(f.measured_support); },
-            "share of the whole-horizon vote at the vanishing direction's azimuth, or None")
-        .def_property_readonly(
-            "forward_u", [](const CorridorFeatures& f) { return opt_float(f.forward_u); },
-            "column where the scene's forward axis projects, rectified [px], or None (behind the camera)")
-        .def_property_readonly(
-            "forward_agreement_rad", [](const CorridorFeatures& f) { return opt_float(f.forward_agreement_rad); },
-            "azimuth gap between the vanishing direction and the scene's forward axis [rad], or None")
         .def_readonly("second_vote", &CorridorFeatures::second_vote,
                       "the vanishing point came from the vote gated around the scene's forward axis")
         .def("__repr__", [](const CorridorFeatures& f) {
@@ -293,6 +246,21 @@ void bind_perception(py::module_& m) {
                << ", right=" << f.valid_right << ", confidence=" << f.confidence << ")";
             return os.str();
         });
+    // Optional values: None in Python where the C++ field is NaN (not measured).
+    or_none(cf, "width_m", &CorridorFeatures::width_m,
+            "corridor width h |tan θ_l - tan θ_r| [m] (both boundaries), or None");
+    or_none(cf, "floor_end_v", &CorridorFeatures::floor_end_v,
+            "input-image row where the floor ends (far wall or obstacle) [px], or None");
+    or_none(cf, "forward_support", &CorridorFeatures::forward_support,
+            "share of the whole-horizon vote on the scene's forward axis, or None");
+    or_none(cf, "lateral_support", &CorridorFeatures::lateral_support,
+            "share of the whole-horizon vote on the scene's lateral axis, or None");
+    or_none(cf, "measured_support", &CorridorFeatures::measured_support,
+            "share of the whole-horizon vote at the vanishing direction's azimuth, or None");
+    or_none(cf, "forward_u", &CorridorFeatures::forward_u,
+            "column where the scene's forward axis projects, rectified [px], or None (behind the camera)");
+    or_none(cf, "forward_agreement_rad", &CorridorFeatures::forward_agreement_rad,
+            "azimuth gap between the vanishing direction and the scene's forward axis [rad], or None");
 
     py::class_<PipelineResult>(m, "PipelineResult", "One frame: features, command, force, timings.")
         .def_readonly("features", &PipelineResult::features)
