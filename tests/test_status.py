@@ -10,7 +10,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_every_reason_of_the_supervisor_has_words():
-    src = (ROOT / "cpp" / "src" / "safety_supervisor.cpp").read_text()
+    src = (ROOT / "cpp" / "src" / "safety" / "safety_supervisor.cpp").read_text()
     block = src[src.index("reasons_string"):]
     names = set(re.findall(r'"([a-z_]+)"', block[:block.index("}\n") + 2000]))
     known = {name for name, _ in REASONS}
