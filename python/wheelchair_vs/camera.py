@@ -26,8 +26,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from ._core import Camera as _CoreCamera
-from ._core import WheelchairVsError
+from . import WheelchairVsError, _CoreCamera
 
 __all__ = ["Camera", "camera_info_yaml"]
 

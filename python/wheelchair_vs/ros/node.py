@@ -41,7 +41,7 @@ images, so that ``wheelchair-vs replay`` can rerun the ride).
 Refused at start (ValueError naming the parameter and its bound; ``main`` logs it with logfatal and returns
 2): ``~safety`` false (there is no switch that sends the raw law to a chair; true changes nothing),
 ``~allow_neutral_motion`` true, a ``~device_timeout``, ``~camera_timeout``, ``~max_u`` or ``~max_omega`` above
-its cap (``_core.SAFETY_CAPS``); ``config.load_config`` refuses the same in the chair YAML (ConfigError, also
+its cap (``SAFETY_CAPS``); ``config.load_config`` refuses the same in the chair YAML (ConfigError, also
 exit 2).
 """
 from __future__ import annotations
@@ -60,7 +60,7 @@ from geometry_msgs.msg import Twist
 from sensor_msgs.msg import CameraInfo, Image
 from std_msgs.msg import Float64MultiArray
 
-from .. import _core
+from .. import AssistanceController
 from ..chair import Chair, build_device
 from ..frame_log import FrameLogger
 from ..loop import ChairLoop
@@ -244,7 +244,7 @@ class AssistanceNode:
             if self.loop is not None:
                 self.loop.set_control_params(params)
             else:
-                _core.AssistanceController(params)  # the same checks; nothing to replace yet
+                AssistanceController(params)  # the same checks; nothing to replace yet
             self.chair.control_params = params
 
     def apply_speed_scaling(self, max_u: float, max_omega: float) -> None:

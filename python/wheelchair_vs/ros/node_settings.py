@@ -1,16 +1,16 @@
 """The ROS node's settings: its private parameters over the chair YAML's values, checked against the safety caps
-(``_core.SAFETY_CAPS``). ROS-free: ``read_settings`` takes the parameter getter (``rospy.get_param`` in the node)."""
+(``SAFETY_CAPS``). ROS-free: ``read_settings`` takes the parameter getter (``rospy.get_param`` in the node)."""
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
 from typing import Callable, Optional
 
-from .. import _core
+from .. import SAFETY_CAPS
 from .. import devices as dev
 from . import topics
 
-CAPS = dict(_core.SAFETY_CAPS)
+CAPS = dict(SAFETY_CAPS)
 DEVICE_TIMEOUT = CAPS["joystick_timeout"]   # default and cap of ~device_timeout, in [s]
 CAMERA_TIMEOUT = CAPS["frame_timeout"]      # default and cap of ~camera_timeout, in [s]
 MIN_CONTROL_RATE = 10.0                     # in [Hz]: a stop reaches cmd_vel within one period (0.1 s)
