@@ -28,6 +28,7 @@ void VanishingPointParams::validate() const {
     require_in_range("vp outside_image_weight", outside_image_weight, 1e-6, 1.0);
     require_in_range("vp max_held_frames", max_held_frames, 0, 1e6);
     require_in_range("vp min_confirmed_frames", min_confirmed_frames, 1, 1e6);
+    frame.validate();
 }
 
 namespace {
@@ -195,6 +196,20 @@ VanishingPointMeasurement VanishingPointEstimator::measure(const std::vector<Lin
     int count = 0;
     d = refine(circles, d, params_.inlier_rad, params_.refine_iterations, &inl, &count);
     if (d.z() <= 1e-6) return m;  // refined behind or onto the image plane: degenerate
+    m.vote_direction = d;
+    if (params_.frame.enabled && m.vertical_found) {
+        // The Manhattan frame: forward, vertical and lateral jointly, from all the segments.
+        std::vector<LineSegment> all;
+        all.reserve(non_vertical.size() + vertical.size());
+        all.insert(all.end(), non_vertical.begin(), non_vertical.end());
+        all.insert(all.end(), vertical.begin(), vertical.end());
+        const ManhattanFrame fr = refine_manhattan_frame(all, camera_, d, m.vertical, params_.frame);
+        if (fr.found) {
+            d = fr.forward;
+            m.frame_refined = true;
+            m.frame_vertical = fr.vertical;
+        }
+    }
 
     double total = 0.0, support = 0.0;
     for (size_t k = 0; k < circles.size(); ++k) {

@@ -19,7 +19,10 @@
 //    `outside_gate_weight`, so clutter (a person walking through, paper Fig. 5) must clearly outvote the
 //    corridor to move it.
 // Refinement on the inliers (|n_i·d| < sin inlier_rad): d minimizes Σ w_i (n_i·d)², the smallest
-// eigenvector of Σ w_i n_i n_iᵀ (w_i = length), repeated `refine_iterations` times.
+// eigenvector of Σ w_i n_i n_iᵀ (w_i = length), repeated `refine_iterations` times. Then, with a measured
+// vertical, the forward, vertical and lateral axes are refined jointly as a rotation (manhattan_frame.hpp,
+// `frame`): on YUD the point refined alone was 0.8° (median) from perpendicular to the vertical, its error
+// mostly elevation. The inlier flags, the confidence and the distinct lines stay those of the vote's point.
 // Confidence = inlier length / non-vertical length, in [0, 1].
 // Distinct directions: the inliers grouped by image orientation (gaps > `distinct_direction_rad`); the
 // pieces of one line (LSD splits it at every crossing, and sees both edges of a thick one) count once.
@@ -34,6 +37,7 @@
 
 #include "wheelchair_vs/camera_model.hpp"
 #include "wheelchair_vs/perception/line_segment.hpp"
+#include "wheelchair_vs/perception/manhattan_frame.hpp"
 
 namespace wvs {
 
@@ -59,6 +63,7 @@ struct VanishingPointParams {
     int min_confirmed_frames = 1;  // consecutive measurements within gate_rad of each other needed before a
                                    // new point is valid (1: at once; 2+ guards against clutter that meets
                                    // by chance in one frame, at the cost of that many frames of latency)
+    ManhattanFrameParams frame;    // joint refinement of forward, vertical, lateral (manhattan_frame.hpp)
 
     void validate() const;  // throws wvs::Error naming the first bad field
 };
@@ -71,7 +76,10 @@ struct VanishingPointMeasurement {
     double confidence = 0.0;             // in [0, 1]
     int inliers = 0;                     // number of inlier segments
     int directions = 0;                  // distinct inlier lines (by orientation)
-    std::vector<bool> inlier;            // per non-vertical segment
+    std::vector<bool> inlier;            // per non-vertical segment (of the vote's refined point)
+    Eigen::Vector3d vote_direction{0, 0, 1};  // the vote's point refined alone, before the Manhattan frame
+    bool frame_refined = false;          // direction is the forward axis of the refined Manhattan frame
+    Eigen::Vector3d frame_vertical{0, 1, 0};  // that frame's vertical (when frame_refined)
     bool vertical_found = false;
     Eigen::Vector3d vertical{0, 1, 0};   // unit vertical direction, camera frame (y down)
     Eigen::Vector3d prior_vertical{0, 1, 0};  // the vertical the Manhattan prior used ((0, 1, 0) when none)
