@@ -105,7 +105,10 @@ PipelineResult Pipeline::perceive(const cv::Mat& image, double t, FeatureDetails
     auto t1 = Clock::now();
     r.timings_ms.emplace_back("rectify", std::chrono::duration<double, std::milli>(t1 - t0).count());
 
-    CorridorFeatures f = extractor_.extract(rectified_, &r.timings_ms, details);
+    // Without lens distortion the gray input is the full-size rectified frame: the segments found at the
+    // processing scale are re-fitted on it (segment_refiner.hpp).
+    const cv::Mat* fine = downscaled_ && !cam.has_distortion() ? gray : nullptr;
+    CorridorFeatures f = extractor_.extract(rectified_, &r.timings_ms, details, fine);
     r.tracked = extractor_.last_tracked();
     r.track_loss = to_string(extractor_.last_track_loss());
     // Pixels at the I/O edge: rectified -> input image.

@@ -16,6 +16,7 @@ void FeatureParams::validate() const {
     require_in_range("vertical_tolerance_rad", vertical_tolerance_rad, 1e-3, M_PI / 4);
     lsd.validate();
     merger.validate();
+    refiner.validate();
     vp.validate();
     boundary.validate();
     floor_end.validate();
@@ -57,7 +58,8 @@ cv::Size FeatureExtractor::processing_size() const {
     return {cvRound(camera_.width * s), cvRound(camera_.height * s)};
 }
 
-CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* timings, FeatureDetails* details) {
+CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* timings, FeatureDetails* details,
+                                           const cv::Mat* fine) {
     const cv::Size full(camera_.width, camera_.height), small = processing_size();
     const bool downscaled = gray.size() == small && small != full;
     if (gray.size() != full && !downscaled)
@@ -102,9 +104,22 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
         det.raw_segments = static_cast<int>(raw.size());
         record("lsd");
         det.segments = merge_segments(raw, params_.merger);
+        if (params_.refiner.enabled) {
+            // The integrity check's horizon vote keeps the segments as detected (its margins were tuned on
+            // them: re-fitted, two out-of-frame photographs of yud-more moved inside the margin and were
+            // answered ok, 8° and 16° off); the vanishing point and the boundaries use the re-fitted ones.
+            horizon_input_ = classify_segments(det.segments, params_.vertical_tolerance_rad).non_vertical;
+            // Sub-pixel re-fit on the finest image at hand (the full-size frame when given).
+            if (fine && fine->cols != full.width)
+                throw Error("feature extractor: fine image width " + std::to_string(fine->cols) + " is not the camera's " +
+                            std::to_string(full.width));
+            const cv::Mat& img = fine && !fine->empty() ? *fine : gray;
+            refine_segments(det.segments, img, static_cast<double>(img.cols) / full.width, params_.refiner);
+        }
         auto cls = classify_segments(det.segments, params_.vertical_tolerance_rad);
         det.vertical = std::move(cls.vertical);
         det.non_vertical = std::move(cls.non_vertical);
+        if (!params_.refiner.enabled) horizon_input_ = det.non_vertical;
         record("merge");
         det.measurement = vp_.measure(det.non_vertical, det.vertical);
     }
@@ -116,7 +131,7 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
     bool second_vote = false;
     det.horizon = ManhattanHorizon{};
     if (params_.check.enabled && det.measurement.found && !tracked_) {
-        det.horizon = estimate_manhattan_horizon(det.non_vertical, det.measurement.prior_vertical, camera_,
+        det.horizon = estimate_manhattan_horizon(horizon_input_, det.measurement.prior_vertical, camera_,
                                                  params_.check.manhattan);
         verdict = check_forward_direction(det.measurement.direction, det.horizon, camera_, params_.check);
         if (verdict.check != CorridorCheck::Passed && forward_in_view(det.horizon, camera_, params_.check)) {

@@ -26,6 +26,7 @@
 #include "wheelchair_vs/perception/line_tracker.hpp"
 #include "wheelchair_vs/perception/manhattan_horizon.hpp"
 #include "wheelchair_vs/perception/segment_merger.hpp"
+#include "wheelchair_vs/perception/segment_refiner.hpp"
 #include "wheelchair_vs/perception/vanishing_point_estimator.hpp"
 
 namespace wvs {
@@ -36,6 +37,7 @@ struct FeatureParams {
     double vertical_tolerance_rad = 10.0 * M_PI / 180.0;  // segments nearer the v axis are vertical
     LineSegmentDetectorParams lsd;
     SegmentMergerParams merger;
+    SegmentRefinerParams refiner;   // sub-pixel re-fit of the merged segments (segment_refiner.hpp)
     VanishingPointParams vp;
     BoundaryParams boundary;
     FloorEndParams floor_end;
@@ -67,7 +69,10 @@ public:
     // Features of an 8-bit gray rectified image of the camera's size, or already at the processing size
     // (processing_size(): rectified and downscaled in one remap). Pixel outputs (vp_u, boundaries) are in
     // full-size rectified pixels here; the Pipeline maps them to input pixels. Appends stage times.
-    CorridorFeatures extract(const cv::Mat& gray, StageTimings* timings = nullptr, FeatureDetails* details = nullptr);
+    // fine (optional): the same rectified frame at full size, 8-bit gray, on which the detected segments are
+    // re-fitted (segment_refiner.hpp); without it they are re-fitted on `gray`.
+    CorridorFeatures extract(const cv::Mat& gray, StageTimings* timings = nullptr, FeatureDetails* details = nullptr,
+                             const cv::Mat* fine = nullptr);
 
     void reset() {
         vp_.reset();
@@ -93,6 +98,7 @@ private:
     LineTracker tracker_;
     bool tracked_ = false;
     CorridorFeatures held_;  // the last valid full detection: integrity figures and confidence for tracked frames
+    std::vector<LineSegment> horizon_input_;  // non-vertical segments before the re-fit (the horizon vote's input)
 };
 
 }  // namespace wvs
