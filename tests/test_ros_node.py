@@ -334,17 +334,18 @@ def assert_commands_are_the_supervised_law(window, rows, u, omega, u_op):
     """A tick with a new frame runs the law on that frame's features; the ticks between run it on features
     predicted from the commanded motion (eq 7-8). The test's camera does not move with the chair, so each new
     frame puts the features back where the prediction had moved them: cmd_vel saw-tooths around the law's
-    command (0.03-0.1 m/s on this photo while turning at 0.8 rad/s), the acceleration limit (0.033 m/s per
-    tick) bounding each step of u. The turn rate of a tick with a new frame (~features) is the law's exactly
+    command (0.03-0.134 m/s on this photo while turning at 0.8-0.95 rad/s: the bound 0.15 is that measured
+    spread, which grew from 0.1 when the vanishing point's refinement moved this photo's features by 0.5 deg),
+    the acceleration limit (0.033 m/s per tick) bounding each step of u. The turn rate of a tick with a new frame (~features) is the law's exactly
     (its rate limit, 0.13 rad/s per tick, does not bind); the law's own u on each new frame is in the log
     (u_law, test_rosbag_and_csv...)."""
     assert window and rows
     us, ws = np.array([m.linear.x for m in window]), np.array([m.angular.z for m in window])
     assert np.all(np.abs(us) <= U_CAP + 1e-9) and np.all(np.abs(ws) <= OMEGA_CAP + 1e-9)
-    assert np.max(np.abs(us - u)) <= 0.12 and np.max(np.abs(ws - omega)) <= 0.1, (us, ws, u, omega)
+    assert np.max(np.abs(us - u)) <= 0.15 and np.max(np.abs(ws - omega)) <= 0.1, (us, ws, u, omega)
     assert all(r["u_op"] == pytest.approx(u_op, abs=1e-12) for r in rows)
     assert all(r["omega"] == pytest.approx(omega, abs=1e-6) for r in rows), ([r["omega"] for r in rows], omega)
-    assert all(abs(r["u"] - u) <= 0.12 for r in rows)
+    assert all(abs(r["u"] - u) <= 0.15 for r in rows)
 
 
 @pytest.fixture(scope="module")
