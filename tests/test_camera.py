@@ -170,3 +170,42 @@ def test_an_absurd_distortion_coefficient_is_refused(tmp_path):
                              "distortion": [-0.2, 1e9, 0, 0, 0]}))
     with pytest.raises(WheelchairVsError, match=r"distortion coefficient \[1\] = 1000000000.0 is implausible"):
         Camera.from_file(p)
+
+
+# -- a camera_info: the YAML written for a Camera, the Camera of a camera_info message ----------------------------
+CAMERA_INFO_YAML = """\
+# written by a test
+image_width: 640
+image_height: 480
+camera_name: chair_cam
+camera_matrix:
+  rows: 3
+  cols: 3
+  data: [500.5, 0.0, 321.5, 0.0, 501.25, 239.75, 0.0, 0.0, 1.0]
+distortion_model: plumb_bob
+distortion_coefficients:
+  rows: 1
+  cols: 5
+  data: [-0.28, 0.09, 0.001, -0.0005, 0.0]
+rectification_matrix:
+  rows: 3
+  cols: 3
+  data: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+projection_matrix:
+  rows: 3
+  cols: 4
+  data: [500.5, 0.0, 321.5, 0.0, 0.0, 501.25, 239.75, 0.0, 0.0, 0.0, 1.0, 0.0]
+"""
+
+
+def test_camera_info_yaml_of_a_camera_reads_back_as_the_same_camera_and_the_same_text(tmp_path):
+    from wheelchair_vs.camera import camera_info_yaml
+
+    cam = Camera(640, 480, 500.5, 501.25, 321.5, 239.75, [-0.28, 0.09, 0.001, -0.0005, 0.0])
+    text = camera_info_yaml(cam, camera_name="chair_cam", header=("written by a test",))
+    assert text == CAMERA_INFO_YAML
+    p = tmp_path / "camera.yaml"
+    p.write_text(text)
+    back = Camera.from_file(p)
+    _check(back, [-0.28, 0.09, 0.001, -0.0005, 0.0])
+    assert camera_info_yaml(back, camera_name="chair_cam", header=("written by a test",)) == text

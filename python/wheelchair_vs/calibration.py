@@ -290,14 +290,15 @@ def calibrate(views: Sequence[View], board: tuple[int, int], square: float, size
 def camera_info_yaml(cal: Calibration, camera_name: str = "camera", header: Sequence[str] = ()) -> str:
     """The ROS camera_info YAML (``camera_calibration``'s layout, ``camera.camera_info_yaml``), with ``header``
     lines as # comments."""
-    from .camera import camera_info_yaml as write
-    from .sources import CameraInfoData
+    from .camera import Camera, camera_info_yaml as write
 
     if not re.fullmatch(r"[A-Za-z0-9_./-]+", camera_name):
         raise ValueError(f"--camera-name {camera_name!r}: use letters, digits and _ . / - only")
-    info = CameraInfoData(width=cal.width, height=cal.height, K=tuple(np.asarray(cal.K, float).ravel()),
-                          D=tuple(np.asarray(cal.D, float).ravel()))
-    return write(info, camera_name=camera_name, P=cal.P, header=header)
+    k, d = np.asarray(cal.K, float).ravel(), list(np.asarray(cal.D, float).ravel()[:5])
+    # The model's own checks only: the command reads the written file back with Camera.from_file, whose
+    # plausibility checks then name the file.
+    camera = Camera(cal.width, cal.height, k[0], k[4], k[2], k[5], d + [0.0] * (5 - len(d)))
+    return write(camera, camera_name=camera_name, P=cal.P, header=header)
 
 
 # --------------------------------------------------------------------------------------------------------------

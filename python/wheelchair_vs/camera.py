@@ -28,7 +28,7 @@ import numpy as np
 
 from . import WheelchairVsError, _CoreCamera
 
-__all__ = ["Camera", "camera_info_yaml"]
+__all__ = ["Camera", "camera_info_yaml", "camera_matrix"]
 
 
 def _fail(path: Path | str, what: str) -> WheelchairVsError:
@@ -253,22 +253,26 @@ class Camera(_CoreCamera):
                 "cy": self.cy, "distortion": list(self.dist)}
 
 
-def camera_info_yaml(info, camera_name: str = "camera", P=None, header=()) -> str:
-    """A ROS ``camera_info`` YAML text (what camera_calibration writes) for a :class:`sources.CameraInfoData` (or
-    anything with width, height, K, D and distortion_model):
+def camera_matrix(camera) -> list:
+    """The 3x3 camera matrix K of a camera, row-major: [fx, 0, cx, 0, fy, cy, 0, 0, 1] (a camera_info's K)."""
+    return [camera.fx, 0.0, camera.cx, 0.0, camera.fy, camera.cy, 0.0, 0.0, 1.0]
+
+
+def camera_info_yaml(camera, camera_name: str = "camera", P=None, header=()) -> str:
+    """A ROS ``camera_info`` YAML text (what camera_calibration writes) for a :class:`Camera` (plumb_bob):
     ``P`` the 3x4 projection (default [K | 0]), ``header`` lines written first as # comments."""
     def matrix(name, rows, cols, data):
         values = ", ".join(repr(float(v)) for v in data)
         return f"{name}:\n  rows: {rows}\n  cols: {cols}\n  data: [{values}]\n"
 
-    d = list(info.D)[:5] + [0.0] * max(0, 5 - len(info.D))
-    k = list(info.K)
+    d = list(camera.dist)[:5] + [0.0] * max(0, 5 - len(camera.dist))
+    k = camera_matrix(camera)
     p = [k[0], k[1], k[2], 0.0, k[3], k[4], k[5], 0.0, k[6], k[7], k[8], 0.0] if P is None \
         else [float(v) for v in np.asarray(P, float).ravel()]
     return ("".join(f"# {h}\n" for h in header)
-            + f"image_width: {int(info.width)}\nimage_height: {int(info.height)}\ncamera_name: {camera_name}\n"
+            + f"image_width: {int(camera.width)}\nimage_height: {int(camera.height)}\ncamera_name: {camera_name}\n"
             + matrix("camera_matrix", 3, 3, k)
-            + f"distortion_model: {info.distortion_model or 'plumb_bob'}\n"
+            + "distortion_model: plumb_bob\n"
             + matrix("distortion_coefficients", 1, 5, d)
             + matrix("rectification_matrix", 3, 3, [1, 0, 0, 0, 1, 0, 0, 0, 1])
             + matrix("projection_matrix", 3, 4, p))

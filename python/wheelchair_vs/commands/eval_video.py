@@ -467,7 +467,6 @@ def simulate_sequence(out_video: Path, frames: int, motion: str, seed: int, walk
     from ..sim.core import camera_pose, ChairPose, CorridorRenderer, ground_truth_features, RenderSettings
     from ..camera import camera_info_yaml
     from ..sim.closed_loop import Scenario, make_camera, make_world
-    from ..sources import CameraInfoData
     from . import output_folder
 
     out_video = Path(out_video)
@@ -487,9 +486,7 @@ def simulate_sequence(out_video: Path, frames: int, motion: str, seed: int, walk
         output_folder(out_frames, "--out-frames")
     camera_path = out_video.with_name(out_video.name + ".camera.yaml")
     truth_path = out_video.with_name(out_video.name + ".truth.csv")
-    info = CameraInfoData(width=cam.width, height=cam.height, K=(cam.fx, 0.0, cam.cx, 0.0, cam.fy, cam.cy, 0, 0, 1),
-                          D=tuple(cam.dist))
-    camera_path.write_text(camera_info_yaml(info, camera_name="wheelchair_vs_sim", header=(
+    camera_path.write_text(camera_info_yaml(cam, camera_name="wheelchair_vs_sim", header=(
         f"the simulator's camera of {out_video.name} (wheelchair-vs eval-video --simulate)",)))
     keys = ("frame", "t", "x", "y", "yaw") + TRUTH_KEYS + ("valid_vp", "valid_left", "valid_right")
     from tqdm import tqdm

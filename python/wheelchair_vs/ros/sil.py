@@ -91,21 +91,12 @@ def device_force_to_frame(f_device, mapping: Optional[OmniMapping] = None) -> np
 
 
 # -- the chair YAML of a scenario --------------------------------------------------------------------------------
-def _camera_info(sc: Scenario):
-    from ..sources import CameraInfoData
-
-    cam = make_camera(sc)
-    d = list(cam.dist) + [0.0] * max(0, 5 - len(cam.dist))
-    return CameraInfoData(width=int(cam.width), height=int(cam.height),
-                          K=(cam.fx, 0.0, cam.cx, 0.0, cam.fy, cam.cy, 0.0, 0.0, 1.0), D=tuple(d[:5]))
-
-
 def write_camera_yaml(sc: Scenario, path) -> Path:
     """The simulated camera as a ROS camera_info YAML (``camera.camera_info_yaml``)."""
     from ..camera import camera_info_yaml
 
     path = Path(path)
-    path.write_text(camera_info_yaml(_camera_info(sc)))
+    path.write_text(camera_info_yaml(make_camera(sc)))
     return path
 
 
@@ -369,18 +360,22 @@ class SimBridge:
             self._cond.notify_all()
 
     # publishing
-    def publish_camera_info(self, info) -> None:
+    def publish_camera_info(self, camera) -> None:
+        """``camera`` (the simulated one) as a ``sensor_msgs/CameraInfo``, plumb_bob, P = [K | 0]."""
         from sensor_msgs.msg import CameraInfo
+
+        from ..camera import camera_matrix
 
         msg = CameraInfo()
         msg.header.stamp = self.rospy.Time.now()
         msg.header.frame_id = "camera"
-        msg.width, msg.height = int(info.width), int(info.height)
-        msg.distortion_model = info.distortion_model
-        msg.D = list(info.D)
-        msg.K = list(info.K)
+        msg.width, msg.height = int(camera.width), int(camera.height)
+        msg.distortion_model = "plumb_bob"
+        d = list(camera.dist)
+        msg.D = (d + [0.0] * max(0, 5 - len(d)))[:5]
+        k = camera_matrix(camera)
+        msg.K = list(k)
         msg.R = [1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0]
-        k = list(info.K)
         msg.P = [k[0], k[1], k[2], 0.0, k[3], k[4], k[5], 0.0, k[6], k[7], k[8], 0.0]
         self.info_pub.publish(msg)
 
@@ -682,7 +677,7 @@ def run_with_node(sc: Scenario, mode: str, workdir: Path, tag: str, world=None, 
     world = world or make_world(sc)
     try:
         t0 = time.monotonic()
-        bridge.publish_camera_info(_camera_info(sc))
+        bridge.publish_camera_info(make_camera(sc))
         bridge.publish_button(1)
         if not bridge.wait_node(startup_timeout, node.alive):
             raise RuntimeError(f"the node ({ns}) published no cmd_vel within {startup_timeout:.0f} s "

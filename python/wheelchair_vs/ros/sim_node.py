@@ -104,7 +104,7 @@ def main(argv=None) -> int:
 
     from ..sim.closed_loop import make_world
     from ..sim.metrics import run_metrics
-    from .sil import ROS_MODES, SimBridge, _camera_info, _warm_up, make_camera, run_ros
+    from .sil import ROS_MODES, SimBridge, _warm_up, make_camera, run_ros
 
     rospy.init_node("wheelchair_vs_sim", argv=["wheelchair_vs_sim"] + argv)
     user = str(rospy.get_param("~user", "jerky"))
@@ -123,7 +123,7 @@ def main(argv=None) -> int:
         sc = _scenario(user, width, seed, length)
         world = make_world(sc)
         overlay = _Overlay(rospy, world, sc)
-        bridge.publish_camera_info(_camera_info(sc))
+        bridge.publish_camera_info(make_camera(sc))
         bridge.publish_button(1)
         rospy.loginfo(f"wheelchair_vs_sim: waiting for the assistance node ({node_name}: cmd_vel, ~features)")
         if not bridge.wait_node(1e9, lambda: not rospy.is_shutdown()):
