@@ -209,3 +209,37 @@ def test_camera_info_yaml_of_a_camera_reads_back_as_the_same_camera_and_the_same
     back = Camera.from_file(p)
     _check(back, [-0.28, 0.09, 0.001, -0.0005, 0.0])
     assert camera_info_yaml(back, camera_name="chair_cam", header=("written by a test",)) == text
+
+
+def test_from_camera_info_is_the_camera_of_a_camera_info_message():
+    from types import SimpleNamespace
+
+    from wheelchair_vs.ros.messages import camera_info_from_msg
+
+    msg = SimpleNamespace(width=640, height=480, K=[500.5, 0.0, 321.5, 0.0, 501.25, 239.75, 0.0, 0.0, 1.0],
+                          D=[-0.28, 0.09, 0.001, -0.0005, 0.0], distortion_model="plumb_bob")
+    cam = camera_info_from_msg(msg)
+    assert isinstance(cam, Camera)
+    _check(cam, [-0.28, 0.09, 0.001, -0.0005, 0.0])
+    _check(Camera.from_camera_info(640, 480, msg.K, msg.D), [-0.28, 0.09, 0.001, -0.0005, 0.0])
+
+
+@pytest.mark.parametrize("change, words", [
+    ({"K": [0.0] * 9}, "fx = 0.0 px is implausible"),
+    ({"K": [float("nan"), 0.0, 321.5, 0.0, 501.25, 239.75, 0.0, 0.0, 1.0]}, "camera_matrix[0] = nan must be finite"),
+    ({"K": [500.5, 0.0, 321.5, 0.0, 501.25, 239.75]}, "camera_matrix has 6 values, a 3x3 camera matrix needs 9"),
+    ({"width": 0}, "image_width = 0 must be a positive integer"),
+    ({"D": [float("nan")] * 5}, "distortion_coefficients[0] = nan must be finite"),
+    ({"distortion_model": "equidistant"}, "distortion_model 'equidistant' is not supported"),
+])
+def test_a_bad_camera_info_message_is_refused_naming_the_value(change, words):
+    from types import SimpleNamespace
+
+    from wheelchair_vs.ros.messages import camera_info_from_msg
+
+    fields = dict(width=640, height=480, K=[500.5, 0.0, 321.5, 0.0, 501.25, 239.75, 0.0, 0.0, 1.0],
+                  D=[0.0] * 5, distortion_model="plumb_bob")
+    fields.update(change)
+    with pytest.raises(WheelchairVsError) as exc:
+        camera_info_from_msg(SimpleNamespace(**fields))
+    assert str(exc.value).startswith("camera file camera_info: ") and words in str(exc.value)

@@ -303,7 +303,8 @@ PUBLISHER = textwrap.dedent("""\
     joys = rospy.Publisher("joy", Joy, queue_size=1)
     info = CameraInfo()
     info.width, info.height, info.distortion_model = 640, 480, "plumb_bob"
-    info.K = [500.0, 0.0, 319.5, 0.0, 500.0, 239.5, 0.0, 0.0, 1.0]
+    fx = float(sys.argv[3]) if len(sys.argv) > 3 else 500.0  # 0: a driver's broken calibration
+    info.K = [fx, 0.0, 319.5, 0.0, 500.0, 239.5, 0.0, 0.0, 1.0]
     info.D = [0.0] * 5
     infos.publish(info)
     rate = rospy.Rate(float(sys.argv[2]))
@@ -356,4 +357,34 @@ def test_with_a_master_a_ros_camera_and_joystick_pass_and_a_slow_joystick_fails(
     finally:
         for proc in reversed(procs):
             stop_process(proc, signal.SIGTERM, 10.0)
+        master.stop()
+
+
+def test_a_ros_camera_info_with_a_zero_fx_fails_the_frame_step_naming_the_value(good):
+    if shutil.which("rosmaster") is None:
+        pytest.skip("rosmaster not installed (ROS 1)")
+    from wheelchair_vs.ros.sil import RosMaster, stop_process
+
+    (good / "ros").mkdir(exist_ok=True)
+    master = RosMaster(home=str(good / "ros")).start()
+    env, full_env = dict(master.env), dict(os.environ)
+    pub = None
+    try:
+        path = chair(good, camera={"source": "ros:camera/image_raw", "calibration": ""},
+                     device={"backend": "constant"}, output={"ros": "auto"})
+        script = good / "publisher.py"
+        script.write_text(PUBLISHER)
+        pub = subprocess.Popen([sys.executable, str(script), str(good / "frames" / "000.png"), "20", "0"],
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=full_env)
+        assert pub.stdout.readline().strip() == "publishing"
+        time.sleep(1.0)  # let its publishers register
+        p, _ = run_cli("config", "--check", path, env=env)
+        assert p.returncode == 2, p.stdout + p.stderr
+        assert status(p.stdout, "source") == "OK" and "camera_info received (refused" in step(p.stdout, "source")
+        line = step(p.stdout, "frame")
+        assert "FAIL" in line and "camera_info on 'camera/camera_info' is not usable" in line
+        assert "fx = 0.0 px is implausible" in line and "fix the driver's calibration" in line
+    finally:
+        if pub is not None:
+            stop_process(pub, signal.SIGTERM, 10.0)
         master.stop()

@@ -924,19 +924,40 @@ def camera_info_msg(camera_file):
     return m
 
 
+def zero_until_a_good_camera_info_then_the_law(node, photo, features, info=None, seconds=1.0):
+    """Zero on every tick for ``seconds`` (no camera_info, or ``info``, a refused one), then the supervised law
+    once the ground-truth camera's camera_info comes."""
+    t0, t1 = node.drive(seconds, image=photo, axes=[0.0, 1.0], info=info)
+    assert len(node.cmd.between(t0, t1)) >= CONTROL_RATE * 0.7 * seconds
+    assert all(is_zero(m) for m in node.cmd.between(t0, t1))
+    node.drive(0.6, image=photo, axes=[0.0, 0.0], info=camera_info_msg(yud() / "ground_truth.json"))
+    t0, t1 = node.drive(2.5, image=photo, axes=[0.0, 1.0], info=camera_info_msg(yud() / "ground_truth.json"))
+    u, omega, _, _ = law(features, MAX_U, 0.0)
+    assert_commands_are_the_supervised_law(node.cmd.between(t0 + 1.2, t1), feature_rows(node.feats, t0 + 1.2, t1),
+                                           u, omega, MAX_U)
+
+
 def test_camera_info_topic_gives_the_calibration_when_no_file_is_given(ros, tmp_path, photo, features):
     node = NodeUnderTest(ros, "/infotest", [], tmp_path)
     try:
-        t0, t1 = node.drive(1.0, image=photo, axes=[0.0, 1.0])         # no calibration yet: zero on every tick
-        assert len(node.cmd.between(t0, t1)) >= CONTROL_RATE * 0.7
-        assert all(is_zero(m) for m in node.cmd.between(t0, t1))
-        node.drive(0.6, image=photo, axes=[0.0, 0.0], info=camera_info_msg(yud() / "ground_truth.json"))
-        t0, t1 = node.drive(2.5, image=photo, axes=[0.0, 1.0], info=camera_info_msg(yud() / "ground_truth.json"))
-        u, omega, _, _ = law(features, MAX_U, 0.0)
-        assert_commands_are_the_supervised_law(node.cmd.between(t0 + 1.2, t1), feature_rows(node.feats, t0 + 1.2, t1),
-                                               u, omega, MAX_U)
+        zero_until_a_good_camera_info_then_the_law(node, photo, features)
     finally:
         node.stop()
+
+
+def test_a_bad_camera_info_is_refused_cmd_vel_stays_zero_and_a_good_one_then_calibrates(ros, tmp_path, photo,
+                                                                                         features):
+    """A camera_info with a NaN fx: the node's callback logs the refusal naming the value and lives, cmd_vel
+    stays zero; the driver's corrected camera_info is then the calibration."""
+    node = NodeUnderTest(ros, "/badinfotest", [], tmp_path)
+    try:
+        bad = camera_info_msg(yud() / "ground_truth.json")
+        bad.K = [float("nan")] + list(bad.K[1:])
+        zero_until_a_good_camera_info_then_the_law(node, photo, features, info=bad, seconds=1.5)
+    finally:
+        node.stop()
+    refused = "bad camera_info: camera file camera_info: camera_matrix[0] = nan must be finite"
+    assert refused in node.log_path.read_text()
 
 
 def test_roslaunch_file_starts_the_node_from_a_chair_config_with_remapped_topics(ros, tmp_path, photo, camera_file,
@@ -1028,20 +1049,27 @@ def test_run_command_with_a_ros_camera_and_joystick_publishes_cmd_vel_and_stops_
         log.close()
 
 
-def test_ros_image_source_delivers_stamped_frames_with_camera_info_and_times_out(ros, photo, camera_file):
+def image_source_and_publishers(ros, ns):
+    """A RosImageSource on ``ns``/camera/image_raw + camera_info, and the two publishers, connected to it."""
     from sensor_msgs.msg import CameraInfo, Image
 
     from wheelchair_vs.ros.image_source import RosImageSource
+
+    img_pub = ros.Publisher(f"{ns}/camera/image_raw", Image, queue_size=2)
+    info_pub = ros.Publisher(f"{ns}/camera/camera_info", CameraInfo, queue_size=2)
+    src = RosImageSource(f"{ns}/camera/image_raw", f"{ns}/camera/camera_info", timeout=0.3)
+    deadline = time.time() + 10
+    while (img_pub.get_num_connections() == 0 or info_pub.get_num_connections() == 0) and time.time() < deadline:
+        time.sleep(0.05)
+    return src, img_pub, info_pub
+
+
+def test_ros_image_source_delivers_stamped_frames_with_camera_info_and_times_out(ros, photo, camera_file):
     from wheelchair_vs.ros.messages import image_to_msg
     from wheelchair_vs.sources import SourceTimeout
 
-    img_pub = ros.Publisher("/srctest/camera/image_raw", Image, queue_size=2)
-    info_pub = ros.Publisher("/srctest/camera/camera_info", CameraInfo, queue_size=2)
-    src = RosImageSource("/srctest/camera/image_raw", "/srctest/camera/camera_info", timeout=0.3)
+    src, img_pub, info_pub = image_source_and_publishers(ros, "/srctest")
     try:
-        deadline = time.time() + 10
-        while (img_pub.get_num_connections() == 0 or info_pub.get_num_connections() == 0) and time.time() < deadline:
-            time.sleep(0.05)
         info_pub.publish(camera_info_msg(camera_file))
         time.sleep(0.3)
         img_pub.publish(image_to_msg(photo, stamp=1234.5))
@@ -1053,6 +1081,35 @@ def test_ros_image_source_delivers_stamped_frames_with_camera_info_and_times_out
         with pytest.raises(SourceTimeout, match="no image within"):
             src.read()                                    # nothing more published
         assert 0.25 <= time.monotonic() - t0 < 1.0
+    finally:
+        src.close()
+
+
+def test_ros_image_source_refuses_a_bad_camera_info_naming_the_value_and_keeps_delivering_frames(ros, photo,
+                                                                                                    camera_file):
+    """A camera_info with a zero K: no calibration (the error naming fx, for whoever needs it), the subscriber
+    alive, the frames still coming; a good camera_info afterwards is the calibration again."""
+    from wheelchair_vs.ros.messages import image_to_msg
+
+    src, img_pub, info_pub = image_source_and_publishers(ros, "/badinfo")
+    try:
+        bad = camera_info_msg(camera_file)
+        bad.K = [0.0] * 9
+        info_pub.publish(bad)
+        deadline = time.time() + 5
+        while src.camera_info_error is None and time.time() < deadline:
+            time.sleep(0.05)
+        assert src.camera_info is None
+        assert "camera_info: fx = 0.0 px is implausible" in str(src.camera_info_error)
+        img_pub.publish(image_to_msg(photo, stamp=99.0))
+        frame_ = src.read(timeout=5.0)
+        assert np.array_equal(frame_.image, photo) and frame_.camera_info is None
+        info_pub.publish(camera_info_msg(camera_file))
+        deadline = time.time() + 5
+        while src.camera_info is None and time.time() < deadline:
+            time.sleep(0.05)
+        assert src.camera_info_error is None
+        assert src.camera_info.fx == pytest.approx(camera_info_msg(camera_file).K[0])
     finally:
         src.close()
 

@@ -16,17 +16,15 @@ from .loop import ChairLoop, make_supervisor
 
 
 def make_camera(camera_file=None, camera_info=None):
-    """The perception Camera from a calibration file (ROS camera_info YAML, OpenCV YAML, JSON camera block)
-    or from a ``CameraInfoData`` (a camera_info topic)."""
+    """The perception Camera from a calibration file (ROS camera_info YAML, OpenCV YAML, JSON camera block),
+    else ``camera_info``, the Camera of a camera_info topic (``ros.messages.camera_info_from_msg``, checked)."""
     from . import Camera
 
     if camera_file:
         return Camera.from_file(str(camera_file))
     if camera_info is None:
         raise ValueError("no calibration: give a camera file (--camera, ~camera_file) or publish camera_info")
-    return Camera.from_dict({"image_width": camera_info.width, "image_height": camera_info.height,
-                             "K": list(camera_info.K), "D": list(camera_info.D)[:5],
-                             "distortion_model": camera_info.distortion_model or "plumb_bob"}, source="camera_info")
+    return camera_info
 
 
 def make_perception(camera_file=None, camera_info=None, control_params=None, perception_params=None):

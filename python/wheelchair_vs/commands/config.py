@@ -104,6 +104,7 @@ class _State:
         self.pipeline = None     # the perception Pipeline, as run builds it
         self.frame = None        # the first frame of the source
         self.camera_info = None  # from a ros: source without a calibration file
+        self.camera_info_error = None  # why that source's camera_info was refused
         self.master = None       # True / False when checked, None when ROS is not used
         self.node = False        # rospy.init_node done
 
@@ -337,17 +338,22 @@ def _check_source(cfg, state, report, no_source=False, **_) -> None:
             text += f" ({Path(frame.path).name})"
         if _is_ros_source(spec) and not state.calibration:
             deadline = time.monotonic() + CAMERA_INFO_WAIT
-            while getattr(source, "camera_info", None) is None and time.monotonic() < deadline:
+            while (getattr(source, "camera_info", None) is None
+                   and getattr(source, "camera_info_error", None) is None and time.monotonic() < deadline):
                 time.sleep(0.05)
             state.camera_info = getattr(source, "camera_info", None)
-            if state.camera_info is None:
+            state.camera_info_error = getattr(source, "camera_info_error", None)
+            if state.camera_info_error is not None:
+                text += "; camera_info received (refused, see frame)"
+            elif state.camera_info is None:
                 report.fail("source", f"{text}, but no camera_info on {_info_topic()!r} within "
                                       f"{CAMERA_INFO_WAIT:g} s and camera.calibration is empty: run would wait "
                                       "for it with the chair stopped -> publish camera_info or set "
                                       "camera.calibration")
                 return
-            text += (f"; camera_info {state.camera_info.width}x{state.camera_info.height}, "
-                     f"fx {state.camera_info.fx:.1f} px")
+            else:
+                text += (f"; camera_info {state.camera_info.width}x{state.camera_info.height}, "
+                         f"fx {state.camera_info.fx:.1f} px")
         report.ok("source", text)
     finally:
         source.close()
@@ -356,6 +362,10 @@ def _check_source(cfg, state, report, no_source=False, **_) -> None:
 def _check_frame(cfg, state, report, no_source=False, **_) -> None:
     """The frame's size against the calibration (the pipeline refuses any other size), one perception pass."""
     c = cfg.camera
+    if state.camera_info_error is not None:
+        report.fail("frame", f"camera_info on {_info_topic()!r} is not usable: {state.camera_info_error} -> fix "
+                             "the driver's calibration or set camera.calibration")
+        return
     if state.camera_info is not None:  # a ros: source's camera_info is the calibration
         from ..chair import make_camera, make_perception
 

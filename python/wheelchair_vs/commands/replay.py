@@ -70,6 +70,8 @@ def _run(args) -> int:
     source = open_source(args.source, fps=args.fps, topic=args.topic, pattern=args.pattern)
     camera_info = getattr(source, "camera_info", None)
     if args.camera is None and camera_info is None:
+        if getattr(source, "camera_info_error", None) is not None:
+            raise source.camera_info_error  # a refused camera_info: the error names the value
         raise ValueError("no calibration: give --camera FILE (the source has no camera_info)")
     fps = source.info.fps or args.fps or 15.0
     # The replay's clock: each frame is received at its own stamp (offline, no wall time).

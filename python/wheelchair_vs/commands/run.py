@@ -100,6 +100,8 @@ def run(cfg, max_frames=None, duration=None, realtime=False, control_rate: float
                 publish(0.0, 0.0)
                 if frame and frame.camera_info is not None:
                     loop = chair.loop(camera_info=frame.camera_info)
+                elif frame and getattr(source, "camera_info_error", None) is not None:
+                    raise source.camera_info_error  # a refused camera_info: the error names the value
                 continue
             if frame:
                 loop.on_frame(frame.image, frame.stamp if stamped else None, frame.received)

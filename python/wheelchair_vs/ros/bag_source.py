@@ -7,7 +7,8 @@ from typing import Optional
 
 import numpy as np
 
-from ..sources.frame_source import CameraInfoData, Frame, FrameSource, SourceError, SourceInfo, _check_image
+from ..camera import Camera
+from ..sources.frame_source import Frame, FrameSource, SourceError, SourceInfo, _check_image
 from .messages import camera_info_from_msg, image_from_msg, stamp_or
 
 class RosbagSource(FrameSource):
@@ -40,11 +41,15 @@ class RosbagSource(FrameSource):
         freq = topics[topic].frequency
         self.info = SourceInfo(kind="rosbag", description=f"{self.path}:{topic}", frame_count=count,
                                fps=float(freq) if freq else None)
-        self.camera_info: Optional[CameraInfoData] = None
+        self.camera_info: Optional[Camera] = None
+        self.camera_info_error: Optional[Exception] = None  # why the bag's camera_info was refused
         for name, t in topics.items():
             if t.msg_type == "sensor_msgs/CameraInfo":
                 for _, msg, _ in self._bag.read_messages(topics=[name]):
-                    self.camera_info = camera_info_from_msg(msg)
+                    try:  # refused only when used as the calibration: a --camera file may replace it
+                        self.camera_info = camera_info_from_msg(msg)
+                    except Exception as exc:
+                        self.camera_info_error = exc
                     break
                 break
         self.joy: list = []  # (stamp, axes) sorted by stamp

@@ -1,5 +1,5 @@
 """Conversions between ROS messages and the package's types: ``sensor_msgs/Image`` to and from numpy
-(np.frombuffer, no cv_bridge), ``CameraInfo`` to :class:`sources.CameraInfoData`, header stamps, the features
+(np.frombuffer, no cv_bridge), ``CameraInfo`` to :class:`camera.Camera`, header stamps, the features
 and Twist messages. rospy and the message types are imported inside the functions that build messages: the
 conversions from a message work on any object with its fields."""
 from __future__ import annotations
@@ -10,7 +10,8 @@ from typing import Dict, Optional
 import numpy as np
 
 from ..frame_log import FEATURE_FIELDS, feature_vector
-from ..sources.frame_source import CameraInfoData, SourceError
+from ..camera import Camera
+from ..sources.frame_source import SourceError
 
 _ENCODINGS = {  # encoding -> (channels, dtype)
     "mono8": (1, np.uint8), "8UC1": (1, np.uint8), "bgr8": (3, np.uint8), "rgb8": (3, np.uint8),
@@ -64,9 +65,11 @@ def image_to_msg(image: np.ndarray, stamp: Optional[float] = None, frame_id: str
     return msg
 
 
-def camera_info_from_msg(msg) -> CameraInfoData:
-    return CameraInfoData(width=int(msg.width), height=int(msg.height), K=tuple(float(v) for v in msg.K),
-                          D=tuple(float(v) for v in msg.D), distortion_model=msg.distortion_model or "plumb_bob")
+def camera_info_from_msg(msg) -> Camera:
+    """The calibration of a ``sensor_msgs/CameraInfo``; a zero, NaN or missing value raises WheelchairVsError
+    naming it (``camera file camera_info: fx = 0.0 px is implausible ...``)."""
+    return Camera.from_camera_info(int(msg.width), int(msg.height), [float(v) for v in msg.K],
+                                   [float(v) for v in msg.D], msg.distortion_model or "plumb_bob")
 
 
 def stamp_or(msg, fallback: float) -> float:

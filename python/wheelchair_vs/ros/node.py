@@ -273,7 +273,7 @@ class AssistanceNode:
                     if self.loop is None:
                         self.loop = self._make_loop(None, info)
                         rospy.loginfo("wheelchair_vs: calibration from camera_info (%dx%d, fx %.1f)",
-                                      info.width, info.height, info.K[0])
+                                      info.width, info.height, info.fx)
             self.camera_info = info
         except Exception as exc:
             rospy.logerr_throttle(5.0, f"wheelchair_vs: bad camera_info: {exc}")

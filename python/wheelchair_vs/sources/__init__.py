@@ -25,15 +25,15 @@ from pathlib import Path
 from typing import Optional
 
 from .capture import CaptureSource
-from .frame_source import (IMAGE_EXTENSIONS, VIDEO_EXTENSIONS, CameraInfoData, Frame, FrameSource, SourceError,
-                           SourceInfo, SourceTimeout, read_image_file)
+from .frame_source import (IMAGE_EXTENSIONS, VIDEO_EXTENSIONS, Frame, FrameSource, SourceError, SourceInfo,
+                           SourceTimeout, read_image_file)
 from .gstreamer import (GST_APT_PACKAGES, GST_BGR_TAIL, GST_SINK_NAME, GStreamerSource, gst_modules,  # noqa: F401
                         gstreamer_available, image_from_sample)
 from .image_folder import ImageFolderSource
 from .live import _NewestItem  # noqa: F401  (tests feed it directly)
 from .video_file import VideoFileSource
 
-__all__ = ["IMAGE_EXTENSIONS", "VIDEO_EXTENSIONS", "CameraInfoData", "CaptureSource", "Frame", "FrameSource",
+__all__ = ["IMAGE_EXTENSIONS", "VIDEO_EXTENSIONS", "CaptureSource", "Frame", "FrameSource",
            "GST_APT_PACKAGES", "GStreamerSource", "ImageFolderSource", "SourceError", "SourceInfo", "SourceTimeout",
            "VideoFileSource", "gst_modules", "gstreamer_available", "image_from_sample", "open_source",
            "read_image_file"]

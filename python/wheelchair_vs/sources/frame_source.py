@@ -1,13 +1,16 @@
-"""The source interface: :class:`FrameSource`, :class:`Frame`, :class:`SourceInfo`, the errors, the
-calibration a source may carry (:class:`CameraInfoData`) and the checked image-file reader."""
+"""The source interface: :class:`FrameSource`, :class:`Frame` (with the calibration a source may carry, a
+:class:`camera.Camera`), :class:`SourceInfo`, the errors and the checked image-file reader."""
 from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterator, Optional
+from typing import TYPE_CHECKING, Iterator, Optional
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from ..camera import Camera
 
 IMAGE_EXTENSIONS = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pgm", ".ppm")
 VIDEO_EXTENSIONS = (".mp4", ".avi", ".mkv", ".mov", ".m4v", ".webm", ".mpg", ".mpeg")
@@ -22,39 +25,12 @@ class SourceError(RuntimeError):
 
 
 @dataclass
-class CameraInfoData:
-    """The calibration part of a ``sensor_msgs/CameraInfo`` (ROS-free copy)."""
-
-    width: int              # image width, in [px]
-    height: int             # image height, in [px]
-    K: tuple                # 3x3 intrinsic matrix, row-major, in [px]
-    D: tuple                # distortion coefficients (plumb_bob: k1, k2, p1, p2, k3)
-    distortion_model: str = "plumb_bob"
-
-    @property
-    def fx(self) -> float:
-        return float(self.K[0])
-
-    @property
-    def fy(self) -> float:
-        return float(self.K[4])
-
-    @property
-    def cx(self) -> float:
-        return float(self.K[2])
-
-    @property
-    def cy(self) -> float:
-        return float(self.K[5])
-
-
-@dataclass
 class Frame:
     image: np.ndarray                 # HxW uint8 gray or HxWx3 uint8 BGR
     stamp: float                      # capture time, in [s] (source clock: wall, ROS or file time)
     index: int                        # frame number since the source opened
     received: float = 0.0             # when the frame reached us, time.monotonic(), in [s] (the loop's clock)
-    camera_info: Optional[CameraInfoData] = None
+    camera_info: Optional["Camera"] = None  # the source's calibration (a ROS camera_info), when it has one
     path: Optional[str] = None        # file the frame came from, when there is one
 
 
