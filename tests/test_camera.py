@@ -170,3 +170,76 @@ def test_an_absurd_distortion_coefficient_is_refused(tmp_path):
                              "distortion": [-0.2, 1e9, 0, 0, 0]}))
     with pytest.raises(WheelchairVsError, match=r"distortion coefficient \[1\] = 1000000000.0 is implausible"):
         Camera.from_file(p)
+
+
+# -- a camera_info: the YAML written for a Camera, the Camera of a camera_info message ----------------------------
+CAMERA_INFO_YAML = """\
+# written by a test
+image_width: 640
+image_height: 480
+camera_name: chair_cam
+camera_matrix:
+  rows: 3
+  cols: 3
+  data: [500.5, 0.0, 321.5, 0.0, 501.25, 239.75, 0.0, 0.0, 1.0]
+distortion_model: plumb_bob
+distortion_coefficients:
+  rows: 1
+  cols: 5
+  data: [-0.28, 0.09, 0.001, -0.0005, 0.0]
+rectification_matrix:
+  rows: 3
+  cols: 3
+  data: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+projection_matrix:
+  rows: 3
+  cols: 4
+  data: [500.5, 0.0, 321.5, 0.0, 0.0, 501.25, 239.75, 0.0, 0.0, 0.0, 1.0, 0.0]
+"""
+
+
+def test_camera_info_yaml_of_a_camera_reads_back_as_the_same_camera_and_the_same_text(tmp_path):
+    from wheelchair_vs.camera import camera_info_yaml
+
+    cam = Camera(640, 480, 500.5, 501.25, 321.5, 239.75, [-0.28, 0.09, 0.001, -0.0005, 0.0])
+    text = camera_info_yaml(cam, camera_name="chair_cam", header=("written by a test",))
+    assert text == CAMERA_INFO_YAML
+    p = tmp_path / "camera.yaml"
+    p.write_text(text)
+    back = Camera.from_file(p)
+    _check(back, [-0.28, 0.09, 0.001, -0.0005, 0.0])
+    assert camera_info_yaml(back, camera_name="chair_cam", header=("written by a test",)) == text
+
+
+def test_from_camera_info_is_the_camera_of_a_camera_info_message():
+    from types import SimpleNamespace
+
+    from wheelchair_vs.ros.messages import camera_info_from_msg
+
+    msg = SimpleNamespace(width=640, height=480, K=[500.5, 0.0, 321.5, 0.0, 501.25, 239.75, 0.0, 0.0, 1.0],
+                          D=[-0.28, 0.09, 0.001, -0.0005, 0.0], distortion_model="plumb_bob")
+    cam = camera_info_from_msg(msg)
+    assert isinstance(cam, Camera)
+    _check(cam, [-0.28, 0.09, 0.001, -0.0005, 0.0])
+    _check(Camera.from_camera_info(640, 480, msg.K, msg.D), [-0.28, 0.09, 0.001, -0.0005, 0.0])
+
+
+@pytest.mark.parametrize("change, words", [
+    ({"K": [0.0] * 9}, "fx = 0.0 px is implausible"),
+    ({"K": [float("nan"), 0.0, 321.5, 0.0, 501.25, 239.75, 0.0, 0.0, 1.0]}, "camera_matrix[0] = nan must be finite"),
+    ({"K": [500.5, 0.0, 321.5, 0.0, 501.25, 239.75]}, "camera_matrix has 6 values, a 3x3 camera matrix needs 9"),
+    ({"width": 0}, "image_width = 0 must be a positive integer"),
+    ({"D": [float("nan")] * 5}, "distortion_coefficients[0] = nan must be finite"),
+    ({"distortion_model": "equidistant"}, "distortion_model 'equidistant' is not supported"),
+])
+def test_a_bad_camera_info_message_is_refused_naming_the_value(change, words):
+    from types import SimpleNamespace
+
+    from wheelchair_vs.ros.messages import camera_info_from_msg
+
+    fields = dict(width=640, height=480, K=[500.5, 0.0, 321.5, 0.0, 501.25, 239.75, 0.0, 0.0, 1.0],
+                  D=[0.0] * 5, distortion_model="plumb_bob")
+    fields.update(change)
+    with pytest.raises(WheelchairVsError) as exc:
+        camera_info_from_msg(SimpleNamespace(**fields))
+    assert str(exc.value).startswith("camera file camera_info: ") and words in str(exc.value)
