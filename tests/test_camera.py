@@ -222,6 +222,9 @@ def test_from_camera_info_is_the_camera_of_a_camera_info_message():
     assert isinstance(cam, Camera)
     _check(cam, [-0.28, 0.09, 0.001, -0.0005, 0.0])
     _check(Camera.from_camera_info(640, 480, msg.K, msg.D), [-0.28, 0.09, 0.001, -0.0005, 0.0])
+    # coefficients beyond the fifth are accepted when they are zero (drivers that pad D to 8)
+    _check(Camera.from_camera_info(640, 480, msg.K, list(msg.D) + [0.0, 0.0, 0.0], "rational_polynomial"),
+           [-0.28, 0.09, 0.001, -0.0005, 0.0])
 
 
 @pytest.mark.parametrize("change, words", [
@@ -231,6 +234,9 @@ def test_from_camera_info_is_the_camera_of_a_camera_info_message():
     ({"width": 0}, "image_width = 0 must be a positive integer"),
     ({"D": [float("nan")] * 5}, "distortion_coefficients[0] = nan must be finite"),
     ({"distortion_model": "equidistant"}, "distortion_model 'equidistant' is not supported"),
+    # a rational_polynomial calibration (8 coefficients): k4-k6 would be silently dropped, so it is refused
+    ({"D": [-0.28, 0.09, 0.001, -0.0005, 0.0, 0.02, 0.0, 0.0], "distortion_model": "rational_polynomial"},
+     "distortion_coefficients has 8 coefficients; only OpenCV's 5-coefficient model"),
 ])
 def test_a_bad_camera_info_message_is_refused_naming_the_value(change, words):
     from types import SimpleNamespace

@@ -156,9 +156,10 @@ class Camera(_CoreCamera):
     def from_camera_info(cls, width, height, K, D, distortion_model: str = "plumb_bob",
                          source: str | Path = "camera_info") -> "Camera":
         """The calibration of a ``sensor_msgs/CameraInfo``: ``K`` the 3x3 camera matrix row-major (9 values),
-        ``D`` the distortion coefficients (the first 5 are used: k1, k2, p1, p2, k3); checked as
-        :meth:`from_dict` checks a camera_info YAML, an error names ``source`` and the value."""
-        return cls.from_dict({"image_width": width, "image_height": height, "K": list(K), "D": list(D)[:5],
+        ``D`` the distortion coefficients (k1, k2, p1, p2, k3; more only as zeros: a rational_polynomial
+        calibration's k4-k6 are refused, never dropped); checked as :meth:`from_dict` checks a camera_info
+        YAML, an error names ``source`` and the value."""
+        return cls.from_dict({"image_width": width, "image_height": height, "K": list(K), "D": list(D),
                               "distortion_model": distortion_model or "plumb_bob"}, source=source)
 
     @classmethod
