@@ -3,8 +3,9 @@ messages, and what arrives on cmd_vel, the force topic, ~features, ~overlay and 
 the core run offline on the same image. The node is an adapter around the one frame loop (loop.ChairLoop): it
 publishes the SafetySupervisor's output on every control tick (30 Hz), so a silent camera, a stalled
 perception thread and camera stamps that jump or run backwards all reach cmd_vel as the supervisor's stop.
-Going blind: the crawl, the blind turn limit and the blind stop. Also: parameters that would loosen safety are refused, camera_info as the calibration, the Omni's dead-man
-button, the rosbag and CSV written by a run, and the roslaunch file.
+Going blind: the crawl, the blind turn limit and the blind stop. Also: parameters that would loosen safety are
+refused, camera_info as the calibration, the Omni's dead-man button, the rosbag and CSV written by a run, and
+the roslaunch file.
 
 A real sensor never delivers two bit-identical frames (the supervisor takes that for a frozen driver), so the
 publisher flips one bit of the top image row per frame (``frame``); the features do not change.
