@@ -167,3 +167,18 @@ def test_a_corridor_wider_than_the_known_width_is_inconsistent():
 def test_the_checks_can_be_switched_off():
     res = _pipe(integrity_checks=False).step(render(CAM, Scene(d_left=0.5, d_right=1.3, yaw=-0.8)))
     assert res.status == "ok"
+
+
+def test_eval_perception_pools_every_in_frame_image_of_both_yud_sets(indoor_rows, more_rows):
+    """The issue's accuracy target is on yud-indoor and yud-more's in-frame images together: the command's
+    pooled figure is exactly those rows' (the same ok count, the same median over the ok ones)."""
+    data = shared_data("yud-indoor").parent
+    res = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "eval-perception", "--data", str(data),
+                          "--json", "--no-peer", "--no-synthetic"], capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    pooled = json.loads(res.stdout)["in_frame_all"]
+    every = indoor_rows + [r for r in more_rows if r.in_frame]
+    ok = [r.error_deg for r in every if r.status == "ok"]
+    assert pooled["images"] == len(every) == 31 and pooled["ok"] == len(ok)
+    assert pooled["median_deg"] == pytest.approx(float(np.median(ok)), abs=1e-9)
+    assert pooled["target"] == {"median_deg": 0.6, "p90_deg": 1.5}

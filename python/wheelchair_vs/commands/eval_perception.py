@@ -137,6 +137,8 @@ def run(args) -> int:
             "out_of_frame": {h: _integrity([r for r in m_out if r.half == h], peer_by) for h in halves}
             | {"all": _integrity(m_out, peer_by)},
             "target_out_of_frame_wrong_ok_share": 0.05},
+        # The issue-13 target is on every in-frame image of both YUD sets together (yud-indoor + yud-more's).
+        "in_frame_all": {**_accuracy(yrows + m_in), "target": {"median_deg": 0.6, "p90_deg": 1.5}},
         "confidence_curve": {h: confidence_curve([r for r in yrows + mrows if r.half == h]) for h in halves}
         | {"all": confidence_curve(yrows + mrows)},
         "median_ms": float(np.median(all_ms)) if all_ms else None,
@@ -183,6 +185,16 @@ def run(args) -> int:
             for h in halves:
                 s = _summary([pb[r.image][2] for r in m_in if r.half == h and r.image in pb])
                 print(f"  Lu2017 forward, {h}: median {s['median_deg']:.2f}, p90 {s['p90_deg']:.2f} deg")
+        if yrows:
+            every = yrows + m_in
+            print(acc_line(f"all {len(every)} in-frame (yud-indoor + yud-more)", out["in_frame_all"])
+                  + " (target: median <= 0.6, p90 <= 1.5, better than the peer)")
+            if peer_ok:
+                same = _summary([pb[r.image][2] for r in every if r.status == "ok" and r.image in pb])
+                alls = _summary([pb[r.image][2] for r in every if r.image in pb])
+                print(f"  Lu2017 forward, the same ok images: median {same['median_deg']:.2f}, p90 "
+                      f"{same['p90_deg']:.2f} deg; all {alls['n']}: median {alls['median_deg']:.2f}, p90 "
+                      f"{alls['p90_deg']:.2f} deg")
         _print_rows(f"YUD more, forward OUT of frame ({len(m_out)} images): integrity (ok with > 5 deg = a "
                     "confident wrong corridor)", m_out, pb, integrity=True)
         for h in halves + ("all",):
