@@ -13,7 +13,7 @@ option(WVS_BUILD_PYTHON "Build the pybind11 module" ON)
 option(WVS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 find_package(VISP 3.5 REQUIRED COMPONENTS visp_core visp_vs visp_visual_features visp_robot)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d ximgproc)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 set(WVS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)

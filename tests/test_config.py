@@ -81,6 +81,17 @@ def test_level_camera_turns_on_the_level_camera_prior_of_the_perception(tmp_path
         config_from_dict(data)
 
 
+def test_line_detector_selects_the_detector_of_a_full_detection(tmp_path):
+    data = example(tmp_path)
+    assert data["camera"]["line_detector"] == "lsd"
+    assert config_from_dict(data).perception_params().line_detector == "lsd"
+    data["camera"]["line_detector"] = "edlines"
+    assert config_from_dict(data).perception_params().line_detector == "edlines"
+    data["camera"]["line_detector"] = "hough"
+    with pytest.raises(ConfigError, match=r"camera\.line_detector: must be one of lsd, edlines; got 'hough'"):
+        config_from_dict(data)
+
+
 def test_explicit_margins_are_used_without_a_chair_width_and_refused_with_one(tmp_path):
     data = example(tmp_path)
     data["mount"]["chair_width"] = 0

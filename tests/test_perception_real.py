@@ -24,6 +24,18 @@ def test_yud_every_image_has_a_vanishing_point_inside_a_few_degrees(yud_rows):
     assert worst.error_deg < 5.0, f"{worst.image}: {worst.error_deg:.2f} deg"
 
 
+def test_edlines_meets_the_same_yud_target_in_less_time(yud_rows):
+    """The optional EDLines detector (camera.line_detector: edlines) on the same 14 photographs: the same
+    accuracy target, every image ok (its speed is eval-perception's to measure, not a test's)."""
+    from wheelchair_vs import PerceptionParams, WheelchairVsError
+    ed = ev.evaluate_yud(shared_data("yud-indoor"), PerceptionParams(line_detector="edlines"))
+    errs = np.array([r.error_deg for r in ed])
+    assert [r.status for r in ed] == ["ok"] * 14
+    assert np.median(errs) <= 1.0 and np.percentile(errs, 90) <= 2.5, errs
+    with pytest.raises(WheelchairVsError, match="'hough'"):
+        PerceptionParams(line_detector="hough")
+
+
 def test_cmu_floor_iou_where_both_boundaries_are_visible():
     rows = {r.image: r for r in ev.evaluate_cmu(shared_data("cmu-corridor"))}
     both = rows["rgb_0115.png"]

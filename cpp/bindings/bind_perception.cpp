@@ -100,6 +100,16 @@ void bind_perception(py::module_& m) {
         .def("validate", &FeatureParams::validate);
     // Flat names over the nested parameter structs (PerceptionParams(alpha_f=0.5)): each a read-write
     // attribute of one plain field, as def_readwrite binds one of the struct's own.
+    fp.def_property(
+        "line_detector", [](const FeatureParams& p) { return std::string(to_string(p.lsd.method)); },
+        [](FeatureParams& p, const std::string& v) { p.lsd.method = line_detector_method(v); },
+        "detector of a full detection: 'lsd' (OpenCV's LSD) or 'edlines' (ximgproc EdgeDrawing lines)");
+    nested(fp, "ed_gradient_threshold", &FeatureParams::lsd, &LineSegmentDetectorParams::ed_gradient_threshold,
+           "EDLines: |grad I| of an edge pixel (8-bit Prewitt)");
+    nested(fp, "ed_anchor_threshold", &FeatureParams::lsd, &LineSegmentDetectorParams::ed_anchor_threshold,
+           "EDLines: anchor's |grad I| above its neighbours'");
+    nested(fp, "ed_fit_error_px", &FeatureParams::lsd, &LineSegmentDetectorParams::ed_fit_error_px,
+           "EDLines: largest RMS line-fit error, in [px] at the processing scale");
     nested(fp, "processing_scale", &FeatureParams::lsd, &LineSegmentDetectorParams::processing_scale,
            "scale LSD runs at, in (0, 1]");
     nested(fp, "lsd_refine", &FeatureParams::lsd, &LineSegmentDetectorParams::refine,

@@ -929,6 +929,30 @@ class PerceptionParams:
     def alpha_f(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def ed_anchor_threshold(self) -> int:
+        """
+        EDLines: anchor's |grad I| above its neighbours'
+        """
+    @ed_anchor_threshold.setter
+    def ed_anchor_threshold(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ed_fit_error_px(self) -> float:
+        """
+        EDLines: largest RMS line-fit error, in [px] at the processing scale
+        """
+    @ed_fit_error_px.setter
+    def ed_fit_error_px(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ed_gradient_threshold(self) -> int:
+        """
+        EDLines: |grad I| of an edge pixel (8-bit Prewitt)
+        """
+    @ed_gradient_threshold.setter
+    def ed_gradient_threshold(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def foot_distance_px(self) -> float:
         ...
     @foot_distance_px.setter
@@ -977,6 +1001,14 @@ class PerceptionParams:
         """
     @level_camera_prior.setter
     def level_camera_prior(self, arg1: bool) -> None:
+        ...
+    @property
+    def line_detector(self) -> str:
+        """
+        detector of a full detection: 'lsd' (OpenCV's LSD) or 'edlines' (ximgproc EdgeDrawing lines)
+        """
+    @line_detector.setter
+    def line_detector(self, arg1: str) -> None:
         ...
     @property
     def max_held_frames(self) -> int:

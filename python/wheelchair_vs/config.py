@@ -34,6 +34,8 @@ camera:
   timeout: 0.25       # no frame for this long -> stop the chair [s], 0 < timeout <= 0.3
   tracking: false     # line tracking between full detections, 2 ms instead of 6 per frame (docs/line-tracking.md);
                       # off by default until the closed-loop batches are measured with it
+  line_detector: lsd  # full detection: lsd (OpenCV's LSD) or edlines (EDLines, 2.5x faster; on the held-out
+                      # photographs it let 2 of 21 wrong corridors through where lsd let none: docs/perception-integrity.md)
 
 mount:                # camera on the chair, paper eq (1)-(2)
   h: 0.8              # camera height above the floor [m]
@@ -203,6 +205,7 @@ class CameraConfig:
     fourcc: str = ""
     timeout: float = 0.25
     tracking: bool = False  # line tracking between full detections (docs/line-tracking.md)
+    line_detector: str = "lsd"  # detector of a full detection: "lsd" or "edlines" (docs/perception-integrity.md)
 
 
 _MOUNT = CameraMount()  # the core's defaults: the mount is declared once, in camera_mount.hpp
@@ -312,6 +315,7 @@ class ChairConfig:
         p = PerceptionParams()
         p.level_camera_prior = bool(self.mount.level_camera)
         p.tracking = bool(self.camera.tracking)
+        p.line_detector = self.camera.line_detector
         return p
 
     def control_params(self):
@@ -385,7 +389,8 @@ def config_from_dict(data: Any, base_dir: Optional[Path] = None) -> ChairConfig:
         "fps": lambda p, v: _number(p, v, maximum=1000.0, **pos),
         "fourcc": _fourcc,
         "timeout": lambda p, v: _number(p, v, maximum=_caps()["frame_timeout"], **pos),
-        "tracking": _boolean})
+        "tracking": _boolean,
+        "line_detector": lambda p, v: _choice(p, v, ("lsd", "edlines"))})
     _fill(cfg.mount, data.get("mount"), "mount", {
         # Plausible for a camera on a wheelchair, in [m]: 0.2 to 2.5 m above the floor, within 1 m of the
         # chair's centre line, from 1 m behind to 2 m ahead of the axle.

@@ -1,5 +1,8 @@
 #include "wheelchair_vs/perception/line_segment_detector.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "wheelchair_vs/error.hpp"
 
 namespace wvs {
@@ -9,12 +12,36 @@ void LineSegmentDetectorParams::validate() const {
     require_in_range("lsd lsd_scale", lsd_scale, 0.05, 1.0);
     require_finite("lsd min_length_px", min_length_px);
     if (min_length_px < 0) throw Error("lsd min_length_px = " + std::to_string(min_length_px) + " must be >= 0");
+    if (ed_gradient_threshold < 1 || ed_gradient_threshold > 255)
+        throw Error("lsd ed_gradient_threshold = " + std::to_string(ed_gradient_threshold) + " must be in [1, 255]");
+    if (ed_anchor_threshold < 0 || ed_anchor_threshold > 255)
+        throw Error("lsd ed_anchor_threshold = " + std::to_string(ed_anchor_threshold) + " must be in [0, 255]");
+    require_in_range("lsd ed_fit_error_px", ed_fit_error_px, 0.1, 10.0);
 }
+
+LineDetectorMethod line_detector_method(const std::string& name) {
+    if (name == "lsd") return LineDetectorMethod::Lsd;
+    if (name == "edlines") return LineDetectorMethod::EdLines;
+    throw Error("line detector '" + name + "' is not one of: lsd, edlines");
+}
+
+const char* to_string(LineDetectorMethod m) { return m == LineDetectorMethod::EdLines ? "edlines" : "lsd"; }
 
 LineSegmentDetector::LineSegmentDetector(const LineSegmentDetectorParams& params) : params_(params) {
     params_.validate();
     lsd_ = cv::createLineSegmentDetector(params_.refine ? cv::LSD_REFINE_STD : cv::LSD_REFINE_NONE,
                                          params_.lsd_scale);
+    if (params_.method == LineDetectorMethod::EdLines) {
+        ed_ = cv::ximgproc::createEdgeDrawing();
+        cv::ximgproc::EdgeDrawing::Params p;  // OpenCV's defaults but for the thresholds below
+        p.GradientThresholdValue = params_.ed_gradient_threshold;
+        p.AnchorThresholdValue = params_.ed_anchor_threshold;
+        p.LineFitErrorThreshold = params_.ed_fit_error_px;
+        // Shortest line EDLines returns, at the processing scale; min_length_px filters again at full size.
+        const double s = params_.processing_scale;
+        p.MinLineLength = std::max(5, static_cast<int>(std::floor(params_.min_length_px * s)));
+        ed_->setParams(p);
+    }
 }
 
 std::vector<LineSegment> LineSegmentDetector::detect(const cv::Mat& gray) const {
@@ -33,7 +60,12 @@ std::vector<LineSegment> LineSegmentDetector::detect_downscaled(const cv::Mat& s
     if (small.type() != CV_8UC1) throw Error("line segment detector: image type " + std::to_string(small.type()) +
                                              " is not 8-bit single channel (CV_8UC1)");
     std::vector<cv::Vec4f> raw;
-    lsd_->detect(small, raw);
+    if (ed_) {
+        ed_->detectEdges(small);
+        ed_->detectLines(raw);
+    } else {
+        lsd_->detect(small, raw);
+    }
     // Pixel centres: full-resolution u = (u_small + 0.5) / s - 0.5, s the actual size ratio.
     const double sx = static_cast<double>(small.cols) / full.width, sy = static_cast<double>(small.rows) / full.height;
     std::vector<LineSegment> out;

@@ -23,6 +23,8 @@ def register(subparsers) -> None:
     p.add_argument("--data", type=Path, default=Path("../shared/data"),
                    help="folder holding yud-indoor/, cmu-corridor/ and yud-more/ (default ../shared/data)")
     p.add_argument("--scale", type=float, default=None, help="LSD processing scale (default: the pipeline's)")
+    p.add_argument("--detector", choices=("lsd", "edlines"), default=None,
+                   help="line detector of a full detection (default: the pipeline's)")
     p.add_argument("--no-peer", action="store_true", help="do not run lu-vp-detect even when installed")
     p.add_argument("--no-synthetic", action="store_true", help="skip the rendered sweep of poses")
     p.add_argument("--overlay", type=Path, default=None, help="write the CMU overlays into this folder")
@@ -108,7 +110,8 @@ def run(args) -> int:
     if not present:
         raise WheelchairVsError(f"no yud-indoor/, cmu-corridor/ or yud-more/ with a ground_truth.json under {data}: "
                                 "point --data at the shared data folder")
-    perception = (lambda: PerceptionParams(processing_scale=args.scale)) if args.scale is not None else (lambda: None)
+    overrides = {k: v for k, v in (("processing_scale", args.scale), ("line_detector", args.detector)) if v is not None}
+    perception = (lambda: PerceptionParams(**overrides)) if overrides else (lambda: None)
     yrows = ev.evaluate_yud(yud, perception()) if yud in present else []
     mrows = ev.evaluate_yud(more, perception(), halves=True) if more in present else []
     crows = ev.evaluate_cmu(cmu, perception(), args.overlay) if cmu in present else []
