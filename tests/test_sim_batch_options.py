@@ -63,6 +63,17 @@ def test_block_shading_keeps_the_perception_figures_of_the_full_render():
     assert block["ms_render"] < full["ms_render"]
 
 
+def test_the_tracking_option_reaches_the_perception_of_the_loop():
+    """Scenario.tracking (evaluate --tracking on) is the chair YAML's camera.tracking: frames are tracked."""
+    def tracked(sc):
+        seen = []
+        run(sc, "assist", frame_callback=lambda log, k, image, result, pipe, chair: seen.append(result.tracked))
+        return seen
+    on, off = tracked(_short(tracking=True)), tracked(_short())
+    assert len(on) > 20 and sum(on) > len(on) // 2, f"{sum(on)} of {len(on)} tracked"
+    assert not any(off)
+
+
 def test_the_products_defaults_reach_the_simulated_chair():
     p = make_control_params(Scenario())
     assert str(p.law).lower().endswith(ControlConfig.law) and ControlConfig.law == "reach"

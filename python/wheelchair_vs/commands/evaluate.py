@@ -51,6 +51,9 @@ def register(subparsers) -> None:
     p.add_argument("--perception-error", metavar="MODEL", default="none",
                    help="errors added to the perception: none (default), real (the model fitted on the real "
                         "photographs, sim/perception_error.yaml, docs/perception-error.md) or a YAML model's path")
+    p.add_argument("--tracking", choices=("on", "off"), default="off",
+                   help="line tracking between full detections in the perception (default off, as a chair YAML's "
+                        "camera.tracking; docs/line-tracking.md)")
     p.add_argument("--set", metavar="FIELD=VALUE", action="append", default=[],
                    help="override a ControlParams field for every run, e.g. --set response_time=0.8 --set "
                         "gain_boost=1 (repeatable)")
@@ -88,7 +91,7 @@ def _draw(task: dict) -> dict:
 
     sc = Scenario(user=task["user"], width_m=task["width_m"], length_m=task["length_m"], seed=task["seed"],
                   perception=task["perception"], perception_error=task.get("perception_error", "none"),
-                  render_step=task.get("render_step", 1),
+                  render_step=task.get("render_step", 1), tracking=bool(task.get("tracking", False)),
                   control_overrides=dict(task["control_overrides"]))
     try:
         world = make_world(sc)
@@ -104,7 +107,7 @@ def _draw(task: dict) -> dict:
 
 def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.0, oracle: bool = False,
              quiet: bool = False, law: str = "reach", overrides: dict = None, jobs: int = 1,
-             perception_error: str = "none", render_step: int = 2) -> dict:
+             perception_error: str = "none", render_step: int = 2, tracking: bool = False) -> dict:
     from tqdm import tqdm
 
     from ..sim import MODES
@@ -117,7 +120,7 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
     t0 = time.perf_counter()
     tasks = [{"user": users[i % len(users)], "width_m": widths[(i // len(users)) % len(widths)], "seed": seed + i,
               "length_m": length, "perception": "oracle" if oracle else "pipeline", "perception_error": perception_error,
-              "render_step": render_step,
+              "render_step": render_step, "tracking": tracking,
               "control_overrides": {"law": law, **(overrides or {})}} for i in range(runs)]
     with tqdm(total=len(tasks), unit="draw", disable=quiet, desc=f"evaluating ({jobs} jobs)") as bar:
         def progress(task, result):
@@ -138,15 +141,17 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
                f"--law {law}" + "".join(f" --set {k}={v:g}" for k, v in (overrides or {}).items())
                + ("" if perception_error == "none" else f" --perception-error {perception_error}")
                + ("" if oracle else f" --render-step {render_step}")
+               + (" --tracking on" if tracking and not oracle else "")
                + f" --jobs {jobs} --out {out}")
     doc = {"command": command, "date": time.strftime("%Y-%m-%d"), "length_m": length, "runs": runs, "seed": seed, "users": list(users), "widths_m": list(widths),
-           "perception": "oracle" if oracle else "pipeline", "perception_error": perception_error, "render_step": render_step, "loop": "loop.ChairLoop (SafetySupervisor)",
+           "perception": "oracle" if oracle else "pipeline", "perception_error": perception_error, "render_step": render_step, "tracking": bool(tracking and not oracle), "loop": "loop.ChairLoop (SafetySupervisor)",
            "transport": "in-process", "jobs": jobs, "law": law, "overrides": dict(overrides or {}), "modes": modes,
            "by_user": by_user,
            "skipped": skipped, "wall_time_s": wall}
     write_batch(out, doc, f"# wheelchair-vs evaluate: {runs} runs, seed {seed}, perception {doc['perception']}"
                           f"{'' if perception_error == 'none' else ' + error model ' + perception_error}"
-                          f"{'' if oracle else f' (render step {render_step})'}, "
+                          f"{'' if oracle else f' (render step {render_step})'}"
+                          f"{', tracking on' if tracking and not oracle else ''}, "
                           f"law {law}, the chair's loop (loop.ChairLoop, SafetySupervisor)", length,
                 extra_lines=[f"{effort_line(modes)}.", "", f"Reproduce: `{command}`"])
     (out / "summary.json").write_text(json.dumps(json_ready(batch_summary(doc)), indent=2, allow_nan=False))
@@ -228,10 +233,10 @@ def _run(args) -> int:
         from ..config import ControlConfig
         from ..ros import sil as ros_sil
 
-        if args.law != ControlConfig.law or args.set or args.perception_error != "none":
+        if args.law != ControlConfig.law or args.set or args.perception_error != "none" or args.tracking == "on":
             # the node reads its parameters from its chair YAML: the run would silently measure the defaults
             raise ValueError("--ros runs the real node with the chair YAML's defaults (law "
-                             f"{ControlConfig.law}); --law, --set and --perception-error are not passed to it")
+                             f"{ControlConfig.law}); --law, --set, --perception-error and --tracking are not passed to it")
 
         if args.faults:
             ros_sil.evaluate_ros_faults(args.runs, args.seed, Path(args.out), users, _floats(args.widths),
@@ -251,5 +256,5 @@ def _run(args) -> int:
     evaluate(args.runs, args.seed, Path(args.out), users, _floats(args.widths), length=args.length,
              oracle=args.oracle, quiet=args.quiet, law=args.law, overrides=_overrides(args.set),
              jobs=_jobs(args.jobs), perception_error=_error_model(args.perception_error),
-             render_step=args.render_step)
+             render_step=args.render_step, tracking=args.tracking == "on")
     return 0
