@@ -73,3 +73,25 @@ def test_a_cut_is_a_declared_loss_then_a_full_detection(sequence):
     assert results[5].status == "no_vanishing_point"
     assert not results[6].tracked and results[6].features.valid
     assert results[7].tracked
+
+
+def test_real_photographs_turned_into_rotation_sequences_are_tracked_as_accurately_as_detected():
+    """yud-indoor's 14 photographs, each a 30-frame rotation sequence (still_sequence.py, real textures,
+    exact truth): tracking holds on a good share of the frames left ok, and its frames are about as accurate
+    as the full detection's on the same sequences (no tracked frame more than 5 deg off). Before the piece
+    rule of the boundary re-measure (line_tracker.hpp) it held on 5 of the 14 photographs not at all."""
+    from wheelchair_vs import perception_eval as ev
+    from corridor_scene import shared_data
+
+    root = shared_data("yud-indoor")
+    off = [f for f in ev.evaluate_sequences(root, False) if f.status == "ok"]
+    on = [f for f in ev.evaluate_sequences(root, True) if f.status == "ok"]
+    tracked = [f for f in on if f.tracked]
+    assert len(off) > 380 and len(on) > 380
+    assert len(tracked) >= 0.35 * len(on), f"{len(tracked)} of {len(on)} tracked"
+    assert len({f.image for f in tracked}) >= 11
+    e_off = np.array([f.error_deg for f in off])
+    e_trk = np.array([f.error_deg for f in tracked])
+    assert e_trk.max() < 5.0
+    assert np.median(e_trk) <= np.median(e_off) + 0.2, (np.median(e_trk), np.median(e_off))
+    assert np.percentile(e_trk, 90) <= np.percentile(e_off, 90) + 0.5

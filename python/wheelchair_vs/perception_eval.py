@@ -195,6 +195,54 @@ def evaluate_cmu(root: Path, perception: Optional[PerceptionParams] = None, over
     return rows
 
 
+@dataclass
+class SequenceFrame:
+    image: str          # the photograph the sequence was made from
+    frame: int
+    tracking: bool      # the pipeline's tracking switch
+    tracked: bool       # this frame was tracked (not fully detected)
+    valid: bool         # features.valid_vp
+    error_deg: float    # detected vs true forward direction of this frame (90 when no point)
+    ms: float
+    status: str = "ok"  # the pipeline's status (ok: the features the law acts on)
+    track_loss: str = ""  # why the frame was not tracked (line_tracker.hpp), with tracking on
+
+
+def evaluate_sequences(root: Path, tracking: bool, perception: Optional[PerceptionParams] = None,
+                       n_frames: int = 30, in_frame_only: bool = True) -> list[SequenceFrame]:
+    """Each photograph of a YUD set turned into a rotation sequence (still_sequence.py: exact, real textures),
+    perceived frame after frame as the chair does (Pipeline.perceive, the temporal filter across frames, a reset
+    between photographs), tracking on or off. The error of frame k is against R_k^T f of the photograph's truth."""
+    from .still_sequence import rotation_sequence
+
+    doc = json.loads((root / "ground_truth.json").read_text())
+    cam = Camera.from_dict(doc, source=root / "ground_truth.json")
+    if any(abs(c) > 0 for c in cam.dist):
+        raise WheelchairVsError(f"{root}: rotation sequences need an undistorted camera (distortion {cam.dist})")
+    K = np.array([[cam.fx, 0.0, cam.cx], [0.0, cam.fy, cam.cy], [0.0, 0.0, 1.0]])
+    out = []
+    for item in sorted(doc["images"], key=lambda i: i["image"]):
+        if in_frame_only and not item.get("forward_in_frame", True):
+            continue
+        seq = rotation_sequence(_imread(root / item["image"]), K, n_frames=n_frames)
+        kv = seq.K
+        vcam = Camera(cam.width, cam.height, kv[0, 0], kv[1, 1], kv[0, 2], kv[1, 2], [0.0] * 5)
+        p = yud_perception(perception if perception is not None else PerceptionParams())
+        p.tracking = bool(tracking)
+        pipe = Pipeline(vcam, ControlParams.paper_defaults(), p)
+        for k, frame in enumerate(seq.frames):
+            t0 = time.perf_counter()
+            res = pipe.perceive(frame, k / seq.fps)
+            ms = (time.perf_counter() - t0) * 1e3
+            f = res.features
+            vp = f.measured_vp_px
+            err = 90.0 if vp is None else angle_deg(direction_of_pixel(vcam, *vp),
+                                                   seq.direction(k, item["forward_direction_camera"]))
+            out.append(SequenceFrame(item["image"], k, bool(tracking), bool(res.tracked), bool(f.valid_vp), err, ms,
+                                     res.status, str(res.track_loss) if tracking else ""))
+    return out
+
+
 def _adapt_peer_to_opencv(module) -> None:
     """lu-vp-detect 1.0.4 expects LSD's OpenCV 4 output shape N x 1 x 4; OpenCV 5 returns N x 4. Give the
     module a cv2 whose LSD answers in the old shape (nothing else changes)."""

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Dense>
 
@@ -22,6 +23,7 @@ void LineTrackerParams::validate() const {
     require_in_range("tracking max_boundary_jump_rad", max_boundary_jump_rad, 1e-4, 0.5);
     require_in_range("tracking min_support_px", min_support_px, 0.0, 1e4);
     require_in_range("tracking select_sigma_rad", select_sigma_rad, 1e-4, 0.5);
+    require_in_range("tracking piece_fit_px", piece_fit_px, 0.1, 50.0);
     require_in_range("tracking strip_scale_along", strip_scale_along, 0.25, 4.0);
     require_in_range("tracking strip_scale_across", strip_scale_across, 0.25, 4.0);
     require_in_range("tracking revalidate_frames", revalidate_frames, 1, 1e6);
@@ -289,8 +291,7 @@ bool LineTracker::track(const cv::Mat& gray, const VanishingPointState& vp, doub
         std::vector<std::pair<double, const LineSegment*>> cand;  // (ray angle, segment)
         double best_w = 0.0, best_a = 0.0;
         for (const auto& s : *segments) {
-            if (s.length() < boundary_params_.min_length_px || s.line_distance(fu, fv) > boundary_params_.vp_distance_px)
-                continue;
+            if (s.length() < lsd_params_.min_length_px) continue;
             const double q1u = s.u1 - fu, q1v = s.v1 - fv, q2u = s.u2 - fu, q2v = s.v2 - fv;
             if (std::max(q1v, q2v) <= boundary_params_.vp_distance_px) continue;  // not below the point
             const double mxx = q1u * q1u + q2u * q2u, myy = q1v * q1v + q2v * q2v, mxy = q1u * q1v + q2u * q2v;
@@ -298,6 +299,15 @@ bool LineTracker::track(const cv::Mat& gray, const VanishingPointState& vp, doub
             // Pointing away from the point, towards the segment (a nearly horizontal boundary's sign of sin α
             // is noise).
             if ((q1u + q2u) * std::cos(a) + (q1v + q2v) * std::sin(a) < 0) a = wrap_pi(a + M_PI);
+            // A piece of the line: its own line passes within vp_distance_px of the point (the boundary
+            // detector's rule, which a long piece meets), or both its extremities lie within piece_fit_px of the
+            // ray at α (a piece of length L turned by δ off the ray has its ends ±(L/2) sin δ from it): a 20 px
+            // piece 500 px away would need to point at the point within 0.7° for the first, which LSD's pieces of
+            // a real floor edge broken by furniture do not.
+            const double nu = -std::sin(a), nv = std::cos(a);
+            const bool through = s.line_distance(fu, fv) <= boundary_params_.vp_distance_px;  // a long piece
+            if (!through && std::max(std::abs(q1u * nu + q1v * nv), std::abs(q2u * nu + q2v * nv)) > params_.piece_fit_px)
+                continue;
             const double da = wrap_pi(a - l.angle);
             if (std::abs(da) > angle_window) continue;
             cand.emplace_back(a, &s);
@@ -311,8 +321,30 @@ bool LineTracker::track(const cv::Mat& gray, const VanishingPointState& vp, doub
         for (const auto& [a, sp] : cand)
             if (std::abs(wrap_pi(a - best_a)) <= 0.5 * M_PI / 180.0) line.push_back(*sp);
         if (frame) frame->band[side] = line;
+        // The pieces' ray through the point: the direction d maximising Σ_i L_i (d·q_i)² over their
+        // extremities q_i about the point (the least-squares ray, as the boundary detector fits one segment),
+        // handed to the boundary detector as one segment of their extent along it (it passes through the point
+        // exactly; the detector counts the vertical feet on it and applies its angle limits).
+        std::vector<LineSegment> fitted;
+        if (!line.empty()) {
+            Eigen::Matrix2d M = Eigen::Matrix2d::Zero();
+            for (const auto& q : line) {
+                const Eigen::Vector2d e1(q.u1 - fu, q.v1 - fv), e2(q.u2 - fu, q.v2 - fv);
+                M += q.length() * (e1 * e1.transpose() + e2 * e2.transpose());
+            }
+            Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(M);
+            Eigen::Vector2d d = es.eigenvectors().col(1);
+            if (d.x() * std::cos(best_a) + d.y() * std::sin(best_a) < 0) d = -d;
+            double r_min = std::numeric_limits<double>::infinity(), r_max = 0.0;
+            for (const auto& q : line)
+                for (const Eigen::Vector2d e : {Eigen::Vector2d(q.u1 - fu, q.v1 - fv), Eigen::Vector2d(q.u2 - fu, q.v2 - fv)}) {
+                    r_min = std::min(r_min, e.dot(d));
+                    r_max = std::max(r_max, e.dot(d));
+                }
+            if (r_max > r_min) fitted.push_back({fu + r_min * d.x(), fv + r_min * d.y(), fu + r_max * d.x(), fv + r_max * d.y()});
+        }
         // No skirting correction (gray = nullptr): the full detection chose the floor edge, the band follows it.
-        const Boundaries b = detect_boundaries(line, *vertical, fu, fv, camera_, boundary_params_, nullptr);
+        const Boundaries b = detect_boundaries(fitted, *vertical, fu, fv, camera_, boundary_params_, nullptr);
         const Boundary& got = side == 0 ? b.left : b.right;
         if (!got.found) return lose(TrackLoss::BoundaryLost);
         if (std::abs(wrap_pi(got.theta - theta_of_angle(l.angle, camera_))) > params_.max_boundary_jump_rad)

@@ -16,6 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..perception_eval import WRONG_DEG
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("eval-perception", help="accuracy of the perception chain on ../shared/data",
@@ -27,6 +29,10 @@ def register(subparsers) -> None:
                    help="line detector of a full detection (default: the pipeline's)")
     p.add_argument("--no-peer", action="store_true", help="do not run lu-vp-detect even when installed")
     p.add_argument("--no-synthetic", action="store_true", help="skip the rendered sweep of poses")
+    p.add_argument("--sequences", action="store_true",
+                   help="also turn every in-frame YUD photograph into a rotation sequence (still_sequence.py: the "
+                        "camera panning +-2.5 deg, tilting +-0.7 deg at 15 fps, 30 frames; exact, real textures) "
+                        "and perceive it with tracking off and on: tracked vs detected frames, error and time")
     p.add_argument("--overlay", type=Path, default=None, help="write the CMU overlays into this folder")
     p.add_argument("--json", action="store_true", help="one JSON document on stdout instead of the table")
     p.set_defaults(func=run)
@@ -68,6 +74,38 @@ def confidence_curve(rows):
                     "median_deg": float(np.median(errs)) if errs else None,
                     "wrong_share": float(np.mean([e > 5.0 for e in errs])) if errs else None})
     return out
+
+
+def sequence_summary(frames) -> dict:
+    """Rotation sequences: the frames left ok (what the law acts on), tracked and detected apart."""
+    from collections import Counter
+
+    ok = [f for f in frames if f.status == "ok"]
+
+    def part(sel):
+        e = [f.error_deg for f in sel]
+        return {**_summary(e), "wrong_ok": sum(x > WRONG_DEG for x in e),
+                "median_ms": float(np.median([f.ms for f in sel])) if sel else None}
+
+    return {"images": len({f.image for f in frames}), "frames": len(frames), "ok": len(ok),
+            "ok_all": part(ok), "tracked": part([f for f in ok if f.tracked]),
+            "detected": part([f for f in ok if not f.tracked]),
+            "median_ms_every_frame": float(np.median([f.ms for f in frames])) if frames else None,
+            "track_loss": dict(Counter(f.track_loss for f in frames if f.tracking))}
+
+
+def print_sequences(s: dict) -> None:
+    on = s["on"]
+    print(f"Rotation sequences ({on['images']} in-frame YUD photographs x 30 frames: pan +-2.5 deg, tilt +-0.7 deg, "
+          "15 fps; error of the frames left ok, deg; > 5 deg counted)")
+    for mode in ("off", "on"):
+        m = s[mode]
+        parts = [("ok", m["ok_all"])] + ([("tracked", m["tracked"]), ("detected", m["detected"])] if mode == "on" else [])
+        cells = [f"{name} {p['n']}: {_fmt(p['median_deg'], '.2f')} / {_fmt(p['p90_deg'], '.2f')}, > 5: {p['wrong_ok']}, "
+                 f"{_fmt(p['median_ms'], '.1f')} ms" for name, p in parts]
+        print(f"  tracking {mode:<3} {m['ok']}/{m['frames']} ok | " + " | ".join(cells)
+              + f" | every frame {_fmt(m['median_ms_every_frame'], '.1f')} ms median")
+    print("  track loss (on): " + ", ".join(f"{k} {v}" for k, v in sorted(on["track_loss"].items(), key=lambda kv: -kv[1])))
 
 
 def _row_json(r, peer_by):
@@ -125,6 +163,10 @@ def run(args) -> int:
                     peer_ok = True
                     peer_by.update({n: (e, ms, fe) for n, e, ms, fe in p})
     srows = None if args.no_synthetic else ev.evaluate_synthetic(perception=perception())
+    seq = None
+    if args.sequences:
+        seq = {mode: [f for d in (yud, more) if d in present for f in ev.evaluate_sequences(d, mode == "on", perception())]
+               for mode in ("off", "on")}
     m_in = [r for r in mrows if r.in_frame]
     m_out = [r for r in mrows if not r.in_frame]
     halves = ("tuning", "held-out")
@@ -152,6 +194,7 @@ def run(args) -> int:
         "synthetic": None if srows is None else {
             "poses": [{"y_m": r.y_m, "yaw_rad": r.yaw_rad, "valid": r.valid, "x_f_error": r.x_f_error,
                        "theta_m_error_rad": r.theta_m_error} for r in srows]},
+        "sequences": None if seq is None else {mode: sequence_summary(frames) for mode, frames in seq.items()},
         "peer_lu2017": None if not peer_ok else {
             "forward": "the one of its three orthogonal directions closest to the optical axis",
             "yud": _summary([peer_by[r.image][2] for r in yrows if r.image in peer_by]),
@@ -246,6 +289,8 @@ def run(args) -> int:
         print(f"  |x_f error|     median {np.median(ex):.4f}, p90 {np.percentile(ex, 90):.4f}, max {ex.max():.4f}")
         print(f"  |theta_m error| median {np.median(et):.4f}, p90 {np.percentile(et, 90):.4f}, "
               f"max {et.max():.4f} rad")
+    if seq is not None:
+        print_sequences(out["sequences"])
     if all_ms:
         print(f"Time: median {out['median_ms']:.1f} ms/image (YUD, ours)"
               + (f"; Lu2017 {out['peer_lu2017']['median_ms']:.1f} ms/image" if peer_ok else ""))

@@ -24,13 +24,17 @@
 //    inlier_rad)); the VP parameters' min_inliers, min_distinct_directions, min_confidence apply (the
 //    confidence being the inlier share in the strips: they hold mostly corridor lines, so FeatureExtractor
 //    gives a tracked frame the confidence of the full detection it is tracked from, not this share);
-//  - boundaries: each tracked boundary keeps its identity. Candidates are the strip segments through the
-//    filtered vanishing point (the α_f blend the temporal filter will give; within vp_distance_px), below it,
-//    at least the boundary detector's min_length_px long, whose ray angle about the point is within
+//  - boundaries: each tracked boundary keeps its identity. Candidates are the strip segments below the
+//    filtered vanishing point (the α_f blend the temporal filter will give) that lie on a ray through it
+//    (their line within vp_distance_px of it, or both extremities within piece_fit_px of their
+//    least-squares ray through it) at an angle within
 //    max_boundary_jump_rad + select_sigma_rad of the prediction; the one maximising
-//    length · exp(-½ (Δα / select_sigma_rad)²) wins, and detect_boundaries on its line's pieces (within 0.5°)
-//    gives the boundary. No skirting correction: the full detection chose the floor edge, tracking follows it
-//    rather than the skirting top a few degrees away.
+//    length · exp(-½ (Δα / select_sigma_rad)²) wins; its line's pieces (within 0.5°) are fitted to one ray
+//    through the point (length-weighted least squares of their extremities), and detect_boundaries on that
+//    ray's extent gives the boundary. (Each piece's own line passing within vp_distance_px of the point was
+//    the first rule: on real floor edges broken by furniture it lost the boundary of 5 of 14 YUD photographs
+//    in a still sequence, where nothing moved.) No skirting correction: the full detection chose the floor
+//    edge, tracking follows it rather than the skirting top a few degrees away.
 //
 // Loss rule (track() returns false and names the reason; the frame is then fully detected):
 //  1. revalidate: `revalidate_frames` tracked frames in a row (a slow slide), or `revalidate_missing_frames`
@@ -77,6 +81,7 @@ struct LineTrackerParams {
     double max_boundary_jump_rad = 3.0 * M_PI / 180.0;  // boundary θ farther from its prediction: lost, [rad]
     double min_support_px = 40.0;                 // edge support of a tracked boundary, in [px]
     double select_sigma_rad = 0.75 * M_PI / 180.0;  // preference for the band line nearest the prediction
+    double piece_fit_px = 2.0;    // a boundary piece's ends lie this close to a ray through the VP, in [px]
     double strip_scale_along = 1.0;   // strip resolution along the line, in LSD-image pixels per pixel
     double strip_scale_across = 2.0;  // across it: finer, the line's position is what the VP is made of
     double velocity_gain = 1.0;                   // g of the prediction (1: constant velocity, 0: position)
