@@ -9,8 +9,9 @@ Inputs:
     boundary error |θ - θ*|, in degrees). Each pass is run ``--repeat`` times (filter reset) for the timings.
   * stills: the 14 YUD and 2 CMU photographs of ``--data`` (default ../shared/data), each with its own camera;
     without them, synthetic corridor frames. Each still is stepped --repeat times after a reset: the first step is
-    a full detection, the next ones track on the same image (a sanity check of tracking on real frames: their
-    features must stay those of the detection).
+    a full detection, the next ones track on the same image, tracking on and the width check off (unknown camera
+    heights and corridor widths) (a sanity check of tracking on real frames: their features must stay those of
+    the detection).
 """
 from __future__ import annotations
 
@@ -223,7 +224,10 @@ def _run_stills(args, perception_kw: dict) -> dict:
     if not frames:
         frames = _synthetic_frames()
         source = f"{len(frames)} synthetic frames ({args.data} not found)"
-    perception = PerceptionParams(**perception_kw)
+    # Tracking on: the repeats of a still are tracked frames (the point of this part). The width check off: the
+    # photographs' camera heights and corridor widths are unknown (as in eval-perception).
+    perception = PerceptionParams(tracking=True, **perception_kw)
+    perception.width_tolerance = 0.0
     if args.k1 != 0.0:
         frames = [(Camera(c.width, c.height, c.fx, c.fy, c.cx, c.cy, [args.k1, 0.0, 0.0, 0.0, 0.0]), img)
                   for c, img in frames]
