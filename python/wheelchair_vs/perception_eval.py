@@ -220,6 +220,8 @@ def evaluate_sequences(root: Path, tracking: bool, perception: Optional[Percepti
     if any(abs(c) > 0 for c in cam.dist):
         raise WheelchairVsError(f"{root}: rotation sequences need an undistorted camera (distortion {cam.dist})")
     K = np.array([[cam.fx, 0.0, cam.cx], [0.0, cam.fy, cam.cy], [0.0, 0.0, 1.0]])
+    p = yud_perception(perception if perception is not None else PerceptionParams())
+    p.tracking = bool(tracking)
     out = []
     for item in sorted(doc["images"], key=lambda i: i["image"]):
         if in_frame_only and not item.get("forward_in_frame", True):
@@ -227,8 +229,6 @@ def evaluate_sequences(root: Path, tracking: bool, perception: Optional[Percepti
         seq = rotation_sequence(_imread(root / item["image"]), K, n_frames=n_frames)
         kv = seq.K
         vcam = Camera(cam.width, cam.height, kv[0, 0], kv[1, 1], kv[0, 2], kv[1, 2], [0.0] * 5)
-        p = yud_perception(perception if perception is not None else PerceptionParams())
-        p.tracking = bool(tracking)
         pipe = Pipeline(vcam, ControlParams.paper_defaults(), p)
         for k, frame in enumerate(seq.frames):
             t0 = time.perf_counter()

@@ -12,10 +12,8 @@ void LineSegmentDetectorParams::validate() const {
     require_in_range("lsd lsd_scale", lsd_scale, 0.05, 1.0);
     require_finite("lsd min_length_px", min_length_px);
     if (min_length_px < 0) throw Error("lsd min_length_px = " + std::to_string(min_length_px) + " must be >= 0");
-    if (ed_gradient_threshold < 1 || ed_gradient_threshold > 255)
-        throw Error("lsd ed_gradient_threshold = " + std::to_string(ed_gradient_threshold) + " must be in [1, 255]");
-    if (ed_anchor_threshold < 0 || ed_anchor_threshold > 255)
-        throw Error("lsd ed_anchor_threshold = " + std::to_string(ed_anchor_threshold) + " must be in [0, 255]");
+    require_in_range("lsd ed_gradient_threshold", ed_gradient_threshold, 1, 255);
+    require_in_range("lsd ed_anchor_threshold", ed_anchor_threshold, 0, 255);
     require_in_range("lsd ed_fit_error_px", ed_fit_error_px, 0.1, 10.0);
 }
 

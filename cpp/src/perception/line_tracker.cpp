@@ -333,15 +333,16 @@ bool LineTracker::track(const cv::Mat& gray, const VanishingPointState& vp, doub
                 M += q.length() * (e1 * e1.transpose() + e2 * e2.transpose());
             }
             Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(M);
-            Eigen::Vector2d d = es.eigenvectors().col(1);
-            if (d.x() * std::cos(best_a) + d.y() * std::sin(best_a) < 0) d = -d;
+            Eigen::Vector2d ray = es.eigenvectors().col(1);  // image direction away from the point
+            if (ray.x() * std::cos(best_a) + ray.y() * std::sin(best_a) < 0) ray = -ray;
             double r_min = std::numeric_limits<double>::infinity(), r_max = 0.0;
             for (const auto& q : line)
-                for (const Eigen::Vector2d e : {Eigen::Vector2d(q.u1 - fu, q.v1 - fv), Eigen::Vector2d(q.u2 - fu, q.v2 - fv)}) {
-                    r_min = std::min(r_min, e.dot(d));
-                    r_max = std::max(r_max, e.dot(d));
+                for (const Eigen::Vector2d& e : {Eigen::Vector2d(q.u1 - fu, q.v1 - fv), Eigen::Vector2d(q.u2 - fu, q.v2 - fv)}) {
+                    r_min = std::min(r_min, e.dot(ray));
+                    r_max = std::max(r_max, e.dot(ray));
                 }
-            if (r_max > r_min) fitted.push_back({fu + r_min * d.x(), fv + r_min * d.y(), fu + r_max * d.x(), fv + r_max * d.y()});
+            if (r_max > r_min)
+                fitted.push_back({fu + r_min * ray.x(), fv + r_min * ray.y(), fu + r_max * ray.x(), fv + r_max * ray.y()});
         }
         // No skirting correction (gray = nullptr): the full detection chose the floor edge, the band follows it.
         const Boundaries b = detect_boundaries(fitted, *vertical, fu, fv, camera_, boundary_params_, nullptr);

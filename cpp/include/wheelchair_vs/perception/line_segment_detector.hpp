@@ -18,7 +18,7 @@
 namespace wvs {
 
 // Which detector finds the segments of a full detection (the tracker's strips always use LSD).
-// Measured on the 71 YUD photographs at 320x240, one thread (scratch run, docs/perception.md):
+// Measured on the 71 YUD photographs at 320x240, one thread (scratch run, docs/perception-integrity.md):
 // LSD 8.6 ms / 335 segments, EDLines 2.5 ms / 184 segments.
 enum class LineDetectorMethod { Lsd, EdLines };
 
