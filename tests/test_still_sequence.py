@@ -41,3 +41,23 @@ def test_a_zoom_that_shows_the_border_is_refused_by_name():
         rotation_sequence(np.zeros((480, 640), np.uint8), K, n_frames=5, pan_deg=6.0, zoom=1.0)
     with pytest.raises(WheelchairVsError, match="zoom = 0.5"):
         rotation_sequence(np.zeros((480, 640), np.uint8), K, zoom=0.5)
+
+
+def test_sequences_of_the_out_of_frame_photographs_only_and_a_still_camera():
+    """evaluate_sequences' selection (what eval-perception --sequences reports apart) and its motion arguments."""
+    import json
+
+    from corridor_scene import shared_data
+    from wheelchair_vs import perception_eval as ev
+
+    root = shared_data("yud-more")
+    out = {i["image"] for i in json.loads((root / "ground_truth.json").read_text())["images"]
+           if not i.get("forward_in_frame", True)}
+    frames = ev.evaluate_sequences(root, False, n_frames=2, in_frame_only=False, out_of_frame_only=True,
+                                   pan_deg=0.0, tilt_deg=0.0)
+    assert {f.image for f in frames} == out and len(frames) == 2 * len(out) == 80
+    # a still camera: both frames of a photograph are the same image, so the same answer
+    by = {}
+    for f in frames:
+        by.setdefault(f.image, []).append(f)
+    assert all(a.status == b.status and abs(a.error_deg - b.error_deg) < 0.5 for a, b in by.values())

@@ -209,10 +209,14 @@ class SequenceFrame:
 
 
 def evaluate_sequences(root: Path, tracking: bool, perception: Optional[PerceptionParams] = None,
-                       n_frames: int = 30, in_frame_only: bool = True) -> list[SequenceFrame]:
+                       n_frames: int = 30, in_frame_only: bool = True, out_of_frame_only: bool = False,
+                       **motion) -> list[SequenceFrame]:
     """Each photograph of a YUD set turned into a rotation sequence (still_sequence.py: exact, real textures),
     perceived frame after frame as the chair does (Pipeline.perceive, the temporal filter across frames, a reset
-    between photographs), tracking on or off. The error of frame k is against R_k^T f of the photograph's truth."""
+    between photographs), tracking on or off. The error of frame k is against R_k^T f of the photograph's truth.
+    in_frame_only / out_of_frame_only: the photographs with the forward point in / out of frame only (neither:
+    all); motion: rotation_sequence's pan_deg, tilt_deg, period_s, zoom (e.g. pan_deg=0, tilt_deg=0 for a
+    still camera)."""
     from .still_sequence import rotation_sequence
 
     doc = json.loads((root / "ground_truth.json").read_text())
@@ -224,9 +228,10 @@ def evaluate_sequences(root: Path, tracking: bool, perception: Optional[Percepti
     p.tracking = bool(tracking)
     out = []
     for item in sorted(doc["images"], key=lambda i: i["image"]):
-        if in_frame_only and not item.get("forward_in_frame", True):
+        in_frame = bool(item.get("forward_in_frame", True))
+        if (in_frame_only and not in_frame) or (out_of_frame_only and in_frame):
             continue
-        seq = rotation_sequence(_imread(root / item["image"]), K, n_frames=n_frames)
+        seq = rotation_sequence(_imread(root / item["image"]), K, n_frames=n_frames, **motion)
         kv = seq.K
         vcam = Camera(cam.width, cam.height, kv[0, 0], kv[1, 1], kv[0, 2], kv[1, 2], [0.0] * 5)
         pipe = Pipeline(vcam, ControlParams.paper_defaults(), p)

@@ -167,6 +167,9 @@ def run(args) -> int:
     if args.sequences:
         seq = {mode: [f for d in (yud, more) if d in present for f in ev.evaluate_sequences(d, mode == "on", perception())]
                for mode in ("off", "on")}
+        seq_out = {mode: ev.evaluate_sequences(more, mode == "on", perception(), in_frame_only=False,
+                                               out_of_frame_only=True) if more in present else []
+                   for mode in ("off", "on")}
     m_in = [r for r in mrows if r.in_frame]
     m_out = [r for r in mrows if not r.in_frame]
     halves = ("tuning", "held-out")
@@ -195,6 +198,8 @@ def run(args) -> int:
             "poses": [{"y_m": r.y_m, "yaw_rad": r.yaw_rad, "valid": r.valid, "x_f_error": r.x_f_error,
                        "theta_m_error_rad": r.theta_m_error} for r in srows]},
         "sequences": None if seq is None else {mode: sequence_summary(frames) for mode, frames in seq.items()},
+        "sequences_out_of_frame": None if seq is None else {mode: sequence_summary(frames)
+                                                            for mode, frames in seq_out.items()},
         "peer_lu2017": None if not peer_ok else {
             "forward": "the one of its three orthogonal directions closest to the optical axis",
             "yud": _summary([peer_by[r.image][2] for r in yrows if r.image in peer_by]),
@@ -291,6 +296,12 @@ def run(args) -> int:
               f"max {et.max():.4f} rad")
     if seq is not None:
         print_sequences(out["sequences"])
+        for mode, m in out["sequences_out_of_frame"].items():
+            if m["frames"]:
+                w = m["ok_all"]["wrong_ok"]
+                wrong_images = len({f.image for f in seq_out[mode] if f.status == "ok" and f.error_deg > WRONG_DEG})
+                print(f"  out of frame ({m['images']} yud-more photographs), tracking {mode}: {m['ok']}/{m['frames']} "
+                      f"frames ok, {w} of them ok but > 5 deg (from {wrong_images} photographs)")
     if all_ms:
         print(f"Time: median {out['median_ms']:.1f} ms/image (YUD, ours)"
               + (f"; Lu2017 {out['peer_lu2017']['median_ms']:.1f} ms/image" if peer_ok else ""))
