@@ -21,10 +21,11 @@ def _run(camera, frames, **perception):
 
 
 def test_tracked_frames_match_full_detection_within_tolerance(sequence):
-    # Tolerance: 0.5° on the vanishing point's direction and on θ_m. Measured on these 36 frames: at most 0.33°
-    # on atan x_f and 0.30° on θ_m; over 120 frames of the same drive 0.33° and 1.45° (that frame's full
-    # detection was itself 3.0° off the ground truth on one boundary and 1.4° on θ_m, the tracked one 0.05°
-    # and 0.04°).
+    # Tolerance: 0.5° on the vanishing point's direction and 1° on θ_m against the full detection, and 0.6° on
+    # θ_m against the ground truth. Measured on these 36 frames: tracked vs detected at most 0.33° on atan x_f and
+    # 0.55° on θ_m (at t = 0.667 s, where the detection is 0.42° off the truth and the tracked frame 0.13°);
+    # tracked vs the truth at most 0.47° on θ_m. Over 120 frames of the same drive the detection was once 3.0°
+    # off the ground truth on one boundary and 1.4° on θ_m, the tracked one 0.05° and 0.04°.
     cam, frames = sequence
     tracked = _run(cam, frames)
     detected = _run(cam, frames, tracking=False)
@@ -36,9 +37,10 @@ def test_tracked_frames_match_full_detection_within_tolerance(sequence):
             continue
         n += 1
         assert math.degrees(abs(math.atan(r.features.x_f) - math.atan(d.features.x_f))) < 0.5, f.t
-        assert math.degrees(abs(r.features.theta_m - d.features.theta_m)) < 0.5, f.t
+        assert math.degrees(abs(r.features.theta_m - d.features.theta_m)) < 1.0, f.t
         # and against the ground truth
         assert math.degrees(abs(math.atan(r.features.x_f) - math.atan(f.truth.x_f))) < 1.0, f.t
+        assert math.degrees(abs(r.features.theta_m - f.truth.theta_m)) < 0.6, f.t
     assert n >= 0.75 * len(frames)
 
 
@@ -88,10 +90,39 @@ def test_real_photographs_turned_into_rotation_sequences_are_tracked_as_accurate
     on = [f for f in ev.evaluate_sequences(root, True) if f.status == "ok"]
     tracked = [f for f in on if f.tracked]
     assert len(off) > 380 and len(on) > 380
-    assert len(tracked) >= 0.35 * len(on), f"{len(tracked)} of {len(on)} tracked"
-    assert len({f.image for f in tracked}) >= 11
+    # Measured: 245 of 416 on 13 photographs (before the detection-frame offset, the boundary rate and the kept
+    # line identities of line_tracker.hpp: 187 on 11).
+    assert len(tracked) >= 0.5 * len(on), f"{len(tracked)} of {len(on)} tracked"
+    assert len({f.image for f in tracked}) >= 13
     e_off = np.array([f.error_deg for f in off])
     e_trk = np.array([f.error_deg for f in tracked])
     assert e_trk.max() < 5.0
     assert np.median(e_trk) <= np.median(e_off) + 0.2, (np.median(e_trk), np.median(e_off))
     assert np.percentile(e_trk, 90) <= np.percentile(e_off, 90) + 0.5
+
+
+def test_an_unchanged_frame_is_tracked_to_its_full_detections_own_point():
+    """yud-indoor's photographs each shown twice (a still camera): the second frame is tracked, and to the very
+    point the full detection of the first found (LineTracker::calibrate: the strips' offset from the detection
+    is measured on the detection's own frame). Before, the strips' own point was taken: on 4 of the 14
+    photographs the second frame was not tracked at all (vp_jump, boundary_support on an identical frame), and
+    on the others it differed from the detection by up to 0.3 deg."""
+    from wheelchair_vs import perception_eval as ev
+    from corridor_scene import shared_data
+
+    frames = ev.evaluate_sequences(shared_data("yud-indoor"), True, n_frames=2, pan_deg=0.0, tilt_deg=0.0)
+    pairs = {}
+    for f in frames:
+        pairs.setdefault(f.image, []).append(f)
+    assert len(pairs) == 14
+    tracked = 0
+    for image, (first, second) in pairs.items():
+        assert first.status == "ok" and not first.tracked, image
+        if not second.tracked:
+            # not trackable: the strips along the detection's lines do not meet at its point, said by name
+            assert second.track_loss in ("vp_jump", "vp_support", "boundary_lost", "boundary_support"), image
+            continue
+        tracked += 1
+        assert second.status == "ok", image
+        assert abs(second.error_deg - first.error_deg) < 1e-6, (image, first.error_deg, second.error_deg)
+    assert tracked >= 13

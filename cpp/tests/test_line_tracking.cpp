@@ -191,3 +191,48 @@ TEST(LineTracking, ParametersAreValidated) {
     f.tracking.max_vp_jump_rad = -1.0;
     EXPECT_THROW(f.validate(), Error);
 }
+
+TEST(LineTracking, AnUnchangedFrameIsTrackedToTheFullDetectionsOwnPoint) {
+    // LineTracker::calibrate: the offset of the strips' point from the detection's is measured on the
+    // detection's own frame, so the same frame again is tracked to the same point (before: the strips' own
+    // point, 0.02-0.3° away on these frames and on real photographs).
+    for (int k : {0, 10, 20}) {
+        Pipeline pipe(sim_camera(), ControlParams::paper_defaults(), tracking_on());
+        const PipelineResult a = pipe.perceive(sequence()[k].image, 0.0);
+        const PipelineResult b = pipe.perceive(sequence()[k].image, 1.0 / 15.0);
+        ASSERT_TRUE(a.features.valid() && b.features.valid()) << "frame " << k;
+        ASSERT_FALSE(a.tracked);
+        ASSERT_TRUE(b.tracked) << "frame " << k << ": " << b.track_loss;
+        EXPECT_NEAR(b.features.x_f, a.features.x_f, 1e-9) << "frame " << k;
+        EXPECT_NEAR(b.features.y_f, a.features.y_f, 1e-9) << "frame " << k;
+        EXPECT_NEAR(b.features.theta_m, a.features.theta_m, 0.1 * kDeg) << "frame " << k;
+    }
+}
+
+TEST(LineTracking, ABoundaryReplacedByAnotherLineHasNoRate) {
+    // observe(): a line's rate is its angle change since the last frame, taken from the nearest previous line of
+    // its kind within 3°. A full detection that picks another line for a boundary (10° away) gives it rate 0,
+    // not the 10° jump, which the next prediction would add again.
+    const CameraModel cam = sim_camera();
+    FeatureParams fp;
+    LineTracker tr(cam, fp.tracking, fp.lsd, fp.merger, fp.vertical_tolerance_rad, fp.vp, fp.boundary);
+    CorridorFeatures f;
+    f.valid_vp = f.valid_left = true;
+    f.vp_u = 320.0;
+    f.vp_v = 240.0;
+    auto left_at = [&](double angle_deg) {
+        Boundaries b;
+        b.left.found = true;
+        const double a = angle_deg * kDeg;
+        b.left.segment = {320.0, 240.0, 320.0 + 300.0 * std::cos(a), 240.0 + 300.0 * std::sin(a)};
+        return b;
+    };
+    const std::vector<LineSegment> none;
+    tr.observe(f, none, none, {}, left_at(140.0), false);
+    tr.observe(f, none, none, {}, left_at(141.0), false);
+    ASSERT_EQ(tr.lines().size(), 1u);
+    EXPECT_NEAR(tr.lines()[0].rate, 1.0 * kDeg, 1e-9);
+    tr.observe(f, none, none, {}, left_at(151.0), false);
+    EXPECT_NEAR(tr.lines()[0].angle, 151.0 * kDeg, 1e-9);
+    EXPECT_EQ(tr.lines()[0].rate, 0.0);
+}

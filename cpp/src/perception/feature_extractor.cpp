@@ -261,6 +261,10 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
     if (!tracked_ && f.valid()) held_ = f;
     record("boundaries");
     tracker_.observe(f, det.segments, det.non_vertical, det.vp_inlier, det.boundaries, tracked_);
+    if (params_.tracking.enabled && !tracked_ && f.valid()) {
+        tracker_.calibrate(gray, det.measurement.x, det.measurement.y);  // line_tracker.hpp
+        record("track_calibrate");
+    }
     return f;
 }
 

@@ -113,6 +113,9 @@ void LineTracker::reset() {
     loss_ = TrackLoss::NotReady;
     lines_.clear();
     vel_u_ = vel_v_ = 0.0;
+    bias_x_ = bias_y_ = 0.0;
+    ref_support_[0] = ref_support_[1] = params_.min_support_px;
+    untrackable_ = TrackLoss::None;
 }
 
 bool LineTracker::lose(TrackLoss why) {
@@ -120,24 +123,11 @@ bool LineTracker::lose(TrackLoss why) {
     return false;
 }
 
-bool LineTracker::track(const cv::Mat& gray, const VanishingPointState& vp, double alpha_f,
-                        std::vector<LineSegment>* segments, std::vector<LineSegment>* vertical,
-                        std::vector<LineSegment>* non_vertical, VanishingPointMeasurement* measurement,
-                        Boundaries* boundaries, int* raw_segments, TrackFrame* frame) {
-    if (!ready_ || !vp.valid || lines_.empty()) return lose(TrackLoss::NotReady);
-    if (tracked_in_row_ >= params_.revalidate_frames) return lose(TrackLoss::Revalidate);
-    // A boundary not tracked (hidden, or not found by the last full detection) is looked for sooner.
-    const bool both = std::count_if(lines_.begin(), lines_.end(),
-                                    [](const TrackedLine& l) { return l.kind != TrackedLine::Kind::Other; }) == 2;
-    if (!both && tracked_in_row_ >= params_.revalidate_missing_frames) return lose(TrackLoss::Revalidate);
+bool LineTracker::measure_strips(const cv::Mat& gray, double pu, double pv, const std::vector<TrackedLine>& pred,
+                                 std::vector<LineSegment>* segments, std::vector<LineSegment>* vertical,
+                                 std::vector<LineSegment>* non_vertical, VanishingPointMeasurement* measurement,
+                                 int* raw_segments, TrackFrame* frame) {
     if (gray.empty() || gray.type() != CV_8UC1) throw Error("line tracker: image must be 8-bit single channel");
-
-    // Prediction (constant velocity), rectified full-resolution pixels.
-    const double g = params_.velocity_gain;
-    const double pu = vp_u_ + g * vel_u_, pv = vp_v_ + g * vel_v_;
-    std::vector<TrackedLine> pred = lines_;
-    for (auto& l : pred) l.angle = wrap_pi(l.angle + g * l.rate);
-
     // s = LSD image / full image (the image may be the processing-scale one); pixel centres map as
     // u_img = s (u + 0.5) - 0.5.
     const double sx = static_cast<double>(gray.cols) / camera_.width, sy = static_cast<double>(gray.rows) / camera_.height;
@@ -262,7 +252,7 @@ bool LineTracker::track(const cv::Mat& gray, const VanishingPointState& vp, doub
     }
     // Distinct lines among the inliers, counted as the full detection counts them.
     const int directions = distinct_directions(std::move(orient), vp_params_.distinct_direction_rad);
-    if (d.z() <= 1e-6) return lose(TrackLoss::VpSupport);
+    if (d.z() <= 1e-6) return false;
     m.direction = d;
     m.x = d.x() / d.z();
     m.y = d.y() / d.z();
@@ -270,8 +260,114 @@ bool LineTracker::track(const cv::Mat& gray, const VanishingPointState& vp, doub
     m.confidence = total > 0 ? support / total : 0.0;
     m.found = m.inliers >= vp_params_.min_inliers && directions >= vp_params_.min_distinct_directions &&
               m.confidence >= vp_params_.min_confidence;
-    if (!m.found) return lose(TrackLoss::VpSupport);
-    if (std::acos(std::min(1.0, d.dot(d_pred))) > params_.max_vp_jump_rad) return lose(TrackLoss::VpJump);
+    return m.found;
+}
+
+TrackLoss LineTracker::measure_boundary(const TrackedLine& l, double fu, double fv,
+                                       const std::vector<LineSegment>& segments,
+                                       const std::vector<LineSegment>& vertical, Boundary* out, double* on_line,
+                                       TrackFrame* frame) const {
+    const int side = l.kind == TrackedLine::Kind::Left ? 0 : 1;
+    const double angle_window = params_.max_boundary_jump_rad + params_.select_sigma_rad;
+    // Candidates: segments through the filtered point (within vp_distance_px), below it, long enough, whose
+    // ray angle α — the least-squares direction of their extremities q1, q2 about the point,
+    // α = ½ atan2(2 Mxy, Mxx - Myy) with M = q1 q1ᵀ + q2 q2ᵀ — is within max_boundary_jump_rad +
+    // select_sigma_rad of the predicted one. The winner maximises length · exp(-½ (Δα / select_sigma)²):
+    // the tracked line keeps its identity. Its pieces (within 0.5° of it) give the boundary.
+    std::vector<std::pair<double, const LineSegment*>> cand;  // (ray angle, segment)
+    double best_w = 0.0, best_a = 0.0;
+    for (const auto& s : segments) {
+        if (s.length() < lsd_params_.min_length_px) continue;
+        const double q1u = s.u1 - fu, q1v = s.v1 - fv, q2u = s.u2 - fu, q2v = s.v2 - fv;
+        if (std::max(q1v, q2v) <= boundary_params_.vp_distance_px) continue;  // not below the point
+        const double mxx = q1u * q1u + q2u * q2u, myy = q1v * q1v + q2v * q2v, mxy = q1u * q1v + q2u * q2v;
+        double a = 0.5 * std::atan2(2.0 * mxy, mxx - myy);
+        // Pointing away from the point, towards the segment (a nearly horizontal boundary's sign of sin α
+        // is noise).
+        if ((q1u + q2u) * std::cos(a) + (q1v + q2v) * std::sin(a) < 0) a = wrap_pi(a + M_PI);
+        // A piece of the line: its own line passes within vp_distance_px of the point (the boundary
+        // detector's rule, which a long piece meets), or both its extremities lie within piece_fit_px of the
+        // ray at α (a piece of length L turned by δ off the ray has its ends ±(L/2) sin δ from it): a 20 px
+        // piece 500 px away would need to point at the point within 0.7° for the first, which LSD's pieces of
+        // a real floor edge broken by furniture do not.
+        const double nu = -std::sin(a), nv = std::cos(a);
+        const bool through = s.line_distance(fu, fv) <= boundary_params_.vp_distance_px;  // a long piece
+        if (!through && std::max(std::abs(q1u * nu + q1v * nv), std::abs(q2u * nu + q2v * nv)) > params_.piece_fit_px)
+            continue;
+        const double da = wrap_pi(a - l.angle);
+        if (std::abs(da) > angle_window) continue;
+        cand.emplace_back(a, &s);
+        const double z = da / params_.select_sigma_rad, wgt = s.length() * std::exp(-0.5 * z * z);
+        if (wgt > best_w) {
+            best_w = wgt;
+            best_a = a;
+        }
+    }
+    std::vector<LineSegment> line;
+    for (const auto& [a, sp] : cand)
+        if (std::abs(wrap_pi(a - best_a)) <= 0.5 * M_PI / 180.0) line.push_back(*sp);
+    if (frame) frame->band[side] = line;
+    // The pieces' ray through the point: the direction d maximising Σ_i L_i (d·q_i)² over their
+    // extremities q_i about the point (the least-squares ray, as the boundary detector fits one segment),
+    // handed to the boundary detector as one segment of their extent along it (it passes through the point
+    // exactly; the detector counts the vertical feet on it and applies its angle limits).
+    std::vector<LineSegment> fitted;
+    if (!line.empty()) {
+        Eigen::Matrix2d M = Eigen::Matrix2d::Zero();
+        for (const auto& q : line) {
+            const Eigen::Vector2d e1(q.u1 - fu, q.v1 - fv), e2(q.u2 - fu, q.v2 - fv);
+            M += q.length() * (e1 * e1.transpose() + e2 * e2.transpose());
+        }
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(M);
+        Eigen::Vector2d ray = es.eigenvectors().col(1);  // image direction away from the point
+        if (ray.x() * std::cos(best_a) + ray.y() * std::sin(best_a) < 0) ray = -ray;
+        double r_min = std::numeric_limits<double>::infinity(), r_max = 0.0;
+        for (const auto& q : line)
+            for (const Eigen::Vector2d& e : {Eigen::Vector2d(q.u1 - fu, q.v1 - fv), Eigen::Vector2d(q.u2 - fu, q.v2 - fv)}) {
+                r_min = std::min(r_min, e.dot(ray));
+                r_max = std::max(r_max, e.dot(ray));
+            }
+        if (r_max > r_min)
+            fitted.push_back({fu + r_min * ray.x(), fv + r_min * ray.y(), fu + r_max * ray.x(), fv + r_max * ray.y()});
+    }
+    // No skirting correction (gray = nullptr): the full detection chose the floor edge, the band follows it.
+    const Boundaries b = detect_boundaries(fitted, vertical, fu, fv, camera_, boundary_params_, nullptr);
+    const Boundary& got = side == 0 ? b.left : b.right;
+    if (!got.found) return TrackLoss::BoundaryLost;
+    if (std::abs(wrap_pi(got.theta - theta_of_angle(l.angle, camera_))) > params_.max_boundary_jump_rad)
+        return TrackLoss::BoundaryJump;
+    *on_line = 0.0;
+    for (const auto& s : line) *on_line += s.length();
+    *out = got;
+    return TrackLoss::None;
+}
+
+bool LineTracker::track(const cv::Mat& gray, const VanishingPointState& vp, double alpha_f,
+                        std::vector<LineSegment>* segments, std::vector<LineSegment>* vertical,
+                        std::vector<LineSegment>* non_vertical, VanishingPointMeasurement* measurement,
+                        Boundaries* boundaries, int* raw_segments, TrackFrame* frame) {
+    if (!ready_ || !vp.valid || lines_.empty()) return lose(TrackLoss::NotReady);
+    if (untrackable_ != TrackLoss::None) return lose(untrackable_);
+    if (tracked_in_row_ >= params_.revalidate_frames) return lose(TrackLoss::Revalidate);
+    // A boundary not tracked (hidden, or not found by the last full detection) is looked for sooner.
+    const bool both = std::count_if(lines_.begin(), lines_.end(),
+                                    [](const TrackedLine& l) { return l.kind != TrackedLine::Kind::Other; }) == 2;
+    if (!both && tracked_in_row_ >= params_.revalidate_missing_frames) return lose(TrackLoss::Revalidate);
+
+    // Prediction (constant velocity), rectified full-resolution pixels.
+    const double g = params_.velocity_gain;
+    const double pu = vp_u_ + g * vel_u_, pv = vp_v_ + g * vel_v_;
+    std::vector<TrackedLine> pred = lines_;
+    for (auto& l : pred) l.angle = wrap_pi(l.angle + g * l.rate);
+    VanishingPointMeasurement& m = *measurement;
+    if (!measure_strips(gray, pu, pv, pred, segments, vertical, non_vertical, measurement, raw_segments, frame))
+        return lose(TrackLoss::VpSupport);
+    // The strips' point, corrected by the offset measured on the full detection's own frame (calibrate()).
+    m.x += bias_x_;
+    m.y += bias_y_;
+    m.direction = Eigen::Vector3d(m.x, m.y, 1.0).normalized();
+    const Eigen::Vector3d d_pred = Eigen::Vector3d(camera_.x_of_u(pu), camera_.y_of_v(pv), 1.0).normalized();
+    if (std::acos(std::min(1.0, m.direction.dot(d_pred))) > params_.max_vp_jump_rad) return lose(TrackLoss::VpJump);
 
     // The point the temporal filter will hold (§4.1, f_t = α_f f_{t-1} + (1 - α_f) f_measured).
     const double fx = alpha_f * vp.x + (1.0 - alpha_f) * m.x, fy = alpha_f * vp.y + (1.0 - alpha_f) * m.y;
@@ -279,84 +375,55 @@ bool LineTracker::track(const cv::Mat& gray, const VanishingPointState& vp, doub
 
     // Boundaries: each tracked one re-measured on its own line (see the header).
     *boundaries = Boundaries{};
-    const double angle_window = params_.max_boundary_jump_rad + params_.select_sigma_rad;
     for (const auto& l : pred) {
         if (l.kind == TrackedLine::Kind::Other) continue;
         const int side = l.kind == TrackedLine::Kind::Left ? 0 : 1;
-        // Candidates: segments through the filtered point (within vp_distance_px), below it, long enough, whose
-        // ray angle α — the least-squares direction of their extremities q1, q2 about the point,
-        // α = ½ atan2(2 Mxy, Mxx - Myy) with M = q1 q1ᵀ + q2 q2ᵀ — is within max_boundary_jump_rad +
-        // select_sigma_rad of the predicted one. The winner maximises length · exp(-½ (Δα / select_sigma)²):
-        // the tracked line keeps its identity. Its pieces (within 0.5° of it) give the boundary.
-        std::vector<std::pair<double, const LineSegment*>> cand;  // (ray angle, segment)
-        double best_w = 0.0, best_a = 0.0;
-        for (const auto& s : *segments) {
-            if (s.length() < lsd_params_.min_length_px) continue;
-            const double q1u = s.u1 - fu, q1v = s.v1 - fv, q2u = s.u2 - fu, q2v = s.v2 - fv;
-            if (std::max(q1v, q2v) <= boundary_params_.vp_distance_px) continue;  // not below the point
-            const double mxx = q1u * q1u + q2u * q2u, myy = q1v * q1v + q2v * q2v, mxy = q1u * q1v + q2u * q2v;
-            double a = 0.5 * std::atan2(2.0 * mxy, mxx - myy);
-            // Pointing away from the point, towards the segment (a nearly horizontal boundary's sign of sin α
-            // is noise).
-            if ((q1u + q2u) * std::cos(a) + (q1v + q2v) * std::sin(a) < 0) a = wrap_pi(a + M_PI);
-            // A piece of the line: its own line passes within vp_distance_px of the point (the boundary
-            // detector's rule, which a long piece meets), or both its extremities lie within piece_fit_px of the
-            // ray at α (a piece of length L turned by δ off the ray has its ends ±(L/2) sin δ from it): a 20 px
-            // piece 500 px away would need to point at the point within 0.7° for the first, which LSD's pieces of
-            // a real floor edge broken by furniture do not.
-            const double nu = -std::sin(a), nv = std::cos(a);
-            const bool through = s.line_distance(fu, fv) <= boundary_params_.vp_distance_px;  // a long piece
-            if (!through && std::max(std::abs(q1u * nu + q1v * nv), std::abs(q2u * nu + q2v * nv)) > params_.piece_fit_px)
-                continue;
-            const double da = wrap_pi(a - l.angle);
-            if (std::abs(da) > angle_window) continue;
-            cand.emplace_back(a, &s);
-            const double z = da / params_.select_sigma_rad, wgt = s.length() * std::exp(-0.5 * z * z);
-            if (wgt > best_w) {
-                best_w = wgt;
-                best_a = a;
-            }
-        }
-        std::vector<LineSegment> line;
-        for (const auto& [a, sp] : cand)
-            if (std::abs(wrap_pi(a - best_a)) <= 0.5 * M_PI / 180.0) line.push_back(*sp);
-        if (frame) frame->band[side] = line;
-        // The pieces' ray through the point: the direction d maximising Σ_i L_i (d·q_i)² over their
-        // extremities q_i about the point (the least-squares ray, as the boundary detector fits one segment),
-        // handed to the boundary detector as one segment of their extent along it (it passes through the point
-        // exactly; the detector counts the vertical feet on it and applies its angle limits).
-        std::vector<LineSegment> fitted;
-        if (!line.empty()) {
-            Eigen::Matrix2d M = Eigen::Matrix2d::Zero();
-            for (const auto& q : line) {
-                const Eigen::Vector2d e1(q.u1 - fu, q.v1 - fv), e2(q.u2 - fu, q.v2 - fv);
-                M += q.length() * (e1 * e1.transpose() + e2 * e2.transpose());
-            }
-            Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(M);
-            Eigen::Vector2d ray = es.eigenvectors().col(1);  // image direction away from the point
-            if (ray.x() * std::cos(best_a) + ray.y() * std::sin(best_a) < 0) ray = -ray;
-            double r_min = std::numeric_limits<double>::infinity(), r_max = 0.0;
-            for (const auto& q : line)
-                for (const Eigen::Vector2d& e : {Eigen::Vector2d(q.u1 - fu, q.v1 - fv), Eigen::Vector2d(q.u2 - fu, q.v2 - fv)}) {
-                    r_min = std::min(r_min, e.dot(ray));
-                    r_max = std::max(r_max, e.dot(ray));
-                }
-            if (r_max > r_min)
-                fitted.push_back({fu + r_min * ray.x(), fv + r_min * ray.y(), fu + r_max * ray.x(), fv + r_max * ray.y()});
-        }
-        // No skirting correction (gray = nullptr): the full detection chose the floor edge, the band follows it.
-        const Boundaries b = detect_boundaries(fitted, *vertical, fu, fv, camera_, boundary_params_, nullptr);
-        const Boundary& got = side == 0 ? b.left : b.right;
-        if (!got.found) return lose(TrackLoss::BoundaryLost);
-        if (std::abs(wrap_pi(got.theta - theta_of_angle(l.angle, camera_))) > params_.max_boundary_jump_rad)
-            return lose(TrackLoss::BoundaryJump);
+        Boundary got;
         double on_line = 0.0;
-        for (const auto& s : line) on_line += s.length();
-        if (on_line < params_.min_support_px) return lose(TrackLoss::BoundarySupport);
+        const TrackLoss why = measure_boundary(l, fu, fv, *segments, *vertical, &got, &on_line, frame);
+        if (why != TrackLoss::None) return lose(why);
+        // Support: min_support_px, or 3/4 of what the line had in the strips of its detection frame when
+        // that was less (calibrate(): the full detection accepted it with that much).
+        const double ref = ref_support_[side];
+        const double need = ref < params_.min_support_px ? 0.75 * ref : params_.min_support_px;
+        if (on_line < need) return lose(TrackLoss::BoundarySupport);
         (side == 0 ? boundaries->left : boundaries->right) = got;
     }
     loss_ = TrackLoss::None;
     return true;
+}
+
+void LineTracker::calibrate(const cv::Mat& gray, double x_detected, double y_detected) {
+    bias_x_ = bias_y_ = 0.0;
+    ref_support_[0] = ref_support_[1] = params_.min_support_px;
+    untrackable_ = TrackLoss::None;
+    if (!ready_) return;
+    std::vector<LineSegment> segments, vertical, non_vertical;
+    VanishingPointMeasurement m;
+    int raw = 0;
+    if (!measure_strips(gray, vp_u_, vp_v_, lines_, &segments, &vertical, &non_vertical, &m, &raw, nullptr)) {
+        untrackable_ = TrackLoss::VpSupport;  // the strips of this very frame do not give a point
+        return;
+    }
+    const Eigen::Vector3d det = Eigen::Vector3d(x_detected, y_detected, 1.0).normalized();
+    if (std::acos(std::min(1.0, det.dot(m.direction))) > params_.max_vp_jump_rad) {
+        untrackable_ = TrackLoss::VpJump;  // the tracked lines do not meet where the full detection's point is
+        return;
+    }
+    bias_x_ = x_detected - m.x;
+    bias_y_ = y_detected - m.y;
+    // The boundaries through the detection's own point, as a tracked frame would measure them.
+    for (const auto& l : lines_) {
+        if (l.kind == TrackedLine::Kind::Other) continue;
+        Boundary got;
+        double on_line = 0.0;
+        const TrackLoss why = measure_boundary(l, vp_u_, vp_v_, segments, vertical, &got, &on_line, nullptr);
+        if (why != TrackLoss::None) {
+            untrackable_ = why;
+            return;
+        }
+        ref_support_[l.kind == TrackedLine::Kind::Left ? 0 : 1] = on_line;
+    }
 }
 
 void LineTracker::observe(const CorridorFeatures& f, const std::vector<LineSegment>& segments,
@@ -377,13 +444,15 @@ void LineTracker::observe(const CorridorFeatures& f, const std::vector<LineSegme
     }
     const std::vector<TrackedLine> old = lines_;
     lines_.clear();
-    // The previous line of the same kind (boundaries) or the nearest within 3° (others): its rate.
+    // The nearest previous line of the same kind within 3°: its rate (none: 0).
     auto rate_of = [&](const TrackedLine& l) {
         const TrackedLine* best = nullptr;
         for (const auto& o : old) {
             if (o.kind != l.kind) continue;
             const double gap = std::abs(wrap_pi(o.angle - l.angle));
-            if (l.kind == TrackedLine::Kind::Other && gap > 3.0 * M_PI / 180.0) continue;
+            // A boundary too: a full detection may pick another line for it (on P1080092 of yud-indoor the left
+            // one alternated between two lines 9° apart), whose difference is no rate.
+            if (gap > 3.0 * M_PI / 180.0) continue;
             if (!best || gap < std::abs(wrap_pi(best->angle - l.angle))) best = &o;
         }
         return best ? wrap_pi(l.angle - best->angle) : 0.0;
@@ -403,15 +472,30 @@ void LineTracker::observe(const CorridorFeatures& f, const std::vector<LineSegme
             l.r_far = len;
         }
         l.rate = rate_of(l);
+        if (tracked) {
+            // The extent along the ray stays the detection's (the strips, and so calibrate()'s offset, stay
+            // those of the detection frame, but for the motion).
+            for (const auto& o : old)
+                if (o.kind == l.kind) {
+                    l.r_near = o.r_near;
+                    l.r_far = o.r_far;
+                }
+        }
         lines_.push_back(l);
     }
     // Extra lines: the longest vanishing-point inliers, spread in angle (extra_spacing_rad apart from every
     // line kept): lines on all sides of the point pin it down (floor lines alone leave its height loose).
+    // On a tracked frame they keep their identity, as the boundaries do (calibrate()'s offset is that of
+    // these lines' strips): each is re-measured on the longest inlier within 3° of it, or kept as it was.
     std::vector<size_t> order;
     for (size_t i = 0; i < non_vertical.size() && i < vp_inlier.size(); ++i)
         if (vp_inlier[i] && non_vertical[i].length() >= params_.extra_min_length_px) order.push_back(i);
     std::sort(order.begin(), order.end(),
               [&](size_t a, size_t b) { return non_vertical[a].length() > non_vertical[b].length(); });
+    std::vector<const TrackedLine*> old_extra;
+    for (const auto& o : old)
+        if (o.kind == TrackedLine::Kind::Other) old_extra.push_back(&o);
+    std::vector<bool> matched(old_extra.size(), false);
     int extras = 0;
     for (size_t i : order) {
         if (extras >= params_.extra_lines) break;
@@ -421,20 +505,50 @@ void LineTracker::observe(const CorridorFeatures& f, const std::vector<LineSegme
         const double eu = (d2 > d1 ? s.u2 : s.u1) - u, ev = (d2 > d1 ? s.v2 : s.v1) - v;
         TrackedLine l;
         l.angle = std::atan2(ev, eu);
-        bool distinct = true;
-        for (const auto& o : lines_)
-            if (std::abs(wrap_pi(o.angle - l.angle)) < params_.extra_spacing_rad) distinct = false;
-        if (!distinct) continue;
+        int match = -1;
+        if (tracked) {
+            int k = -1;
+            for (size_t j = 0; j < old_extra.size(); ++j) {
+                const double gap = std::abs(wrap_pi(old_extra[j]->angle - l.angle));
+                if (!matched[j] && gap <= 3.0 * M_PI / 180.0 &&
+                    (k < 0 || gap < std::abs(wrap_pi(old_extra[static_cast<size_t>(k)]->angle - l.angle))))
+                    k = static_cast<int>(j);
+            }
+            if (k < 0) continue;
+            matched[static_cast<size_t>(k)] = true;
+            match = k;
+        } else {
+            bool distinct = true;
+            for (const auto& o : lines_)
+                if (std::abs(wrap_pi(o.angle - l.angle)) < params_.extra_spacing_rad) distinct = false;
+            if (!distinct) continue;
+        }
         const double en = std::max(1e-9, std::hypot(eu, ev));
         const double r1 = ((s.u1 - u) * eu + (s.v1 - v) * ev) / en, r2 = ((s.u2 - u) * eu + (s.v2 - v) * ev) / en;
         l.r_near = std::max(0.0, std::min(r1, r2));
         l.r_far = std::max(r1, r2);
+        if (tracked) {
+            l.r_near = old_extra[static_cast<size_t>(match)]->r_near;
+            l.r_far = old_extra[static_cast<size_t>(match)]->r_far;
+        }
         l.rate = rate_of(l);
         lines_.push_back(l);
         ++extras;
     }
+    if (tracked)
+        for (size_t j = 0; j < old_extra.size(); ++j)
+            if (!matched[j]) {
+                TrackedLine l = *old_extra[j];
+                l.rate = 0.0;
+                lines_.push_back(l);
+            }
     vp_u_ = u;
     vp_v_ = v;
+    if (!tracked) {  // calibrate() measures the new lines' offset
+        bias_x_ = bias_y_ = 0.0;
+        ref_support_[0] = ref_support_[1] = params_.min_support_px;
+        untrackable_ = TrackLoss::None;
+    }
     tracked_in_row_ = tracked ? tracked_in_row_ + 1 : 0;
     ready_ = !lines_.empty();
 }

@@ -24,6 +24,12 @@
 //    inlier_rad)); the VP parameters' min_inliers, min_distinct_directions, min_confidence apply (the
 //    confidence being the inlier share in the strips: they hold mostly corridor lines, so FeatureExtractor
 //    gives a tracked frame the confidence of the full detection it is tracked from, not this share);
+//    the point reported is the strips' point plus the offset b = f_detected - f_strips,0 measured by calibrate()
+//    on the detection's own frame (normalized coordinates). The full detection's point comes from every line,
+//    the Manhattan frame and the integrity check's second vote; the strips see four lines. On yud-indoor's
+//    photographs the two differed by up to 2.7° on an unchanged frame, so the strips' own point lost the
+//    track (vp_jump) or moved the boundaries' rays out of their windows (boundary_lost) where nothing moved;
+//    with the offset an unchanged frame is tracked to the detection's point, and the strips measure its motion;
 //  - boundaries: each tracked boundary keeps its identity. Candidates are the strip segments below the
 //    filtered vanishing point (the α_f blend the temporal filter will give) that lie on a ray through it
 //    (their line within vp_distance_px of it, or both extremities within piece_fit_px of their
@@ -44,9 +50,19 @@
 //     0.7 rad/s at 15 fps is 2.7°, the constant-velocity prediction takes most of it);
 //  4. boundary_lost: a boundary tracked on the last frame is not found in its band;
 //  5. boundary_jump: its normal angle θ moved more than max_boundary_jump_rad from the prediction's;
-//  6. boundary_support: the pieces of its line (within 0.5°) sum to less than min_support_px;
+//  6. boundary_support: the pieces of its line (within 0.5°) sum to less than min_support_px, or, for a
+//     boundary that had less than that in the strips of its detection frame (the full detection accepts a
+//     boundary on one 20 px piece), to less than 3/4 of what it had there;
 //  7. inconsistent_width: the caller's integrity width check (corridor_check.hpp) fails on the tracked
 //     boundaries (FeatureExtractor declares it with refuse());
+// calibrate() runs the strips on the detection frame itself: when they give no point, or one farther than
+// max_vp_jump_rad from the detection's, or lose a boundary there, the lines cannot be tracked and the next
+// frame says so (vp_support, vp_jump, boundary_lost) without trying.
+// Line identity: a line's rate is taken from the nearest previous line of its kind within 3° (a full
+// detection may pick another line for a boundary: on P1080092 of yud-indoor the left one alternated between
+// two lines 9° apart, whose difference extrapolated lost the next frame); on tracked frames the extra lines
+// are re-measured on the inlier nearest each (within 3°) or kept, and every line keeps the detection's extent
+// along its ray, so that the strips, and calibrate()'s offset, stay those of the detection frame.
 // Full detections are never refused; a frame whose features are not valid (no corridor) resets the tracker.
 #pragma once
 #include <string>
@@ -158,6 +174,16 @@ public:
                  const std::vector<LineSegment>& non_vertical, const std::vector<bool>& vp_inlier,
                  const Boundaries& boundaries, bool tracked);
 
+    // After observe() of a full detection: measures, on that same frame, the point the strips along the new
+    // lines give (zero velocity) and keeps its offset from the detection's measurement (x_detected,
+    // y_detected, normalized): tracked frames report the strips' point plus that offset, so that an
+    // unchanged frame is tracked to the detection's own point. When the strips give no point, or one farther
+    // than max_vp_jump_rad from the detection's, the next track() declares that loss (vp_support, vp_jump):
+    // the tracked lines do not fix the point the full detection found.
+    void calibrate(const cv::Mat& gray, double x_detected, double y_detected);
+    double bias_x() const { return bias_x_; }
+    double bias_y() const { return bias_y_; }
+
     void reset();
     TrackLoss loss() const { return loss_; }
     // The caller refuses a frame track() accepted (a check it runs on the result): the frame is detected.
@@ -166,6 +192,18 @@ public:
 
 private:
     bool lose(TrackLoss why);
+    // Strips along `pred` (rays from (pu, pv), rectified [px]) and the window around that point: LSD on each,
+    // merged, classified; the vanishing point by least squares from (pu, pv). False when it has too little
+    // support (measurement->found false).
+    bool measure_strips(const cv::Mat& gray, double pu, double pv, const std::vector<TrackedLine>& pred,
+                        std::vector<LineSegment>* segments, std::vector<LineSegment>* vertical,
+                        std::vector<LineSegment>* non_vertical, VanishingPointMeasurement* measurement,
+                        int* raw_segments, TrackFrame* frame);
+    // Boundary line l re-measured through the point (fu, fv) on the strips' segments (see the header): the
+    // boundary and the length of its pieces, in [px]; or why it is lost.
+    TrackLoss measure_boundary(const TrackedLine& l, double fu, double fv, const std::vector<LineSegment>& segments,
+                               const std::vector<LineSegment>& vertical, Boundary* out, double* on_line,
+                               TrackFrame* frame) const;
 
     CameraModel camera_;
     LineTrackerParams params_;
@@ -182,6 +220,9 @@ private:
     TrackLoss loss_ = TrackLoss::NotReady;
     double vp_u_ = 0.0, vp_v_ = 0.0;    // last vanishing point, rectified [px]
     double vel_u_ = 0.0, vel_v_ = 0.0;  // its change over the last frame, in [px/frame]
+    double bias_x_ = 0.0, bias_y_ = 0.0;  // detection's point minus the strips' on its frame, normalized
+    TrackLoss untrackable_ = TrackLoss::None;  // calibrate() found the strips cannot fix the point
+    double ref_support_[2] = {0.0, 0.0};  // left / right boundary pieces in the detection frame's strips, [px]
     std::vector<TrackedLine> lines_;
 };
 
