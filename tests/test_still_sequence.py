@@ -61,3 +61,31 @@ def test_sequences_of_the_out_of_frame_photographs_only_and_a_still_camera():
     for f in frames:
         by.setdefault(f.image, []).append(f)
     assert all(a.status == b.status and abs(a.error_deg - b.error_deg) < 0.5 for a, b in by.values())
+
+
+def test_sequences_time_opencvs_lsd_alone_on_the_same_frames_and_summarise_the_speed():
+    """eval-perception --sequences' speed line (issue 13's "<= 0.15 of OpenCV's LSD alone on the same frames in
+    the same run"): with lsd_baseline every frame carries the LSD time, without it none does; sequence_speed
+    gives per set and over all the median step, the median LSD time and their ratio."""
+    import math
+
+    import numpy as np
+
+    from corridor_scene import shared_data
+    from wheelchair_vs import perception_eval as ev
+    from wheelchair_vs.commands.eval_perception import sequence_speed
+
+    root = shared_data("yud-indoor")
+    with_lsd = ev.evaluate_sequences(root, True, n_frames=3, lsd_baseline=True)
+    without = ev.evaluate_sequences(root, True, n_frames=3)
+    assert len(with_lsd) == len(without) == 42
+    assert all(math.isfinite(f.lsd_ms) and f.lsd_ms > 0 for f in with_lsd)
+    assert all(math.isnan(f.lsd_ms) for f in without)
+    s = sequence_speed({"yud-indoor": with_lsd})
+    assert set(s) == {"yud-indoor", "all"} and s["all"]["frames"] == 42
+    m = s["yud-indoor"]
+    assert m["median_ms_every_frame"] == np.median([f.ms for f in with_lsd])
+    assert m["lsd_alone_median_ms"] == np.median([f.lsd_ms for f in with_lsd])
+    assert m["ratio"] == m["median_ms_every_frame"] / m["lsd_alone_median_ms"]
+    assert m["tracked"] == sum(f.tracked for f in with_lsd) > 0
+    assert sequence_speed({"yud-indoor": without})["yud-indoor"]["ratio"] is None

@@ -25,7 +25,7 @@ from typing import Optional
 
 import numpy as np
 
-from . import ControlParams, PerceptionParams, Pipeline, WheelchairVsError
+from . import ControlParams, LineSegmentDetector, PerceptionParams, Pipeline, WheelchairVsError
 from .camera import Camera
 
 
@@ -206,17 +206,21 @@ class SequenceFrame:
     ms: float
     status: str = "ok"  # the pipeline's status (ok: the features the law acts on)
     track_loss: str = ""  # why the frame was not tracked (line_tracker.hpp), with tracking on
+    lsd_ms: float = float("nan")  # OpenCV's LSD alone (default parameters, full size) on this frame, when asked
 
 
 def evaluate_sequences(root: Path, tracking: bool, perception: Optional[PerceptionParams] = None,
                        n_frames: int = 30, in_frame_only: bool = True, out_of_frame_only: bool = False,
-                       **motion) -> list[SequenceFrame]:
+                       lsd_baseline: bool = False, **motion) -> list[SequenceFrame]:
     """Each photograph of a YUD set turned into a rotation sequence (still_sequence.py: exact, real textures),
     perceived frame after frame as the chair does (Pipeline.perceive, the temporal filter across frames, a reset
     between photographs), tracking on or off. The error of frame k is against R_k^T f of the photograph's truth.
     in_frame_only / out_of_frame_only: the photographs with the forward point in / out of frame only (neither:
     all); motion: rotation_sequence's pan_deg, tilt_deg, period_s, zoom (e.g. pan_deg=0, tilt_deg=0 for a
-    still camera)."""
+    still camera). lsd_baseline: also time OpenCV's LSD alone (default parameters, full size, as ``bench``) on
+    each frame, after the pipeline's step (SequenceFrame.lsd_ms)."""
+    import cv2
+
     from .still_sequence import rotation_sequence
 
     doc = json.loads((root / "ground_truth.json").read_text())
@@ -226,6 +230,7 @@ def evaluate_sequences(root: Path, tracking: bool, perception: Optional[Percepti
     K = np.array([[cam.fx, 0.0, cam.cx], [0.0, cam.fy, cam.cy], [0.0, 0.0, 1.0]])
     p = yud_perception(perception if perception is not None else PerceptionParams())
     p.tracking = bool(tracking)
+    lsd_full = LineSegmentDetector(processing_scale=1.0) if lsd_baseline else None
     out = []
     for item in sorted(doc["images"], key=lambda i: i["image"]):
         in_frame = bool(item.get("forward_in_frame", True))
@@ -243,8 +248,14 @@ def evaluate_sequences(root: Path, tracking: bool, perception: Optional[Percepti
             vp = f.measured_vp_px
             err = 90.0 if vp is None else angle_deg(direction_of_pixel(vcam, *vp),
                                                    seq.direction(k, item["forward_direction_camera"]))
+            lsd_ms = float("nan")
+            if lsd_full is not None:
+                gray = cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY) if frame.ndim == 3 else frame
+                t0 = time.perf_counter()
+                lsd_full.detect(gray)
+                lsd_ms = (time.perf_counter() - t0) * 1e3
             out.append(SequenceFrame(item["image"], k, bool(tracking), bool(res.tracked), bool(f.valid_vp), err, ms,
-                                     res.status, str(res.track_loss) if tracking else ""))
+                                     res.status, str(res.track_loss) if tracking else "", lsd_ms))
     return out
 
 

@@ -91,7 +91,24 @@ def sequence_summary(frames) -> dict:
             "ok_all": part(ok), "tracked": part([f for f in ok if f.tracked]),
             "detected": part([f for f in ok if not f.tracked]),
             "median_ms_every_frame": float(np.median([f.ms for f in frames])) if frames else None,
+            "lsd_alone_median_ms": _lsd_median(frames),
             "track_loss": dict(Counter(f.track_loss for f in frames if f.tracking))}
+
+
+def _lsd_median(frames):
+    t = [f.lsd_ms for f in frames if np.isfinite(f.lsd_ms)]
+    return float(np.median(t)) if t else None
+
+
+def sequence_speed(by_set: dict) -> dict:
+    """Tracking on, per set of photographs and all: the median whole step over every frame against OpenCV's LSD
+    alone on the same frames (issue 13's target: <= 3 ms, <= 0.15 of LSD alone)."""
+    out = {}
+    for name, frames in list(by_set.items()) + [("all", [f for fr in by_set.values() for f in fr])]:
+        step, lsd = (float(np.median([f.ms for f in frames])) if frames else None), _lsd_median(frames)
+        out[name] = {"frames": len(frames), "tracked": sum(f.tracked for f in frames), "median_ms_every_frame": step,
+                     "lsd_alone_median_ms": lsd, "ratio": step / lsd if step is not None and lsd else None}
+    return out
 
 
 def print_sequences(s: dict) -> None:
@@ -106,6 +123,11 @@ def print_sequences(s: dict) -> None:
         print(f"  tracking {mode:<3} {m['ok']}/{m['frames']} ok | " + " | ".join(cells)
               + f" | every frame {_fmt(m['median_ms_every_frame'], '.1f')} ms median")
     print("  track loss (on): " + ", ".join(f"{k} {v}" for k, v in sorted(on["track_loss"].items(), key=lambda kv: -kv[1])))
+    for name, m in s.get("speed_on", {}).items():
+        print(f"  tracking on, {name}: every frame {_fmt(m['median_ms_every_frame'], '.2f')} ms median "
+              f"({m['tracked']} of {m['frames']} frames tracked), OpenCV LSD alone on the same frames "
+              f"{_fmt(m['lsd_alone_median_ms'], '.2f')} ms: ratio {_fmt(m['ratio'], '.3f')} "
+              "(target <= 3 ms, <= 0.15)")
 
 
 def _row_json(r, peer_by):
@@ -165,8 +187,10 @@ def run(args) -> int:
     srows = None if args.no_synthetic else ev.evaluate_synthetic(perception=perception())
     seq = None
     if args.sequences:
-        seq = {mode: [f for d in (yud, more) if d in present for f in ev.evaluate_sequences(d, mode == "on", perception())]
-               for mode in ("off", "on")}
+        # Tracking on also times OpenCV's LSD alone on each frame (the same frames, the same run).
+        seq_sets = {mode: {d.name: ev.evaluate_sequences(d, mode == "on", perception(), lsd_baseline=mode == "on")
+                           for d in (yud, more) if d in present} for mode in ("off", "on")}
+        seq = {mode: [f for frames in sets.values() for f in frames] for mode, sets in seq_sets.items()}
         seq_out = {mode: ev.evaluate_sequences(more, mode == "on", perception(), in_frame_only=False,
                                                out_of_frame_only=True) if more in present else []
                    for mode in ("off", "on")}
@@ -197,7 +221,8 @@ def run(args) -> int:
         "synthetic": None if srows is None else {
             "poses": [{"y_m": r.y_m, "yaw_rad": r.yaw_rad, "valid": r.valid, "x_f_error": r.x_f_error,
                        "theta_m_error_rad": r.theta_m_error} for r in srows]},
-        "sequences": None if seq is None else {mode: sequence_summary(frames) for mode, frames in seq.items()},
+        "sequences": None if seq is None else {**{mode: sequence_summary(frames) for mode, frames in seq.items()},
+                                               "speed_on": sequence_speed(seq_sets["on"])},
         "sequences_out_of_frame": None if seq is None else {mode: sequence_summary(frames)
                                                             for mode, frames in seq_out.items()},
         "peer_lu2017": None if not peer_ok else {
