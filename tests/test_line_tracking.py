@@ -61,7 +61,7 @@ def test_tracked_flag_and_timing_stages_are_exposed(sequence):
 
 
 def test_tracking_is_off_by_default_and_can_be_switched_on():
-    # off until the closed-loop batches are measured with it (line_tracker.hpp, docs/line-tracking.md)
+    # off: a tracked frame keeps its detection's integrity verdict (line_tracker.hpp, docs/line-tracking.md)
     assert PerceptionParams().tracking is False
     p = PerceptionParams(tracking=True, tracking_revalidate_frames=5)
     assert p.tracking is True and p.tracking_revalidate_frames == 5

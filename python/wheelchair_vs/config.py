@@ -33,8 +33,8 @@ camera:
   fourcc: ""          # requested pixel format of a device, e.g. MJPG for high rates on USB cameras; "" = driver's
   timeout: 0.25       # no frame for this long -> stop the chair [s], 0 < timeout <= 0.3
   tracking: false     # line tracking between full detections, 2 ms instead of 6 per frame (docs/line-tracking.md);
-                      # off by default until the closed-loop batches are measured with it
-  line_detector: lsd  # full detection: lsd (OpenCV's LSD) or edlines (EDLines, 2.5x faster; on the held-out
+                      # off by default: it lets more wrong corridors through on out-of-frame scenes
+  line_detector: lsd  # full detection: lsd (OpenCV's LSD) or edlines (EDLines, 5.4 instead of 11.4 ms; on the held-out
                       # photographs it let 2 of 21 wrong corridors through where lsd let none: docs/perception-integrity.md)
 
 mount:                # camera on the chair, paper eq (1)-(2)

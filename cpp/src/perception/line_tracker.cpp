@@ -113,6 +113,10 @@ void LineTracker::reset() {
     loss_ = TrackLoss::NotReady;
     lines_.clear();
     vel_u_ = vel_v_ = 0.0;
+    clear_calibration();
+}
+
+void LineTracker::clear_calibration() {
     bias_x_ = bias_y_ = 0.0;
     ref_support_[0] = ref_support_[1] = params_.min_support_px;
     untrackable_ = TrackLoss::None;
@@ -394,9 +398,7 @@ bool LineTracker::track(const cv::Mat& gray, const VanishingPointState& vp, doub
 }
 
 void LineTracker::calibrate(const cv::Mat& gray, double x_detected, double y_detected) {
-    bias_x_ = bias_y_ = 0.0;
-    ref_support_[0] = ref_support_[1] = params_.min_support_px;
-    untrackable_ = TrackLoss::None;
+    clear_calibration();
     if (!ready_) return;
     std::vector<LineSegment> segments, vertical, non_vertical;
     VanishingPointMeasurement m;
@@ -466,21 +468,23 @@ void LineTracker::observe(const CorridorFeatures& f, const std::vector<LineSegme
         const double len = std::hypot(du, dv);
         if (len < 1e-6) continue;
         l.angle = std::atan2(dv, du);
-        ray_support(segments, u, v, du / len, dv / len, boundary_params_.vp_distance_px, &l.r_near, &l.r_far);
-        if (l.r_far <= l.r_near) {  // no segment on it (inferred geometry): the whole ray
-            l.r_near = 0.0;
-            l.r_far = len;
+        // On a tracked frame the extent along the ray stays the detection's (the strips, and so calibrate()'s
+        // offset, stay those of the detection frame, but for the motion).
+        const TrackedLine* prev = nullptr;
+        if (tracked)
+            for (const auto& o : old)
+                if (o.kind == l.kind) prev = &o;
+        if (prev) {
+            l.r_near = prev->r_near;
+            l.r_far = prev->r_far;
+        } else {
+            ray_support(segments, u, v, du / len, dv / len, boundary_params_.vp_distance_px, &l.r_near, &l.r_far);
+            if (l.r_far <= l.r_near) {  // no segment on it (inferred geometry): the whole ray
+                l.r_near = 0.0;
+                l.r_far = len;
+            }
         }
         l.rate = rate_of(l);
-        if (tracked) {
-            // The extent along the ray stays the detection's (the strips, and so calibrate()'s offset, stay
-            // those of the detection frame, but for the motion).
-            for (const auto& o : old)
-                if (o.kind == l.kind) {
-                    l.r_near = o.r_near;
-                    l.r_far = o.r_far;
-                }
-        }
         lines_.push_back(l);
     }
     // Extra lines: the longest vanishing-point inliers, spread in angle (extra_spacing_rad apart from every
@@ -544,11 +548,7 @@ void LineTracker::observe(const CorridorFeatures& f, const std::vector<LineSegme
             }
     vp_u_ = u;
     vp_v_ = v;
-    if (!tracked) {  // calibrate() measures the new lines' offset
-        bias_x_ = bias_y_ = 0.0;
-        ref_support_[0] = ref_support_[1] = params_.min_support_px;
-        untrackable_ = TrackLoss::None;
-    }
+    if (!tracked) clear_calibration();  // calibrate() measures the new lines' offset
     tracked_in_row_ = tracked ? tracked_in_row_ + 1 : 0;
     ready_ = !lines_.empty();
 }

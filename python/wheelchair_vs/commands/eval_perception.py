@@ -91,7 +91,6 @@ def sequence_summary(frames) -> dict:
             "ok_all": part(ok), "tracked": part([f for f in ok if f.tracked]),
             "detected": part([f for f in ok if not f.tracked]),
             "median_ms_every_frame": float(np.median([f.ms for f in frames])) if frames else None,
-            "lsd_alone_median_ms": _lsd_median(frames),
             "track_loss": dict(Counter(f.track_loss for f in frames if f.tracking))}
 
 

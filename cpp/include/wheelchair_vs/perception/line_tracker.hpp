@@ -82,9 +82,10 @@
 namespace wvs {
 
 struct LineTrackerParams {
-    // Track between full detections (false: detect every frame). Off by default: the closed-loop batches
-    // (docs/simulator.md) and SAFETY.md's fault table are measured with detection on every frame; a chair
-    // YAML turns it on with camera.tracking (docs/line-tracking.md).
+    // Track between full detections (false: detect every frame). Off by default: a tracked frame keeps the
+    // integrity verdict of its detection, and on the out-of-frame photographs' rotation sequences that lets
+    // more wrong corridors through than a detection every frame (docs/line-tracking.md); SAFETY.md's fault
+    // table is measured with detection on every frame. A chair YAML turns it on with camera.tracking.
     bool enabled = false;
     double band_px = 10.0;                        // band half-width at the vanishing point, in [px]
     double band_angle_rad = 1.5 * M_PI / 180.0;   // band widening with the distance from the VP, in [rad]
@@ -192,6 +193,7 @@ public:
 
 private:
     bool lose(TrackLoss why);
+    void clear_calibration();  // no offset, the default support, nothing declared untrackable
     // Strips along `pred` (rays from (pu, pv), rectified [px]) and the window around that point: LSD on each,
     // merged, classified; the vanishing point by least squares from (pu, pv). False when it has too little
     // support (measurement->found false).
