@@ -78,6 +78,33 @@ def test_simulate_writes_video_camera_and_truth_and_its_counts_match_the_frames(
     assert r["tracking"]["tracked"] >= 0.5 * STATIC_FRAMES and r["tracking"]["detected"] >= 1
 
 
+def test_the_speed_is_the_whole_step_against_opencvs_lsd_alone_on_the_same_frames(static):
+    sp = static.report["speed"]
+    assert sp["threads"] == 1 and sp["tracking"] is True
+    assert sp["lsd_frames"] == STATIC_FRAMES  # LSD alone timed on every evaluated frame
+    rows = _read_csv(static.dir / "static.csv")
+    lsd = np.array([float(row["lsd_alone_ms"]) for row in rows])
+    total = np.array([float(row["ms_total"]) for row in rows])
+    assert (lsd > 0).all()
+    # the figures are the per-frame columns' medians (written to 6 significant digits) and their ratio
+    assert sp["opencv_lsd_alone_ms"]["median"] == pytest.approx(float(np.median(lsd)), rel=1e-4)
+    assert sp["total_ms"]["median"] == pytest.approx(float(np.median(total)), rel=1e-4)
+    assert sp["total_over_lsd_alone"] == pytest.approx(np.median(total) / np.median(lsd), rel=1e-3)
+    # LSD on the whole 640x480 frame costs more than a step that mostly tracks
+    assert sp["total_over_lsd_alone"] < 1.0
+    assert sp["targets"] == {"total_median_ms": 3.0, "total_over_lsd_alone": 0.15}
+
+
+def test_without_the_baseline_no_lsd_is_timed_and_the_text_says_so(static):
+    p = _eval_video(static.video, "--camera", static.camera, "--max-frames", 5, "--no-lsd-baseline")
+    assert p.returncode == 0, p.stderr
+    assert "LSD alone not timed: --no-lsd-baseline" in p.stdout
+    r = _json(_eval_video(static.video, "--camera", static.camera, "--max-frames", 5, "--no-lsd-baseline",
+                          "--json"))
+    assert r["speed"]["lsd_frames"] == 0 and r["speed"]["total_over_lsd_alone"] is None
+    assert r["speed"]["tracking"] is False  # the default chair: tracking off
+
+
 def test_a_static_camera_has_small_jitter(static):
     j = static.report["jitter"]
     assert j["x_f"]["pairs"] >= STATIC_FRAMES - 3

@@ -10,7 +10,10 @@ every frame of VIDEO (a video file OpenCV reads, or a folder of images) and repo
 - validity: the share of frames with the vanishing point, the left boundary, the right boundary, both, and
   the status counts as the pipeline names them;
 - time: median and 90th percentile of each stage of ``timings_ms`` and of the total, and tracked vs detected
-  frames when the pipeline says which (a ``tracked`` field, or a ``track*`` stage without ``lsd``).
+  frames when the pipeline says which (a ``tracked`` field, or a ``track*`` stage without ``lsd``);
+- speed: on one thread (the core's OpenCV and the cv2 module's, as ``bench``), the whole step's median beside
+  OpenCV's LSD alone (default parameters, full size) timed on the same frames right after each step, and their
+  ratio (issue 13: median <= 3 ms at 640x480 and <= 0.15 of LSD alone, tracking on).
 
 ``wheelchair-vs eval-video --simulate --out-video FILE`` renders a sequence with the simulator (a chair
 driving down a corridor; distorted lens, sensor noise, exposure drift, motion blur), writes it with
@@ -51,6 +54,9 @@ def register(subparsers) -> None:
     p.add_argument("--tracking", choices=("on", "off"), default=None,
                    help="line tracking between full detections (default: the --config's camera.tracking, else "
                         "off as on the chair by default; docs/line-tracking.md)")
+    p.add_argument("--no-lsd-baseline", action="store_true",
+                   help="do not time OpenCV's LSD alone on each frame (the speed baseline; it costs about 35 ms a "
+                        "640x480 frame)")
     p.add_argument("--json", action="store_true", help="one JSON document on stdout instead of the text report")
     p.add_argument("--csv", metavar="FILE", type=Path, default=None, help="per-frame rows to FILE")
     p.add_argument("--overlay", metavar="DIR", type=Path, default=None,
@@ -151,12 +157,12 @@ def _pipeline(args):
             camera_file = cfg.path(cfg.camera.calibration)
     if camera_file is None:
         raise WheelchairVsError("no calibration: give --camera FILE (or a --config with camera.calibration)")
-    if getattr(args, "tracking", None) is not None:
-        from .. import PerceptionParams
+    from .. import PerceptionParams
 
-        perception = perception if perception is not None else PerceptionParams()
+    perception = perception if perception is not None else PerceptionParams()
+    if getattr(args, "tracking", None) is not None:
         perception.tracking = args.tracking == "on"
-    return Pipeline(Camera.from_file(camera_file), control, perception), str(camera_file)
+    return Pipeline(Camera.from_file(camera_file), control, perception), str(camera_file), bool(perception.tracking)
 
 
 def tracking_of(result):
@@ -205,8 +211,15 @@ def evaluate(args):
     from ..sources import ImageFolderSource, SourceError
     from . import output_folder
 
-    pipe, camera_file = _pipeline(args)
+    from .. import LineSegmentDetector, set_num_threads
+
+    # One thread, as bench: the speed target is a one-thread figure (the core's OpenCV is Debian's, the cv2
+    # module's another build: both are set).
+    set_num_threads(1)
+    cv2.setNumThreads(1)
+    pipe, camera_file, tracking = _pipeline(args)
     cam = pipe.camera
+    lsd_alone = None if getattr(args, "no_lsd_baseline", False) else LineSegmentDetector(processing_scale=1.0)
     source = _open(args.video, args.fps, args.pattern)
     truth = read_truth(args.truth) if args.truth is not None else None
     if args.overlay is not None:
@@ -239,8 +252,15 @@ def evaluate(args):
                 errors.append(f"frame {frame.index}: {exc}")
                 bar.update(1)
                 continue
+            wall_ms = (time.perf_counter() - t0) * 1e3
             row = frame_row(frame.index, frame.stamp, frame.path, result)
-            row["wall_ms"] = (time.perf_counter() - t0) * 1e3
+            row["wall_ms"] = wall_ms
+            if lsd_alone is not None:  # the baseline: OpenCV's LSD alone on the same frame, right after the step
+                img = frame.image
+                gray = img if img.ndim == 2 else cv2.cvtColor(img, cv2.COLOR_BGR2GRAY)
+                t0 = time.perf_counter()
+                lsd_alone.detect(gray)
+                row["lsd_alone_ms"] = (time.perf_counter() - t0) * 1e3
             if truth is not None:
                 row.update(truth.get(frame.index, {}))
             rows.append(row)
@@ -262,6 +282,7 @@ def evaluate(args):
                                 f"file looks truncated (expected all of them; --max-frames {read} evaluates the "
                                 "readable part)")
     report = summarize(rows, trend_window=args.trend_window, errors=errors)
+    report["speed"]["tracking"] = tracking
     report["source"] = {"video": str(args.video), "kind": source.info.kind, "camera": camera_file,
                         "width": cam.width, "height": cam.height, "fps": source.info.fps,
                         "frames_announced": announced, "frames_read": read, "unreadable_skipped": len(skipped),
@@ -379,9 +400,26 @@ def summarize(rows, trend_window: int = TREND_WINDOW, errors=()) -> dict:
         "note": None if indicators else "the pipeline reports no tracking (no 'tracked' field, no 'track' stage): "
                                         "every frame counted as detected",
     }
+    report["speed"] = speed_block(rows)
     if any("gt_x_f" in r for r in rows):
         report["truth"] = _truth_block(rows, trend_window)
     return report
+
+
+SPEED_TARGETS = {"total_median_ms": 3.0, "total_over_lsd_alone": 0.15}  # issue 13, 640x480, tracking on
+
+
+def speed_block(rows) -> dict:
+    """The whole step (timings_ms total) over every frame against OpenCV's LSD alone on the same frames
+    (``lsd_alone_ms``, when timed): medians, p90s and the ratio of the medians."""
+    total = [r["timings_ms"].get("total", math.nan) for r in rows]
+    total = [v for v in total if math.isfinite(v)]
+    lsd = [r["lsd_alone_ms"] for r in rows if math.isfinite(r.get("lsd_alone_ms", math.nan))]
+    out = {"threads": 1, "total_ms": _stats(total), "opencv_lsd_alone_ms": _stats(lsd), "lsd_frames": len(lsd),
+           "total_over_lsd_alone": None, "targets": SPEED_TARGETS}
+    if total and lsd and out["opencv_lsd_alone_ms"]["median"] > 0:
+        out["total_over_lsd_alone"] = out["total_ms"]["median"] / out["opencv_lsd_alone_ms"]["median"]
+    return out
 
 
 def _truth_block(rows, window: int) -> dict:
@@ -556,6 +594,17 @@ def print_report(r: dict) -> None:
     print("status: " + ", ".join(f"{k} {n}" for k, n in r["status"].items()))
     print("time [ms], median / p90: " + ", ".join(f"{k} {_fmt(q['median'], '.2f')} / {_fmt(q['p90'], '.2f')}"
                                                   for k, q in r["timing_ms"].items()))
+    sp = r["speed"]
+    mode = {True: "tracking on", False: "tracking off"}.get(sp.get("tracking"), "")
+    line = (f"speed ({mode + ', ' if mode else ''}{sp['threads']} thread): whole step median "
+            f"{_fmt(sp['total_ms']['median'], '.2f')} ms")
+    if sp["lsd_frames"]:
+        line += (f"; OpenCV LSD alone on the same {sp['lsd_frames']} frames {_fmt(sp['opencv_lsd_alone_ms']['median'], '.2f')}"
+                 f" ms; ratio {_fmt(sp['total_over_lsd_alone'], '.3f')} (targets, tracking on at 640x480: median <= "
+                 f"{sp['targets']['total_median_ms']:g} ms, ratio <= {sp['targets']['total_over_lsd_alone']:g})")
+    else:
+        line += " (LSD alone not timed: --no-lsd-baseline)"
+    print(line)
     tr = r["tracking"]
     if tr["indicator"] is None:
         print(f"tracking: {tr['note']} ({tr['detected']})")
