@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from wheelchair_vs import WheelchairVsError
-from wheelchair_vs.still_sequence import rotation_sequence
+from wheelchair_vs.still_sequence import CameraArtifacts, rotation_sequence
 
 K = np.array([[600.0, 0.0, 320.0], [0.0, 600.0, 240.0], [0.0, 0.0, 1.0]])
 
@@ -34,6 +34,63 @@ def test_a_direction_is_seen_where_the_turned_camera_projects_it():
         np.testing.assert_allclose(seq.direction(k, d), dk)
         moved = max(moved, np.linalg.norm(expected - (seq.K @ (d / d[2]))[:2]))
     assert moved > 20.0  # the camera did turn (2.5 deg at f' = 690 px is 30 px)
+
+
+def test_artifacts_that_add_nothing_give_the_exact_sequence():
+    img = _dot_image([0.12, -0.05, 1.0])
+    exact = rotation_sequence(img, K, n_frames=4)
+    none = rotation_sequence(img, K, n_frames=4, artifacts=CameraArtifacts(sub_poses=1, noise_dn=0.0,
+                                                                         exposure_drift=0.0, jpeg_quality=0))
+    for a, b in zip(exact.frames, none.frames):
+        np.testing.assert_array_equal(a, b)
+    for a, b in zip(exact.rotations, none.rotations):
+        np.testing.assert_allclose(a, b)
+
+
+def test_motion_blur_is_the_mean_of_the_poses_over_the_exposure_and_the_truth_the_middle_one():
+    d = np.array([0.12, -0.05, 1.0])
+    img = _dot_image(d)
+    a = CameraArtifacts(exposure_s=0.1, sub_poses=3, noise_dn=0.0, exposure_drift=0.0, jpeg_quality=0)
+    blurred = rotation_sequence(img, K, n_frames=6, fps=15.0, artifacts=a)
+    # the same motion sampled at 30 fps: frame 2k is t = k/15, frame 2k - 1 is 1/30 s earlier, and 3 poses over
+    # 0.1 s ending at t are at t - 0.1, t - 0.05, t (independent of the implementation: 60 fps frames)
+    fine = rotation_sequence(img, K, n_frames=6 * 4 + 1, fps=60.0)
+    for k in range(1, 6):
+        poses = [fine.frames[4 * k + j].astype(np.float32) for j in (-6, -3, 0)] if 4 * k >= 6 else None
+        if poses is None:
+            continue
+        expected = np.clip(np.rint(np.mean(poses, axis=0)), 0, 255)
+        assert np.abs(blurred.frames[k].astype(float) - expected).max() <= 1.0
+        np.testing.assert_allclose(blurred.rotations[k], fine.rotations[4 * k - 3])
+    # the blurred dot is longer than the sharp one along the pan (it moved 30 px in 2.5 deg)
+    assert (blurred.frames[3] > 20).sum() > (fine.frames[12] > 20).sum()
+
+
+def test_noise_exposure_and_codec_are_what_they_say():
+    flat = np.full((480, 640), 100, np.uint8)
+    a = CameraArtifacts(sub_poses=1, noise_dn=2.0, exposure_drift=0.15, exposure_period_s=9.0, jpeg_quality=0)
+    seq = rotation_sequence(flat, K, n_frames=20, fps=15.0, artifacts=a)
+    k = 17  # t = 17/15 s: gain 1 + 0.15 sin(2 pi t / 9)
+    gain = 1.0 + 0.15 * np.sin(2 * np.pi * (k / 15.0) / 9.0)
+    f = seq.frames[k].astype(float)
+    assert f.mean() == pytest.approx(100.0 * gain, abs=0.05)
+    assert f.std() == pytest.approx(2.0, rel=0.05)
+    assert not np.array_equal(seq.frames[3], seq.frames[4])  # independent noise per frame
+    # the codec: JPEG at quality 75 changes a sharp edge by a few grey levels (ringing), not more
+    edge = np.zeros((480, 640), np.uint8)
+    edge[:, 300:] = 200
+    c = CameraArtifacts(sub_poses=1, noise_dn=0.0, exposure_drift=0.0, jpeg_quality=75)
+    coded = rotation_sequence(edge, K, n_frames=2, artifacts=c).frames[0].astype(float)
+    sharp = rotation_sequence(edge, K, n_frames=2).frames[0].astype(float)
+    err = np.abs(coded - sharp)
+    assert 0 < err.mean() < 3.0 and err.max() >= 2
+
+
+@pytest.mark.parametrize("field,value", [("sub_poses", 0), ("noise_dn", -1.0), ("exposure_drift", 1.5),
+                                         ("jpeg_quality", 101), ("exposure_s", float("nan"))])
+def test_out_of_range_artifacts_are_refused_by_name(field, value):
+    with pytest.raises(WheelchairVsError, match=f"{field} = {value}"):
+        rotation_sequence(np.zeros((480, 640), np.uint8), K, n_frames=2, artifacts=CameraArtifacts(**{field: value}))
 
 
 def test_a_zoom_that_shows_the_border_is_refused_by_name():
@@ -89,3 +146,23 @@ def test_sequences_time_opencvs_lsd_alone_on_the_same_frames_and_summarise_the_s
     assert m["ratio"] == m["median_ms_every_frame"] / m["lsd_alone_median_ms"]
     assert m["tracked"] == sum(f.tracked for f in with_lsd) > 0
     assert sequence_speed({"yud-indoor": without})["yud-indoor"]["ratio"] is None
+
+
+def test_sequences_with_camera_artifacts_are_other_frames_and_still_perceived():
+    """eval-perception --sequences --artifacts: evaluate_sequences hands the artifacts to every frame (the errors
+    differ from the exact frames'), and blur, noise, exposure and JPEG at the simulator's settings still leave
+    the corridor of most yud-indoor photographs found within its accuracy."""
+    import numpy as np
+
+    from corridor_scene import shared_data
+    from wheelchair_vs import perception_eval as ev
+    from wheelchair_vs.still_sequence import CameraArtifacts
+
+    root = shared_data("yud-indoor")
+    exact = ev.evaluate_sequences(root, False, n_frames=2)
+    art = ev.evaluate_sequences(root, False, n_frames=2, artifacts=CameraArtifacts())
+    assert [(f.image, f.frame) for f in exact] == [(f.image, f.frame) for f in art]
+    assert sum(abs(a.error_deg - b.error_deg) > 1e-6 for a, b in zip(exact, art)) >= 20  # other frames
+    ok = [f.error_deg for f in art if f.status == "ok"]
+    assert len(ok) >= 24, len(ok)  # of 28
+    assert np.median(ok) < 1.0

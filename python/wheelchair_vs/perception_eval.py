@@ -211,14 +211,15 @@ class SequenceFrame:
 
 def evaluate_sequences(root: Path, tracking: bool, perception: Optional[PerceptionParams] = None,
                        n_frames: int = 30, in_frame_only: bool = True, out_of_frame_only: bool = False,
-                       lsd_baseline: bool = False, **motion) -> list[SequenceFrame]:
+                       lsd_baseline: bool = False, artifacts=None, **motion) -> list[SequenceFrame]:
     """Each photograph of a YUD set turned into a rotation sequence (still_sequence.py: exact, real textures),
     perceived frame after frame as the chair does (Pipeline.perceive, the temporal filter across frames, a reset
     between photographs), tracking on or off. The error of frame k is against R_k^T f of the photograph's truth.
     in_frame_only / out_of_frame_only: the photographs with the forward point in / out of frame only (neither:
     all); motion: rotation_sequence's pan_deg, tilt_deg, period_s, zoom (e.g. pan_deg=0, tilt_deg=0 for a
     still camera). lsd_baseline: also time OpenCV's LSD alone (default parameters, full size, as ``bench``) on
-    each frame, after the pipeline's step (SequenceFrame.lsd_ms)."""
+    each frame, after the pipeline's step (SequenceFrame.lsd_ms). artifacts: a still_sequence.CameraArtifacts
+    (motion blur, exposure drift, sensor noise, JPEG) applied to every frame, or None for the exact frames."""
     import cv2
 
     from .still_sequence import rotation_sequence
@@ -236,7 +237,7 @@ def evaluate_sequences(root: Path, tracking: bool, perception: Optional[Percepti
         in_frame = bool(item.get("forward_in_frame", True))
         if (in_frame_only and not in_frame) or (out_of_frame_only and in_frame):
             continue
-        seq = rotation_sequence(_imread(root / item["image"]), K, n_frames=n_frames, **motion)
+        seq = rotation_sequence(_imread(root / item["image"]), K, n_frames=n_frames, artifacts=artifacts, **motion)
         kv = seq.K
         vcam = Camera(cam.width, cam.height, kv[0, 0], kv[1, 1], kv[0, 2], kv[1, 2], [0.0] * 5)
         pipe = Pipeline(vcam, ControlParams.paper_defaults(), p)

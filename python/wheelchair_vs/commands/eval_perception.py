@@ -10,6 +10,7 @@ order (tuning) and not on the odd ones (held-out). Then the confidence curve: co
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -33,6 +34,10 @@ def register(subparsers) -> None:
                    help="also turn every in-frame YUD photograph into a rotation sequence (still_sequence.py: the "
                         "camera panning +-2.5 deg, tilting +-0.7 deg at 15 fps, 30 frames; exact, real textures) "
                         "and perceive it with tracking off and on: tracked vs detected frames, error and time")
+    p.add_argument("--artifacts", action="store_true",
+                   help="with --sequences: give every frame what a video camera adds (still_sequence.CameraArtifacts: "
+                        "motion blur over 1/30 s, auto-exposure drift, 2 DN noise, JPEG at quality 75, the "
+                        "simulator's camera settings) instead of the exact warp")
     p.add_argument("--overlay", type=Path, default=None, help="write the CMU overlays into this folder")
     p.add_argument("--json", action="store_true", help="one JSON document on stdout instead of the table")
     p.set_defaults(func=run)
@@ -112,8 +117,12 @@ def sequence_speed(by_set: dict) -> dict:
 
 def print_sequences(s: dict) -> None:
     on = s["on"]
+    a = s.get("artifacts")
+    frames = "exact frames" if not a else (
+        f"camera artifacts: blur of {a['sub_poses']} poses over {1e3 * a['exposure_s']:.0f} ms, exposure "
+        f"+-{100 * a['exposure_drift']:.0f} %, noise {a['noise_dn']:g} DN, JPEG {a['jpeg_quality']}")
     print(f"Rotation sequences ({on['images']} in-frame YUD photographs x 30 frames: pan +-2.5 deg, tilt +-0.7 deg, "
-          "15 fps; error of the frames left ok, deg; > 5 deg counted)")
+          f"15 fps, {frames}; error of the frames left ok, deg; > 5 deg counted)")
     for mode in ("off", "on"):
         m = s[mode]
         parts = [("ok", m["ok_all"])] + ([("tracked", m["tracked"]), ("detected", m["detected"])] if mode == "on" else [])
@@ -163,6 +172,16 @@ def run(args) -> int:
     from .. import PerceptionParams, WheelchairVsError
     from .. import perception_eval as ev
 
+    import cv2
+
+    from .. import set_num_threads
+    from ..still_sequence import CameraArtifacts
+
+    if args.artifacts and not args.sequences:
+        raise WheelchairVsError("--artifacts changes the rotation sequences: give it with --sequences")
+    # One thread (the core's OpenCV and the cv2 module's, which the peer uses), as bench: the times compare.
+    set_num_threads(1)
+    cv2.setNumThreads(1)
     data = args.data
     yud, cmu, more = data / "yud-indoor", data / "cmu-corridor", data / "yud-more"
     present = [d for d in (yud, cmu, more) if (d / "ground_truth.json").is_file()]
@@ -187,11 +206,13 @@ def run(args) -> int:
     seq = None
     if args.sequences:
         # Tracking on also times OpenCV's LSD alone on each frame (the same frames, the same run).
-        seq_sets = {mode: {d.name: ev.evaluate_sequences(d, mode == "on", perception(), lsd_baseline=mode == "on")
+        art = CameraArtifacts() if args.artifacts else None
+        seq_sets = {mode: {d.name: ev.evaluate_sequences(d, mode == "on", perception(), lsd_baseline=mode == "on",
+                                                         artifacts=art)
                            for d in (yud, more) if d in present} for mode in ("off", "on")}
         seq = {mode: [f for frames in sets.values() for f in frames] for mode, sets in seq_sets.items()}
         seq_out = {mode: ev.evaluate_sequences(more, mode == "on", perception(), in_frame_only=False,
-                                               out_of_frame_only=True) if more in present else []
+                                               out_of_frame_only=True, artifacts=art) if more in present else []
                    for mode in ("off", "on")}
     m_in = [r for r in mrows if r.in_frame]
     m_out = [r for r in mrows if not r.in_frame]
@@ -221,7 +242,8 @@ def run(args) -> int:
             "poses": [{"y_m": r.y_m, "yaw_rad": r.yaw_rad, "valid": r.valid, "x_f_error": r.x_f_error,
                        "theta_m_error_rad": r.theta_m_error} for r in srows]},
         "sequences": None if seq is None else {**{mode: sequence_summary(frames) for mode, frames in seq.items()},
-                                               "speed_on": sequence_speed(seq_sets["on"])},
+                                               "speed_on": sequence_speed(seq_sets["on"]),
+                                               "artifacts": None if art is None else dataclasses.asdict(art)},
         "sequences_out_of_frame": None if seq is None else {mode: sequence_summary(frames)
                                                             for mode, frames in seq_out.items()},
         "peer_lu2017": None if not peer_ok else {
