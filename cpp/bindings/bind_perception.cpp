@@ -158,6 +158,8 @@ void bind_perception(py::module_& m) {
            "share of the last frame's motion the prediction extrapolates (1: constant velocity, 0: none)");
     nested(fp, "tracking_min_support_px", &FeatureParams::tracking, &LineTrackerParams::min_support_px,
            "a tracked boundary's line pieces must sum to this, in [px]");
+    nested(fp, "tracking_piece_fit_px", &FeatureParams::tracking, &LineTrackerParams::piece_fit_px,
+           "a boundary piece's ends lie this close to a ray through the VP, in [px]");
     nested(fp, "tracking_max_vp_jump_rad", &FeatureParams::tracking, &LineTrackerParams::max_vp_jump_rad,
            "VP farther than this from its prediction: tracking lost, in [rad]");
     nested(fp, "vp_distance_px", &FeatureParams::boundary, &BoundaryParams::vp_distance_px,

@@ -98,7 +98,13 @@ struct LineTrackerParams {
     double max_boundary_jump_rad = 3.0 * M_PI / 180.0;  // boundary θ farther from its prediction: lost, [rad]
     double min_support_px = 40.0;                 // edge support of a tracked boundary, in [px]
     double select_sigma_rad = 0.75 * M_PI / 180.0;  // preference for the band line nearest the prediction
-    double piece_fit_px = 2.0;    // a boundary piece's ends lie this close to a ray through the VP, in [px]
+    // A boundary piece's ends lie this close to a ray through the VP, in [px]: 2.4 pixels of the strips' LSD image
+    // (processing scale 0.5 x strip_scale_across 2 x LSD's own 0.8). At 2 px the strips of a detection frame
+    // missed boundaries the detection had found (pieces 2.1-2.5 px off the ray through its point, which the
+    // detection lets lie up to vp_distance_px from the line) and chains of detections followed; 3 px was chosen
+    // on the tuning photographs' rotation sequences (2 / 3 / 4 px: tracked 334 / 348 / 355 exact, 291 / 318 / 330
+    // with camera artifacts; p90 error of tracked frames 1.40 / 1.40 / 1.45 and 1.58 / 1.49 / 1.55 deg).
+    double piece_fit_px = 3.0;
     double strip_scale_along = 1.0;   // strip resolution along the line, in LSD-image pixels per pixel
     double strip_scale_across = 2.0;  // across it: finer, the line's position is what the VP is made of
     double velocity_gain = 1.0;                   // g of the prediction (1: constant velocity, 0: position)
