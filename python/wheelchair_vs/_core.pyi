@@ -1109,6 +1109,14 @@ class PerceptionParams:
     def tracking_min_support_px(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def tracking_piece_fit_px(self) -> float:
+        """
+        a boundary piece's ends lie this close to a ray through the VP, in [px]
+        """
+    @tracking_piece_fit_px.setter
+    def tracking_piece_fit_px(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def tracking_revalidate_frames(self) -> int:
         """
         tracked frames in a row before a full detection re-validates
