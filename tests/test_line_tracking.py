@@ -126,3 +126,45 @@ def test_an_unchanged_frame_is_tracked_to_its_full_detections_own_point():
         assert second.status == "ok", image
         assert abs(second.error_deg - first.error_deg) < 1e-6, (image, first.error_deg, second.error_deg)
     assert tracked >= 13
+
+
+def test_a_floor_edge_a_few_pixels_off_the_ray_is_tracked_through_camera_artifacts():
+    """P1040863 of yud-indoor as a rotation sequence with camera artifacts (blur, exposure drift, noise, JPEG:
+    still_sequence.CameraArtifacts): the strips' pieces of its left floor edge lie 2.1-2.5 px from the ray through
+    the detection's point, so with a 2 px piece tolerance calibrate() declared the lines untrackable on most
+    detection frames and a chain of full detections followed (10 of 30 frames tracked; 22 with 3 px, the
+    default). The tracked frames stay on the truth."""
+    import json
+
+    import cv2
+
+    from corridor_scene import shared_data
+    from wheelchair_vs import Camera
+    from wheelchair_vs.perception_eval import angle_deg, direction_of_pixel, yud_perception
+    from wheelchair_vs.still_sequence import CameraArtifacts, rotation_sequence
+
+    root = shared_data("yud-indoor")
+    doc = json.loads((root / "ground_truth.json").read_text())
+    item = next(i for i in doc["images"] if i["image"] == "P1040863.jpg")
+    cam = Camera.from_dict(doc)
+    K = np.array([[cam.fx, 0.0, cam.cx], [0.0, cam.fy, cam.cy], [0.0, 0.0, 1.0]])
+    seq = rotation_sequence(cv2.imread(str(root / item["image"])), K, n_frames=30, artifacts=CameraArtifacts())
+    kv = seq.K
+    vcam = Camera(cam.width, cam.height, kv[0, 0], kv[1, 1], kv[0, 2], kv[1, 2], [0.0] * 5)
+
+    def run(**kw):
+        p = yud_perception(PerceptionParams(tracking=True, **kw))
+        pipe = Pipeline(vcam, ControlParams.paper_defaults(), p)
+        out = []
+        for k, frame in enumerate(seq.frames):
+            r = pipe.perceive(frame, k / seq.fps)
+            if r.tracked and r.status == "ok":
+                out.append(angle_deg(direction_of_pixel(vcam, *r.features.measured_vp_px),
+                                     seq.direction(k, item["forward_direction_camera"])))
+        return out
+
+    assert PerceptionParams().tracking_piece_fit_px == 3.0
+    tracked = run()
+    assert len(tracked) >= 18, f"{len(tracked)} of 30 tracked"
+    assert max(tracked) < 2.0
+    assert len(run(tracking_piece_fit_px=2.0)) <= 12  # the old tolerance: the chain of detections
