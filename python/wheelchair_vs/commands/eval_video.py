@@ -282,7 +282,7 @@ def evaluate(args):
                                 f"file looks truncated (expected all of them; --max-frames {read} evaluates the "
                                 "readable part)")
     report = summarize(rows, trend_window=args.trend_window, errors=errors)
-    report["speed"]["tracking"] = tracking
+    report["speed"].update(threads=1, tracking=tracking)  # what this run set (above) and perceived with
     report["source"] = {"video": str(args.video), "kind": source.info.kind, "camera": camera_file,
                         "width": cam.width, "height": cam.height, "fps": source.info.fps,
                         "frames_announced": announced, "frames_read": read, "unreadable_skipped": len(skipped),
@@ -415,7 +415,7 @@ def speed_block(rows) -> dict:
     total = [r["timings_ms"].get("total", math.nan) for r in rows]
     total = [v for v in total if math.isfinite(v)]
     lsd = [r["lsd_alone_ms"] for r in rows if math.isfinite(r.get("lsd_alone_ms", math.nan))]
-    out = {"threads": 1, "total_ms": _stats(total), "opencv_lsd_alone_ms": _stats(lsd), "lsd_frames": len(lsd),
+    out = {"total_ms": _stats(total), "opencv_lsd_alone_ms": _stats(lsd), "lsd_frames": len(lsd),
            "total_over_lsd_alone": None, "targets": SPEED_TARGETS}
     if total and lsd and out["opencv_lsd_alone_ms"]["median"] > 0:
         out["total_over_lsd_alone"] = out["total_ms"]["median"] / out["opencv_lsd_alone_ms"]["median"]
@@ -596,7 +596,8 @@ def print_report(r: dict) -> None:
                                                   for k, q in r["timing_ms"].items()))
     sp = r["speed"]
     mode = {True: "tracking on", False: "tracking off"}.get(sp.get("tracking"), "")
-    line = (f"speed ({mode + ', ' if mode else ''}{sp['threads']} thread): whole step median "
+    threads = f"{sp['threads']} thread" if sp.get("threads") else ""
+    line = (f"speed ({', '.join(x for x in (mode, threads) if x)}): whole step median "
             f"{_fmt(sp['total_ms']['median'], '.2f')} ms")
     if sp["lsd_frames"]:
         line += (f"; OpenCV LSD alone on the same {sp['lsd_frames']} frames {_fmt(sp['opencv_lsd_alone_ms']['median'], '.2f')}"
