@@ -166,3 +166,43 @@ def test_sequences_with_camera_artifacts_are_other_frames_and_still_perceived():
     ok = [f.error_deg for f in art if f.status == "ok"]
     assert len(ok) >= 24, len(ok)  # of 28
     assert np.median(ok) < 1.0
+
+
+def test_frame_to_frame_counts_jumps_between_consecutive_frames_of_one_photograph_only():
+    import math
+
+    from wheelchair_vs.perception_eval import SequenceFrame, frame_to_frame
+
+    def fr(image, k, th_m, th_l=float("nan")):
+        return SequenceFrame(image, k, False, False, True, 0.5, 1.0, theta_m=math.radians(th_m),
+                             theta_l=math.radians(th_l))
+
+    nan = float("nan")
+    frames = [fr("a", 0, 10.0, 30.0), fr("a", 1, 11.0, 30.5), fr("a", 2, 15.0, 36.0),  # jumps 1, 4; 0.5, 5.5
+              fr("b", 0, 40.0, 31.0),                                                    # another photograph
+              fr("b", 2, 41.0, 31.0),                                                    # not consecutive
+              fr("b", 3, nan, 31.2)]                                                     # no theta_m
+    s = frame_to_frame(frames)
+    assert s["theta_m_pairs"] == 2
+    assert s["theta_m_jump_deg"]["median"] == pytest.approx(2.5)
+    assert s["theta_m_jump_deg"]["max"] == pytest.approx(4.0)
+    assert s["theta_m_jumps_over"] == 1
+    assert (s["boundary_pairs"], s["boundary_changes_over"]) == (3, 1)
+    assert frame_to_frame([])["theta_m_jump_deg"] is None
+
+
+def test_tracking_holds_the_boundaries_that_a_detection_every_frame_swaps():
+    """On real textures a full detection on every frame often picks another of the scene's floor-parallel
+    lines for a boundary (a skirting's top or foot, a carpet border), and theta_m jumps with it; tracking keeps
+    each boundary's identity. Measured on yud-indoor's 14 photographs x 30 frames: a boundary changed by more
+    than 3 deg between consecutive frames in 231 of 614 pairs with detection on every frame, in 80 of 616 with
+    tracking; |d theta_m| median 4.75 deg against 0.62 deg."""
+    from corridor_scene import shared_data
+    from wheelchair_vs import perception_eval as ev
+
+    root = shared_data("yud-indoor")
+    off = ev.frame_to_frame(ev.evaluate_sequences(root, False, n_frames=12))
+    on = ev.frame_to_frame(ev.evaluate_sequences(root, True, n_frames=12))
+    assert off["boundary_pairs"] > 200 and on["boundary_pairs"] > 200
+    assert on["boundary_changes_over"] < 0.6 * off["boundary_changes_over"], (on, off)
+    assert on["theta_m_jump_deg"]["median"] < 0.5 * off["theta_m_jump_deg"]["median"], (on, off)

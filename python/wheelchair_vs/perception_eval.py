@@ -207,6 +207,9 @@ class SequenceFrame:
     status: str = "ok"  # the pipeline's status (ok: the features the law acts on)
     track_loss: str = ""  # why the frame was not tracked (line_tracker.hpp), with tracking on
     lsd_ms: float = float("nan")  # OpenCV's LSD alone (default parameters, full size) on this frame, when asked
+    theta_m: float = float("nan")  # the median line's angle (eq 5) when the frame is ok, in [rad]
+    theta_l: float = float("nan")  # the boundaries' normal angles when found (ok or not), in [rad]
+    theta_r: float = float("nan")
 
 
 def evaluate_sequences(root: Path, tracking: bool, perception: Optional[PerceptionParams] = None,
@@ -255,9 +258,38 @@ def evaluate_sequences(root: Path, tracking: bool, perception: Optional[Percepti
                 t0 = time.perf_counter()
                 lsd_full.detect(gray)
                 lsd_ms = (time.perf_counter() - t0) * 1e3
+            nan = float("nan")
             out.append(SequenceFrame(item["image"], k, bool(tracking), bool(res.tracked), bool(f.valid_vp), err, ms,
-                                     res.status, str(res.track_loss) if tracking else "", lsd_ms))
+                                     res.status, str(res.track_loss) if tracking else "", lsd_ms,
+                                     float(f.theta_m) if res.status == "ok" and f.valid else nan,
+                                     float(f.theta_l) if f.valid_left else nan,
+                                     float(f.theta_r) if f.valid_right else nan))
     return out
+
+
+def frame_to_frame(frames, boundary_jump_deg: float = 3.0) -> dict:
+    """Temporal stability of the features over consecutive frames of the same photograph: |Δθ_m| between two ok
+    frames (median, p90, max, in [deg], and how many pairs exceed boundary_jump_deg), and how often a boundary
+    found in both frames changed its angle by more than boundary_jump_deg (a full detection picking another of
+    the scene's floor-parallel lines: a skirting's top or foot, a carpet's border). A rotation sequence turns
+    the camera by at most 0.52 deg a frame, which moves θ_m and the boundaries' normal angles far less than
+    that, so what these count is the perception's own jumping."""
+    dm, changes, pairs = [], 0, 0
+    for a, b in zip(frames, frames[1:]):
+        if a.image != b.image or b.frame != a.frame + 1:
+            continue
+        if math.isfinite(a.theta_m) and math.isfinite(b.theta_m):
+            dm.append(math.degrees(abs(b.theta_m - a.theta_m)))
+        for x, y in ((a.theta_l, b.theta_l), (a.theta_r, b.theta_r)):
+            if math.isfinite(x) and math.isfinite(y):
+                pairs += 1
+                changes += math.degrees(abs(y - x)) > boundary_jump_deg
+    d = np.asarray(dm, float)
+    return {"theta_m_pairs": int(d.size),
+            "theta_m_jump_deg": None if d.size == 0 else {"median": float(np.median(d)),
+                                                         "p90": float(np.percentile(d, 90)), "max": float(d.max())},
+            "theta_m_jumps_over": int((d > boundary_jump_deg).sum()), "boundary_pairs": pairs,
+            "boundary_changes_over": changes, "threshold_deg": boundary_jump_deg}
 
 
 def _adapt_peer_to_opencv(module) -> None:

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..perception_eval import WRONG_DEG
+from ..perception_eval import WRONG_DEG, frame_to_frame
 
 
 def register(subparsers) -> None:
@@ -96,7 +96,8 @@ def sequence_summary(frames) -> dict:
             "ok_all": part(ok), "tracked": part([f for f in ok if f.tracked]),
             "detected": part([f for f in ok if not f.tracked]),
             "median_ms_every_frame": float(np.median([f.ms for f in frames])) if frames else None,
-            "track_loss": dict(Counter(f.track_loss for f in frames if f.tracking))}
+            "track_loss": dict(Counter(f.track_loss for f in frames if f.tracking)),
+            "stability": frame_to_frame(frames)}
 
 
 def _lsd_median(frames):
@@ -130,6 +131,13 @@ def print_sequences(s: dict) -> None:
                  f"{_fmt(p['median_ms'], '.1f')} ms" for name, p in parts]
         print(f"  tracking {mode:<3} {m['ok']}/{m['frames']} ok | " + " | ".join(cells)
               + f" | every frame {_fmt(m['median_ms_every_frame'], '.1f')} ms median")
+    for mode in ("off", "on"):
+        st = s[mode]["stability"]
+        j = st["theta_m_jump_deg"] or {}
+        print(f"  tracking {mode:<3} frame to frame: |d theta_m| median {_fmt(j.get('median'), '.2f')}, p90 "
+              f"{_fmt(j.get('p90'), '.2f')} deg, > {st['threshold_deg']:g} deg in {st['theta_m_jumps_over']} of "
+              f"{st['theta_m_pairs']} pairs of ok frames; a boundary's angle changed > {st['threshold_deg']:g} deg in "
+              f"{st['boundary_changes_over']} of {st['boundary_pairs']} pairs")
     print("  track loss (on): " + ", ".join(f"{k} {v}" for k, v in sorted(on["track_loss"].items(), key=lambda kv: -kv[1])))
     for name, m in s.get("speed_on", {}).items():
         print(f"  tracking on, {name}: every frame {_fmt(m['median_ms_every_frame'], '.2f')} ms median "
