@@ -92,6 +92,18 @@ def test_line_detector_selects_the_detector_of_a_full_detection(tmp_path):
         config_from_dict(data)
 
 
+def test_boundary_hold_sets_the_full_detections_hysteresis_and_is_bounded(tmp_path):
+    data = example(tmp_path)
+    assert data["camera"]["boundary_hold"] == 0  # off in the template: not yet measured in the closed loop
+    assert config_from_dict(data).perception_params().boundary_hold_gain == 0.0
+    data["camera"]["boundary_hold"] = 3
+    assert config_from_dict(data).perception_params().boundary_hold_gain == 3.0
+    for bad in (-1, 101, "a lot"):
+        data["camera"]["boundary_hold"] = bad
+        with pytest.raises(ConfigError, match=r"camera\.boundary_hold"):
+            config_from_dict(data)
+
+
 def test_explicit_margins_are_used_without_a_chair_width_and_refused_with_one(tmp_path):
     data = example(tmp_path)
     data["mount"]["chair_width"] = 0

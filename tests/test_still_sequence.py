@@ -206,3 +206,20 @@ def test_tracking_holds_the_boundaries_that_a_detection_every_frame_swaps():
     assert off["boundary_pairs"] > 200 and on["boundary_pairs"] > 200
     assert on["boundary_changes_over"] < 0.6 * off["boundary_changes_over"], (on, off)
     assert on["theta_m_jump_deg"]["median"] < 0.5 * off["theta_m_jump_deg"]["median"], (on, off)
+
+
+def test_the_boundary_hysteresis_halves_the_swaps_of_a_detection_every_frame():
+    """BoundaryParams.hold_gain (PerceptionParams.boundary_hold_gain, a chair YAML's camera.boundary_hold): a full
+    detection prefers the floor-parallel line nearest the last frame's boundary. Measured on the tuning
+    photographs' sequences (yud-indoor and yud-more's tuning half, 30 frames): swaps 363 / 249 / 203 of 909 pairs
+    with gain 0 / 1 / 3, the vanishing point unchanged; here yud-indoor, 12 frames."""
+    from corridor_scene import shared_data
+    from wheelchair_vs import PerceptionParams
+    from wheelchair_vs import perception_eval as ev
+
+    root = shared_data("yud-indoor")
+    off = ev.evaluate_sequences(root, False, n_frames=12)
+    held = ev.evaluate_sequences(root, False, PerceptionParams(boundary_hold_gain=3.0), n_frames=12)
+    a, b = ev.frame_to_frame(off), ev.frame_to_frame(held)
+    assert b["boundary_changes_over"] < 0.7 * a["boundary_changes_over"], (a, b)
+    assert [f.error_deg for f in off] == [f.error_deg for f in held]  # the point does not depend on it

@@ -166,6 +166,11 @@ void bind_perception(py::module_& m) {
            "");
     nested(fp, "foot_distance_px", &FeatureParams::boundary, &BoundaryParams::foot_distance_px,
            "");
+    nested(fp, "boundary_hold_gain", &FeatureParams::boundary, &BoundaryParams::hold_gain,
+           "boundary hysteresis: a candidate near the last frame's boundary scores up to 1 + this times more "
+           "(0: off, the default)");
+    nested(fp, "boundary_hold_sigma_rad", &FeatureParams::boundary, &BoundaryParams::hold_sigma_rad,
+           "angular width of the boundary hysteresis, in [rad]");
     nested(fp, "integrity_checks", &FeatureParams::check, &CorridorCheckParams::enabled,
            "corridor integrity checks (not_a_corridor, inconsistent_width); False: every frame passes");
     nested(fp, "forward_margin", &FeatureParams::check, &CorridorCheckParams::forward_margin,

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "perception_scene.hpp"
+#include "wheelchair_vs/error.hpp"
 #include "wheelchair_vs/perception/boundary_detector.hpp"
 #include "wheelchair_vs/perception/feature_extractor.hpp"
 #include "wheelchair_vs/perception/floor_end_detector.hpp"
@@ -141,4 +142,42 @@ TEST(FloorEnd, ALineAcrossTheFloorWithFloorOnBothSidesIsNotTheEnd) {
     // A wall standing above it (darker) makes it the end of the floor.
     gray(cv::Rect(0, 0, 640, 400)).setTo(30);
     EXPECT_NEAR(wvs::detect_floor_end(joint, 320, 200, b, kCam, {}, &gray), 400.0, 1e-9);
+}
+
+TEST(BoundaryDetector, HysteresisKeepsTheLastFramesLineUnlessAnotherClearlyWins) {
+    // BoundaryParams::hold_gain: two floor-parallel candidates on the left, no feet, so scored by length / 100 px:
+    // A 2.83, B 1.57, 4.6° apart. Alone A wins; with the last frame's boundary on B and hold_gain 3 (σ 1.5°),
+    // B scores 1.57 (1 + 3) = 6.3 against A's 2.83 (1 + 3 e^(-½ (4.6/1.5)²)) = 2.9 and wins; with hold_gain 0,
+    // or the last boundary 10° away from both, A wins.
+    const double vu = 320, vv = 200;
+    const wvs::LineSegment A{vu - 20, vv + 20, vu - 220, vv + 220};   // 45°, 283 px
+    const wvs::LineSegment B{vu - 17, vv + 20, vu - 119, vv + 140};   // 40.4° from the v axis, 157 px
+    const std::vector<wvs::LineSegment> cands{A, B};
+    auto left_phi_deg = [&](const wvs::Boundaries& b) {
+        const double du = b.left.segment[2] - b.left.segment[0], dv = b.left.segment[3] - b.left.segment[1];
+        return std::atan2(std::abs(du), dv) * 180.0 / M_PI;
+    };
+    wvs::BoundaryParams p;
+    const auto alone = wvs::detect_boundaries(cands, {}, vu, vv, kCam, p);
+    ASSERT_TRUE(alone.left.found);
+    EXPECT_NEAR(left_phi_deg(alone), 45.0, 0.1);
+    wvs::Boundaries last;
+    last.left.found = true;
+    const double phi_b = std::atan2(119.0 - 17.0, 140.0 - 20.0);  // B's direction from the point
+    last.left.segment = {vu, vv, vu - 300.0 * std::sin(phi_b), vv + 300.0 * std::cos(phi_b)};
+    EXPECT_NEAR(left_phi_deg(wvs::detect_boundaries(cands, {}, vu, vv, kCam, p, nullptr, &last)), 45.0, 0.1)
+        << "hold_gain 0 (the default): no hysteresis";
+    p.hold_gain = 3.0;
+    EXPECT_NEAR(left_phi_deg(wvs::detect_boundaries(cands, {}, vu, vv, kCam, p, nullptr, &last)),
+                phi_b * 180.0 / M_PI, 0.1);
+    wvs::Boundaries far = last;
+    const double phi_far = phi_b - 10.0 * M_PI / 180.0;
+    far.left.segment = {vu, vv, vu - 300.0 * std::sin(phi_far), vv + 300.0 * std::cos(phi_far)};
+    EXPECT_NEAR(left_phi_deg(wvs::detect_boundaries(cands, {}, vu, vv, kCam, p, nullptr, &far)), 45.0, 0.1);
+    wvs::BoundaryParams bad;
+    bad.hold_gain = -1.0;
+    EXPECT_THROW(bad.validate(), wvs::Error);
+    bad.hold_gain = 1.0;
+    bad.hold_sigma_rad = 0.0;
+    EXPECT_THROW(bad.validate(), wvs::Error);
 }

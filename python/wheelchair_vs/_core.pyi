@@ -929,6 +929,22 @@ class PerceptionParams:
     def alpha_f(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def boundary_hold_gain(self) -> float:
+        """
+        boundary hysteresis: a candidate near the last frame's boundary scores up to 1 + this times more (0: off, the default)
+        """
+    @boundary_hold_gain.setter
+    def boundary_hold_gain(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def boundary_hold_sigma_rad(self) -> float:
+        """
+        angular width of the boundary hysteresis, in [rad]
+        """
+    @boundary_hold_sigma_rad.setter
+    def boundary_hold_sigma_rad(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def ed_anchor_threshold(self) -> int:
         """
         EDLines: anchor's |grad I| above its neighbours'

@@ -36,6 +36,9 @@ camera:
                       # off by default: it lets more wrong corridors through on out-of-frame scenes
   line_detector: lsd  # full detection: lsd (OpenCV's LSD) or edlines (EDLines, 5.4 instead of 11.4 ms; on the held-out
                       # photographs it let 2 of 21 wrong corridors through where lsd let none: docs/perception-integrity.md)
+  boundary_hold: 0     # boundary hysteresis of a full detection (0 = off): a wall/floor line near the last frame's
+                      # scores up to 1 + this times more; 3 halves the boundary swaps between frames on real
+                      # textures (docs/perception-integrity.md, "Frame to frame"); not yet measured in the closed loop
 
 mount:                # camera on the chair, paper eq (1)-(2)
   h: 0.8              # camera height above the floor [m]
@@ -206,6 +209,7 @@ class CameraConfig:
     timeout: float = 0.25
     tracking: bool = False  # line tracking between full detections (docs/line-tracking.md)
     line_detector: str = "lsd"  # detector of a full detection: "lsd" or "edlines" (docs/perception-integrity.md)
+    boundary_hold: float = 0.0  # boundary hysteresis gain of a full detection, 0 = off (BoundaryParams::hold_gain)
 
 
 _MOUNT = CameraMount()  # the core's defaults: the mount is declared once, in camera_mount.hpp
@@ -316,6 +320,7 @@ class ChairConfig:
         p.level_camera_prior = bool(self.mount.level_camera)
         p.tracking = bool(self.camera.tracking)
         p.line_detector = self.camera.line_detector
+        p.boundary_hold_gain = float(self.camera.boundary_hold)
         return p
 
     def control_params(self):
@@ -390,7 +395,8 @@ def config_from_dict(data: Any, base_dir: Optional[Path] = None) -> ChairConfig:
         "fourcc": _fourcc,
         "timeout": lambda p, v: _number(p, v, maximum=_caps()["frame_timeout"], **pos),
         "tracking": _boolean,
-        "line_detector": lambda p, v: _choice(p, v, ("lsd", "edlines"))})
+        "line_detector": lambda p, v: _choice(p, v, ("lsd", "edlines")),
+        "boundary_hold": lambda p, v: _number(p, v, minimum=0.0, maximum=100.0)})
     _fill(cfg.mount, data.get("mount"), "mount", {
         # Plausible for a camera on a wheelchair, in [m]: 0.2 to 2.5 m above the floor, within 1 m of the
         # chair's centre line, from 1 m behind to 2 m ahead of the axle.

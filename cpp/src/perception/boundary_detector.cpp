@@ -20,6 +20,8 @@ void BoundaryParams::validate() const {
     require_in_range("boundary floor_edge_max_angle_rad", floor_edge_max_angle_rad, 0.0, M_PI / 4);
     require_in_range("boundary floor_edge_min_length", floor_edge_min_length, 0.0, 1.0);
     require_finite("boundary floor_edge_contrast", floor_edge_contrast);
+    require_in_range("boundary hold_gain", hold_gain, 0.0, 100.0);
+    require_in_range("boundary hold_sigma_rad", hold_sigma_rad, 1e-4, M_PI / 4);
 }
 
 namespace {
@@ -79,7 +81,7 @@ Boundary make_boundary(const Candidate& c, double vp_u, double vp_v, const Camer
 
 Boundaries detect_boundaries(const std::vector<LineSegment>& segments, const std::vector<LineSegment>& vertical,
                              double vp_u, double vp_v, const CameraModel& camera, const BoundaryParams& p,
-                             const cv::Mat* gray) {
+                             const cv::Mat* gray, const Boundaries* previous) {
     p.validate();
     require_finite("vanishing point u", vp_u);
     require_finite("vanishing point v", vp_v);
@@ -116,6 +118,19 @@ Boundaries detect_boundaries(const std::vector<LineSegment>& segments, const std
         const double r1 = q1.dot(d), r2 = q2.dot(d);
         side[left ? 0 : 1].push_back({d, std::atan2(std::abs(d.x()), d.y()), len, std::min(r1, r2),
                                       std::max(r1, r2), feet, feet + len / p.length_norm_px});
+    }
+    // Hysteresis: the last frame's boundary on each side, as an angle φ from the v axis (its segment runs from
+    // its vanishing point down to the border).
+    for (int k = 0; k < 2 && previous && p.hold_gain > 0.0; ++k) {
+        const Boundary& pb = k == 0 ? previous->left : previous->right;
+        if (!pb.found) continue;
+        const double du = pb.segment[2] - pb.segment[0], dv = pb.segment[3] - pb.segment[1];
+        if (!(dv > 1e-9)) continue;
+        const double phi_prev = std::atan2(std::abs(du), dv);
+        for (auto& c : side[k]) {
+            const double z = (c.phi - phi_prev) / p.hold_sigma_rad;
+            c.score *= 1.0 + p.hold_gain * std::exp(-0.5 * z * z);
+        }
     }
     Boundaries out;
     for (int k = 0; k < 2; ++k) {

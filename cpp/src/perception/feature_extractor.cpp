@@ -188,6 +188,7 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
         f.valid_vp = st.valid;
         if (!st.valid) {
             det.boundaries = Boundaries{};
+            last_boundaries_ = Boundaries{};
             record("boundaries");
             tracker_.observe(f, det.segments, det.non_vertical, det.vp_inlier, det.boundaries, tracked_);
             return f;
@@ -204,7 +205,8 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
     const auto& tb = det.boundaries.left.found ? det.boundaries.left.segment : det.boundaries.right.segment;
     if (!tracked_ || std::hypot(tb[0] - f.vp_u, tb[1] - f.vp_v) > 0.5)
         det.boundaries =
-            detect_boundaries(det.segments, det.vertical, f.vp_u, f.vp_v, camera_, params_.boundary, &gray);
+            detect_boundaries(det.segments, det.vertical, f.vp_u, f.vp_v, camera_, params_.boundary, &gray,
+                              &last_boundaries_);
     const Boundary& L = det.boundaries.left;
     const Boundary& R = det.boundaries.right;
     f.valid_left = L.found;
@@ -259,6 +261,7 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
         f.confidence = corridor_confidence(f, params_.check.agree_rad);
     }
     if (!tracked_ && f.valid()) held_ = f;
+    last_boundaries_ = f.valid() ? det.boundaries : Boundaries{};  // a frame without a corridor holds nothing
     record("boundaries");
     tracker_.observe(f, det.segments, det.non_vertical, det.vp_inlier, det.boundaries, tracked_);
     if (params_.tracking.enabled && !tracked_ && f.valid()) {

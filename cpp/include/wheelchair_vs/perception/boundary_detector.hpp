@@ -33,6 +33,13 @@ struct BoundaryParams {
     double floor_edge_max_angle_rad = 6.0 * M_PI / 180.0;  // skirting top/bottom angle gap, in [rad]
     double floor_edge_min_length = 0.35;  // of the winner's length
     double floor_edge_contrast = 20.0;    // band vs floor mean intensity, in gray levels
+    // Hysteresis (off by default): with the last frame's boundaries given, a candidate's score is multiplied by
+    // 1 + hold_gain exp(-½ ((φ - φ_prev) / hold_sigma_rad)²), φ its angle from the image v axis on its side and
+    // φ_prev the last boundary's, so that a full detection keeps the floor-parallel line it chose unless
+    // another one clearly wins (on real textures a detection every frame swaps a boundary for another such line
+    // in 38 % of consecutive frames: docs/perception-integrity.md, "Frame to frame").
+    double hold_gain = 0.0;               // 0: no hysteresis
+    double hold_sigma_rad = 1.5 * M_PI / 180.0;
 
     void validate() const;  // throws wvs::Error naming the first bad field
 };
@@ -53,9 +60,9 @@ struct Boundaries {
 
 // segments: all candidates, vertical: the vertical ones; (vp_u, vp_v) the vanishing point in rectified
 // pixels; gray: the rectified 8-bit image, full size or downscaled (optional: without it no skirting
-// correction).
+// correction); previous: the last frame's boundaries (optional: the hysteresis above, with hold_gain > 0).
 Boundaries detect_boundaries(const std::vector<LineSegment>& segments, const std::vector<LineSegment>& vertical,
                              double vp_u, double vp_v, const CameraModel& camera, const BoundaryParams& params = {},
-                             const cv::Mat* gray = nullptr);
+                             const cv::Mat* gray = nullptr, const Boundaries* previous = nullptr);
 
 }  // namespace wvs

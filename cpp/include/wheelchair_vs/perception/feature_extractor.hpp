@@ -77,6 +77,7 @@ public:
     void reset() {
         vp_.reset();
         tracker_.reset();
+        last_boundaries_ = Boundaries{};
     }
     // W_cor used to infer a missing boundary, in [m] (> 0, finite).
     void set_corridor_width(double width_m);
@@ -98,6 +99,7 @@ private:
     LineTracker tracker_;
     bool tracked_ = false;
     CorridorFeatures held_;  // the last valid full detection: integrity figures and confidence for tracked frames
+    Boundaries last_boundaries_;  // the last valid frame's, for the boundary hysteresis (BoundaryParams::hold_gain)
     std::vector<LineSegment> horizon_input_;  // non-vertical segments before the re-fit (the horizon vote's input)
 };
 
