@@ -74,6 +74,25 @@ def test_the_tracking_option_reaches_the_perception_of_the_loop():
     assert not any(off)
 
 
+def test_the_boundary_hold_option_reaches_the_perception_of_the_loop(monkeypatch):
+    """Scenario.boundary_hold (evaluate --boundary-hold G) is the chair YAML's camera.boundary_hold: the loop's
+    pipeline is built with that hysteresis gain; 0 (off) by default."""
+    from wheelchair_vs.sim import closed_loop
+
+    made = []
+    real = closed_loop.make_perception_params
+
+    def spy(*args, **kw):
+        p = real(*args, **kw)
+        made.append(p.boundary_hold_gain)
+        return p
+
+    monkeypatch.setattr(closed_loop, "make_perception_params", spy)
+    run(Scenario(user="drifting", width_m=1.2, length_m=3.0, seed=4, boundary_hold=3.0), "assist")
+    run(Scenario(user="drifting", width_m=1.2, length_m=3.0, seed=4), "assist")
+    assert made == [3.0, 0.0]
+
+
 def test_the_products_defaults_reach_the_simulated_chair():
     p = make_control_params(Scenario())
     assert str(p.law).lower().endswith(ControlConfig.law) and ControlConfig.law == "reach"

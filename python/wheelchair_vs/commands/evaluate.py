@@ -18,6 +18,7 @@ the table.
 from __future__ import annotations
 
 import json
+import math
 import time
 from pathlib import Path
 
@@ -54,6 +55,9 @@ def register(subparsers) -> None:
     p.add_argument("--tracking", choices=("on", "off"), default="off",
                    help="line tracking between full detections in the perception (default off, as a chair YAML's "
                         "camera.tracking; docs/line-tracking.md)")
+    p.add_argument("--boundary-hold", metavar="GAIN", type=float, default=0.0,
+                   help="boundary hysteresis of the full detection (default 0: off, as a chair YAML's "
+                        "camera.boundary_hold; docs/perception-integrity.md)")
     p.add_argument("--set", metavar="FIELD=VALUE", action="append", default=[],
                    help="override a ControlParams field for every run, e.g. --set response_time=0.8 --set "
                         "gain_boost=1 (repeatable)")
@@ -92,6 +96,7 @@ def _draw(task: dict) -> dict:
     sc = Scenario(user=task["user"], width_m=task["width_m"], length_m=task["length_m"], seed=task["seed"],
                   perception=task["perception"], perception_error=task.get("perception_error", "none"),
                   render_step=task.get("render_step", 1), tracking=bool(task.get("tracking", False)),
+                  boundary_hold=float(task.get("boundary_hold", 0.0)),
                   control_overrides=dict(task["control_overrides"]))
     try:
         world = make_world(sc)
@@ -107,7 +112,8 @@ def _draw(task: dict) -> dict:
 
 def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.0, oracle: bool = False,
              quiet: bool = False, law: str = "reach", overrides: dict = None, jobs: int = 1,
-             perception_error: str = "none", render_step: int = 2, tracking: bool = False) -> dict:
+             perception_error: str = "none", render_step: int = 2, tracking: bool = False,
+             boundary_hold: float = 0.0) -> dict:
     from tqdm import tqdm
 
     from ..sim import MODES
@@ -120,7 +126,7 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
     t0 = time.perf_counter()
     tasks = [{"user": users[i % len(users)], "width_m": widths[(i // len(users)) % len(widths)], "seed": seed + i,
               "length_m": length, "perception": "oracle" if oracle else "pipeline", "perception_error": perception_error,
-              "render_step": render_step, "tracking": tracking,
+              "render_step": render_step, "tracking": tracking, "boundary_hold": boundary_hold,
               "control_overrides": {"law": law, **(overrides or {})}} for i in range(runs)]
     with tqdm(total=len(tasks), unit="draw", disable=quiet, desc=f"evaluating ({jobs} jobs)") as bar:
         def progress(task, result):
@@ -142,16 +148,19 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
                + ("" if perception_error == "none" else f" --perception-error {perception_error}")
                + ("" if oracle else f" --render-step {render_step}")
                + (" --tracking on" if tracking and not oracle else "")
+               + (f" --boundary-hold {boundary_hold:g}" if boundary_hold and not oracle else "")
                + f" --jobs {jobs} --out {out}")
     doc = {"command": command, "date": time.strftime("%Y-%m-%d"), "length_m": length, "runs": runs, "seed": seed, "users": list(users), "widths_m": list(widths),
-           "perception": "oracle" if oracle else "pipeline", "perception_error": perception_error, "render_step": render_step, "tracking": bool(tracking and not oracle), "loop": "loop.ChairLoop (SafetySupervisor)",
+           "perception": "oracle" if oracle else "pipeline", "perception_error": perception_error, "render_step": render_step, "tracking": bool(tracking and not oracle),
+           "boundary_hold": 0.0 if oracle else float(boundary_hold), "loop": "loop.ChairLoop (SafetySupervisor)",
            "transport": "in-process", "jobs": jobs, "law": law, "overrides": dict(overrides or {}), "modes": modes,
            "by_user": by_user,
            "skipped": skipped, "wall_time_s": wall}
     write_batch(out, doc, f"# wheelchair-vs evaluate: {runs} runs, seed {seed}, perception {doc['perception']}"
                           f"{'' if perception_error == 'none' else ' + error model ' + perception_error}"
                           f"{'' if oracle else f' (render step {render_step})'}"
-                          f"{', tracking on' if tracking and not oracle else ''}, "
+                          f"{', tracking on' if tracking and not oracle else ''}"
+                          f"{f', boundary hold {boundary_hold:g}' if boundary_hold and not oracle else ''}, "
                           f"law {law}, the chair's loop (loop.ChairLoop, SafetySupervisor)", length,
                 extra_lines=[f"{effort_line(modes)}.", "", f"Reproduce: `{command}`"])
     (out / "summary.json").write_text(json.dumps(json_ready(batch_summary(doc)), indent=2, allow_nan=False))
@@ -227,16 +236,24 @@ def evaluate_faults_command(runs: int, seed: int, out: Path, users, widths, leng
     return doc
 
 
+def _hold(gain: float) -> float:
+    if not (math.isfinite(gain) and 0.0 <= gain <= 100.0):
+        raise ValueError(f"--boundary-hold = {gain}: expected a gain in [0, 100] (0: off)")
+    return gain
+
+
 def _run(args) -> int:
     users = [u.strip() for u in args.users.split(",") if u.strip()]
     if args.ros:
         from ..config import ControlConfig
         from ..ros import sil as ros_sil
 
-        if args.law != ControlConfig.law or args.set or args.perception_error != "none" or args.tracking == "on":
+        if (args.law != ControlConfig.law or args.set or args.perception_error != "none" or args.tracking == "on"
+                or args.boundary_hold):
             # the node reads its parameters from its chair YAML: the run would silently measure the defaults
             raise ValueError("--ros runs the real node with the chair YAML's defaults (law "
-                             f"{ControlConfig.law}); --law, --set, --perception-error and --tracking are not passed to it")
+                             f"{ControlConfig.law}); --law, --set, --perception-error, --tracking and "
+                             "--boundary-hold are not passed to it")
 
         if args.faults:
             ros_sil.evaluate_ros_faults(args.runs, args.seed, Path(args.out), users, _floats(args.widths),
@@ -256,5 +273,5 @@ def _run(args) -> int:
     evaluate(args.runs, args.seed, Path(args.out), users, _floats(args.widths), length=args.length,
              oracle=args.oracle, quiet=args.quiet, law=args.law, overrides=_overrides(args.set),
              jobs=_jobs(args.jobs), perception_error=_error_model(args.perception_error),
-             render_step=args.render_step, tracking=args.tracking == "on")
+             render_step=args.render_step, tracking=args.tracking == "on", boundary_hold=_hold(args.boundary_hold))
     return 0

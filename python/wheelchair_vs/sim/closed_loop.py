@@ -75,6 +75,7 @@ class Scenario:
     # sim/perception_error.yaml: bias, AR(1) jitter, dropouts, bursts of wrong readings) or a YAML model's path.
     perception_error: str = "none"
     tracking: bool = False              # line tracking between full detections (camera.tracking of a chair YAML)
+    boundary_hold: float = 0.0          # boundary hysteresis of a full detection (camera.boundary_hold), 0 = off
     odometry: bool = True               # the chair's measured velocity reaches the loop (as ROS odom would)
     render: Optional[bool] = None       # render frames (default: with the pipeline, or when video is wanted)
     fault: Optional[Fault] = None       # an injected fault (faults.py), None for a clean run
@@ -113,13 +114,14 @@ def make_world(sc: Scenario):
     return CorridorWorld(spec)
 
 
-def make_perception_params(tracking: bool = False):
+def make_perception_params(tracking: bool = False, boundary_hold: float = 0.0):
     """The perception of the simulated chair: its camera is mounted level (camera_pose has no pitch), so the
-    vanishing-point search may use the level camera's vertical when blur skews the measured one; tracking as a
-    chair YAML's camera.tracking."""
+    vanishing-point search may use the level camera's vertical when blur skews the measured one; tracking and
+    the boundary hysteresis as a chair YAML's camera.tracking and camera.boundary_hold."""
     perception = PerceptionParams()
     perception.level_camera_prior = True
     perception.tracking = bool(tracking)
+    perception.boundary_hold_gain = float(boundary_hold)
     return perception
 
 
@@ -311,7 +313,7 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
     rig.log.perceived = perceives
     params, stick, chair, log = rig.params, rig.stick, rig.chair, rig.log
     clock, camera, device, dt_frame = rig.clock, rig.camera, rig.device, rig.dt_frame
-    pipeline = Pipeline(rig.cam, params, make_perception_params(sc.tracking)) if use_pipeline else None
+    pipeline = Pipeline(rig.cam, params, make_perception_params(sc.tracking, sc.boundary_hold)) if use_pipeline else None
     gt_now: list = [None]  # the current pose's ground truth (CorridorFeatures), for the oracle perception
     perceive = pipeline.perceive if use_pipeline else (lambda image, t: _OracleResult(gt_now[0]))
     if perceives and sc.perception_error != "none":
