@@ -124,3 +124,46 @@ def test_the_shipped_monte_carlo_summary_is_the_products_batch_over_every_user_m
     assert s["command"].startswith("wheelchair-vs evaluate --runs ")
     lines = summary_lines(s)
     assert any(line.startswith("| **all** |") for line in lines) and any("Reproduce" in line for line in lines)
+
+
+def test_the_fault_batch_passes_tracking_and_the_boundary_hold_to_every_run(monkeypatch):
+    """evaluate --faults --tracking on --boundary-hold G measures that perception (before, both were silently
+    dropped and the table was the defaults'); faults.json says which perception it measured."""
+    from wheelchair_vs.sim import fault_eval
+
+    seen = []
+
+    def fake_run(sc, mode):
+        seen.append((sc.tracking, sc.boundary_hold, sc.fault.name, mode))
+        raise RuntimeError("stop here")  # the Scenario is what this test checks
+
+    monkeypatch.setattr(fault_eval, "run", fake_run)
+    task = {"fault": "dropped_frames", "seed": 3, "start_s": 3.0, "user": "tremor", "width_m": 1.8, "length_m": 7.0}
+    for extra, want in (({}, (False, 0.0)), ({"tracking": True, "boundary_hold": 3.0}, (True, 3.0))):
+        with pytest.raises(RuntimeError, match="stop here"):
+            fault_eval.fault_run({**task, **extra})
+        assert seen[-1] == (*want, "dropped_frames", "assist_haptic")
+
+    tasks = []
+    monkeypatch.setattr("wheelchair_vs.sim.batch.run_batch",
+                        lambda fn, ts, **kw: tasks.extend(ts) or [_fake_fault_row() for _ in ts])
+    doc = fault_eval.evaluate_faults(2, 5, ["tremor"], [1.8], names=["frozen_camera"], boundary_hold=3.0)
+    assert [t.get("boundary_hold") for t in tasks] == [3.0, 3.0] and not any("tracking" in t for t in tasks)
+    assert doc["perception"] == {"tracking": False, "boundary_hold": 3.0}
+    tasks.clear()
+    fault_eval.evaluate_faults(1, 5, ["tremor"], [1.8], names=["frozen_camera"])
+    assert "boundary_hold" not in tasks[0] and "tracking" not in tasks[0]  # earlier batches' cache keys stand
+
+
+def _fake_fault_row():
+    return {"collision": False, "unsafe_motion_events": 0, "stop_latency_s": 0.3, "rule_stop_latency_s": 0.1,
+            "reached_end": True, "min_clearance_m": 0.2}
+
+
+@pytest.mark.parametrize("flag", [["--law", "paper"], ["--set", "gain_boost=1"], ["--perception-error", "real"],
+                                  ["--oracle"]])
+def test_the_fault_batch_refuses_the_options_it_would_silently_ignore(tmp_path, capsys, flag):
+    rc = main(["evaluate", "--faults", "--runs", "1", "--out", str(tmp_path / "f"), "--quiet", *flag])
+    err = capsys.readouterr().err
+    assert rc == 2 and "--faults" in err and flag[0] in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "f" / "faults.json").exists()

@@ -212,7 +212,7 @@ def _floats(text: str):
 
 
 def evaluate_faults_command(runs: int, seed: int, out: Path, users, widths, length: float, quiet: bool,
-                            names=None, jobs: int = 1) -> dict:
+                            names=None, jobs: int = 1, tracking: bool = False, boundary_hold: float = 0.0) -> dict:
     from tqdm import tqdm
 
     from ..sim.fault_eval import evaluate_faults, format_fault_table
@@ -227,10 +227,12 @@ def evaluate_faults_command(runs: int, seed: int, out: Path, users, widths, leng
             bar.set_postfix_str(f"{name} {user}")
             bar.update(1)
         doc = evaluate_faults(runs, seed, users, widths, length=length, progress=progress, names=names, jobs=jobs,
-                              cache_dir=out / "draws")
+                              cache_dir=out / "draws", tracking=tracking, boundary_hold=boundary_hold)
     doc.update(runs_per_fault=runs, seed=seed, users=list(users), widths_m=list(widths), jobs=jobs,
                wall_time_s=time.perf_counter() - t0)
     (out / "faults.json").write_text(json.dumps(json_ready(doc), indent=2, allow_nan=False))
+    print(f"perception: full detection every frame{', tracking on' if tracking else ''}, boundary hold "
+          f"{boundary_hold:g}{' (off)' if not boundary_hold else ''}")
     print(format_fault_table(doc))
     print(f"wrote {out / 'faults.json'} in {doc['wall_time_s']:.0f} s")
     return doc
@@ -265,10 +267,18 @@ def _run(args) -> int:
                              quiet=args.quiet, oracle=args.oracle)
         return 0
     if args.faults:
+        from ..config import ControlConfig
+
+        if args.law != ControlConfig.law or args.set or args.perception_error != "none" or args.oracle:
+            # the fault batch runs the product's law on the real perception: the run would silently ignore them
+            raise ValueError("--faults runs the product's law (" + ControlConfig.law + ") on the perception of "
+                             "rendered frames; --law, --set, --perception-error and --oracle are not passed to "
+                             "it (--tracking and --boundary-hold are)")
         evaluate_faults_command(args.runs, args.seed, Path(args.out), users, _floats(args.widths),
                                 length=min(args.length, 12.0), quiet=args.quiet,
                                 names=[n.strip() for n in args.fault.split(",") if n.strip()] if args.fault else None,
-                                jobs=_jobs(args.jobs))
+                                jobs=_jobs(args.jobs), tracking=args.tracking == "on",
+                                boundary_hold=_hold(args.boundary_hold))
         return 0
     evaluate(args.runs, args.seed, Path(args.out), users, _floats(args.widths), length=args.length,
              oracle=args.oracle, quiet=args.quiet, law=args.law, overrides=_overrides(args.set),

@@ -94,7 +94,8 @@ def fault_run(task: dict) -> dict:
     """One run of one fault (module level: run in worker processes by sim.batch)."""
     fault = Fault(name=task["fault"], seed=task["seed"], start_s=task["start_s"], duration_s=1.5)
     sc = Scenario(user=task["user"], width_m=task["width_m"], length_m=task["length_m"], seed=task["seed"],
-                  fault=fault, max_time_s=45.0)
+                  fault=fault, max_time_s=45.0, tracking=bool(task.get("tracking", False)),
+                  boundary_hold=float(task.get("boundary_hold", 0.0)))
     log = run(sc, "assist_haptic")
     sp = SafetyParams.for_frame_rate(sc.fps)  # what closed_loop's make_supervisor uses
     return {
@@ -108,9 +109,11 @@ def fault_run(task: dict) -> dict:
 
 
 def evaluate_faults(runs: int, seed: int, users, widths, length: float = 12.0, progress=None, names=None,
-                    jobs: int = 1, cache_dir=None) -> dict:
-    """{"faults": {NAME: {"runs", "collisions", "unsafe_motion_events", "max_stop_latency_s", ...}}}; ``names``
-    picks some of FAULTS (default: all); ``jobs`` processes, resumable from ``cache_dir`` (sim/batch.py)."""
+                    jobs: int = 1, cache_dir=None, tracking: bool = False, boundary_hold: float = 0.0) -> dict:
+    """{"faults": {NAME: {"runs", "collisions", "unsafe_motion_events", "max_stop_latency_s", ...}},
+    "perception": {"tracking", "boundary_hold"}}; ``names`` picks some of FAULTS (default: all); ``jobs``
+    processes, resumable from ``cache_dir`` (sim/batch.py); ``tracking`` and ``boundary_hold`` set the
+    perception as a chair YAML's camera.tracking and camera.boundary_hold (Scenario)."""
     from .batch import run_batch
 
     names = list(names or FAULTS)
@@ -120,6 +123,12 @@ def evaluate_faults(runs: int, seed: int, users, widths, length: float = 12.0, p
     tasks = [{"fault": name, "seed": seed + i, "start_s": 3.0 + (i % 3) * 0.7, "user": users[i % len(users)],
               "width_m": widths[(i // len(users)) % len(widths)], "length_m": length}
              for name in names for i in range(runs)]
+    # Only non-default perception settings enter the task (its cache key): earlier batches stay resumable.
+    for task in tasks:
+        if tracking:
+            task["tracking"] = True
+        if boundary_hold:
+            task["boundary_hold"] = float(boundary_hold)
     results = run_batch(fault_run, tasks, jobs=jobs, cache_dir=cache_dir,
                         progress=(lambda task, _r: progress(task["fault"], task["user"])) if progress else None)
     out = {}
@@ -138,7 +147,7 @@ def evaluate_faults(runs: int, seed: int, users, widths, length: float = 12.0, p
             "min_clearance_m": float(min(r["min_clearance_m"] for r in rows)),
             "per_run": rows,
         }
-    return {"faults": out}
+    return {"faults": out, "perception": {"tracking": bool(tracking), "boundary_hold": float(boundary_hold)}}
 
 
 def format_fault_table(doc: dict) -> str:
