@@ -25,8 +25,9 @@ from typing import Optional
 
 import numpy as np
 
-from . import ControlParams, LineSegmentDetector, PerceptionParams, Pipeline, WheelchairVsError
+from . import ControlParams, PerceptionParams, Pipeline, WheelchairVsError
 from .camera import Camera
+from .lsd_baseline import LsdBaseline
 
 
 def _imread(path: Path, flags=None) -> np.ndarray:
@@ -223,7 +224,6 @@ def evaluate_sequences(root: Path, tracking: bool, perception: Optional[Percepti
     still camera). lsd_baseline: also time OpenCV's LSD alone (default parameters, full size, as ``bench``) on
     each frame, after the pipeline's step (SequenceFrame.lsd_ms). artifacts: a still_sequence.CameraArtifacts
     (motion blur, exposure drift, sensor noise, JPEG) applied to every frame, or None for the exact frames."""
-    import cv2
 
     from .still_sequence import rotation_sequence
 
@@ -234,7 +234,7 @@ def evaluate_sequences(root: Path, tracking: bool, perception: Optional[Percepti
     K = np.array([[cam.fx, 0.0, cam.cx], [0.0, cam.fy, cam.cy], [0.0, 0.0, 1.0]])
     p = yud_perception(perception if perception is not None else PerceptionParams())
     p.tracking = bool(tracking)
-    lsd_full = LineSegmentDetector(processing_scale=1.0) if lsd_baseline else None
+    lsd_full = LsdBaseline() if lsd_baseline else None
     out = []
     for item in sorted(doc["images"], key=lambda i: i["image"]):
         in_frame = bool(item.get("forward_in_frame", True))
@@ -252,12 +252,7 @@ def evaluate_sequences(root: Path, tracking: bool, perception: Optional[Percepti
             vp = f.measured_vp_px
             err = 90.0 if vp is None else angle_deg(direction_of_pixel(vcam, *vp),
                                                    seq.direction(k, item["forward_direction_camera"]))
-            lsd_ms = float("nan")
-            if lsd_full is not None:
-                gray = cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY) if frame.ndim == 3 else frame
-                t0 = time.perf_counter()
-                lsd_full.detect(gray)
-                lsd_ms = (time.perf_counter() - t0) * 1e3
+            lsd_ms = lsd_full.time_ms(frame) if lsd_full is not None else float("nan")
             nan = float("nan")
             out.append(SequenceFrame(item["image"], k, bool(tracking), bool(res.tracked), bool(f.valid_vp), err, ms,
                                      res.status, str(res.track_loss) if tracking else "", lsd_ms,

@@ -20,7 +20,6 @@ import json
 import math
 import os
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -102,16 +101,15 @@ def _errors(result, truth):
 def _run_sequence(args, perception_kw: dict) -> dict:
     """Perceive the rendered sequence with tracking on and off; timings per stage split by tracked/detected,
     OpenCV's LSD alone on each frame right after it, accuracy on the ground truth."""
-    import cv2
-
-    from .. import ControlParams, LineSegmentDetector, PerceptionParams, Pipeline
+    from .. import ControlParams, PerceptionParams, Pipeline
     from ..corridor_sequence import render_sequence
+    from ..lsd_baseline import SPEED_TARGETS, LsdBaseline, speed_ratio
 
     cam, frames = render_sequence(n_frames=args.frames)
-    lsd_full = LineSegmentDetector(processing_scale=1.0)  # OpenCV's LSD, default parameters
+    lsd_full = LsdBaseline()
     out = {"frames": len(frames), "source": "rendered corridor sequence (corridor_sequence.render_sequence), "
            f"{cam.width}x{cam.height}, k1 {cam.dist[0]:g}, noise, motion blur, 15 fps"}
-    lsd_ms = []
+    lsd_ms, on_total = [], []
     for mode, tracking in (("tracking_on", True), ("tracking_off", False)):
         pipe = Pipeline(cam, ControlParams.paper_defaults(), PerceptionParams(tracking=tracking, **perception_kw))
         stages = {"tracked": {}, "detected": {}}
@@ -135,10 +133,9 @@ def _run_sequence(args, perception_kw: dict) -> dict:
                         acc[kind][0].append(vp)
                     acc[kind][1].extend(bnd)
                 if tracking:
-                    gray = fr.image if fr.image.ndim == 2 else cv2.cvtColor(fr.image, cv2.COLOR_BGR2GRAY)
-                    t0 = time.perf_counter()
-                    lsd_full.detect(gray)
-                    lsd_ms.append((time.perf_counter() - t0) * 1e3)
+                    lsd_ms.append(lsd_full.time_ms(fr.image))
+        if tracking:
+            on_total = total
         out[mode] = {
             "total_ms": _stats(total),
             "share_tracked": n_tracked / len(frames),
@@ -149,8 +146,8 @@ def _run_sequence(args, perception_kw: dict) -> dict:
                                  "boundary": _stats(acc["tracked"][1] + acc["detected"][1])},
         }
     out["opencv_lsd_alone_ms"] = _stats(lsd_ms)
-    out["total_over_lsd_alone"] = out["tracking_on"]["total_ms"]["median"] / out["opencv_lsd_alone_ms"]["median"]
-    out["targets"] = {"total_median_ms": 3.0, "total_over_lsd_alone": 0.15}
+    out["total_over_lsd_alone"] = speed_ratio(on_total, lsd_ms)
+    out["targets"] = SPEED_TARGETS
     return out
 
 
@@ -192,7 +189,7 @@ def _print_sequence(seq: dict) -> None:
 def run(args) -> int:
     import cv2
 
-    from .. import Camera, ControlParams, PerceptionParams, Pipeline, set_num_threads
+    from .. import set_num_threads
     set_num_threads(1)
     cv2.setNumThreads(1)
     perception_kw = {"processing_scale": args.scale} if args.scale is not None else {}
@@ -218,7 +215,8 @@ def run(args) -> int:
 def _run_stills(args, perception_kw: dict) -> dict:
     import cv2
 
-    from .. import Camera, ControlParams, LineSegmentDetector, PerceptionParams, Pipeline
+    from .. import Camera, ControlParams, PerceptionParams, Pipeline
+    from ..lsd_baseline import LsdBaseline, speed_ratio
     frames = _frames(args.data)
     source = f"{len(frames)} photographs from {args.data}"
     if not frames:
@@ -233,7 +231,7 @@ def _run_stills(args, perception_kw: dict) -> dict:
                   for c, img in frames]
     pipes = {}
     stages: dict = {"tracked": {}, "detected": {}}
-    lsd_full = LineSegmentDetector(processing_scale=1.0)  # OpenCV's LSD, default parameters
+    lsd_full = LsdBaseline()
     lsd_ms = []
     n_tracked = n_later = 0
     dx, dth = [], []
@@ -260,9 +258,7 @@ def _run_stills(args, perception_kw: dict) -> dict:
                     if first.valid and res.features.valid:
                         dx.append(math.degrees(abs(math.atan(res.features.x_f) - math.atan(first.x_f))))
                         dth.append(math.degrees(abs(res.features.theta_m - first.theta_m)))
-            t0 = time.perf_counter()
-            lsd_full.detect(gray)
-            lsd_ms.append((time.perf_counter() - t0) * 1e3)
+            lsd_ms.append(lsd_full.time_ms(gray))
     table = {kind: {k: {"median_ms": float(np.median(v)), "worst_ms": float(np.max(v))} for k, v in st.items()}
              for kind, st in stages.items() if st}
     lsd = {"median_ms": float(np.median(lsd_ms)), "worst_ms": float(np.max(lsd_ms))}
@@ -270,7 +266,7 @@ def _run_stills(args, perception_kw: dict) -> dict:
         "frames": source, "steps": sum(len(st.get("total", [])) for st in stages.values()),
         "processing_scale": perception.processing_scale, "k1": args.k1, "stages": table,
         "opencv_lsd_alone": lsd,
-        "detected_total_over_lsd_alone": table["detected"]["total"]["median_ms"] / lsd["median_ms"],
+        "detected_total_over_lsd_alone": speed_ratio(stages["detected"]["total"], lsd_ms),
         "repeats_tracked": n_tracked, "repeats": n_later,
         "tracked_vs_detected_deg": {"vp": _stats(dx), "theta_m": _stats(dth)},
     }

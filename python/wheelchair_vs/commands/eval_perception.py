@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..lsd_baseline import speed_ratio
 from ..perception_eval import WRONG_DEG, frame_to_frame
 
 
@@ -112,7 +113,7 @@ def sequence_speed(by_set: dict) -> dict:
     for name, frames in list(by_set.items()) + [("all", [f for fr in by_set.values() for f in fr])]:
         step, lsd = (float(np.median([f.ms for f in frames])) if frames else None), _lsd_median(frames)
         out[name] = {"frames": len(frames), "tracked": sum(f.tracked for f in frames), "median_ms_every_frame": step,
-                     "lsd_alone_median_ms": lsd, "ratio": step / lsd if step is not None and lsd else None}
+                     "lsd_alone_median_ms": lsd, "ratio": speed_ratio([f.ms for f in frames], [f.lsd_ms for f in frames])}
     return out
 
 

@@ -32,6 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..lsd_baseline import SPEED_TARGETS, speed_ratio
+
 TREND_WINDOW = 9              # window of the local rate removed by the detrended jitter, in [frames] (0.6 s at 15 fps)
 SIM_FPS = 15.0                # rate of a simulated sequence, in [Hz] (the simulator's camera)
 SIM_WIDTH_M = 1.8             # simulated corridor width, in [m]: the default chair's corridor_width
@@ -211,7 +213,8 @@ def evaluate(args):
     from ..sources import ImageFolderSource, SourceError
     from . import output_folder
 
-    from .. import LineSegmentDetector, set_num_threads
+    from .. import set_num_threads
+    from ..lsd_baseline import LsdBaseline
 
     # One thread, as bench: the speed target is a one-thread figure (the core's OpenCV is Debian's, the cv2
     # module's another build: both are set).
@@ -219,7 +222,7 @@ def evaluate(args):
     cv2.setNumThreads(1)
     pipe, camera_file, tracking = _pipeline(args)
     cam = pipe.camera
-    lsd_alone = None if getattr(args, "no_lsd_baseline", False) else LineSegmentDetector(processing_scale=1.0)
+    lsd_alone = None if getattr(args, "no_lsd_baseline", False) else LsdBaseline()
     source = _open(args.video, args.fps, args.pattern)
     truth = read_truth(args.truth) if args.truth is not None else None
     if args.overlay is not None:
@@ -256,11 +259,7 @@ def evaluate(args):
             row = frame_row(frame.index, frame.stamp, frame.path, result)
             row["wall_ms"] = wall_ms
             if lsd_alone is not None:  # the baseline: OpenCV's LSD alone on the same frame, right after the step
-                img = frame.image
-                gray = img if img.ndim == 2 else cv2.cvtColor(img, cv2.COLOR_BGR2GRAY)
-                t0 = time.perf_counter()
-                lsd_alone.detect(gray)
-                row["lsd_alone_ms"] = (time.perf_counter() - t0) * 1e3
+                row["lsd_alone_ms"] = lsd_alone.time_ms(frame.image)
             if truth is not None:
                 row.update(truth.get(frame.index, {}))
             rows.append(row)
@@ -406,9 +405,6 @@ def summarize(rows, trend_window: int = TREND_WINDOW, errors=()) -> dict:
     return report
 
 
-SPEED_TARGETS = {"total_median_ms": 3.0, "total_over_lsd_alone": 0.15}  # issue 13, 640x480, tracking on
-
-
 def speed_block(rows) -> dict:
     """The whole step (timings_ms total) over every frame against OpenCV's LSD alone on the same frames
     (``lsd_alone_ms``, when timed): medians, p90s and the ratio of the medians."""
@@ -416,9 +412,7 @@ def speed_block(rows) -> dict:
     total = [v for v in total if math.isfinite(v)]
     lsd = [r["lsd_alone_ms"] for r in rows if math.isfinite(r.get("lsd_alone_ms", math.nan))]
     out = {"total_ms": _stats(total), "opencv_lsd_alone_ms": _stats(lsd), "lsd_frames": len(lsd),
-           "total_over_lsd_alone": None, "targets": SPEED_TARGETS}
-    if total and lsd and out["opencv_lsd_alone_ms"]["median"] > 0:
-        out["total_over_lsd_alone"] = out["total_ms"]["median"] / out["opencv_lsd_alone_ms"]["median"]
+           "total_over_lsd_alone": speed_ratio(total, lsd), "targets": SPEED_TARGETS}
     return out
 
 
