@@ -1,5 +1,7 @@
 """still_sequence.py: a rotation sequence made from one photograph maps every direction where a turned camera
 sees it (checked on a drawn dot, independently of the homography), and refuses a zoom that shows the border."""
+import json
+
 import numpy as np
 import pytest
 
@@ -223,3 +225,28 @@ def test_the_boundary_hysteresis_halves_the_swaps_of_a_detection_every_frame():
     a, b = ev.frame_to_frame(off), ev.frame_to_frame(held)
     assert b["boundary_changes_over"] < 0.7 * a["boundary_changes_over"], (a, b)
     assert [f.error_deg for f in off] == [f.error_deg for f in held]  # the point does not depend on it
+
+
+def test_eval_perception_hands_the_boundary_hold_to_every_sequence_and_refuses_a_bad_gain(tmp_path, monkeypatch,
+                                                                                          capsys):
+    """eval-perception --boundary-hold G: the rotation sequences are perceived with that hysteresis (the chair
+    YAML's camera.boundary_hold); a gain outside [0, 100] is one clear error naming it."""
+    from wheelchair_vs import perception_eval as ev
+    from wheelchair_vs.cli import main
+
+    for name in ("yud-indoor", "yud-more"):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "ground_truth.json").write_text("{}")
+    gains = []
+    monkeypatch.setattr(ev, "evaluate_yud", lambda root, p=None, halves=False: [])
+    monkeypatch.setattr(ev, "evaluate_sequences",
+                        lambda root, tracking, p=None, **kw: gains.append(p.boundary_hold_gain) or [])
+    args = ["eval-perception", "--data", str(tmp_path), "--no-peer", "--no-synthetic", "--sequences", "--json"]
+    assert main(args + ["--boundary-hold", "3"]) == 0
+    assert gains == [3.0] * 6  # (off, on) x (yud-indoor, yud-more) in frame, (off, on) out of frame
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["sequences"]["boundary_hold"] == 3.0
+    for bad in ("-1", "nan", "101"):
+        assert main(args + ["--boundary-hold", bad]) == 2
+        err = capsys.readouterr().err
+        assert "--boundary-hold" in err and len(err.strip().splitlines()) == 1

@@ -39,6 +39,10 @@ def register(subparsers) -> None:
                    help="with --sequences: give every frame what a video camera adds (still_sequence.CameraArtifacts: "
                         "motion blur over 1/30 s, auto-exposure drift, 2 DN noise, JPEG at quality 75, the "
                         "simulator's camera settings) instead of the exact warp")
+    p.add_argument("--boundary-hold", metavar="GAIN", type=float, default=None,
+                   help="boundary hysteresis of a full detection (a chair YAML's camera.boundary_hold; default: "
+                        "the pipeline's). It acts between frames only: the rotation sequences (--sequences) show it, "
+                        "every still is perceived after a reset")
     p.add_argument("--overlay", type=Path, default=None, help="write the CMU overlays into this folder")
     p.add_argument("--json", action="store_true", help="one JSON document on stdout instead of the table")
     p.set_defaults(func=run)
@@ -123,6 +127,8 @@ def print_sequences(s: dict) -> None:
     frames = "exact frames" if not a else (
         f"camera artifacts: blur of {a['sub_poses']} poses over {1e3 * a['exposure_s']:.0f} ms, exposure "
         f"+-{100 * a['exposure_drift']:.0f} %, noise {a['noise_dn']:g} DN, JPEG {a['jpeg_quality']}")
+    if s.get("boundary_hold"):
+        frames += f"; boundary hold {s['boundary_hold']:g}"
     print(f"Rotation sequences ({on['images']} in-frame YUD photographs x 30 frames: pan +-2.5 deg, tilt +-0.7 deg, "
           f"15 fps, {frames}; error of the frames left ok, deg; > 5 deg counted)")
     for mode in ("off", "on"):
@@ -188,6 +194,9 @@ def run(args) -> int:
 
     if args.artifacts and not args.sequences:
         raise WheelchairVsError("--artifacts changes the rotation sequences: give it with --sequences")
+    hold = args.boundary_hold
+    if hold is not None and not (np.isfinite(hold) and 0.0 <= hold <= 100.0):
+        raise WheelchairVsError(f"--boundary-hold = {hold}: expected a gain in [0, 100] (0: off)")
     # One thread (the core's OpenCV and the cv2 module's, which the peer uses), as bench: the times compare.
     set_num_threads(1)
     cv2.setNumThreads(1)
@@ -197,7 +206,8 @@ def run(args) -> int:
     if not present:
         raise WheelchairVsError(f"no yud-indoor/, cmu-corridor/ or yud-more/ with a ground_truth.json under {data}: "
                                 "point --data at the shared data folder")
-    overrides = {k: v for k, v in (("processing_scale", args.scale), ("line_detector", args.detector)) if v is not None}
+    overrides = {k: v for k, v in (("processing_scale", args.scale), ("line_detector", args.detector),
+                                   ("boundary_hold_gain", hold)) if v is not None}
     perception = (lambda: PerceptionParams(**overrides)) if overrides else (lambda: None)
     yrows = ev.evaluate_yud(yud, perception()) if yud in present else []
     mrows = ev.evaluate_yud(more, perception(), halves=True) if more in present else []
@@ -252,7 +262,8 @@ def run(args) -> int:
                        "theta_m_error_rad": r.theta_m_error} for r in srows]},
         "sequences": None if seq is None else {**{mode: sequence_summary(frames) for mode, frames in seq.items()},
                                                "speed_on": sequence_speed(seq_sets["on"]),
-                                               "artifacts": None if art is None else dataclasses.asdict(art)},
+                                               "artifacts": None if art is None else dataclasses.asdict(art),
+                                               "boundary_hold": PerceptionParams(**overrides).boundary_hold_gain},
         "sequences_out_of_frame": None if seq is None else {mode: sequence_summary(frames)
                                                             for mode, frames in seq_out.items()},
         "peer_lu2017": None if not peer_ok else {
