@@ -94,10 +94,15 @@ def test_line_detector_selects_the_detector_of_a_full_detection(tmp_path):
 
 def test_boundary_hold_sets_the_full_detections_hysteresis_and_is_bounded(tmp_path):
     data = example(tmp_path)
-    assert data["camera"]["boundary_hold"] == 0  # off in the template: not yet measured in the closed loop
-    assert config_from_dict(data).perception_params().boundary_hold_gain == 0.0
-    data["camera"]["boundary_hold"] = 3
+    from wheelchair_vs import PerceptionParams
+
+    # on in the template, at the core's default (one default: BoundaryParams::hold_gain)
+    assert data["camera"]["boundary_hold"] == 3 == PerceptionParams().boundary_hold_gain
     assert config_from_dict(data).perception_params().boundary_hold_gain == 3.0
+    del data["camera"]["boundary_hold"]
+    assert config_from_dict(data).perception_params().boundary_hold_gain == 3.0  # absent: the default
+    data["camera"]["boundary_hold"] = 0
+    assert config_from_dict(data).perception_params().boundary_hold_gain == 0.0  # off
     for bad in (-1, 101, "a lot"):
         data["camera"]["boundary_hold"] = bad
         with pytest.raises(ConfigError, match=r"camera\.boundary_hold"):

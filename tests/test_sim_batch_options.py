@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from wheelchair_vs.cli import main
-from wheelchair_vs.config import ControlConfig
+from wheelchair_vs.config import CameraConfig, ControlConfig
 from wheelchair_vs.sim import Scenario, make_control_params, run, run_metrics
 
 
@@ -76,7 +76,7 @@ def test_the_tracking_option_reaches_the_perception_of_the_loop():
 
 def test_the_boundary_hold_option_reaches_the_perception_of_the_loop(monkeypatch):
     """Scenario.boundary_hold (evaluate --boundary-hold G) is the chair YAML's camera.boundary_hold: the loop's
-    pipeline is built with that hysteresis gain; 0 (off) by default."""
+    pipeline is built with that hysteresis gain; by default the chair's (3), 0 turns it off."""
     from wheelchair_vs.sim import closed_loop
 
     made = []
@@ -88,9 +88,10 @@ def test_the_boundary_hold_option_reaches_the_perception_of_the_loop(monkeypatch
         return p
 
     monkeypatch.setattr(closed_loop, "make_perception_params", spy)
-    run(Scenario(user="drifting", width_m=1.2, length_m=3.0, seed=4, boundary_hold=3.0), "assist")
+    run(Scenario(user="drifting", width_m=1.2, length_m=3.0, seed=4, boundary_hold=0.0), "assist")
     run(Scenario(user="drifting", width_m=1.2, length_m=3.0, seed=4), "assist")
-    assert made == [3.0, 0.0]
+    assert made == [0.0, 3.0]
+    assert Scenario().boundary_hold == CameraConfig.boundary_hold == 3.0  # the simulated chair is the chair
 
 
 def test_the_products_defaults_reach_the_simulated_chair():
@@ -139,7 +140,8 @@ def test_the_fault_batch_passes_tracking_and_the_boundary_hold_to_every_run(monk
 
     monkeypatch.setattr(fault_eval, "run", fake_run)
     task = {"fault": "dropped_frames", "seed": 3, "start_s": 3.0, "user": "tremor", "width_m": 1.8, "length_m": 7.0}
-    for extra, want in (({}, (False, 0.0)), ({"tracking": True, "boundary_hold": 3.0}, (True, 3.0))):
+    for extra, want in (({"tracking": False, "boundary_hold": 0.0}, (False, 0.0)),
+                        ({"tracking": True, "boundary_hold": 3.0}, (True, 3.0))):
         with pytest.raises(RuntimeError, match="stop here"):
             fault_eval.fault_run({**task, **extra})
         assert seen[-1] == (*want, "dropped_frames", "assist_haptic")
@@ -147,12 +149,15 @@ def test_the_fault_batch_passes_tracking_and_the_boundary_hold_to_every_run(monk
     tasks = []
     monkeypatch.setattr("wheelchair_vs.sim.batch.run_batch",
                         lambda fn, ts, **kw: tasks.extend(ts) or [_fake_fault_row() for _ in ts])
-    doc = fault_eval.evaluate_faults(2, 5, ["tremor"], [1.8], names=["frozen_camera"], boundary_hold=3.0)
-    assert [t.get("boundary_hold") for t in tasks] == [3.0, 3.0] and not any("tracking" in t for t in tasks)
-    assert doc["perception"] == {"tracking": False, "boundary_hold": 3.0}
+    doc = fault_eval.evaluate_faults(2, 5, ["tremor"], [1.8], names=["frozen_camera"], boundary_hold=0.0,
+                                     tracking=True)
+    assert [(t["boundary_hold"], t["tracking"]) for t in tasks] == [(0.0, True), (0.0, True)]
+    assert doc["perception"] == {"tracking": True, "boundary_hold": 0.0}
     tasks.clear()
-    fault_eval.evaluate_faults(1, 5, ["tremor"], [1.8], names=["frozen_camera"])
-    assert "boundary_hold" not in tasks[0] and "tracking" not in tasks[0]  # earlier batches' cache keys stand
+    doc = fault_eval.evaluate_faults(1, 5, ["tremor"], [1.8], names=["frozen_camera"])
+    # the default perception is in the task too (its cache key): a batch of the old default is not resumed as new
+    assert (tasks[0]["boundary_hold"], tasks[0]["tracking"]) == (3.0, False)
+    assert doc["perception"] == {"tracking": False, "boundary_hold": 3.0}
 
 
 def _fake_fault_row():

@@ -214,14 +214,14 @@ def test_the_boundary_hysteresis_halves_the_swaps_of_a_detection_every_frame():
     """BoundaryParams.hold_gain (PerceptionParams.boundary_hold_gain, a chair YAML's camera.boundary_hold): a full
     detection prefers the floor-parallel line nearest the last frame's boundary. Measured on the tuning
     photographs' sequences (yud-indoor and yud-more's tuning half, 30 frames): swaps 363 / 249 / 203 of 909 pairs
-    with gain 0 / 1 / 3, the vanishing point unchanged; here yud-indoor, 12 frames."""
+    with gain 0 / 1 / 3, the vanishing point unchanged; here yud-indoor, 12 frames. On by default (gain 3)."""
     from corridor_scene import shared_data
     from wheelchair_vs import PerceptionParams
     from wheelchair_vs import perception_eval as ev
 
     root = shared_data("yud-indoor")
-    off = ev.evaluate_sequences(root, False, n_frames=12)
-    held = ev.evaluate_sequences(root, False, PerceptionParams(boundary_hold_gain=3.0), n_frames=12)
+    off = ev.evaluate_sequences(root, False, PerceptionParams(boundary_hold_gain=0.0), n_frames=12)
+    held = ev.evaluate_sequences(root, False, n_frames=12)  # the default: gain 3
     a, b = ev.frame_to_frame(off), ev.frame_to_frame(held)
     assert b["boundary_changes_over"] < 0.7 * a["boundary_changes_over"], (a, b)
     assert [f.error_deg for f in off] == [f.error_deg for f in held]  # the point does not depend on it

@@ -158,15 +158,19 @@ TEST(BoundaryDetector, HysteresisKeepsTheLastFramesLineUnlessAnotherClearlyWins)
         return std::atan2(std::abs(du), dv) * 180.0 / M_PI;
     };
     wvs::BoundaryParams p;
+    EXPECT_EQ(p.hold_gain, 3.0) << "the default: the hysteresis is on";
+    p.hold_gain = 0.0;
     const auto alone = wvs::detect_boundaries(cands, {}, vu, vv, kCam, p);
     ASSERT_TRUE(alone.left.found);
+    EXPECT_NEAR(left_phi_deg(wvs::detect_boundaries(cands, {}, vu, vv, kCam, wvs::BoundaryParams{})), 45.0, 0.1)
+        << "no last frame (a first frame, or after a reset): the default hysteresis changes nothing";
     EXPECT_NEAR(left_phi_deg(alone), 45.0, 0.1);
     wvs::Boundaries last;
     last.left.found = true;
     const double phi_b = std::atan2(119.0 - 17.0, 140.0 - 20.0);  // B's direction from the point
     last.left.segment = {vu, vv, vu - 300.0 * std::sin(phi_b), vv + 300.0 * std::cos(phi_b)};
     EXPECT_NEAR(left_phi_deg(wvs::detect_boundaries(cands, {}, vu, vv, kCam, p, nullptr, &last)), 45.0, 0.1)
-        << "hold_gain 0 (the default): no hysteresis";
+        << "hold_gain 0: no hysteresis";
     p.hold_gain = 3.0;
     EXPECT_NEAR(left_phi_deg(wvs::detect_boundaries(cands, {}, vu, vv, kCam, p, nullptr, &last)),
                 phi_b * 180.0 / M_PI, 0.1);

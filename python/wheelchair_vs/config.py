@@ -12,7 +12,7 @@ from typing import Any, Optional
 
 import yaml
 
-from . import SAFETY_CAPS, CameraMount
+from . import SAFETY_CAPS, CameraMount, PerceptionParams
 from .devices import AxisScaling
 from .ros import topics
 
@@ -36,9 +36,9 @@ camera:
                       # off by default: it lets more wrong corridors through on out-of-frame scenes
   line_detector: lsd  # full detection: lsd (OpenCV's LSD) or edlines (EDLines, 5.4 instead of 11.4 ms; on the held-out
                       # photographs it let 2 of 21 wrong corridors through where lsd let none: docs/perception-integrity.md)
-  boundary_hold: 0     # boundary hysteresis of a full detection (0 = off): a wall/floor line near the last frame's
-                      # scores up to 1 + this times more; 3 halves the boundary swaps between frames on real
-                      # textures (docs/perception-integrity.md, "Frame to frame"); not yet measured in the closed loop
+  boundary_hold: 3    # boundary hysteresis of a full detection (0 = off): a wall/floor line near the last frame's
+                      # scores up to 1 + this times more; 3 nearly halves the boundary swaps between frames on real
+                      # textures (docs/perception-integrity.md, "Frame to frame"); SAFETY.md's faults measured with it
 
 mount:                # camera on the chair, paper eq (1)-(2)
   h: 0.8              # camera height above the floor [m]
@@ -209,7 +209,8 @@ class CameraConfig:
     timeout: float = 0.25
     tracking: bool = False  # line tracking between full detections (docs/line-tracking.md)
     line_detector: str = "lsd"  # detector of a full detection: "lsd" or "edlines" (docs/perception-integrity.md)
-    boundary_hold: float = 0.0  # boundary hysteresis gain of a full detection, 0 = off (BoundaryParams::hold_gain)
+    # boundary hysteresis gain of a full detection, 0 = off; the core's default (BoundaryParams::hold_gain)
+    boundary_hold: float = PerceptionParams().boundary_hold_gain
 
 
 _MOUNT = CameraMount()  # the core's defaults: the mount is declared once, in camera_mount.hpp

@@ -21,6 +21,7 @@ import json
 import math
 import time
 from pathlib import Path
+from typing import Optional
 
 from . import output_folder
 
@@ -55,9 +56,9 @@ def register(subparsers) -> None:
     p.add_argument("--tracking", choices=("on", "off"), default="off",
                    help="line tracking between full detections in the perception (default off, as a chair YAML's "
                         "camera.tracking; docs/line-tracking.md)")
-    p.add_argument("--boundary-hold", metavar="GAIN", type=float, default=0.0,
-                   help="boundary hysteresis of the full detection (default 0: off, as a chair YAML's "
-                        "camera.boundary_hold; docs/perception-integrity.md)")
+    p.add_argument("--boundary-hold", metavar="GAIN", type=float, default=None,
+                   help="boundary hysteresis of the full detection, 0 = off (default: a chair YAML's "
+                        "camera.boundary_hold default, 3; docs/perception-integrity.md)")
     p.add_argument("--set", metavar="FIELD=VALUE", action="append", default=[],
                    help="override a ControlParams field for every run, e.g. --set response_time=0.8 --set "
                         "gain_boost=1 (repeatable)")
@@ -96,7 +97,7 @@ def _draw(task: dict) -> dict:
     sc = Scenario(user=task["user"], width_m=task["width_m"], length_m=task["length_m"], seed=task["seed"],
                   perception=task["perception"], perception_error=task.get("perception_error", "none"),
                   render_step=task.get("render_step", 1), tracking=bool(task.get("tracking", False)),
-                  boundary_hold=float(task.get("boundary_hold", 0.0)),
+                  boundary_hold=float(task["boundary_hold"]),
                   control_overrides=dict(task["control_overrides"]))
     try:
         world = make_world(sc)
@@ -113,7 +114,7 @@ def _draw(task: dict) -> dict:
 def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.0, oracle: bool = False,
              quiet: bool = False, law: str = "reach", overrides: dict = None, jobs: int = 1,
              perception_error: str = "none", render_step: int = 2, tracking: bool = False,
-             boundary_hold: float = 0.0) -> dict:
+             boundary_hold: Optional[float] = None) -> dict:
     from tqdm import tqdm
 
     from ..sim import MODES
@@ -121,6 +122,7 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
     from ..sim.metrics import batch_summary, effort_line, json_ready, print_batch, summarize_batch, write_batch
 
     out = _prepare(runs, users, out)
+    boundary_hold = _default_hold() if boundary_hold is None else float(boundary_hold)
     per_mode = {m: [] for m in MODES}
     skipped = []
     t0 = time.perf_counter()
@@ -148,7 +150,7 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
                + ("" if perception_error == "none" else f" --perception-error {perception_error}")
                + ("" if oracle else f" --render-step {render_step}")
                + (" --tracking on" if tracking and not oracle else "")
-               + (f" --boundary-hold {boundary_hold:g}" if boundary_hold and not oracle else "")
+               + ("" if oracle else f" --boundary-hold {boundary_hold:g}")
                + f" --jobs {jobs} --out {out}")
     doc = {"command": command, "date": time.strftime("%Y-%m-%d"), "length_m": length, "runs": runs, "seed": seed, "users": list(users), "widths_m": list(widths),
            "perception": "oracle" if oracle else "pipeline", "perception_error": perception_error, "render_step": render_step, "tracking": bool(tracking and not oracle),
@@ -160,7 +162,7 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
                           f"{'' if perception_error == 'none' else ' + error model ' + perception_error}"
                           f"{'' if oracle else f' (render step {render_step})'}"
                           f"{', tracking on' if tracking and not oracle else ''}"
-                          f"{f', boundary hold {boundary_hold:g}' if boundary_hold and not oracle else ''}, "
+                          f"{'' if oracle else f', boundary hold {boundary_hold:g}'}, "
                           f"law {law}, the chair's loop (loop.ChairLoop, SafetySupervisor)", length,
                 extra_lines=[f"{effort_line(modes)}.", "", f"Reproduce: `{command}`"])
     (out / "summary.json").write_text(json.dumps(json_ready(batch_summary(doc)), indent=2, allow_nan=False))
@@ -212,7 +214,8 @@ def _floats(text: str):
 
 
 def evaluate_faults_command(runs: int, seed: int, out: Path, users, widths, length: float, quiet: bool,
-                            names=None, jobs: int = 1, tracking: bool = False, boundary_hold: float = 0.0) -> dict:
+                            names=None, jobs: int = 1, tracking: bool = False,
+                            boundary_hold: Optional[float] = None) -> dict:
     from tqdm import tqdm
 
     from ..sim.fault_eval import evaluate_faults, format_fault_table
@@ -220,6 +223,7 @@ def evaluate_faults_command(runs: int, seed: int, out: Path, users, widths, leng
     from ..sim.metrics import json_ready
 
     out = _prepare(runs, users, out)
+    boundary_hold = _default_hold() if boundary_hold is None else float(boundary_hold)
     t0 = time.perf_counter()
     names = list(names or FAULTS)
     with tqdm(total=runs * len(names), unit="run", disable=quiet, desc="faults") as bar:
@@ -238,7 +242,16 @@ def evaluate_faults_command(runs: int, seed: int, out: Path, users, widths, leng
     return doc
 
 
-def _hold(gain: float) -> float:
+def _default_hold() -> float:
+    """The chair's boundary hysteresis when none is given: a chair YAML's camera.boundary_hold default (the core's)."""
+    from ..config import CameraConfig
+
+    return float(CameraConfig.boundary_hold)
+
+
+def _hold(gain: Optional[float]) -> Optional[float]:
+    if gain is None:
+        return None
     if not (math.isfinite(gain) and 0.0 <= gain <= 100.0):
         raise ValueError(f"--boundary-hold = {gain}: expected a gain in [0, 100] (0: off)")
     return gain
@@ -251,7 +264,7 @@ def _run(args) -> int:
         from ..ros import sil as ros_sil
 
         if (args.law != ControlConfig.law or args.set or args.perception_error != "none" or args.tracking == "on"
-                or args.boundary_hold):
+                or args.boundary_hold is not None):
             # the node reads its parameters from its chair YAML: the run would silently measure the defaults
             raise ValueError("--ros runs the real node with the chair YAML's defaults (law "
                              f"{ControlConfig.law}); --law, --set, --perception-error, --tracking and "

@@ -75,7 +75,8 @@ class Scenario:
     # sim/perception_error.yaml: bias, AR(1) jitter, dropouts, bursts of wrong readings) or a YAML model's path.
     perception_error: str = "none"
     tracking: bool = False              # line tracking between full detections (camera.tracking of a chair YAML)
-    boundary_hold: float = 0.0          # boundary hysteresis of a full detection (camera.boundary_hold), 0 = off
+    # boundary hysteresis of a full detection (camera.boundary_hold), 0 = off; the core's default
+    boundary_hold: float = PerceptionParams().boundary_hold_gain
     odometry: bool = True               # the chair's measured velocity reaches the loop (as ROS odom would)
     render: Optional[bool] = None       # render frames (default: with the pipeline, or when video is wanted)
     fault: Optional[Fault] = None       # an injected fault (faults.py), None for a clean run
@@ -114,14 +115,15 @@ def make_world(sc: Scenario):
     return CorridorWorld(spec)
 
 
-def make_perception_params(tracking: bool = False, boundary_hold: float = 0.0):
+def make_perception_params(tracking: bool = False, boundary_hold: Optional[float] = None):
     """The perception of the simulated chair: its camera is mounted level (camera_pose has no pitch), so the
     vanishing-point search may use the level camera's vertical when blur skews the measured one; tracking and
     the boundary hysteresis as a chair YAML's camera.tracking and camera.boundary_hold."""
     perception = PerceptionParams()
     perception.level_camera_prior = True
     perception.tracking = bool(tracking)
-    perception.boundary_hold_gain = float(boundary_hold)
+    if boundary_hold is not None:  # None: the core's default
+        perception.boundary_hold_gain = float(boundary_hold)
     return perception
 
 

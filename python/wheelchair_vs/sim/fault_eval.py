@@ -19,6 +19,7 @@ simulated camera source and the simulated stick behind the device interface, the
 from __future__ import annotations
 
 import math
+from typing import Optional
 
 import numpy as np
 
@@ -94,8 +95,8 @@ def fault_run(task: dict) -> dict:
     """One run of one fault (module level: run in worker processes by sim.batch)."""
     fault = Fault(name=task["fault"], seed=task["seed"], start_s=task["start_s"], duration_s=1.5)
     sc = Scenario(user=task["user"], width_m=task["width_m"], length_m=task["length_m"], seed=task["seed"],
-                  fault=fault, max_time_s=45.0, tracking=bool(task.get("tracking", False)),
-                  boundary_hold=float(task.get("boundary_hold", 0.0)))
+                  fault=fault, max_time_s=45.0, tracking=bool(task["tracking"]),
+                  boundary_hold=float(task["boundary_hold"]))
     log = run(sc, "assist_haptic")
     sp = SafetyParams.for_frame_rate(sc.fps)  # what closed_loop's make_supervisor uses
     return {
@@ -109,11 +110,11 @@ def fault_run(task: dict) -> dict:
 
 
 def evaluate_faults(runs: int, seed: int, users, widths, length: float = 12.0, progress=None, names=None,
-                    jobs: int = 1, cache_dir=None, tracking: bool = False, boundary_hold: float = 0.0) -> dict:
+                    jobs: int = 1, cache_dir=None, tracking: bool = False, boundary_hold: Optional[float] = None) -> dict:
     """{"faults": {NAME: {"runs", "collisions", "unsafe_motion_events", "max_stop_latency_s", ...}},
     "perception": {"tracking", "boundary_hold"}}; ``names`` picks some of FAULTS (default: all); ``jobs``
     processes, resumable from ``cache_dir`` (sim/batch.py); ``tracking`` and ``boundary_hold`` set the
-    perception as a chair YAML's camera.tracking and camera.boundary_hold (Scenario)."""
+    perception as a chair YAML's camera.tracking and camera.boundary_hold (Scenario; None: its default)."""
     from .batch import run_batch
 
     names = list(names or FAULTS)
@@ -123,12 +124,11 @@ def evaluate_faults(runs: int, seed: int, users, widths, length: float = 12.0, p
     tasks = [{"fault": name, "seed": seed + i, "start_s": 3.0 + (i % 3) * 0.7, "user": users[i % len(users)],
               "width_m": widths[(i // len(users)) % len(widths)], "length_m": length}
              for name in names for i in range(runs)]
-    # Only non-default perception settings enter the task (its cache key): earlier batches stay resumable.
+    # The perception is in every task, hence in its cache key: a batch run before a default changed is not
+    # taken for one with the new default.
+    hold = Scenario.boundary_hold if boundary_hold is None else float(boundary_hold)
     for task in tasks:
-        if tracking:
-            task["tracking"] = True
-        if boundary_hold:
-            task["boundary_hold"] = float(boundary_hold)
+        task.update(tracking=bool(tracking), boundary_hold=hold)
     results = run_batch(fault_run, tasks, jobs=jobs, cache_dir=cache_dir,
                         progress=(lambda task, _r: progress(task["fault"], task["user"])) if progress else None)
     out = {}
@@ -147,7 +147,7 @@ def evaluate_faults(runs: int, seed: int, users, widths, length: float = 12.0, p
             "min_clearance_m": float(min(r["min_clearance_m"] for r in rows)),
             "per_run": rows,
         }
-    return {"faults": out, "perception": {"tracking": bool(tracking), "boundary_hold": float(boundary_hold)}}
+    return {"faults": out, "perception": {"tracking": bool(tracking), "boundary_hold": hold}}
 
 
 def format_fault_table(doc: dict) -> str:

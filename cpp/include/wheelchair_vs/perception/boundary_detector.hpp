@@ -33,12 +33,16 @@ struct BoundaryParams {
     double floor_edge_max_angle_rad = 6.0 * M_PI / 180.0;  // skirting top/bottom angle gap, in [rad]
     double floor_edge_min_length = 0.35;  // of the winner's length
     double floor_edge_contrast = 20.0;    // band vs floor mean intensity, in gray levels
-    // Hysteresis (off by default): with the last frame's boundaries given, a candidate's score is multiplied by
+    // Hysteresis: with the last frame's boundaries given, a candidate's score is multiplied by
     // 1 + hold_gain exp(-½ ((φ - φ_prev) / hold_sigma_rad)²), φ its angle from the image v axis on its side and
     // φ_prev the last boundary's, so that a full detection keeps the floor-parallel line it chose unless
     // another one clearly wins (on real textures a detection every frame swaps a boundary for another such line
     // in 38 % of consecutive frames: docs/perception-integrity.md, "Frame to frame").
-    double hold_gain = 0.0;               // 0: no hysteresis
+    // Default 3 (0 turns it off): on the 31 in-frame photographs' rotation sequences (eval-perception
+    // --sequences, detection every frame) boundary changes > 3° between frames 414 -> 237 of 1092 pairs, the
+    // accuracy and the out-of-frame integrity unchanged; SAFETY.md's fault table and the closed loop re-measured
+    // with it (0 collisions, 0 unsafe motion events, the same stop latencies).
+    double hold_gain = 3.0;               // 0: no hysteresis
     double hold_sigma_rad = 1.5 * M_PI / 180.0;
 
     void validate() const;  // throws wvs::Error naming the first bad field
