@@ -3,6 +3,7 @@ given reproduces the simulator's control parameters; the stick and force mapping
 run through a real rosmaster and the real node; the sim launch file names both nodes."""
 from __future__ import annotations
 
+import csv
 import json
 import math
 import os
@@ -20,7 +21,7 @@ from wheelchair_vs.config import load_config
 from wheelchair_vs.devices import AxisScaling, OmniMapping, force_to_device, stylus_to_command
 from wheelchair_vs.sim import Scenario, make_control_params
 from wheelchair_vs.sim.closed_loop import make_camera, make_perception_params
-from wheelchair_vs.ros.sil import device_force_to_frame, stick_to_stylus, write_chair_yaml
+from wheelchair_vs.ros.sil import device_force_to_frame, is_assistance_status, stick_to_stylus, write_chair_yaml
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -116,6 +117,10 @@ def test_short_sil_run_over_ros(tmp_path):
         assert m["runs"] == 1 and m["collisions"] == 0, (mode, m["per_run"][0]["end"])
         assert m["reached_end"] == 1, (mode, m["per_run"][0]["end"])
     for mode in ("assist", "assist_haptic"):
+        # the bridge reads the node's supervisor from /diagnostics (its state is logged on every frame)
+        with open(out / "ros" / f"run000_{mode}" / "frames.csv") as fh:
+            states = [row["safety_state"] for row in csv.DictReader(fh)]
+        assert "active" in states and sum(bool(s) for s in states) > 0.9 * len(states), set(states)
         ros = doc["modes"][mode]["per_run"][0]["ros"]
         assert ros["cmd_vel_received"] > 0 and ros["force_received"] > 0, ros
         assert ros["features_received"] > 0 and ros["frames_published"] > 0, ros
@@ -128,6 +133,38 @@ def test_short_sil_run_over_ros(tmp_path):
     assert master["master_stopped"] and not _alive(master["master_pid"]), master
     assert "assist_haptic over ROS" in proc.stdout and "collisions" in proc.stdout
     assert wall < 120, wall
+
+
+def test_the_bridge_takes_the_assistance_nodes_status_by_its_full_name():
+    """ros/node.py names its /diagnostics status "<full node name>: assistance"; the bridge takes that one (and,
+    given the node's name, only that node's), nothing else on /diagnostics."""
+    assert is_assistance_status("/sil_dropped_frames_0/wheelchair_vs: assistance", "/sil_dropped_frames_0/wheelchair_vs")
+    assert not is_assistance_status("/chair2/wheelchair_vs: assistance", "/chair1/wheelchair_vs")
+    assert is_assistance_status("/wheelchair_vs: assistance")
+    assert not is_assistance_status("/camera_driver: assistance")
+    assert not is_assistance_status("/wheelchair_vs: camera")
+    assert not is_assistance_status("wheelchair_vs")
+
+
+def test_a_fault_over_ros_stops_the_chair_and_the_user_drives_on_after_re_centring(tmp_path):
+    """``evaluate --ros --faults``, one dropped-frames run: the node stops the chair (the bridge sees its
+    supervisor stopping on /diagnostics, so the rule latency is measured), the simulated user re-centres the
+    stick as the interlock asks, and the chair drives on to the end; no unsafe motion."""
+    out = tmp_path / "rf"
+    env = {k: v for k, v in os.environ.items() if k not in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOSTNAME",
+                                                             "ROS_NAMESPACE")}
+    proc = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "evaluate", "--ros", "--faults", "--runs", "1",
+                           "--seed", "1", "--users", "ideal", "--widths", "1.5", "--length", "7", "--fault",
+                           "dropped_frames", "--out", str(out), "--quiet"],
+                          capture_output=True, text=True, timeout=240, env=env, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    r = json.loads((out / "faults.json").read_text())["faults"]["dropped_frames"]
+    run = r["per_run"][0]
+    assert r["collisions"] == 0 and r["unsafe_motion_events"] == 0, run
+    assert run["ros"]["node_stops"] >= 1, run["ros"]
+    assert r["max_rule_stop_latency_s"] is not None and r["max_rule_stop_latency_s"] <= 0.3, r
+    assert r["max_stop_latency_s"] is not None and r["max_stop_latency_s"] <= 0.5, r
+    assert r["reached_end"] == 1, run["end"]
 
 
 def test_sim_launch_names_both_nodes(tmp_path):

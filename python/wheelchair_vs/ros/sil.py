@@ -61,6 +61,17 @@ ROS_MODES = ("assist", "assist_haptic")  # the modes that go through the node
 # faults injected on the image topic (sim/faults.py): frames not published, the same pixels again, stamps that lie
 ROS_FAULTS = ("dropped_frames", "frozen_camera", "latency_spike", "clock_jump_back", "clock_jump_forward")
 NODE_NAME = "wheelchair_vs"              # ros.node.main's node name
+
+
+def is_assistance_status(name: str, node: Optional[str] = None) -> bool:
+    """Whether a /diagnostics status is the assistance node's: ros/node.py names it "<node's full name>:
+    assistance" (e.g. "/chair1/wheelchair_vs: assistance"); with ``node`` (the full name), that node's only.
+    (Until 2026-12-15 the bridge looked for names starting "wheelchair_vs", which the full name never does: it
+    saw no supervisor state at all, so the simulated user never re-centred after a stop and must_stop was 0.)"""
+    full, sep, what = name.rpartition(": ")
+    if not sep or what != "assistance":
+        return False
+    return full == node if node is not None else full.rsplit("/", 1)[-1] == NODE_NAME
 OMNI = topics.OMNI                        # the Omni driver's name (its topics: phantom/pose, ...)
 
 
@@ -346,7 +357,7 @@ class SimBridge:
         if self._node is not None and caller != self._node:
             return
         for st in msg.status:
-            if st.name.startswith("wheelchair_vs"):
+            if is_assistance_status(st.name, self._node):
                 values = {kv.key: kv.value for kv in st.values}
                 with self._cond:
                     self.diagnostics = values
