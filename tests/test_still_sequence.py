@@ -175,9 +175,9 @@ def test_frame_to_frame_counts_jumps_between_consecutive_frames_of_one_photograp
 
     from wheelchair_vs.perception_eval import SequenceFrame, frame_to_frame
 
-    def fr(image, k, th_m, th_l=float("nan")):
+    def fr(image, k, th_m, th_l=float("nan"), th_r=float("nan")):
         return SequenceFrame(image, k, False, False, True, 0.5, 1.0, theta_m=math.radians(th_m),
-                             theta_l=math.radians(th_l))
+                             theta_l=math.radians(th_l), theta_r=math.radians(th_r))
 
     nan = float("nan")
     frames = [fr("a", 0, 10.0, 30.0), fr("a", 1, 11.0, 30.5), fr("a", 2, 15.0, 36.0),  # jumps 1, 4; 0.5, 5.5
@@ -185,6 +185,14 @@ def test_frame_to_frame_counts_jumps_between_consecutive_frames_of_one_photograp
               fr("b", 2, 41.0, 31.0),                                                    # not consecutive
               fr("b", 3, nan, 31.2)]                                                     # no theta_m
     s = frame_to_frame(frames)
+    assert s["theta_m_both_pairs"] == 0 and s["theta_m_both_jump_deg"] is None  # no frame has both boundaries
+    # both boundaries in both frames: only those pairs count for theta_m_both (a lost boundary's jump is not one)
+    two = [fr("c", 0, -30.0, 20.0, -50.0), fr("c", 1, -30.5, 20.2, -50.3), fr("c", 2, -10.0, 20.2),
+           fr("c", 3, -31.0, 20.0, -50.5), fr("c", 4, -33.5, 20.0, -56.0)]
+    t = frame_to_frame(two)
+    assert t["theta_m_pairs"] == 4 and t["theta_m_both_pairs"] == 2
+    assert t["theta_m_both_jump_deg"]["median"] == pytest.approx(1.5)  # 0.5 and 2.5
+    assert t["theta_m_both_jumps_over"] == 0 and t["theta_m_jumps_over"] == 2  # the two jumps via frame 2
     assert s["theta_m_pairs"] == 2
     assert s["theta_m_jump_deg"]["median"] == pytest.approx(2.5)
     assert s["theta_m_jump_deg"]["max"] == pytest.approx(4.0)

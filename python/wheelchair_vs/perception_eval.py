@@ -268,22 +268,36 @@ def frame_to_frame(frames, boundary_jump_deg: float = 3.0) -> dict:
     found in both frames changed its angle by more than boundary_jump_deg (a full detection picking another of
     the scene's floor-parallel lines: a skirting's top or foot, a carpet's border). A rotation sequence turns
     the camera by at most 0.52 deg a frame, which moves θ_m and the boundaries' normal angles far less than
-    that, so what these count is the perception's own jumping."""
-    dm, changes, pairs = [], 0, 0
+    that, so what these count is the perception's own jumping. ``theta_m_both_*``: the same |Δθ_m| over the
+    pairs where both frames found both boundaries (on photographs of unknown camera height and corridor width a
+    one-boundary θ_m comes from assumed ones, so a frame that loses a boundary jumps for that reason alone)."""
+    dm, dm_both, changes, pairs = [], [], 0, 0
+
+    def both(f):
+        return math.isfinite(f.theta_l) and math.isfinite(f.theta_r)
+
     for a, b in zip(frames, frames[1:]):
         if a.image != b.image or b.frame != a.frame + 1:
             continue
         if math.isfinite(a.theta_m) and math.isfinite(b.theta_m):
             dm.append(math.degrees(abs(b.theta_m - a.theta_m)))
+            if both(a) and both(b):
+                dm_both.append(dm[-1])
         for x, y in ((a.theta_l, b.theta_l), (a.theta_r, b.theta_r)):
             if math.isfinite(x) and math.isfinite(y):
                 pairs += 1
                 changes += math.degrees(abs(y - x)) > boundary_jump_deg
-    d = np.asarray(dm, float)
-    return {"theta_m_pairs": int(d.size),
-            "theta_m_jump_deg": None if d.size == 0 else {"median": float(np.median(d)),
-                                                         "p90": float(np.percentile(d, 90)), "max": float(d.max())},
-            "theta_m_jumps_over": int((d > boundary_jump_deg).sum()), "boundary_pairs": pairs,
+    def jumps(values):
+        d = np.asarray(values, float)
+        return d, (None if d.size == 0 else {"median": float(np.median(d)), "p90": float(np.percentile(d, 90)),
+                                             "max": float(d.max())})
+
+    d, stats = jumps(dm)
+    d2, stats2 = jumps(dm_both)
+    return {"theta_m_pairs": int(d.size), "theta_m_jump_deg": stats,
+            "theta_m_jumps_over": int((d > boundary_jump_deg).sum()),
+            "theta_m_both_pairs": int(d2.size), "theta_m_both_jump_deg": stats2,
+            "theta_m_both_jumps_over": int((d2 > boundary_jump_deg).sum()), "boundary_pairs": pairs,
             "boundary_changes_over": changes, "threshold_deg": boundary_jump_deg}
 
 

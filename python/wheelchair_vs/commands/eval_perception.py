@@ -145,6 +145,10 @@ def print_sequences(s: dict) -> None:
               f"{_fmt(j.get('p90'), '.2f')} deg, > {st['threshold_deg']:g} deg in {st['theta_m_jumps_over']} of "
               f"{st['theta_m_pairs']} pairs of ok frames; a boundary's angle changed > {st['threshold_deg']:g} deg in "
               f"{st['boundary_changes_over']} of {st['boundary_pairs']} pairs")
+        jb = st.get("theta_m_both_jump_deg") or {}
+        print(f"  tracking {mode:<3} frame to frame, both boundaries in both frames: |d theta_m| median "
+              f"{_fmt(jb.get('median'), '.2f')}, p90 {_fmt(jb.get('p90'), '.2f')} deg, > {st['threshold_deg']:g} deg in "
+              f"{st.get('theta_m_both_jumps_over', 0)} of {st.get('theta_m_both_pairs', 0)} pairs")
     print("  track loss (on): " + ", ".join(f"{k} {v}" for k, v in sorted(on["track_loss"].items(), key=lambda kv: -kv[1])))
     for name, m in s.get("speed_on", {}).items():
         print(f"  tracking on, {name}: every frame {_fmt(m['median_ms_every_frame'], '.2f')} ms median "
