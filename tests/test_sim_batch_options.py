@@ -172,3 +172,18 @@ def test_the_fault_batch_refuses_the_options_it_would_silently_ignore(tmp_path, 
     err = capsys.readouterr().err
     assert rc == 2 and "--faults" in err and flag[0] in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "f" / "faults.json").exists()
+
+
+def test_evaluate_over_ros_refuses_a_hold_the_node_would_not_get_and_takes_the_chairs_own(tmp_path, capsys,
+                                                                                          monkeypatch):
+    """--ros runs the real node on its chair YAML: --boundary-hold 0 would silently measure the default (3), so it
+    is refused in one line; --boundary-hold 3 is the YAML's own and goes through."""
+    from wheelchair_vs.ros import sil
+
+    calls = []
+    monkeypatch.setattr(sil, "evaluate_ros", lambda *a, **kw: calls.append(a))
+    base = ["evaluate", "--ros", "--runs", "1", "--out", str(tmp_path / "r"), "--quiet"]
+    assert main(base + ["--boundary-hold", "0"]) == 2
+    err = capsys.readouterr().err
+    assert "--boundary-hold" in err and len(err.strip().splitlines()) == 1 and not calls
+    assert main(base + ["--boundary-hold", "3"]) == 0 and len(calls) == 1

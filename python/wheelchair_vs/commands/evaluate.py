@@ -264,7 +264,7 @@ def _run(args) -> int:
         from ..ros import sil as ros_sil
 
         if (args.law != ControlConfig.law or args.set or args.perception_error != "none" or args.tracking == "on"
-                or args.boundary_hold is not None):
+                or (args.boundary_hold is not None and args.boundary_hold != _default_hold())):
             # the node reads its parameters from its chair YAML: the run would silently measure the defaults
             raise ValueError("--ros runs the real node with the chair YAML's defaults (law "
                              f"{ControlConfig.law}); --law, --set, --perception-error, --tracking and "
