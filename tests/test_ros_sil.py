@@ -146,22 +146,27 @@ def test_the_bridge_takes_the_assistance_nodes_status_by_its_full_name():
     assert not is_assistance_status("wheelchair_vs")
 
 
-def test_a_fault_over_ros_stops_the_chair_and_the_user_drives_on_after_re_centring(tmp_path):
-    """``evaluate --ros --faults``, one dropped-frames run: the node stops the chair (the bridge sees its
-    supervisor stopping on /diagnostics, so the rule latency is measured), the simulated user re-centres the
-    stick as the interlock asks, and the chair drives on to the end; no unsafe motion."""
+@pytest.mark.parametrize("fault, reason", [("dropped_frames", "stale_frame"), ("device_nan", "bad_user_input"),
+                                           ("clock_skew", "joystick_stamp_fault")])
+def test_a_fault_over_ros_stops_the_chair_and_the_user_drives_on_after_re_centring(tmp_path, fault, reason):
+    """``evaluate --ros --faults``, one run of a fault on a real topic (frames not published on the image topic;
+    a NaN stylus pose, or one stamped 1 s off, on the Omni topic): the node stops the chair for the fault's own
+    reason (the bridge sees its supervisor stopping on /diagnostics, so the rule latency is measured), the
+    simulated user re-centres the stick as the interlock asks, and the chair drives on to the end; no unsafe
+    motion."""
     out = tmp_path / "rf"
     env = {k: v for k, v in os.environ.items() if k not in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOSTNAME",
                                                              "ROS_NAMESPACE")}
     proc = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "evaluate", "--ros", "--faults", "--runs", "1",
                            "--seed", "1", "--users", "ideal", "--widths", "1.5", "--length", "7", "--fault",
-                           "dropped_frames", "--out", str(out), "--quiet"],
+                           fault, "--out", str(out), "--quiet"],
                           capture_output=True, text=True, timeout=240, env=env, cwd=tmp_path)
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    r = json.loads((out / "faults.json").read_text())["faults"]["dropped_frames"]
+    r = json.loads((out / "faults.json").read_text())["faults"][fault]
     run = r["per_run"][0]
     assert r["collisions"] == 0 and r["unsafe_motion_events"] == 0, run
     assert run["ros"]["node_stops"] >= 1, run["ros"]
+    assert reason in run["ros"]["stop_reasons"][0], run["ros"]["stop_reasons"]
     assert r["max_rule_stop_latency_s"] is not None and r["max_rule_stop_latency_s"] <= 0.3, r
     assert r["max_stop_latency_s"] is not None and r["max_stop_latency_s"] <= 0.5, r
     assert r["reached_end"] == 1, run["end"]

@@ -58,8 +58,10 @@ __all__ = ["RosMaster", "SimBridge", "NodeProcess", "write_chair_yaml", "write_c
            "ROS_FAULTS"]
 
 ROS_MODES = ("assist", "assist_haptic")  # the modes that go through the node
-# faults injected on the image topic (sim/faults.py): frames not published, the same pixels again, stamps that lie
-ROS_FAULTS = ("dropped_frames", "frozen_camera", "latency_spike", "clock_jump_back", "clock_jump_forward")
+# Faults injected on the real topics (sim/faults.py): the image topic's five (frames not published, the same
+# pixels again, stamps that lie) and the Omni driver's three (silent, NaN, a skewed clock).
+ROS_FAULTS = ("dropped_frames", "frozen_camera", "latency_spike", "clock_jump_back", "clock_jump_forward",
+              "joystick_disconnect", "device_nan", "clock_skew")
 NODE_NAME = "wheelchair_vs"              # ros.node.main's node name
 
 
@@ -402,10 +404,14 @@ class SimBridge:
         msg.twist.twist.linear.x, msg.twist.twist.angular.z = float(u), float(omega)
         self.odom_pub.publish(msg)
 
-    def publish_stick(self, u_op: float, omega_op: float, max_u: float, max_omega: float) -> None:
+    def publish_stick(self, u_op: float, omega_op: float, max_u: float, max_omega: float,
+                      stamp_offset: float = 0.0) -> None:
+        """The Omni driver's stylus pose for (u_op, ω_op), stamped now (+ ``stamp_offset``, a lying device
+        clock, in [s]); a NaN command publishes a NaN position, as a faulty driver would (``device_nan``)."""
         pos = stick_to_stylus(u_op, omega_op, max_u, max_omega, self.mapping)
         msg = self._PoseStamped()
-        msg.header.stamp = self.rospy.Time.now()
+        now = self.rospy.Time.now()
+        msg.header.stamp = now + self.rospy.Duration.from_sec(stamp_offset) if stamp_offset else now
         msg.header.frame_id = "omni"
         msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = (float(v) for v in pos)
         msg.pose.orientation.w = 1.0
@@ -566,12 +572,17 @@ def run_ros(sc: Scenario, mode: str, bridge: SimBridge, world=None, ready: Optio
             frame = fault.on_frame(frame)
         cmd = device.latest()
         if fault is not None:
+            read = cmd
             cmd = fault.on_reading(cmd)
         u_op, omega_op = float(cmd.u_op), float(cmd.omega_op)
-        # the stick as the Omni driver publishes it (a frozen reading: no new message)
+        # the stick as the Omni driver publishes it: a silent driver (joystick_disconnect) publishes nothing, a
+        # faulty one NaN (device_nan), a lying clock stamps it off by what the fault moved the reading's stamp
+        # (clock_skew)
         if not (fault is not None and fault.name == "joystick_disconnect" and fault.active(t)):
-            bridge.publish_stick(u_op if math.isfinite(u_op) else 0.0, omega_op if math.isfinite(omega_op) else 0.0,
-                                 max_u, max_omega)
+            skew = 0.0
+            if fault is not None and cmd.stamp is not None and read.stamp is not None:
+                skew = float(cmd.stamp - read.stamp)  # what the fault did to this reading's stamp
+            bridge.publish_stick(u_op, omega_op, max_u, max_omega, stamp_offset=skew)
         if sc.odometry:
             bridge.publish_odom(chair.u, chair.omega)
         stamp = None
@@ -791,8 +802,9 @@ def evaluate_ros(runs: int, seed: int, out, users, widths, length: float = 20.0,
 
 def evaluate_ros_faults(runs: int, seed: int, out, users, widths, length: float = 12.0, quiet: bool = False,
                         names=None) -> dict:
-    """``wheelchair-vs evaluate --ros --faults``: the faults of the image topic (:data:`ROS_FAULTS`: frames
-    dropped, frozen, stamped 0.6 s old, 10 s back, 1e6 s ahead) injected between the simulator and the real node,
+    """``wheelchair-vs evaluate --ros --faults``: the faults of the image topic and the Omni driver's
+    (:data:`ROS_FAULTS`: frames dropped, frozen, stamped 0.6 s old, 10 s back, 1e6 s ahead; the stylus pose
+    silent, NaN, or stamped ±1 s off) injected between the simulator and the real node,
     ``runs`` runs each as ``sim/fault_eval.evaluate_faults`` draws them (assist_haptic). Writes ``faults.json``
     in fault_eval's format (+ ``"transport": "ros"``) and prints its table. ``must_stop`` and the safety state
     come from the node's /diagnostics at the frame rate (the node does not publish them per tick)."""
