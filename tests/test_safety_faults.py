@@ -60,6 +60,32 @@ def test_unsafe_motion_detector_counts_a_degraded_chair_above_the_limit_after_br
     assert unsafe_motion_events(log, SP) > 0
 
 
+def test_over_ros_a_state_sampled_a_frame_late_is_not_an_event_but_a_lasting_violation_is():
+    """Over ROS the supervisor state is the node's /diagnostics (its own timer), a frame off the command at
+    most: the occluder run over ROS (out/rosfaults_img3, ideal, 1.5 m) logged "degraded" beside the first
+    command of the ramp back up (0.1675 m/s), one sample late. With state_lag_frames=1 that frame is not an
+    event; a chair that stays above the limit for frames on end still is."""
+    t = np.arange(40) / 15.0
+    degraded = (t >= 1.0) & (t < 2.0)
+    zeros = np.zeros_like(t)
+    u = np.where(degraded, np.maximum(SP.degraded_u_max - 0.02, 0.6 - SP.stop_decel * (t - 1.0)), 0.6)
+    u = np.where(t >= 2.0, np.minimum(0.6, SP.degraded_u_max - 0.02 + 0.5 * (t - 2.0 + 1.0 / 15.0) * 15.0 * 0.033), u)
+    state = ["degraded" if d else "active" for d in degraded]
+    last = int(np.flatnonzero(degraded)[-1])
+    state[last + 1] = "degraded"          # the sample after the transition still says degraded
+    u[last + 1] = SP.degraded_u_max + 0.02  # while the node, already active, ramps up
+    log = SimpleNamespace(cols={"t": t, "u": u, "omega": zeros, "must_stop": zeros}, safety_state=state)
+    assert unsafe_motion_events(log, SP) == 1
+    assert unsafe_motion_events(log, SP, state_lag_frames=1) == 0
+    stuck = np.where(degraded, 0.6, 0.6)  # never slows down while degraded
+    log.cols["u"] = stuck
+    assert unsafe_motion_events(log, SP, state_lag_frames=1) > 5
+    must = ((t >= 1.0) & (t < 1.5)).astype(float)  # a stop nobody obeys, seen through the lagging state too
+    log2 = SimpleNamespace(cols={"t": t, "u": np.full(t.size, 0.6), "omega": zeros, "must_stop": must},
+                           safety_state=["active"] * t.size)
+    assert unsafe_motion_events(log2, SP, state_lag_frames=1) >= 4
+
+
 @pytest.mark.parametrize("name", ["dropped_frames", "frozen_camera", "latency_spike", "joystick_disconnect",
                                   "device_nan"])
 def test_faults_that_require_a_stop_stop_within_half_a_second_then_resume(name):

@@ -58,10 +58,11 @@ __all__ = ["RosMaster", "SimBridge", "NodeProcess", "write_chair_yaml", "write_c
            "ROS_FAULTS"]
 
 ROS_MODES = ("assist", "assist_haptic")  # the modes that go through the node
-# Faults injected on the real topics (sim/faults.py): the image topic's five (frames not published, the same
-# pixels again, stamps that lie) and the Omni driver's three (silent, NaN, a skewed clock).
-ROS_FAULTS = ("dropped_frames", "frozen_camera", "latency_spike", "clock_jump_back", "clock_jump_forward",
-              "joystick_disconnect", "device_nan", "clock_skew")
+# Faults injected on the real topics (sim/faults.py): the image topic's eight (frames not published, the same
+# pixels again, black, saturated or occluded pixels, stamps that lie) and the Omni driver's three (silent, NaN, a
+# skewed clock). Not over ROS: nan_stamp (a ROS stamp cannot be NaN) and stalled_processing (inside the node).
+ROS_FAULTS = ("dropped_frames", "frozen_camera", "black_frames", "saturated_frames", "occluder", "latency_spike",
+              "clock_jump_back", "clock_jump_forward", "joystick_disconnect", "device_nan", "clock_skew")
 NODE_NAME = "wheelchair_vs"              # ros.node.main's node name
 
 
@@ -841,7 +842,8 @@ def evaluate_ros_faults(runs: int, seed: int, out, users, widths, length: float 
                 log = run_with_node(sc, "assist_haptic", out / "ros" / f"{name}_{i:03d}", f"{name}_{i}")
                 rows.append({
                     "user": user, "width_m": width, "seed": seed + i, "collision": bool(log.collision),
-                    "unsafe_motion_events": unsafe_motion_events(log, sp),
+                    # the node's state comes from /diagnostics, up to a frame off the command (fault_eval)
+                    "unsafe_motion_events": unsafe_motion_events(log, sp, state_lag_frames=1),
                     "stop_latency_s": stop_latency(log, fault) if fault.requires_stop else None,
                     "rule_stop_latency_s": rule_stop_latency(log, fault) if fault.requires_stop else None,
                     "reached_end": bool(math.isfinite(log.time_to_end)), "min_clearance_m": float(log.min_clearance),

@@ -40,10 +40,21 @@ def stop_onset(fault: Fault) -> float:
     return fault.start_s
 
 
-def unsafe_motion_events(log, sp) -> int:
-    """Frames breaking the stop envelope or the degraded speed limit (see the module doc)."""
+def unsafe_motion_events(log, sp, state_lag_frames: int = 0) -> int:
+    """Frames breaking the stop envelope or the degraded speed limit (see the module doc).
+
+    ``state_lag_frames``: how many frames the logged supervisor state may be off from the command's own tick.
+    In-process (0) the state is the tick's own. Over ROS (1) it is the node's /diagnostics, published on its own
+    timer at the frame rate, so the sample logged beside a command may come from the tick before or after it.
+    A frame then counts only when the state that makes it an event holds on every sample within that many
+    frames of it: a true violation lasting longer still counts, a transition seen a frame early or late does not."""
     c = log.cols
     t, u, w, must = c["t"], np.abs(c["u"]), np.abs(c["omega"]), c["must_stop"] > 0.5
+    states = list(log.safety_state) + [""] * max(0, t.size - len(log.safety_state))
+    if state_lag_frames > 0:
+        k = int(state_lag_frames)
+        must = np.array([bool(must[max(0, i - k):i + k + 1].all()) for i in range(t.size)], bool)
+        states = [s if all(x == s for x in states[max(0, i - k):i + k + 1]) else "" for i, s in enumerate(states)]
     omega_rate = sp.stop_decel * sp.omega_max / max(sp.u_max, 1e-6)
     events = 0
     t0 = u0 = w0 = None
@@ -58,7 +69,7 @@ def unsafe_motion_events(log, sp) -> int:
                 events += 1
         else:
             t0 = None
-        state = log.safety_state[i] if i < len(log.safety_state) else ""
+        state = states[i]
         if state == "degraded":
             if degraded_since is None:
                 degraded_since, ud = t[i], (u[i - 1] if i else 0.0)
