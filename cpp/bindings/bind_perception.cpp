@@ -168,7 +168,7 @@ void bind_perception(py::module_& m) {
            "");
     nested(fp, "boundary_hold_gain", &FeatureParams::boundary, &BoundaryParams::hold_gain,
            "boundary hysteresis: a candidate near the last frame's boundary scores up to 1 + this times more "
-           "(0: off, the default)");
+           "(0: off; default 3, BoundaryParams::hold_gain)");
     nested(fp, "boundary_hold_sigma_rad", &FeatureParams::boundary, &BoundaryParams::hold_sigma_rad,
            "angular width of the boundary hysteresis, in [rad]");
     nested(fp, "integrity_checks", &FeatureParams::check, &CorridorCheckParams::enabled,

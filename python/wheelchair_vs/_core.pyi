@@ -931,7 +931,7 @@ class PerceptionParams:
     @property
     def boundary_hold_gain(self) -> float:
         """
-        boundary hysteresis: a candidate near the last frame's boundary scores up to 1 + this times more (0: off, the default)
+        boundary hysteresis: a candidate near the last frame's boundary scores up to 1 + this times more (0: off; default 3, BoundaryParams::hold_gain)
         """
     @boundary_hold_gain.setter
     def boundary_hold_gain(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
