@@ -187,3 +187,14 @@ def test_evaluate_over_ros_refuses_a_hold_the_node_would_not_get_and_takes_the_c
     err = capsys.readouterr().err
     assert "--boundary-hold" in err and len(err.strip().splitlines()) == 1 and not calls
     assert main(base + ["--boundary-hold", "3"]) == 0 and len(calls) == 1
+
+
+@pytest.mark.parametrize("bad", ["-1", "nan", "101"])
+def test_a_bad_boundary_hold_is_one_clear_error_before_any_draw(tmp_path, capsys, bad):
+    """evaluate and evaluate --faults check --boundary-hold as eval-perception does (commands.boundary_hold_option):
+    one line naming the option and the value, nothing written."""
+    for extra in ([], ["--faults"]):
+        rc = main(["evaluate", "--runs", "1", "--out", str(tmp_path / "o"), "--quiet", "--boundary-hold", bad, *extra])
+        err = capsys.readouterr().err
+        assert rc == 2 and f"--boundary-hold = {float(bad)}" in err and len(err.strip().splitlines()) == 1, err
+        assert not (tmp_path / "o" / "metrics.json").exists() and not (tmp_path / "o" / "faults.json").exists()

@@ -19,3 +19,18 @@ def output_folder(path, option: str = "--out") -> Path:
     except OSError as exc:
         raise WheelchairVsError(f"{option} {out}: cannot create the folder ({exc.strerror})") from exc
     return out
+
+
+def boundary_hold_option(gain):
+    """A ``--boundary-hold`` value (the full detection's boundary hysteresis, a chair YAML's camera.boundary_hold):
+    None (not given) stays None; a gain outside [0, 100] (or NaN) is a WheelchairVsError naming the option and
+    the value, the bounds of BoundaryParams::hold_gain."""
+    import math
+
+    from .. import WheelchairVsError
+
+    if gain is None:
+        return None
+    if not (math.isfinite(gain) and 0.0 <= gain <= 100.0):
+        raise WheelchairVsError(f"--boundary-hold = {gain}: expected a gain in [0, 100] (0: off)")
+    return float(gain)

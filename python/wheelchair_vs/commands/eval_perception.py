@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import boundary_hold_option
 from ..lsd_baseline import speed_ratio
 from ..perception_eval import WRONG_DEG, frame_to_frame
 
@@ -198,9 +199,7 @@ def run(args) -> int:
 
     if args.artifacts and not args.sequences:
         raise WheelchairVsError("--artifacts changes the rotation sequences: give it with --sequences")
-    hold = args.boundary_hold
-    if hold is not None and not (np.isfinite(hold) and 0.0 <= hold <= 100.0):
-        raise WheelchairVsError(f"--boundary-hold = {hold}: expected a gain in [0, 100] (0: off)")
+    hold = boundary_hold_option(args.boundary_hold)
     # One thread (the core's OpenCV and the cv2 module's, which the peer uses), as bench: the times compare.
     set_num_threads(1)
     cv2.setNumThreads(1)

@@ -19,12 +19,11 @@ the table.
 from __future__ import annotations
 
 import json
-import math
 import time
 from pathlib import Path
 from typing import Optional
 
-from . import output_folder
+from . import boundary_hold_option, output_folder
 
 # The five first models (mild cases) and the five grounded in published measurements (docs/user-models.md).
 DEFAULT_USERS = "ideal,drifting,tremor,jerky,inattentive,parkinson,essential_tremor,athetoid,spastic,low_vision"
@@ -250,14 +249,6 @@ def _default_hold() -> float:
     return float(CameraConfig.boundary_hold)
 
 
-def _hold(gain: Optional[float]) -> Optional[float]:
-    if gain is None:
-        return None
-    if not (math.isfinite(gain) and 0.0 <= gain <= 100.0):
-        raise ValueError(f"--boundary-hold = {gain}: expected a gain in [0, 100] (0: off)")
-    return gain
-
-
 def _run(args) -> int:
     users = [u.strip() for u in args.users.split(",") if u.strip()]
     if args.ros:
@@ -292,10 +283,11 @@ def _run(args) -> int:
                                 length=min(args.length, 12.0), quiet=args.quiet,
                                 names=[n.strip() for n in args.fault.split(",") if n.strip()] if args.fault else None,
                                 jobs=_jobs(args.jobs), tracking=args.tracking == "on",
-                                boundary_hold=_hold(args.boundary_hold))
+                                boundary_hold=boundary_hold_option(args.boundary_hold))
         return 0
     evaluate(args.runs, args.seed, Path(args.out), users, _floats(args.widths), length=args.length,
              oracle=args.oracle, quiet=args.quiet, law=args.law, overrides=_overrides(args.set),
              jobs=_jobs(args.jobs), perception_error=_error_model(args.perception_error),
-             render_step=args.render_step, tracking=args.tracking == "on", boundary_hold=_hold(args.boundary_hold))
+             render_step=args.render_step, tracking=args.tracking == "on",
+             boundary_hold=boundary_hold_option(args.boundary_hold))
     return 0
