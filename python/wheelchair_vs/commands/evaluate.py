@@ -8,8 +8,8 @@ table overall and per user model; prints the table.
 With ``--ros``: the same draws with the real ROS node in the loop (ros/sil.py): a rosmaster on loopback,
 per run and assisted mode ``wheelchair-vs ros --config CHAIR.yaml`` as a subprocess fed with the rendered frames
 and the simulated Omni stick, its cmd_vel driving the simulated chair, paced in real time; ``metrics.json`` has
-``"transport": "ros"``. With ``--ros --faults``: dropped/frozen frames and lying stamps on the image topic, a silent, NaN or
-skewed Omni driver.
+``"transport": "ros"``. With ``--ros --faults``: dropped, frozen, black, saturated or occluded frames and lying stamps on the image
+topic, a silent, NaN or skewed Omni driver (``ros/sil.py`` ROS_FAULTS).
 
 With ``--faults``: every injected fault (``sim/faults.py``) over ``--runs`` seeded runs cycling through the user
 models and widths, assistance + haptics through the SafetySupervisor; writes ``faults.json``

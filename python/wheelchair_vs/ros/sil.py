@@ -64,6 +64,7 @@ ROS_MODES = ("assist", "assist_haptic")  # the modes that go through the node
 ROS_FAULTS = ("dropped_frames", "frozen_camera", "black_frames", "saturated_frames", "occluder", "latency_spike",
               "clock_jump_back", "clock_jump_forward", "joystick_disconnect", "device_nan", "clock_skew")
 NODE_NAME = "wheelchair_vs"              # ros.node.main's node name
+OMNI = topics.OMNI                        # the Omni driver's name (its topics: phantom/pose, ...)
 
 
 def is_assistance_status(name: str, node: Optional[str] = None) -> bool:
@@ -75,7 +76,6 @@ def is_assistance_status(name: str, node: Optional[str] = None) -> bool:
     if not sep or what != "assistance":
         return False
     return full == node if node is not None else full.rsplit("/", 1)[-1] == NODE_NAME
-OMNI = topics.OMNI                        # the Omni driver's name (its topics: phantom/pose, ...)
 
 
 # -- the stick and the force as the Omni driver sees them ---------------------------------------------------------
@@ -804,8 +804,8 @@ def evaluate_ros(runs: int, seed: int, out, users, widths, length: float = 20.0,
 def evaluate_ros_faults(runs: int, seed: int, out, users, widths, length: float = 12.0, quiet: bool = False,
                         names=None) -> dict:
     """``wheelchair-vs evaluate --ros --faults``: the faults of the image topic and the Omni driver's
-    (:data:`ROS_FAULTS`: frames dropped, frozen, stamped 0.6 s old, 10 s back, 1e6 s ahead; the stylus pose
-    silent, NaN, or stamped ±1 s off) injected between the simulator and the real node,
+    (:data:`ROS_FAULTS`: frames dropped, frozen, black, saturated, occluded, stamped 0.6 s old, 10 s back, 1e6 s
+    ahead; the stylus pose silent, NaN, or stamped ±1 s off) injected between the simulator and the real node,
     ``runs`` runs each as ``sim/fault_eval.evaluate_faults`` draws them (assist_haptic). Writes ``faults.json``
     in fault_eval's format (+ ``"transport": "ros"``) and prints its table. ``must_stop`` and the safety state
     come from the node's /diagnostics at the frame rate (the node does not publish them per tick)."""
