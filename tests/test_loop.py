@@ -174,3 +174,24 @@ def test_the_supervisors_parameters_seen_from_python_are_copies_that_cannot_chan
     params.alpha = 0.5                          # live tuning goes through the validated path
     sup.set_control_params(params)
     assert sup.controller.params.alpha == pytest.approx(0.5)
+
+
+def test_the_loop_counts_each_disarm_with_the_reasons_of_the_tick_it_began():
+    """ChairLoop.stops / last_stop_reasons: a camera silent for 0.5 s disarms the chair once, for stale_frame;
+    once frames return the supervisor shows waiting_for_neutral (not_armed), the reason a sampler (the ROS
+    node's /diagnostics) would see if it missed the stopping ticks, but the count keeps the cause. Re-arming
+    with a neutral stick and stopping again by a skewed joystick counts a second stop with its own reason."""
+    loop, clock, _ = _loop()
+    _armed_at_speed(loop, clock)
+    assert loop.stops == 0 and loop.last_stop_reasons == ""
+    silent = _drive(loop, clock, 8, perceive=False)  # no new frames: stale after the frame timeout
+    begun = next(o for _, _, o in silent if o.state == "stopping")
+    assert loop.stops == 1 and "stale_frame" in loop.last_stop_reasons, (loop.stops, loop.last_stop_reasons)
+    assert loop.last_stop_t == pytest.approx(begun.record["t"])
+    after = _drive(loop, clock, 5, k0=200)  # frames back, stick still forward: the interlock holds
+    assert after[-1][2].state == "waiting_for_neutral" and "stale_frame" not in after[-1][2].reasons
+    assert loop.stops == 1 and "stale_frame" in loop.last_stop_reasons
+    _drive(loop, clock, 3, u_op=0.0, k0=300)  # neutral: re-armed
+    _drive(loop, clock, 20, k0=400)
+    _drive(loop, clock, 10, joy_stamp=lambda t: t + 1.0, k0=500)
+    assert loop.stops == 2 and "joystick_stamp_fault" in loop.last_stop_reasons, loop.last_stop_reasons

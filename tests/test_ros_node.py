@@ -448,6 +448,46 @@ def test_law_commands_beyond_the_limits_never_reach_cmd_vel(ros, tmp_path, camer
         node.stop()
 
 
+def test_every_cmd_vel_has_its_ticks_safety_state_on_the_safety_topic_and_a_stop_is_counted_with_its_reason(
+        joy_node, photo):
+    """~safety (diagnostic_msgs/DiagnosticStatus): one per control tick, carrying the command that tick sent on
+    cmd_vel in full and the supervisor's state, reasons and must_stop; a silent camera is counted as one stop,
+    for stale_frame, and /diagnostics says so too (stops, last_stop_reasons) after the state has become
+    waiting_for_neutral."""
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+
+    from wheelchair_vs.ros.messages import read_safety_status
+
+    safety = Collector(joy_node.rospy, "/joytest/wheelchair_vs/safety", DiagnosticStatus)
+    diag = Collector(joy_node.rospy, "/diagnostics", DiagnosticArray)
+    time.sleep(0.5)
+    joy_node.arm(photo)
+    t0, _ = joy_node.drive(1.0, image=photo, axes=HALF)
+    assert joy_node.moving()
+    joy_node.drive(1.5, axes=HALF)                                    # camera gone: a stop
+    t1, t2 = joy_node.drive(1.0, image=photo, axes=HALF)             # camera back, stick held: interlock
+    cmds = joy_node.cmd.between(t0, t2 - 0.2)
+    rows = [read_safety_status(m) for m in safety.between(t0, t2)]
+    assert len(rows) >= 0.9 * len(cmds) and len(cmds) >= CONTROL_RATE * 2.5
+    sent = {(r["u"], r["omega"]) for r in rows}
+    assert all((m.linear.x, m.angular.z) in sent for m in cmds)     # each command, exactly, beside its state
+    states = [r["state"] for r in rows]
+    assert "active" in states and "stopping" in states and states[-1] == "waiting_for_neutral", set(states)
+    stopping = [r for r in rows if r["state"] == "stopping"]
+    assert all(r["must_stop"] == 1 and "stale_frame" in r["reasons"] for r in stopping)
+    assert all(r["must_stop"] == 0 for r in rows if r["state"] == "active")
+    assert rows[-1]["stops"] == rows[0]["stops"] + 1 and "stale_frame" in rows[-1]["last_stop_reasons"]
+    assert "stale_frame" not in rows[-1]["reasons"]                  # the cause is gone, the count keeps it
+    joy_node.drive(1.2, image=photo, axes=HALF)                      # a /diagnostics (1 Hz) since then
+    mine = [m for t, m in diag.timed(t2) if m.status and m.status[0].name.startswith("/joytest/")]
+    assert mine, "no /diagnostics from the node"
+    values = diag_values(mine[-1])
+    assert values["safety_state"] == "waiting_for_neutral" and "stale_frame" in values["last_stop_reasons"]
+    assert int(values["stops"]) == rows[-1]["stops"]
+    safety.sub.unregister()
+    diag.sub.unregister()
+
+
 def test_silent_camera_stops_the_chair_within_half_a_second(joy_node, photo):
     joy_node.arm(photo)
     joy_node.drive(1.0, image=photo, axes=HALF)

@@ -117,13 +117,14 @@ def test_short_sil_run_over_ros(tmp_path):
         assert m["runs"] == 1 and m["collisions"] == 0, (mode, m["per_run"][0]["end"])
         assert m["reached_end"] == 1, (mode, m["per_run"][0]["end"])
     for mode in ("assist", "assist_haptic"):
-        # the bridge reads the node's supervisor from /diagnostics (its state is logged on every frame)
+        # the bridge reads the node's supervisor per command from ~safety (its state is logged on every frame)
         with open(out / "ros" / f"run000_{mode}" / "frames.csv") as fh:
             states = [row["safety_state"] for row in csv.DictReader(fh)]
         assert "active" in states and sum(bool(s) for s in states) > 0.9 * len(states), set(states)
         ros = doc["modes"][mode]["per_run"][0]["ros"]
         assert ros["cmd_vel_received"] > 0 and ros["force_received"] > 0, ros
         assert ros["features_received"] > 0 and ros["frames_published"] > 0, ros
+        assert ros["states_from_diagnostics"] <= ros["frames_published"] // 20, ros
         assert ros["frames_without_features"] <= ros["frames_published"] // 10, ros
         assert ros["node_exit_code"] == 0, ros
         assert (out / "ros" / f"run000_{mode}" / "frames.csv").is_file()
@@ -167,6 +168,9 @@ def test_a_fault_over_ros_stops_the_chair_and_the_user_drives_on_after_re_centri
     assert r["collisions"] == 0 and r["unsafe_motion_events"] == 0, run
     assert run["ros"]["node_stops"] >= 1, run["ros"]
     assert reason in run["ros"]["stop_reasons"][0], run["ros"]["stop_reasons"]
+    # each frame's state is the node's own for the tick that sent its command (~safety), not a /diagnostics
+    # sample that can miss a short stop
+    assert run["ros"]["states_from_diagnostics"] <= run["ros"]["frames_published"] // 20, run["ros"]
     assert r["max_rule_stop_latency_s"] is not None and r["max_rule_stop_latency_s"] <= 0.3, r
     assert r["max_stop_latency_s"] is not None and r["max_stop_latency_s"] <= 0.5, r
     assert r["reached_end"] == 1, run["end"]

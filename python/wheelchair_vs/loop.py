@@ -29,6 +29,9 @@ from .devices import FAULT, OK, UserCommand
 
 log = logging.getLogger("wheelchair_vs.loop")
 
+ARMED_STATES = ("active", "degraded")                  # the supervisor lets the chair move
+DISARMED_STATES = ("stopping", "waiting_for_neutral")  # it does not; leaving ARMED_STATES for one is a stop
+
 __all__ = ["ChairLoop", "FrameReading", "LoopOutput", "frame_digest", "make_supervisor"]
 
 
@@ -118,6 +121,14 @@ class ChairLoop:
         self.errors = 0                 # perception errors
         self.first_error: Optional[str] = None
         self.ticks = 0
+        # Disarm events: the supervisor left active/degraded for stopping/waiting_for_neutral. Counted on every
+        # tick, with the reasons of the disarming tick, so a reader sampling the loop less often than it ticks
+        # (the ROS node's /diagnostics on its own timer) still sees each stop and why, even when the stopping
+        # state lasted less than one of its samples and it only ever saw waiting_for_neutral (not_armed).
+        self.stops = 0
+        self.last_stop_reasons = ""     # the supervisor's reasons on the tick it disarmed
+        self.last_stop_t = math.nan     # that tick's time, the log's t (loop clock from the first tick), in [s]
+        self._armed = False
         self.t0: Optional[float] = None
         self.last: Optional[LoopOutput] = None
 
@@ -205,6 +216,11 @@ class ChairLoop:
             self.t0 = si.t if math.isfinite(si.t) else 0.0
         rec = self._record(si, out, reading, cmd, new_frame)
         self.ticks += 1
+        armed = out.state in ARMED_STATES
+        if self._armed and out.state in DISARMED_STATES:
+            self.stops += 1
+            self.last_stop_reasons, self.last_stop_t = out.reason_names, rec["t"]
+        self._armed = armed
         self.last = LoopOutput(float(out.u), float(out.omega), fx, fy, out.state, out.reason_names,
                                bool(out.must_stop), rec, out, reading, new_frame)
         return self.last

@@ -94,6 +94,46 @@ def features_msg(record: Dict):
     return msg
 
 
+SAFETY_KEYS = ("t", "state", "reasons", "must_stop", "stops", "last_stop_reasons", "u", "omega")
+
+
+def safety_status(name: str, t: float, state: str, reasons: str, must_stop: bool, stops: int,
+                  last_stop_reasons: str, u: float, omega: float):
+    """A ``diagnostic_msgs/DiagnosticStatus`` of one control tick, for the node's ``~safety`` topic: the
+    supervisor's ``state`` (message), its ``reasons``, ``must_stop`` (0/1), the disarm count ``stops`` and the
+    ``last_stop_reasons``, and the command ``u`` [m/s], ``omega`` [rad/s] it sent on ``cmd_vel`` in that tick,
+    written in full (repr) so that a reader pairs the two exactly; ``t`` is the node loop's time in [s]."""
+    from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
+
+    st = DiagnosticStatus()
+    st.name = name
+    st.message = state
+    st.level = (DiagnosticStatus.OK if state == "active" else
+                DiagnosticStatus.WARN if state in ("degraded", "waiting_for_neutral") else DiagnosticStatus.ERROR)
+    values = {"t": repr(float(t)), "state": state, "reasons": reasons, "must_stop": "1" if must_stop else "0",
+              "stops": str(int(stops)), "last_stop_reasons": last_stop_reasons, "u": repr(float(u)),
+              "omega": repr(float(omega))}
+    st.values = [KeyValue(key=k, value=values[k]) for k in SAFETY_KEYS]
+    return st
+
+
+def read_safety_status(msg) -> Dict:
+    """The fields of a :func:`safety_status` message: floats for t, u, omega, int for must_stop and stops,
+    strings for state, reasons and last_stop_reasons (a field it lacks is NaN, 0 or "")."""
+    kv = {v.key: v.value for v in msg.values}
+
+    def num(key, cast, default):
+        try:
+            return cast(kv[key])
+        except (KeyError, ValueError):
+            return default
+
+    return {"t": num("t", float, float("nan")), "u": num("u", float, float("nan")),
+            "omega": num("omega", float, float("nan")), "must_stop": num("must_stop", int, 0),
+            "stops": num("stops", int, 0), "state": kv.get("state", ""), "reasons": kv.get("reasons", ""),
+            "last_stop_reasons": kv.get("last_stop_reasons", "")}
+
+
 def twist(u: float, omega: float):
     """A ``geometry_msgs/Twist`` with linear.x = u [m/s] and angular.z = omega [rad/s], the rest zero."""
     from geometry_msgs.msg import Twist

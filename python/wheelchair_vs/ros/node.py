@@ -22,6 +22,8 @@ Topics (relative, remap them):
   out  ``cmd_vel`` (geometry_msgs/Twist, one per control tick; zero until a calibration is known),
        ``phantom/force_feedback`` (omni_msgs/OmniFeedback, ``omni`` only), ``~features``
        (std_msgs/Float64MultiArray, one per new frame, fields in the layout label, frame_log.FEATURE_FIELDS),
+       ``~safety`` (diagnostic_msgs/DiagnosticStatus, one per control tick after its cmd_vel: the supervisor's
+       state, reasons, must_stop, disarm count and the command sent, messages.safety_status),
        ``/diagnostics`` (diagnostic_msgs/DiagnosticArray), ``~overlay`` (sensor_msgs/Image bgr8, drawn only
        while someone subscribes)
   live tuning (dynamic_reconfigure, ``reconfigure.py``): ``~parameter_descriptions``, ``~parameter_updates``,
@@ -69,7 +71,8 @@ from ..status import explain, overlay_extras
 from . import reconfigure, topics
 from .bag_recorder import BagRecorder
 from .master import master_online
-from .messages import camera_info_from_msg, features_msg, header_stamp, image_from_msg, image_to_msg, twist
+from .messages import (camera_info_from_msg, features_msg, header_stamp, image_from_msg, image_to_msg,
+                       safety_status, twist)
 from .node_settings import CAPS, read_settings
 
 # -- the node -----------------------------------------------------------------------------------------------------
@@ -180,6 +183,7 @@ class AssistanceNode:
         self.cmd_pub = rospy.Publisher(topics.CMD_VEL, Twist, queue_size=1)
         self.features_pub = rospy.Publisher(topics.FEATURES, Float64MultiArray, queue_size=1)
         self.diag_pub = rospy.Publisher(topics.DIAGNOSTICS, DiagnosticArray, queue_size=1)
+        self.safety_pub = rospy.Publisher(topics.SAFETY, DiagnosticStatus, queue_size=10)
         self.overlay_pub = rospy.Publisher(topics.OVERLAY, Image, queue_size=1)
 
     def _start_perception(self) -> None:
@@ -340,10 +344,24 @@ class AssistanceNode:
     def publish_stop(self) -> None:
         self._send(0.0, 0.0, 0.0, 0.0)
 
+    def _publish_safety(self, state: str, reasons: str, must_stop: bool, u: float, omega: float) -> None:
+        """~safety: this tick's supervisor state beside the command it just sent (cmd_vel), every tick, so a
+        reader (the SIL bridge, a rosbag) knows the state of each command, not a /diagnostics sample."""
+        loop = self.loop
+        try:
+            self.safety_pub.publish(safety_status(
+                f"{rospy.get_name()}: safety", loop.last.record.get("t", math.nan) if loop and loop.last else math.nan,
+                state, reasons, must_stop, loop.stops if loop else 0, loop.last_stop_reasons if loop else "",
+                u, omega))
+        except Exception as exc:
+            rospy.logerr_throttle(5.0, f"wheelchair_vs: safety state not published: {exc}")
+
     def on_control(self, _event=None) -> None:
         loop = self.loop
         if loop is None or self._closed:
             self.publish_stop()
+            self._publish_safety("waiting_for_calibration" if loop is None else "stopping",
+                                 "no_calibration" if loop is None else "shutdown", True, 0.0, 0.0)
             return
         try:
             loop.on_user(self.device.latest())
@@ -357,8 +375,10 @@ class AssistanceNode:
                 self.first_tick_error = f"{type(exc).__name__}: {exc}"
             rospy.logerr_throttle(1.0, f"wheelchair_vs: control tick failed ({self.tick_errors}): {exc}; stop")
             self.publish_stop()
+            self._publish_safety("stopping", "tick_error", True, 0.0, 0.0)
             return
         self._send(*values)
+        self._publish_safety(out.state, out.reasons, out.must_stop, out.u, out.omega)
         self.last, self.last_record = out, out.record
         if not out.new_frame:
             return
@@ -424,6 +444,11 @@ class AssistanceNode:
             "u": rec.get("u", 0.0), "omega": rec.get("omega", 0.0),
             "device_state": cmd.state, "device_enabled": int(bool(getattr(cmd, "enabled", True))),
             "frames": loop.frames if loop else 0, "frames_dropped": self._mailbox.dropped,
+            # every disarm since start, counted on the control ticks (this status is only sampled): why the
+            # chair last stopped, even when /diagnostics only caught the waiting_for_neutral that followed
+            "stops": loop.stops if loop else 0,
+            "last_stop_reasons": loop.last_stop_reasons if loop else "",
+            "last_stop_t": loop.last_stop_t if loop else math.nan,
             "bad_images": self.bad_images, "uncalibrated_images": self.uncalibrated_images,
             "perception_errors": perception_errors, "tick_errors": self.tick_errors,
             "errors": self.bad_images + perception_errors + self.tick_errors + self.io_errors,
@@ -450,6 +475,8 @@ class AssistanceNode:
         def fmt(v):
             if isinstance(v, str):
                 return v
+            if isinstance(v, int):  # counters in full (bool as 0/1)
+                return str(int(v))
             try:
                 return f"{float(v):.4g}"
             except (TypeError, ValueError):

@@ -38,6 +38,7 @@ import sys
 import tempfile
 import threading
 import time
+from collections import deque
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable, Optional
@@ -47,6 +48,7 @@ import numpy as np
 from .. import AssistanceController, CameraMount, SafetyParams
 from ..devices import OmniMapping
 from . import topics
+from .messages import read_safety_status
 from ..frame_log import FEATURE_FIELDS
 from ..sim.camera_source import SimCameraSource
 from ..sim.chair import Chair
@@ -296,6 +298,13 @@ def init_ros(name: str = "wvs_sil_sim") -> None:
         rospy.init_node(name, anonymous=True, disable_signals=True)
 
 
+def _int(text, default: int = 0) -> int:
+    try:
+        return int(float(text))
+    except (TypeError, ValueError):
+        return default
+
+
 @dataclass
 class _Stamped:
     arrival: float   # time.monotonic() of the callback, in [s]
@@ -310,7 +319,7 @@ class SimBridge:
         import rospy
         from geometry_msgs.msg import PoseStamped, Twist
         from sensor_msgs.msg import CameraInfo, Image
-        from diagnostic_msgs.msg import DiagnosticArray
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
         from std_msgs.msg import Float64MultiArray
 
         from .devices import omni_msg_classes
@@ -334,12 +343,14 @@ class SimBridge:
         self.features: dict = {}     # stamp → _Stamped(record dict), the node's ~features
         self.features_count = 0
         self.diagnostics: dict = {}  # the node's newest /diagnostics values (safety_state, ...)
+        self.safety: deque = deque(maxlen=256)  # _Stamped(messages.read_safety_status): the node's ~safety, per tick
         self._node = "/" + "/".join(x for x in (ns.strip("/"), node_name) if x) if ns else None
         self._subs = [
             rospy.Subscriber(topics.DIAGNOSTICS, DiagnosticArray, self._on_diagnostics, queue_size=20),
             rospy.Subscriber(p + topics.CMD_VEL, Twist, self._on_cmd, queue_size=100),
             rospy.Subscriber(p + f"{OMNI}/force_feedback", classes["OmniFeedback"], self._on_force, queue_size=100),
             rospy.Subscriber(p + f"{node_name}/features", Float64MultiArray, self._on_features, queue_size=100),
+            rospy.Subscriber(p + f"{node_name}/safety", DiagnosticStatus, self._on_safety, queue_size=100),
         ]
         self._pubs = [self.image_pub, self.info_pub, self.pose_pub, self.button_pub, self.odom_pub]
 
@@ -364,6 +375,12 @@ class SimBridge:
                 values = {kv.key: kv.value for kv in st.values}
                 with self._cond:
                     self.diagnostics = values
+
+    def _on_safety(self, msg) -> None:
+        rec = read_safety_status(msg)
+        with self._cond:
+            self.safety.append(_Stamped(time.monotonic(), rec))
+            self._cond.notify_all()
 
     def _on_features(self, msg) -> None:
         names = msg.layout.dim[0].label.split(",") if msg.layout.dim else FEATURE_FIELDS
@@ -439,6 +456,25 @@ class SimBridge:
         with self._cond:
             return self.cmd[-1] if self.cmd else None
 
+    def wait_safety_of(self, cmd: _Stamped, deadline: float) -> Optional[_Stamped]:
+        """The node's ~safety of the tick that sent ``cmd``: the one carrying the same command (written in full,
+        so equal exactly), nearest to it in arrival (the tick publishes it just after cmd_vel); None when none
+        came by ``deadline`` (an older node, or the message lost)."""
+        def match(after: bool):
+            near = [s for s in self.safety if abs(s.arrival - cmd.arrival) <= 0.2
+                    and (s.value["u"], s.value["omega"]) == cmd.value
+                    and (not after or s.arrival >= cmd.arrival - 0.002)]
+            return min(near, key=lambda s: abs(s.arrival - cmd.arrival)) if near else None
+
+        with self._cond:
+            while True:  # the same tick's message comes just after the command; an earlier equal one if not
+                found = match(after=True)
+                if found is not None:
+                    return found
+                if time.monotonic() >= deadline:
+                    return match(after=False)
+                self._cond.wait(max(0.0, deadline - time.monotonic()))
+
     def newest_force(self) -> Optional[_Stamped]:
         with self._cond:
             return self.force[-1] if self.force else None
@@ -500,6 +536,7 @@ class RosRunStats:
     warmup_s: float = math.nan         # node start → ready, in [s]
     wall_s: float = math.nan           # the run itself, in [s]
     node_stops: int = 0                # the node disarmed (stopping / waiting for neutral) during the run
+    states_from_diagnostics: int = 0   # frames whose state came from /diagnostics (no ~safety for the command)
     stop_reasons: list = field(default_factory=list)
     node_exit_code: Optional[int] = None
     namespace: str = ""
@@ -553,7 +590,8 @@ def run_ros(sc: Scenario, mode: str, bridge: SimBridge, world=None, ready: Optio
     fault = sc.fault
     force = np.zeros(2)
     round_trips = []
-    seen_active = was_disarmed = disarmed = False
+    seen_active = disarmed = False
+    stops0 = None  # the node's disarm count when the run began (its warm-up is not the run's)
     clearance_now = rig.clearance
 
     log.min_clearance = clearance_now()
@@ -623,8 +661,18 @@ def run_ros(sc: Scenario, mode: str, bridge: SimBridge, world=None, ready: Optio
         device.apply_force(*force)
         chair.command(u_cmd, omega_cmd, t)
         clearance = clearance_now()
-        diag = bridge.diagnostics  # the node's supervisor after this frame (/diagnostics at ~diagnostics_rate)
-        state = diag.get("safety_state", "")
+        # the node's supervisor on the tick that sent this command (~safety); /diagnostics, sampled on the
+        # node's own timer, only when that message did not come
+        sf = bridge.wait_safety_of(c, time.monotonic() + 0.05) if c is not None else None
+        if sf is not None:
+            safety = sf.value
+            state, reasons, must_stop = safety["state"], safety["reasons"], bool(safety["must_stop"])
+        else:
+            diag = bridge.diagnostics
+            safety = {"stops": _int(diag.get("stops")), "last_stop_reasons": diag.get("last_stop_reasons", "")}
+            state, reasons = diag.get("safety_state", ""), diag.get("safety_reasons", "")
+            must_stop = state == "stopping"
+            stats.states_from_diagnostics += 1
         log.add(t=t, x=chair.x, y=chair.y, yaw=chair.yaw, u_chair=chair.u, omega_chair=chair.omega,
                 stick_x=stick.position[0], stick_y=stick.position[1], u_op=u_op, omega_op=omega_op, u=u_cmd,
                 omega=omega_cmd, f_x=force[0], f_y=force[1], h_xf=rec.get("h_xf", nan),
@@ -633,18 +681,19 @@ def run_ros(sc: Scenario, mode: str, bridge: SimBridge, world=None, ready: Optio
                 confidence=rec.get("confidence", nan), x_f_gt=gt.x_f, theta_m_gt=gt.theta_m,
                 clearance=clearance, ms_render=ms_render,
                 ms_perception=round_trips[-1] if feats is not None else nan,  # publish → features, over ROS
-                hand_x=nan, hand_y=nan, must_stop=float(state == "stopping"),
+                hand_x=nan, hand_y=nan, must_stop=float(must_stop),
                 fault_active=float(fault is not None and fault.active(t)),
                 frame_age=(time.monotonic() - w_pub) if stamp is not None else math.inf)
         log.status.append("ok" if valid else ("no_features" if feats is None else "invalid"))
         log.safety_state.append(state)
-        log.safety_reasons.append(diag.get("safety_reasons", ""))
+        log.safety_reasons.append(reasons)
         seen_active = seen_active or state in ("active", "degraded")
-        disarmed = seen_active and state in ("waiting_for_neutral", "stopping")
-        if disarmed and not was_disarmed:
-            stats.node_stops += 1
-            stats.stop_reasons.append(f"t = {t:.2f} s: {state} ({diag.get('safety_reasons', '')})")
-        was_disarmed = disarmed
+        disarmed = seen_active and state in ("waiting_for_neutral", "stopping")  # the user re-centres
+        # the node's own disarm count (ChairLoop.stops, every tick): a stop shorter than a sample still counts
+        stops0 = safety["stops"] if stops0 is None else stops0
+        if safety["stops"] - stops0 > stats.node_stops:
+            stats.node_stops = safety["stops"] - stops0
+            stats.stop_reasons.append(f"t = {t:.2f} s: {safety['last_stop_reasons']}")
         if frame_callback is not None:
             frame_callback(log, k, frame.image if frame is not None else None, rec, chair)
         if progress is not None:
@@ -777,7 +826,7 @@ def evaluate_ros(runs: int, seed: int, out, users, widths, length: float = 20.0,
         rs = [r["ros"] for r in per_mode[m] if r.get("ros")]
         modes[m]["ros"] = {k: int(sum(r[k] for r in rs)) for k in
                            ("cmd_vel_received", "features_received", "frames_published", "frames_without_features",
-                            "frames_late", "node_stops")} if rs else {}
+                            "frames_late", "node_stops", "states_from_diagnostics")} if rs else {}
         if rs:
             modes[m]["ros"]["mean_round_trip_ms"] = float(np.nanmean([r["mean_round_trip_ms"] for r in rs]))
     doc = {"runs": runs, "seed": seed, "users": list(users), "widths_m": list(widths), "perception": "pipeline",
@@ -808,7 +857,7 @@ def evaluate_ros_faults(runs: int, seed: int, out, users, widths, length: float 
     ahead; the stylus pose silent, NaN, or stamped ±1 s off) injected between the simulator and the real node,
     ``runs`` runs each as ``sim/fault_eval.evaluate_faults`` draws them (assist_haptic). Writes ``faults.json``
     in fault_eval's format (+ ``"transport": "ros"``) and prints its table. ``must_stop`` and the safety state
-    come from the node's /diagnostics at the frame rate (the node does not publish them per tick)."""
+    of each frame are the node's own for the tick that sent the frame's command (its ``~safety`` topic)."""
     from tqdm import tqdm
 
     from ..commands.evaluate import _prepare
@@ -842,8 +891,10 @@ def evaluate_ros_faults(runs: int, seed: int, out, users, widths, length: float 
                 log = run_with_node(sc, "assist_haptic", out / "ros" / f"{name}_{i:03d}", f"{name}_{i}")
                 rows.append({
                     "user": user, "width_m": width, "seed": seed + i, "collision": bool(log.collision),
-                    # the node's state comes from /diagnostics, up to a frame off the command (fault_eval)
-                    "unsafe_motion_events": unsafe_motion_events(log, sp, state_lag_frames=1),
+                    # the state of each command's own tick (~safety); if some came from /diagnostics instead,
+                    # those may be a frame off the command (fault_eval)
+                    "unsafe_motion_events": unsafe_motion_events(
+                        log, sp, state_lag_frames=1 if log.ros_stats.states_from_diagnostics else 0),
                     "stop_latency_s": stop_latency(log, fault) if fault.requires_stop else None,
                     "rule_stop_latency_s": rule_stop_latency(log, fault) if fault.requires_stop else None,
                     "reached_end": bool(math.isfinite(log.time_to_end)), "min_clearance_m": float(log.min_clearance),
@@ -867,7 +918,9 @@ def evaluate_ros_faults(runs: int, seed: int, out, users, widths, length: float 
         master_info.update(master_exit_code=code, master_stopped=not master.running)
     doc = {"faults": faults, "transport": "ros", "ros": master_info, "runs_per_fault": runs, "seed": seed,
            "users": list(users), "widths_m": list(widths), "wall_time_s": time.perf_counter() - t0,
-           "must_stop_source": "the node's /diagnostics safety_state == stopping, sampled once per frame"}
+           "must_stop_source": "the node's ~safety must_stop of the tick that sent each frame's command "
+                               "(/diagnostics safety_state == stopping for a frame without one: "
+                               "per_run ros.states_from_diagnostics)"}
     (out / "faults.json").write_text(json.dumps(json_ready(doc), indent=2, allow_nan=False))
     print(format_fault_table(doc))
     print(f"wrote {out / 'faults.json'} in {doc['wall_time_s']:.0f} s")

@@ -5,7 +5,7 @@ chairs share one master; a launch file remaps them to a chair's own topics.
 
     in   IMAGE (sensor_msgs/Image), CAMERA_INFO (sensor_msgs/CameraInfo), JOY (sensor_msgs/Joy), the Omni
          driver's OMNI + "/pose" (geometry_msgs/PoseStamped) and OMNI + "/button", ODOM (nav_msgs/Odometry)
-    out  CMD_VEL (geometry_msgs/Twist), OMNI + "/force_feedback", the node's private FEATURES and OVERLAY, and
+    out  CMD_VEL (geometry_msgs/Twist), OMNI + "/force_feedback", the node's private FEATURES, SAFETY and OVERLAY, and
          DIAGNOSTICS (diagnostic_msgs/DiagnosticArray, global as ROS's aggregator expects)
 """
 from __future__ import annotations
@@ -17,6 +17,7 @@ OMNI = "phantom"                 # the Phantom Omni ROS driver's name: OMNI/pose
 ODOM = "odom"
 CMD_VEL = "cmd_vel"
 FEATURES = "~features"           # std_msgs/Float64MultiArray, frame_log.FEATURE_FIELDS
+SAFETY = "~safety"               # diagnostic_msgs/DiagnosticStatus, one per control tick (messages.safety_status)
 OVERLAY = "~overlay"             # sensor_msgs/Image, the perception overlay
 DIAGNOSTICS = "/diagnostics"
 
