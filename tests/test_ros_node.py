@@ -467,7 +467,7 @@ def test_every_cmd_vel_has_its_ticks_safety_state_on_the_safety_topic_and_a_stop
     joy_node.drive(1.5, axes=HALF)                                    # camera gone: a stop
     t1, t2 = joy_node.drive(1.0, image=photo, axes=HALF)             # camera back, stick held: interlock
     cmds = joy_node.cmd.between(t0, t2 - 0.2)
-    rows = [read_safety_status(m) for m in safety.between(t0, t2)]
+    rows = [read_safety_status(m) for m in safety.between(t0 - 0.2, t2)]  # a margin: two topics, two links
     assert len(rows) >= 0.9 * len(cmds) and len(cmds) >= CONTROL_RATE * 2.5
     sent = {(r["u"], r["omega"]) for r in rows}
     assert all((m.linear.x, m.angular.z) in sent for m in cmds)     # each command, exactly, beside its state
