@@ -7,7 +7,8 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from wheelchair_vs.sim.perception_error import DROPOUT_STATUS, ErrorModel, RealErrorPerception
+from wheelchair_vs.sim.perception_error import (DROPOUT_STATUS, STRESS_PATH, ErrorModel, RealErrorPerception,
+                                                load_error_model)
 
 X0, T0, Y0 = 0.05, -0.1, 0.01
 
@@ -75,6 +76,36 @@ def test_dropout_rate():
             assert math.isfinite(r.features.x_f) and math.isfinite(r.features.theta_m)
         else:
             assert r.status == "ok"
+
+
+def test_dropouts_in_bursts_have_the_run_length_and_the_long_run_fraction():
+    """dropout_burst_frames L: a dropout, once started (probability dropout_prob outside one), lasts L frames;
+    the fraction of frames dropped is p L / (p L + 1 - p) (ErrorModel.dropout_fraction), and at twice the frame
+    rate a dropout lasts as long in seconds."""
+    n, p, L = 30000, 0.03, 5
+    m = ErrorModel(dropout_prob=p, dropout_burst_frames=L)
+    drop = np.array([not r.features.valid for r in _run(m, n)])
+    edges = np.diff(np.r_[0, drop.astype(int), 0])
+    runs = np.flatnonzero(edges == -1) - np.flatnonzero(edges == 1)
+    # back-to-back dropouts join into one run of a multiple of L frames
+    assert np.all(runs % L == 0) and np.mean(runs == L) > 0.8
+    f = m.dropout_fraction()
+    assert f == pytest.approx(p * L / (p * L + 1 - p))
+    assert abs(drop.mean() - f) < 0.02
+    m30 = m.at_fps(30.0)
+    assert m30.dropout_burst_frames == 2 * L
+    assert m30.dropout_fraction() == pytest.approx(f, rel=0.05)
+    assert ErrorModel(dropout_prob=p).at_fps(30.0).dropout_prob == p   # one-frame dropouts stay per frame
+
+
+def test_the_stress_model_is_the_first_fit_and_real_the_current_one():
+    """"stress" (perception_error_stress.yaml) keeps the first fit's wrong readings, 30-58° off (x_f off by
+    0.5-1.4); "real" (perception_error.yaml) is the fit on the current pipeline, whose wrong readings are small
+    and whose dropouts come in runs."""
+    stress, real = load_error_model("stress"), load_error_model("real")
+    assert stress.wrong_x_f_min > 0.5 and stress.wrong_fraction() > 0.1
+    assert real.wrong_x_f_max < stress.wrong_x_f_min and real.dropout_burst_frames > 1
+    assert real == ErrorModel.load() and stress == ErrorModel.load(STRESS_PATH)
 
 
 def test_wrong_reading_rate_bursts_and_size():
@@ -147,7 +178,7 @@ def test_none_result_passes_through():
 
 @pytest.mark.parametrize("field,value", [
     ("x_f_sigma", -0.01), ("x_f_ar", 1.0), ("theta_m_ar", -0.1), ("dropout_prob", 1.5), ("wrong_rate", -1.0),
-    ("wrong_burst_frames", 0), ("wrong_burst_frames", 2.5), ("x_f_bias", float("nan")), ("fps", 0.0),
+    ("wrong_burst_frames", 0), ("wrong_burst_frames", 2.5), ("dropout_burst_frames", 0), ("x_f_bias", float("nan")), ("fps", 0.0),
     ("theta_m_sigma", "big"), ("wrong_x_f_max", -0.1),
 ])
 def test_bad_parameters_raise_naming_the_field(field, value):
@@ -173,5 +204,7 @@ def test_shipped_fit_loads_and_is_plausible():
     assert 0.0 <= m.x_f_ar < 0.99 and 0.0 <= m.theta_m_ar < 0.99
     assert 0.003 <= m.theta_m_sigma <= 0.1
     assert 0.0 <= m.dropout_prob < 0.2
-    assert 0.0 < m.wrong_fraction() < 0.3 and m.wrong_x_f_min > 0.0875  # wrong = beyond 5 deg
+    # wrong = more than 5° off in direction; its x_f part may be less (the rest vertical): tan 5° = 0.0875
+    assert 0.0 < m.wrong_fraction() < 0.3 and 0.0 < m.wrong_x_f_min <= m.wrong_x_f_max < 2.0
+    assert 1 <= m.dropout_burst_frames <= 8 and 0.0 < m.dropout_fraction() < 0.3
     assert m.fps == 15.0

@@ -5,7 +5,8 @@ The four draws below are the ones that hit the wall in the 200-draw real-error b
 (`wheelchair-vs evaluate --runs 200 --widths 1.0,1.2,1.5,1.8 --perception-error real`, issue 14's note): each
 started with wrong readings (x_f off by 0.5-1.4) that became the supervisor's anchor, after which the right
 readings were refused as outliers. They run here with the oracle features plus the same error model, which
-collided on the same four draws.
+collided on the same four draws: that first fit is kept as the "stress" model (sim/perception_error_stress.yaml;
+"real" is now fitted on the current pipeline, whose wrong readings are 5-7° off, not 30-58°).
 """
 import numpy as np
 import pytest
@@ -19,7 +20,7 @@ DRAWS = [("drifting", 1.0, 82), ("essential_tremor", 1.0, 7), ("essential_tremor
 
 def _scenario(user, width, seed):
     return Scenario(user=user, width_m=width, length_m=20, seed=seed, perception="oracle",
-                    perception_error="real")
+                    perception_error="stress")
 
 
 @pytest.mark.parametrize("user,width,seed", DRAWS)

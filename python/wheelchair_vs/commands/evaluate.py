@@ -52,7 +52,9 @@ def register(subparsers) -> None:
                         "perception errors on both are in docs/simulator.md")
     p.add_argument("--perception-error", metavar="MODEL", default="none",
                    help="errors added to the perception: none (default), real (the model fitted on the real "
-                        "photographs, sim/perception_error.yaml, docs/perception-error.md) or a YAML model's path")
+                        "photographs with the current pipeline, sim/perception_error.yaml, docs/perception-error.md), "
+                        "stress (the first fit, on an older pipeline: wrong readings 30-58 deg off in 12.5 %% of "
+                        "frames) or a YAML model's path")
     p.add_argument("--tracking", choices=("on", "off"), default="off",
                    help="line tracking between full detections in the perception (default off, as a chair YAML's "
                         "camera.tracking; docs/line-tracking.md)")

@@ -194,7 +194,7 @@ def _stats_x(rows, half, outlier_deg):
     out = [fr for fr in valid if fr["error_deg"] > outlier_deg]
     core = [fr for fr in valid if fr["error_deg"] <= outlier_deg]
     e = np.array([fr["x_f_error"] for fr in core])
-    diffs, runs = [], []
+    diffs, runs, drop_runs = [], [], []
     for r in rows:
         if r["half"] not in half:
             continue
@@ -209,6 +209,13 @@ def _stats_x(rows, half, outlier_deg):
             elif run:
                 runs.append(run)
                 run = 0
+        run = 0  # runs of frames without valid features (a refused photograph is one run of all its frames)
+        for x in fr + [{"valid": True}]:
+            if not x["valid"]:
+                run += 1
+            elif run:
+                drop_runs.append(run)
+                run = 0
     sigma = float(np.std(e, ddof=1)) if e.size > 1 else 0.0
     var_d = float(np.mean(np.square(diffs))) if diffs else 0.0
     ar = 1.0 - var_d / (2.0 * sigma ** 2) if sigma > 0 else 0.0
@@ -221,7 +228,7 @@ def _stats_x(rows, half, outlier_deg):
         "bias": float(np.mean(e)) if e.size else 0.0, "bias_se": sigma / math.sqrt(max(1, e.size)),
         "sigma": sigma, "diff_rms": math.sqrt(var_d), "ar_raw": ar, "ar": min(0.995, max(0.0, ar)),
         "outlier_abs_x_f": sorted(abs(fr["x_f_error"]) for fr in out),
-        "outlier_deg": sorted(fr["error_deg"] for fr in out), "runs": runs,
+        "outlier_deg": sorted(fr["error_deg"] for fr in out), "runs": runs, "dropout_runs": drop_runs,
         "static_median_deg": float(np.median([fr["error_deg"] for fr in static if fr["valid"]] or [math.nan])),
         "static_abs_x_f_median": float(np.median([abs(fr["x_f_error"]) for fr in static if fr["valid"]]
                                                  or [math.nan])),
@@ -285,12 +292,20 @@ def model_from(res: dict, args) -> dict:
     # A wrong vanishing point moved by δx with the boundary feet kept: tan θ_m moves by δx / Δy, Δy the
     # normalized height from the vanishing point to the feet (assumed 0.5), so |δθ_m| ≈ 2 |δx| cos² θ_m ≈ 2 |δx|.
     wt = lambda v: float(min(0.5, math.atan(2.0 * v)))
+    # Dropouts in runs, as the wrong bursts, but of the frame-weighted mean length Ld = Σ r² / Σ r (the run a
+    # dropout frame is in, on average): the runs mix one-frame flicker with photographs refused in every frame,
+    # and one length cannot be both; the longer is the pessimistic one (a chair crawls blind through it).
+    d_runs = sx["dropout_runs"] or res["x_all"]["dropout_runs"]
+    Ld = max(1, int(round(sum(r * r for r in d_runs) / sum(d_runs)))) if d_runs else 1
+    fd = sx["dropout_prob"]
+    pd = fd / (Ld * (1.0 - fd) + fd) if fd > 0 else 0.0
     return {
         "x_f_bias": round(sx["bias"], 5), "x_f_sigma": round(sx["sigma"], 5), "x_f_ar": round(sx["ar"], 4),
         # One two-boundary scene cannot tell a bias from its own error: bias 0, sigma = rms about 0.
         "theta_m_bias": 0.0, "theta_m_sigma": round(st["rms"], 5),
         "theta_m_ar": round(st["ar"], 4),
-        "dropout_prob": round(sx["dropout_prob"], 4), "wrong_rate": round(p, 5), "wrong_burst_frames": L,
+        "dropout_prob": round(pd, 5), "dropout_burst_frames": Ld, "wrong_rate": round(p, 5),
+        "wrong_burst_frames": L,
         "wrong_x_f_min": round(wx_min, 4), "wrong_x_f_max": round(wx_max, 4),
         "wrong_theta_m_min": round(wt(wx_min), 4), "wrong_theta_m_max": round(wt(wx_max), 4),
         "fps": float(args.fps),
@@ -314,11 +329,17 @@ def _yaml(model: dict, res: dict, args) -> str:
         "theta_m_bias": f"ASSUMED 0: measured mean {st['bias']:+.4f} on the one CMU photograph with both boundaries "
                         f"({st['measured']} frames), a scene's own error, not a bias",
         "theta_m_sigma": f"rms θ_m error of those frames (std {st['sigma']:.4f}); NOT in the model: the "
-                         f"one-boundary photograph, rms {st['one_boundary_rms']:.3f} rad over "
-                         f"{st['one_boundary_frames']} frames",
+                         + (f"one-boundary photograph, rms {st['one_boundary_rms']:.3f} rad over "
+                            f"{st['one_boundary_frames']} frames" if st["one_boundary_frames"] else
+                            "one-boundary frames (none in this fit)"),
         "theta_m_ar": f"as x_f_ar on the two-boundary CMU pseudo-sequence, rms diff {st['diff_rms']:.4f} (raw {st['ar_raw']:.3f})",
-        "dropout_prob": f"{sx['dropouts']}/{sx['frames']} fit-half frames without a vanishing point "
-                        f"(check half {sc['dropouts']}/{sc['frames']})",
+        "dropout_prob": f"start probability giving the fraction {sx['dropout_prob']:.4f} "
+                        f"({sx['dropouts']}/{sx['frames']} fit-half frames without valid features) with the run "
+                        f"length; check half {sc['dropouts']}/{sc['frames']}",
+        "dropout_burst_frames": "frame-weighted mean run of consecutive frames without valid features "
+                                f"(sum r^2 / sum r; runs {sx['dropout_runs']}, plain mean "
+                                f"{np.mean(sx['dropout_runs'] or [0]):.1f}); a lower bound: a pseudo-sequence has "
+                                f"{args.frames} frames",
         "wrong_rate": f"start probability giving the outlier fraction {sx['outlier_fraction']:.4f} "
                       f"({sx['outliers']}/{sx['valid']} valid frames above {args.outlier_deg:g} deg) with the burst "
                       f"length; check half {sc['outlier_fraction']:.4f} ({sc['outliers']}/{sc['valid']})",

@@ -72,7 +72,8 @@ class Scenario:
     render_step: int = 1
     perception: str = "pipeline"        # "pipeline" (real perception on the frames) or "oracle" (ground truth)
     # The perception's errors on top of the above: "none", "real" (the error model fitted on the real photographs,
-    # sim/perception_error.yaml: bias, AR(1) jitter, dropouts, bursts of wrong readings) or a YAML model's path.
+    # sim/perception_error.yaml: bias, AR(1) jitter, dropouts, bursts of wrong readings), "stress" (the first fit,
+    # on an older pipeline, sim/perception_error_stress.yaml) or a YAML model's path.
     perception_error: str = "none"
     tracking: bool = False              # line tracking between full detections (camera.tracking of a chair YAML)
     # boundary hysteresis of a full detection (camera.boundary_hold), 0 = off; the core's default

@@ -9,8 +9,9 @@ error of about 1 deg, with a wrong reading now and then. :class:`RealErrorPercep
 - a bias and an AR(1) jitter on x_f (normalized) and on θ_m (rad): ``e_k = a e_(k-1) + sqrt(1 - a^2) sigma n_k``,
   started stationary (``e_0 = sigma n_0``), with ``a`` the frame-to-frame correlation at ``ErrorModel.fps``
   (converted to the wrapper's frame rate as ``a^(model fps / fps)``, i.e. the same correlation time);
-- dropouts: with probability ``dropout_prob`` per frame the features are reported invalid (``valid`` and
-  ``valid_vp`` False, status ``perception_error_dropout``);
+- dropouts: in a frame that is not in a dropout, one of ``dropout_burst_frames`` frames starts with probability
+  ``dropout_prob``; during it the features are reported invalid (``valid`` and ``valid_vp`` False, status
+  ``perception_error_dropout``); with bursts of 1 frame, ``dropout_prob`` is the per-frame probability;
 - wrong readings: in a frame that is not in a burst, a burst of ``wrong_burst_frames`` frames starts with
   probability ``wrong_rate``; during it x_f and θ_m carry an offset drawn once at the burst start, of magnitude
   uniform in ``[wrong_x_f_min, wrong_x_f_max]`` (resp. θ_m) and random sign; the features stay valid (the
@@ -32,9 +33,10 @@ import numpy as np
 
 from .. import line_rho_through
 
-__all__ = ["ErrorModel", "RealErrorPerception", "DEFAULT_PATH", "DROPOUT_STATUS", "load_error_model"]
+__all__ = ["ErrorModel", "RealErrorPerception", "DEFAULT_PATH", "STRESS_PATH", "DROPOUT_STATUS", "load_error_model"]
 
-DEFAULT_PATH = Path(__file__).with_name("perception_error.yaml")
+DEFAULT_PATH = Path(__file__).with_name("perception_error.yaml")          # "real": fitted on the current pipeline
+STRESS_PATH = Path(__file__).with_name("perception_error_stress.yaml")    # "stress": the first fit, an older one
 DROPOUT_STATUS = "perception_error_dropout"
 
 _FEATURE_KEYS = ("x_f", "y_f", "theta_m", "rho_m", "confidence", "valid", "valid_vp", "valid_left", "valid_right")
@@ -49,7 +51,8 @@ class ErrorModel:
     theta_m_bias: float = 0.0        # θ_m bias, in [rad]
     theta_m_sigma: float = 0.0       # θ_m jitter standard deviation (stationary), in [rad]
     theta_m_ar: float = 0.0          # θ_m jitter frame-to-frame AR(1) coefficient at `fps`, in [0, 1)
-    dropout_prob: float = 0.0        # per frame probability that the features are reported invalid, in [0, 1)
+    dropout_prob: float = 0.0        # per frame probability (outside a dropout) that a dropout starts, in [0, 1)
+    dropout_burst_frames: int = 1    # frames per dropout, at `fps`, >= 1 (1: independent frames)
     wrong_rate: float = 0.0          # per frame probability (outside a burst) that a burst of wrong readings starts
     wrong_burst_frames: int = 1      # frames per burst of wrong readings, at `fps`, >= 1
     wrong_x_f_min: float = 0.0       # |x_f offset| of a wrong reading: uniform in [min, max], random sign, normalized
@@ -83,8 +86,9 @@ class ErrorModel:
                 bad(name, "must be within [0, 1)")
         if not 0.0 <= self.wrong_rate <= 1.0:
             bad("wrong_rate", "must be within [0, 1]")
-        if int(self.wrong_burst_frames) != self.wrong_burst_frames or self.wrong_burst_frames < 1:
-            bad("wrong_burst_frames", "must be an integer >= 1")
+        for name in ("wrong_burst_frames", "dropout_burst_frames"):
+            if int(getattr(self, name)) != getattr(self, name) or getattr(self, name) < 1:
+                bad(name, "must be an integer >= 1")
         if self.wrong_x_f_max < self.wrong_x_f_min:
             bad("wrong_x_f_max", f"must be >= wrong_x_f_min = {self.wrong_x_f_min!r}")
         if self.wrong_theta_m_max < self.wrong_theta_m_min:
@@ -146,9 +150,15 @@ class ErrorModel:
         p, L = self.wrong_rate, self.wrong_burst_frames
         return 0.0 if p == 0 else p * L / (p * L + 1.0 - p)
 
+    def dropout_fraction(self) -> float:
+        """Long-run fraction of frames inside a dropout (p L / (p L + 1 - p); p for 1-frame dropouts)."""
+        p, L = self.dropout_prob, self.dropout_burst_frames
+        return 0.0 if p == 0 else p * L / (p * L + 1.0 - p)
+
     def at_fps(self, fps: float) -> "ErrorModel":
-        """The same process at another frame rate: same correlation times, same burst duration, same wrong-burst
-        start rate per second; the dropout probability stays per frame."""
+        """The same process at another frame rate: same correlation times, same burst durations, same burst
+        start rates per second (wrong readings; dropouts longer than a frame); the probability of 1-frame
+        dropouts stays per frame."""
         fps = float(fps)
         if not (math.isfinite(fps) and fps > 0):
             raise ValueError(f"fps = {fps!r}: must be > 0")
@@ -159,6 +169,9 @@ class ErrorModel:
         d.update(x_f_ar=self.x_f_ar ** r, theta_m_ar=self.theta_m_ar ** r,
                  wrong_rate=1.0 - (1.0 - self.wrong_rate) ** r,
                  wrong_burst_frames=max(1, int(round(self.wrong_burst_frames / r))), fps=fps)
+        if self.dropout_burst_frames > 1:
+            d.update(dropout_prob=1.0 - (1.0 - self.dropout_prob) ** r,
+                     dropout_burst_frames=max(1, int(round(self.dropout_burst_frames / r))))
         return ErrorModel(**d)
 
 
@@ -205,6 +218,7 @@ class RealErrorPerception:
         self._e_x = None            # AR(1) states
         self._e_t = None
         self._burst_left = 0        # frames still to come in the current wrong burst
+        self._dropout_left = 0      # frames still to come in the current dropout
         self._off_x = 0.0
         self._off_t = 0.0
         self.counts = {"frames": 0, "dropouts": 0, "wrong": 0}
@@ -219,7 +233,11 @@ class RealErrorPerception:
         else:
             self._e_x = m.x_f_ar * self._e_x + math.sqrt(1.0 - m.x_f_ar ** 2) * m.x_f_sigma * n[0]
             self._e_t = m.theta_m_ar * self._e_t + math.sqrt(1.0 - m.theta_m_ar ** 2) * m.theta_m_sigma * n[1]
-        dropout = bool(u[0] < m.dropout_prob)
+        if self._dropout_left == 0 and u[0] < m.dropout_prob:
+            self._dropout_left = int(m.dropout_burst_frames)
+        dropout = self._dropout_left > 0
+        if dropout:
+            self._dropout_left -= 1
         if self._burst_left == 0 and m.wrong_rate > 0 and u[1] < m.wrong_rate:
             self._burst_left = int(m.wrong_burst_frames)
             sign_x = 1.0 if u[4] < 0.5 else -1.0
@@ -273,10 +291,13 @@ class RealErrorPerception:
 
 
 def load_error_model(spec: str) -> ErrorModel:
-    """``"none"``: no error; ``"real"``: the fitted model shipped with the package (DEFAULT_PATH); anything else:
-    the path of a YAML model. The value of ``Scenario.perception_error`` and ``evaluate --perception-error``."""
+    """``"none"``: no error; ``"real"``: the fitted model shipped with the package (DEFAULT_PATH); ``"stress"``: the
+    first fit, on the pipeline before issue 13, with wrong readings 30-58° off (STRESS_PATH); anything else: the
+    path of a YAML model. The value of ``Scenario.perception_error`` and ``evaluate --perception-error``."""
     if spec == "none":
         return ErrorModel.none()
     if spec == "real":
         return ErrorModel.load()
+    if spec == "stress":
+        return ErrorModel.load(STRESS_PATH)
     return ErrorModel.load(spec)
