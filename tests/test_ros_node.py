@@ -475,7 +475,8 @@ def test_every_cmd_vel_has_its_ticks_safety_state_on_the_safety_topic_and_a_stop
     assert "active" in states and "stopping" in states and states[-1] == "waiting_for_neutral", set(states)
     stopping = [r for r in rows if r["state"] == "stopping"]
     assert all(r["must_stop"] == 1 and "stale_frame" in r["reasons"] for r in stopping)
-    assert all(r["must_stop"] == 0 for r in rows if r["state"] == "active")
+    driving = [r for r in rows if r["state"] == "active" and r["u"] > 0.0]  # (a neutral stick is a must_stop)
+    assert driving and all(r["must_stop"] == 0 for r in driving)
     assert rows[-1]["stops"] == rows[0]["stops"] + 1 and "stale_frame" in rows[-1]["last_stop_reasons"]
     assert "stale_frame" not in rows[-1]["reasons"]                  # the cause is gone, the count keeps it
     joy_node.drive(1.2, image=photo, axes=HALF)                      # a /diagnostics (1 Hz) since then
