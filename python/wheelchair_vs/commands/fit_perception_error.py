@@ -187,6 +187,18 @@ def measure_cmu(data: Path, args, rng) -> list:
     return rows
 
 
+def _runs(flags) -> list:
+    """Lengths of the runs of consecutive True values."""
+    out, run = [], 0
+    for f in list(flags) + [False]:
+        if f:
+            run += 1
+        elif run:
+            out.append(run)
+            run = 0
+    return out
+
+
 def _stats_x(rows, half, outlier_deg):
     frames = [fr for r in rows if r["half"] in half for fr in r["frames"]]
     n = len(frames)
@@ -202,20 +214,8 @@ def _stats_x(rows, half, outlier_deg):
         for a, b in zip(fr, fr[1:]):
             if a["valid"] and b["valid"] and a["error_deg"] <= outlier_deg and b["error_deg"] <= outlier_deg:
                 diffs.append(b["x_f_error"] - a["x_f_error"])
-        run = 0
-        for x in fr + [{"valid": False}]:
-            if x["valid"] and x["error_deg"] > outlier_deg:
-                run += 1
-            elif run:
-                runs.append(run)
-                run = 0
-        run = 0  # runs of frames without valid features (a refused photograph is one run of all its frames)
-        for x in fr + [{"valid": True}]:
-            if not x["valid"]:
-                run += 1
-            elif run:
-                drop_runs.append(run)
-                run = 0
+        runs += _runs([x["valid"] and x["error_deg"] > outlier_deg for x in fr])
+        drop_runs += _runs([not x["valid"] for x in fr])  # a refused photograph: one run of all its frames
     sigma = float(np.std(e, ddof=1)) if e.size > 1 else 0.0
     var_d = float(np.mean(np.square(diffs))) if diffs else 0.0
     ar = 1.0 - var_d / (2.0 * sigma ** 2) if sigma > 0 else 0.0
@@ -282,11 +282,12 @@ def fit(data: Path, args) -> dict:
 
 
 def model_from(res: dict, args) -> dict:
+    from ..sim.perception_error import burst_start_probability
+
     sx, st = res["x_fit"], res["theta"]
     runs = sx["runs"] or res["x_all"]["runs"]
     L = int(round(float(np.mean(runs)))) if runs else 1
-    f = sx["outlier_fraction"]
-    p = f / (L * (1.0 - f) + f) if f > 0 else 0.0
+    p = burst_start_probability(sx["outlier_fraction"], L)
     off = sx["outlier_abs_x_f"] or res["x_all"]["outlier_abs_x_f"]
     wx_min, wx_max = (float(min(off)), float(max(off))) if off else (0.0, 0.0)
     # A wrong vanishing point moved by δx with the boundary feet kept: tan θ_m moves by δx / Δy, Δy the
@@ -297,8 +298,7 @@ def model_from(res: dict, args) -> dict:
     # and one length cannot be both; the longer is the pessimistic one (a chair crawls blind through it).
     d_runs = sx["dropout_runs"] or res["x_all"]["dropout_runs"]
     Ld = max(1, int(round(sum(r * r for r in d_runs) / sum(d_runs)))) if d_runs else 1
-    fd = sx["dropout_prob"]
-    pd = fd / (Ld * (1.0 - fd) + fd) if fd > 0 else 0.0
+    pd = burst_start_probability(sx["dropout_prob"], Ld)
     return {
         "x_f_bias": round(sx["bias"], 5), "x_f_sigma": round(sx["sigma"], 5), "x_f_ar": round(sx["ar"], 4),
         # One two-boundary scene cannot tell a bias from its own error: bias 0, sigma = rms about 0.

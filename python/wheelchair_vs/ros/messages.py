@@ -97,6 +97,18 @@ def features_msg(record: Dict):
 SAFETY_KEYS = ("t", "state", "reasons", "must_stop", "stops", "last_stop_reasons", "u", "omega")
 
 
+def safety_level(state: str) -> int:
+    """The DiagnosticStatus level of a supervisor state: OK active; WARN degraded, waiting_for_neutral, starting;
+    ERROR anything else (stopping, waiting_for_calibration, ...)."""
+    from diagnostic_msgs.msg import DiagnosticStatus
+
+    if state == "active":
+        return DiagnosticStatus.OK
+    if state in ("degraded", "waiting_for_neutral", "starting"):
+        return DiagnosticStatus.WARN
+    return DiagnosticStatus.ERROR
+
+
 def safety_status(name: str, t: float, state: str, reasons: str, must_stop: bool, stops: int,
                   last_stop_reasons: str, u: float, omega: float):
     """A ``diagnostic_msgs/DiagnosticStatus`` of one control tick, for the node's ``~safety`` topic: the
@@ -108,8 +120,7 @@ def safety_status(name: str, t: float, state: str, reasons: str, must_stop: bool
     st = DiagnosticStatus()
     st.name = name
     st.message = state
-    st.level = (DiagnosticStatus.OK if state == "active" else
-                DiagnosticStatus.WARN if state in ("degraded", "waiting_for_neutral") else DiagnosticStatus.ERROR)
+    st.level = safety_level(state)
     values = {"t": repr(float(t)), "state": state, "reasons": reasons, "must_stop": "1" if must_stop else "0",
               "stops": str(int(stops)), "last_stop_reasons": last_stop_reasons, "u": repr(float(u)),
               "omega": repr(float(omega))}

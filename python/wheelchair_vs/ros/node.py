@@ -72,7 +72,7 @@ from . import reconfigure, topics
 from .bag_recorder import BagRecorder
 from .master import master_online
 from .messages import (camera_info_from_msg, features_msg, header_stamp, image_from_msg, image_to_msg,
-                       safety_status, twist)
+                       safety_level, safety_status, twist)
 from .node_settings import CAPS, read_settings
 
 # -- the node -----------------------------------------------------------------------------------------------------
@@ -463,12 +463,8 @@ class AssistanceNode:
         status.name = f"{rospy.get_name()}: assistance"  # the node's full name: several chairs on one master
         status.hardware_id = self.device_kind
         state = values["safety_state"]
-        if state == "active" and not self.tick_errors:
-            status.level = DiagnosticStatus.OK
-        elif state in ("degraded", "waiting_for_neutral", "starting"):
-            status.level = DiagnosticStatus.WARN
-        else:
-            status.level = DiagnosticStatus.ERROR
+        # a node whose control ticks have failed is not OK, whatever its last state said
+        status.level = DiagnosticStatus.ERROR if state == "active" and self.tick_errors else safety_level(state)
         reasons = values["safety_reasons"]
         status.message = explain(state, reasons)  # in words: why the chair does (not) move (status.py)
 

@@ -50,6 +50,7 @@ from ..devices import OmniMapping
 from . import topics
 from .messages import read_safety_status
 from ..frame_log import FEATURE_FIELDS
+from ..loop import ARMED_STATES, DISARMED_STATES
 from ..sim.camera_source import SimCameraSource
 from ..sim.chair import Chair
 from ..sim.closed_loop import (MODES, RunLog, Scenario, SimClock, advance_physics, make_camera, make_control_params,
@@ -687,8 +688,8 @@ def run_ros(sc: Scenario, mode: str, bridge: SimBridge, world=None, ready: Optio
         log.status.append("ok" if valid else ("no_features" if feats is None else "invalid"))
         log.safety_state.append(state)
         log.safety_reasons.append(reasons)
-        seen_active = seen_active or state in ("active", "degraded")
-        disarmed = seen_active and state in ("waiting_for_neutral", "stopping")  # the user re-centres
+        seen_active = seen_active or state in ARMED_STATES
+        disarmed = seen_active and state in DISARMED_STATES  # the user re-centres
         # the node's own disarm count (ChairLoop.stops, every tick): a stop shorter than a sample still counts
         stops0 = safety["stops"] if stops0 is None else stops0
         if safety["stops"] - stops0 > stats.node_stops:

@@ -33,13 +33,25 @@ import numpy as np
 
 from .. import line_rho_through
 
-__all__ = ["ErrorModel", "RealErrorPerception", "DEFAULT_PATH", "STRESS_PATH", "DROPOUT_STATUS", "load_error_model"]
+__all__ = ["ErrorModel", "RealErrorPerception", "DEFAULT_PATH", "STRESS_PATH", "DROPOUT_STATUS", "load_error_model",
+           "burst_fraction", "burst_start_probability"]
 
 DEFAULT_PATH = Path(__file__).with_name("perception_error.yaml")          # "real": fitted on the current pipeline
 STRESS_PATH = Path(__file__).with_name("perception_error_stress.yaml")    # "stress": the first fit, an older one
 DROPOUT_STATUS = "perception_error_dropout"
 
 _FEATURE_KEYS = ("x_f", "y_f", "theta_m", "rho_m", "confidence", "valid", "valid_vp", "valid_left", "valid_right")
+
+
+def burst_fraction(p: float, frames: int) -> float:
+    """Long-run fraction of frames inside a burst of ``frames`` frames that starts with probability ``p`` in each
+    frame outside one: f = p L / (p L + 1 - p)."""
+    return 0.0 if p == 0 else p * frames / (p * frames + 1.0 - p)
+
+
+def burst_start_probability(fraction: float, frames: int) -> float:
+    """The inverse of burst_fraction: the start probability p = f / (L (1 - f) + f) giving the fraction f."""
+    return fraction / (frames * (1.0 - fraction) + fraction) if fraction > 0 else 0.0
 
 
 @dataclass(frozen=True)
@@ -146,14 +158,12 @@ class ErrorModel:
         return 0.0 if a <= 0 else -1.0 / (self.fps * math.log(a))
 
     def wrong_fraction(self) -> float:
-        """Long-run fraction of frames inside a burst of wrong readings (p L / (p L + 1 - p))."""
-        p, L = self.wrong_rate, self.wrong_burst_frames
-        return 0.0 if p == 0 else p * L / (p * L + 1.0 - p)
+        """Long-run fraction of frames inside a burst of wrong readings (burst_fraction)."""
+        return burst_fraction(self.wrong_rate, self.wrong_burst_frames)
 
     def dropout_fraction(self) -> float:
-        """Long-run fraction of frames inside a dropout (p L / (p L + 1 - p); p for 1-frame dropouts)."""
-        p, L = self.dropout_prob, self.dropout_burst_frames
-        return 0.0 if p == 0 else p * L / (p * L + 1.0 - p)
+        """Long-run fraction of frames inside a dropout (burst_fraction; p for 1-frame dropouts)."""
+        return burst_fraction(self.dropout_prob, self.dropout_burst_frames)
 
     def at_fps(self, fps: float) -> "ErrorModel":
         """The same process at another frame rate: same correlation times, same burst durations, same burst
