@@ -108,6 +108,14 @@ def test_the_stress_model_is_the_first_fit_and_real_the_current_one():
     assert real == ErrorModel.load() and stress == ErrorModel.load(STRESS_PATH)
 
 
+def test_an_unknown_model_name_is_an_error_that_lists_the_shipped_names(tmp_path):
+    with pytest.raises(ValueError, match=r"'bogus' is not one of: none, real, stress, nor a YAML file"):
+        load_error_model("bogus")
+    path = tmp_path / "m.yaml"
+    path.write_text("model:\n  x_f_sigma: 0.01\n")
+    assert load_error_model(str(path)) == ErrorModel(x_f_sigma=0.01)
+
+
 def test_wrong_reading_rate_bursts_and_size():
     m = ErrorModel(wrong_rate=0.01, wrong_burst_frames=6, wrong_x_f_min=0.3, wrong_x_f_max=0.6,
                    wrong_theta_m_min=0.1, wrong_theta_m_max=0.2)

@@ -310,4 +310,6 @@ def load_error_model(spec: str) -> ErrorModel:
         return ErrorModel.load()
     if spec == "stress":
         return ErrorModel.load(STRESS_PATH)
+    if not Path(spec).is_file():
+        raise ValueError(f"perception error model {spec!r} is not one of: none, real, stress, nor a YAML file")
     return ErrorModel.load(spec)
