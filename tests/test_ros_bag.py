@@ -1,6 +1,7 @@
 """Rosbags: a recorded camera + joystick bag replays through the pipeline with the recorded commands, and the
 per-frame bag of a run reads back. No master needed."""
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -95,18 +96,19 @@ def test_replay_of_a_rosbag_uses_its_camera_info_and_recorded_joystick(recorded_
 
 
 def test_bag_recorder_writes_every_record_and_reads_back(tmp_path):
-    records = [{"stamp": 5.0 + 0.1 * i, "u": 0.1 * i, "omega": -0.05 * i, "f_x": 0.5, "f_y": -0.25 * i,
-                "x_f": 0.01 * i, "theta_m": -0.4, "u_op": 0.3, "omega_op": 0.0, "valid_vp": 1}
+    records = [{"t": 0.1 * i, "stamp": 5.0 + 0.1 * i, "u": 0.1 * i, "omega": -0.05 * i, "f_x": 0.5,
+                "f_y": -0.25 * i, "x_f": 0.01 * i, "theta_m": -0.4, "u_op": 0.3 + 0.01 * i, "omega_op": -0.02 * i,
+                "valid_vp": 1, "safety_state": "stopping" if i == 3 else "active",
+                "safety_reasons": "stale_frame" if i == 3 else "", "gate": "stop" if i == 3 else "ok"}
                for i in range(5)]
     img = cv2.imread(str(sorted(yud().glob("*.jpg"))[0]))
     with BagRecorder(tmp_path / "r.bag", images=True) as rec:
-        for r in records:
-            rec.write(r, img)
+        for i, r in enumerate(records):
+            rec.write(r, img, stops=int(i >= 3), last_stop_reasons="stale_frame" if i >= 3 else "")
+    topics = ("cmd_vel", "features", "force", "joy_command", "safety", "camera/image_raw")
     with rosbag.Bag(str(tmp_path / "r.bag")) as bag:
         info = bag.get_type_and_topic_info().topics
-        assert {t: info[t].message_count for t in ("cmd_vel", "features", "force", "joy_command",
-                                                   "camera/image_raw")} == dict.fromkeys(
-            ("cmd_vel", "features", "force", "joy_command", "camera/image_raw"), 5)
+        assert {t: info[t].message_count for t in topics} == dict.fromkeys(topics, 5)
         twists = [(m.linear.x, m.angular.z, t.to_sec()) for _, m, t in bag.read_messages(topics=["cmd_vel"])]
         feats = [m for _, m, _ in bag.read_messages(topics=["features"])]
     assert np.allclose([tw[:2] for tw in twists], [(r["u"], r["omega"]) for r in records])
@@ -114,5 +116,65 @@ def test_bag_recorder_writes_every_record_and_reads_back(tmp_path):
     row = dict(zip(feats[3].layout.dim[0].label.split(","), feats[3].data))
     assert list(row) == FEATURE_FIELDS
     assert row["x_f"] == pytest.approx(0.03) and row["f_y"] == pytest.approx(-0.75) and np.isnan(row["width_m"])
-    frames = list(RosbagSource(tmp_path / "r.bag"))
+    src = RosbagSource(tmp_path / "r.bag")
+    frames = list(src)
     assert len(frames) == 5 and np.array_equal(frames[0].image, img)
+    # Each frame's recorded user command and safety state, at the frame's stamp (what replay takes).
+    assert src.user_at(4.9) is None and src.safety_at(4.9) is None
+    for f, r in zip(frames, records):
+        assert src.user_at(f.stamp) == pytest.approx((r["u_op"], r["omega_op"]))
+        s = src.safety_at(f.stamp)
+        assert (s["state"], s["reasons"], s["must_stop"]) == (r["safety_state"], r["safety_reasons"],
+                                                              int(r["gate"] == "stop"))
+        assert (s["u"], s["omega"], s["t"]) == (r["u"], r["omega"], r["t"])    # exactly: written in full
+    assert [src.safety_at(f.stamp)["stops"] for f in frames] == [0, 0, 0, 1, 1]
+    assert src.safety_at(frames[4].stamp)["last_stop_reasons"] == "stale_frame"
+
+
+def test_replay_of_a_chair_recorded_bag_reproduces_the_chairs_stops_and_commands(tmp_path):
+    """A chair's loop ticking once per frame, as replay does, on a real photograph (one pixel changed per frame, so
+    that no frame is frozen), at 70 ms a frame (no reading age falls exactly on the 0.2 s joystick timeout, where
+    a stamp minus the recorded age may round either way): the stick forward, then silent for 0.35 s
+    (stale_joystick), centred to re-arm, forward
+    again, one non-finite reading (bad_user_input), centred, forward. Its bag (BagRecorder, what the node and run
+    write) replayed with --safety gives the chair's own state and command on every frame: the replay takes the
+    recorded user command, device state and reading age (bag topics joy_command and safety)."""
+    from wheelchair_vs.chair import Chair
+    from wheelchair_vs.devices import FAULT, OK, UserCommand
+
+    photo = cv2.imread(str(sorted(yud().glob("*.jpg"))[0]))
+    clock = [0.0]
+    chair = Chair(fps=1.0 / 0.07, clock=lambda: clock[0])
+    loop = chair.loop(perceive=chair.pipeline(camera_file=str(yud() / "ground_truth.json")).perceive)
+    script = ["neutral"] * 12 + ["forward"] * 10 + ["silent"] * 5 + ["neutral"] * 10 + ["forward"] * 6 + ["nan"] \
+        + ["neutral"] * 10 + ["forward"] * 5
+    records = []
+    with BagRecorder(tmp_path / "chair.bag", images=True) as bag:
+        for k, what in enumerate(script):
+            t = 100.0 + 0.07 * k
+            clock[0] = t
+            img = photo.copy()
+            img[0, k % img.shape[1]] ^= 1
+            loop.on_frame(img, t, t)
+            if what != "silent":
+                u = {"neutral": 0.0, "forward": 0.4, "nan": math.nan}[what]
+                loop.on_user(UserCommand(u, 0.0, t, FAULT if what == "nan" else OK), received=t)
+            out = loop.tick(t)
+            records.append(out.record)
+            bag.write(out.record, img, loop.stops, loop.last_stop_reasons)
+    states = [r["safety_state"] for r in records]
+    reasons = ",".join(r["safety_reasons"] for r in records)
+    assert "stale_joystick" in reasons and "bad_user_input" in reasons and loop.stops >= 2
+    assert max(r["u"] for r in records) > 0.1 and "stopping" in states
+
+    res = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "replay", str(tmp_path / "chair.bag"),
+                          "--camera", str(yud() / "ground_truth.json"), "--out", str(tmp_path / "replay"),
+                          "--no-video", "--no-plots", "--safety"], capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    assert "the chair-recorded joy_command" in res.stderr
+    log = read_log(tmp_path / "replay" / "log.csv")
+    assert list(log["chair_safety_state"]) == states
+    assert list(log["safety_state"]) == states
+    assert list(log["safety_reasons"]) == [r["safety_reasons"] for r in records]
+    assert np.allclose(log["u"], [r["u"] for r in records], atol=1e-9)
+    assert f"is the replay's on {len(script)} of {len(script)} frames" in res.stdout

@@ -600,6 +600,7 @@ def test_rosbag_and_csv_written_by_the_run_read_back(joy_node, photo, features):
     import rosbag
 
     from wheelchair_vs.frame_log import FEATURE_FIELDS, read_log
+    from wheelchair_vs.ros.messages import read_safety_status
 
     joy_node.arm(photo)
     joy_node.drive(2.5, image=photo, axes=[0.0, 1.0])
@@ -612,7 +613,11 @@ def test_rosbag_and_csv_written_by_the_run_read_back(joy_node, photo, features):
         feats = [m for _, m, _ in bag.read_messages(topics=["features"])]
         forces = [m for _, m, _ in bag.read_messages(topics=["force"])]
         images = bag.get_message_count(topic_filters=["camera/image_raw"])
-    assert len(cmd) == len(feats) == len(forces) == images == len(log["t"]) > 20  # one entry per new frame
+        safety = [read_safety_status(m) for _, m, _ in bag.read_messages(topics=["safety"])]
+    assert len(cmd) == len(feats) == len(forces) == images == len(safety) == len(log["t"]) > 20  # one per new frame
+    # Each frame's supervisor state is in the bag beside its command, exactly as the CSV has it.
+    assert [s["state"] for s in safety] == list(log["safety_state"])
+    assert [s["u"] for s in safety] == [c[0] for c in cmd] and [s["t"] for s in safety] == list(log["t"])
     assert np.all(log["new_frame"] == 1)
     assert np.allclose([c[0] for c in cmd], log["u"]) and np.allclose([c[1] for c in cmd], log["omega"])
     assert feats[0].layout.dim[0].label.split(",") == FEATURE_FIELDS
@@ -626,14 +631,25 @@ def test_rosbag_and_csv_written_by_the_run_read_back(joy_node, photo, features):
     assert np.allclose(log["u_law"][fwd], raw.u, atol=1e-9) and np.allclose(log["omega_law"][fwd], raw.omega,
                                                                             atol=1e-9)
     # The recorded ride replays offline: same frames, same features.
+    # The recorded ride replays offline through the chair's loop: same frames, same features, the user command
+    # the chair's loop had (the bag's joy_command), and the chair's state on each frame logged beside the replay's.
     res = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "replay", str(joy_node.out / "run.bag"),
                           "--camera", str(yud() / "ground_truth.json"), "--out", str(joy_node.out / "replay"),
-                          "--no-video", "--no-plots"], capture_output=True, text=True)
+                          "--no-video", "--no-plots", "--safety"], capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
+    assert "the chair-recorded joy_command" in res.stderr
     again = read_log(joy_node.out / "replay" / "log.csv")
     assert len(again["t"]) == len(log["t"])
     ok = log["valid_vp"] == 1
     assert np.allclose(again["x_f"][ok], log["x_f"][ok], atol=1e-9)
+    assert np.allclose(again["u_op"], log["u_op"], atol=1e-12)
+    assert list(again["chair_safety_state"]) == list(log["safety_state"])
+    assert np.array_equal(again["chair_u"], log["u"])
+    print(res.stdout)  # how many frames' states agree (docs/real-chair.md)
+    assert "is the replay's on" in res.stdout and f"of {len(log['t'])} frames" in res.stdout
+    # (The replay's own states differ from the chair's where the chair ticked without a new frame, as on this
+    # node's camera-stall tests: those ticks are not in the bag. test_ros_bag.py replays a chair that ticked once
+    # per frame, state for state.)
 
 
 # -- camera stamps, perception stalls: a node with a fake perception ------------------------------------------------

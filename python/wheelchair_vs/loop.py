@@ -249,6 +249,8 @@ class ChairLoop:
             "valid_right": int(bool(getattr(f, "valid_right", False))) if f is not None else 0,
             "h_xf": h[0], "h_thetam": h[1],
             "u_op": _f(cmd.u_op), "omega_op": _f(cmd.omega_op), "device_state": cmd.state,
+            # How old the reading the supervisor got is (joystick_t of SafetyInput), in [s]; NaN: it got none.
+            "joystick_age_s": si.t - si.joystick_t if cmd.state in (OK, FAULT) else math.nan,
             "u": float(out.u), "omega": float(out.omega), "u_c": u_c[0], "omega_c": u_c[1],
             "f_x": float(force[0]), "f_y": float(force[1]),
             "gate": "stop" if out.must_stop else "ok",

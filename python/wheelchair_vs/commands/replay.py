@@ -17,8 +17,10 @@ def register(subparsers) -> None:
         "replay", help="run the pipeline offline on a video, image folder or rosbag",
         description="Runs the perception and control on every frame of SOURCE (a video file, a folder of "
                     "images, or a rosbag with a sensor_msgs/Image topic) and writes DIR/log.csv, "
-                    "DIR/overlay.mp4 and the paper-layout plots. Without a joystick in the source (a Joy "
-                    "topic in the bag), the user command is constant (--u-op, --omega-op).")
+                    "DIR/overlay.mp4 and the paper-layout plots. The user command is a Joy topic of the bag, else "
+                    "the joy_command of a bag the chair recorded (the node's ~rosbag with ~rosbag_images, run's "
+                    "output.rosbag), else constant (--u-op, --omega-op). A chair-recorded bag's safety state per "
+                    "frame is logged beside the replay's (chair_safety_state, chair_u, ...).")
     p.add_argument("source", metavar="SOURCE", help="video file, image folder or .bag")
     p.add_argument("--camera", metavar="FILE", default=None,
                    help="calibration file (required unless the bag has a camera_info topic)")
@@ -82,11 +84,15 @@ def _run(args) -> int:
     raw_errors, raw_first_error = 0, None
     scaling = AxisScaling(max_u=args.max_u, max_omega=args.max_omega)
     use_joy = bool(getattr(source, "joy", None))
+    # A bag the chair wrote (ros/bag_recorder.py) has no Joy but the user command its loop got, per frame, and the
+    # supervisor's state on that tick: the replay takes the one and logs the other beside its own (chair_*).
+    use_recorded = not use_joy and bool(getattr(source, "user", None))
+    chair_safety = bool(getattr(source, "safety", None))
     total = source.info.frame_count
     if args.max_frames:
         total = min(total or args.max_frames, args.max_frames)
     print(f"replay: {source.info.summary()}; user command: "
-          f"{'recorded ' + args.joy_topic if use_joy else f'constant u_op={args.u_op} omega_op={args.omega_op}'}; "
+          f"{'recorded ' + args.joy_topic if use_joy else 'the chair-recorded joy_command' if use_recorded else f'constant u_op={args.u_op} omega_op={args.omega_op}'}; "
           + ("the chair's loop (SafetySupervisor)" if args.safety else
              "the paper's law alone, UNBOUNDED (offline only: a chair always runs the SafetySupervisor)"),
           file=sys.stderr)
@@ -100,7 +106,8 @@ def _run(args) -> int:
     n = valid = 0
     ms = []
     skipped: list = []  # unreadable frames of a folder: (path or index, why)
-    with FrameLogger(out / "log.csv") as logger, tqdm(total=total, unit="frame", desc="replay",
+    same_state = compared = 0
+    with FrameLogger(out / "log.csv", extra_columns=CHAIR_COLUMNS if chair_safety else ()) as logger, tqdm(total=total, unit="frame", desc="replay",
                                                          file=sys.stderr) as bar:
         for frame in _readable_frames(source, skipped):
             if args.max_frames and n >= args.max_frames:
@@ -115,11 +122,19 @@ def _run(args) -> int:
                         cmd = UserCommand(u, w, frame.stamp, OK)
                     except ValueError as exc:
                         cmd = UserCommand(state="fault", stamp=frame.stamp, detail=str(exc))
+            elif use_recorded:  # the command, device state and reading age (stale, fault, ...) the chair's loop had
+                recorded = source.user_at(frame.stamp)
+                chair = (source.safety_at(frame.stamp) or {}) if chair_safety else {}
+                state = chair.get("device_state") or OK
+                cmd = (UserCommand(state="none", stamp=frame.stamp, detail="no joy_command yet") if recorded is None
+                       else UserCommand(*recorded, frame.stamp, state, detail="" if state == OK else "recorded"))
+                age = chair.get("joystick_age_s", math.nan)
+                recorded_age = age if math.isfinite(age) and age >= 0.0 else 0.0
             else:
                 cmd = UserCommand(args.u_op, args.omega_op, frame.stamp, OK)
             if loop is not None:
                 replay_clock[0] = frame.stamp
-                cmd.received = frame.stamp
+                cmd.received = frame.stamp - (recorded_age if use_recorded else 0.0)
                 loop.on_frame(frame.image, frame.stamp, frame.stamp)
                 loop.on_user(cmd)
                 out_step = loop.tick()
@@ -135,9 +150,17 @@ def _run(args) -> int:
                 record.update(t=frame.stamp, frame=n, gate="raw_law" if result is not None else "error")
                 if result is None:
                     record.update(u=0.0, omega=0.0, f_x=0.0, f_y=0.0)
+            if chair_safety:
+                chair = source.safety_at(frame.stamp)
+                if chair is not None:
+                    record.update(chair_safety_state=chair["state"], chair_safety_reasons=chair["reasons"],
+                                  chair_u=chair["u"], chair_omega=chair["omega"])
+                    if loop is not None:  # the raw law has no supervisor state to compare
+                        compared += 1
+                        same_state += chair["state"] == record.get("safety_state")
             logger.write(record)
             if bag:
-                bag.write(record)
+                bag.write(record, **({"stops": loop.stops, "last_stop_reasons": loop.last_stop_reasons} if loop else {}))
             if record.get("valid_vp"):
                 valid += 1
             total_ms = record.get("ms_total")
@@ -183,9 +206,16 @@ def _run(args) -> int:
     median = f"{float(np.median(ms)):.1f} ms/frame median" if ms else "no timings"
     print(f"replay: {n} frames, vanishing point in {valid} ({100.0 * valid / n:.0f}%), {median}, "
           f"{errors} errors{f' (first: {first_error})' if errors else ''} -> {out / 'log.csv'}")
+    if compared:
+        print(f"replay: the chair's recorded safety state (bag topic safety) is the replay's on {same_state} of "
+              f"{compared} frames (log.csv: chair_safety_state, chair_safety_reasons, chair_u, chair_omega)")
     if skipped:
         print(f"replay: skipped {len(skipped)} unreadable frame(s), first: {skipped[0]}")
     return 0
+
+
+# The chair's own record of each frame, from a bag it wrote (bag topic safety), beside the replay's.
+CHAIR_COLUMNS = ("chair_safety_state", "chair_safety_reasons", "chair_u", "chair_omega")
 
 
 def _readable_frames(source, skipped: list):

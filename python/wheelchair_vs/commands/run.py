@@ -117,7 +117,7 @@ def run(cfg, max_frames=None, duration=None, realtime=False, control_rate: float
                 if logger:
                     logger.write(out.record)
                 if bag:
-                    bag.write(out.record)
+                    bag.write(out.record, stops=loop.stops, last_stop_reasons=loop.last_stop_reasons)
     except KeyboardInterrupt:
         pass
     finally:

@@ -10,7 +10,7 @@ from typing import Dict, Optional
 import numpy as np
 
 from . import topics
-from .messages import features_msg, image_to_msg, twist
+from .messages import features_msg, image_to_msg, safety_status, twist
 
 
 def rosbag_missing() -> str:
@@ -24,8 +24,12 @@ def rosbag_missing() -> str:
 
 class BagRecorder:
     """Writes each frame to a rosbag: ``cmd_vel`` (Twist), ``features`` (Float64MultiArray, :data:`FEATURE_FIELDS`),
-    ``force`` (Vector3Stamped, the (f_x, f_y) of eq (14)), ``joy_command`` (Vector3Stamped: u_op, ω_op), and the
-    input image on ``camera/image_raw`` when ``images`` is true."""
+    ``force`` (Vector3Stamped, the (f_x, f_y) of eq (14)), ``joy_command`` (Vector3Stamped: u_op, ω_op),
+    ``safety`` (DiagnosticStatus, :func:`messages.safety_status`: the supervisor's state and reasons on that tick,
+    must_stop, the run's disarm count and last stop's reasons, the command sent, the user device's state and its reading's age), and the
+    input image on
+    ``camera/image_raw`` when ``images`` is true. All at the frame's capture stamp, so that ``replay`` of the bag
+    finds each frame's recorded user command and state (ros/bag_source.py)."""
 
     def __init__(self, path, images: bool = False) -> None:
         import rosbag
@@ -35,11 +39,15 @@ class BagRecorder:
         self._bag = rosbag.Bag(str(self.path), "w")
         self.images = images
 
-    def write(self, record: Dict, image: Optional[np.ndarray] = None) -> None:
+    def write(self, record: Dict, image: Optional[np.ndarray] = None, stops: int = 0,
+              last_stop_reasons: str = "") -> None:
+        """One frame's ``record`` (frame_log.COLUMNS); ``stops``, ``last_stop_reasons``: the loop's disarm count
+        and the reasons of the last disarm at that tick (ChairLoop.stops, .last_stop_reasons)."""
         import rospy
         from geometry_msgs.msg import Vector3Stamped
 
-        stamp = rospy.Time.from_sec(max(float(record.get("stamp") or 0.0), 1e-3))
+        t_stamp = max(float(record.get("stamp") or 0.0), 1e-3)
+        stamp = rospy.Time.from_sec(t_stamp)
         self._bag.write(topics.BAG_CMD_VEL, twist(record.get("u") or 0.0, record.get("omega") or 0.0), stamp)
         self._bag.write(topics.BAG_FEATURES, features_msg(record), stamp)
         force = Vector3Stamped()
@@ -52,8 +60,14 @@ class BagRecorder:
         user.vector.x = float(record.get("u_op") or 0.0)
         user.vector.z = float(record.get("omega_op") or 0.0)
         self._bag.write(topics.BAG_USER, user, stamp)
+        t = record.get("t")
+        self._bag.write(topics.BAG_SAFETY, safety_status(
+            "wheelchair_vs: safety", float("nan") if t is None else float(t), str(record.get("safety_state") or ""),
+            str(record.get("safety_reasons") or ""), record.get("gate") == "stop", stops, last_stop_reasons,
+            float(record.get("u") or 0.0), float(record.get("omega") or 0.0),
+            str(record.get("device_state") or ""), float(record.get("joystick_age_s", float("nan")))), stamp)
         if self.images and image is not None:
-            self._bag.write(topics.BAG_IMAGE, image_to_msg(image, stamp.to_sec()), stamp)
+            self._bag.write(topics.BAG_IMAGE, image_to_msg(image, t_stamp), stamp)  # the same Time as the bag's
 
     def close(self) -> None:
         self._bag.close()

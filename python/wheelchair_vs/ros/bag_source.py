@@ -9,13 +9,28 @@ import numpy as np
 
 from ..camera import Camera
 from ..sources.frame_source import Frame, FrameSource, SourceError, SourceInfo, _check_image
-from .messages import camera_info_from_msg, image_from_msg, stamp_or
+from . import topics as bag_topics
+from .messages import camera_info_from_msg, image_from_msg, read_safety_status, stamp_or
+
+
+def _last_at(stamped: list, stamp: float, tolerance_s: float = 1e-6):
+    """The value of the last (stamp, value) of a stamp-sorted list at or before ``stamp`` + ``tolerance_s`` (None
+    before the first). The tolerance absorbs a stamp's round trip through float seconds and rospy.Time's integer
+    nanoseconds (a bag's header stamp can come out 1 ns before its bag time); frames are milliseconds apart."""
+    import bisect
+
+    i = bisect.bisect_right([s for s, _ in stamped], stamp + tolerance_s) - 1
+    return stamped[i][1] if i >= 0 else None
+
 
 class RosbagSource(FrameSource):
     """The images of one topic of a rosbag (``sensor_msgs/Image`` or ``CompressedImage``), in bag order.
 
     Stamps are the header stamps (bag time when zero). ``joy_topic`` messages (``sensor_msgs/Joy``) are
-    collected alongside, so that a replay can use the recorded user command (:meth:`joy_at`).
+    collected alongside, so that a replay can use the recorded user command (:meth:`joy_at`). A bag that the
+    chair wrote itself (ros/bag_recorder.py: the node's ``~rosbag`` with ``~rosbag_images``, ``run``'s
+    ``output.rosbag``) has no Joy but, per frame, the user command the loop got (``joy_command``:
+    :meth:`user_at`) and the supervisor's state on that tick (``safety``: :meth:`safety_at`).
     """
 
     def __init__(self, path, topic: Optional[str] = None, joy_topic: Optional[str] = "joy") -> None:
@@ -57,14 +72,29 @@ class RosbagSource(FrameSource):
             for _, msg, t in self._bag.read_messages(topics=[joy_topic]):
                 self.joy.append((stamp_or(msg, t.to_sec()), tuple(msg.axes)))
             self.joy.sort(key=lambda item: item[0])
+        self.user: list = []    # (stamp, (u_op [m/s], omega_op [rad/s])) of a chair-written bag's joy_command
+        self.safety: list = []  # (stamp, messages.read_safety_status dict) of its safety topic
+        for name, kind, into, read in (
+                (bag_topics.BAG_USER, "geometry_msgs/Vector3Stamped", self.user,
+                 lambda m: (float(m.vector.x), float(m.vector.z))),
+                (bag_topics.BAG_SAFETY, "diagnostic_msgs/DiagnosticStatus", self.safety, read_safety_status)):
+            if name in topics and topics[name].msg_type == kind:
+                into.extend((t.to_sec(), read(msg)) for _, msg, t in self._bag.read_messages(topics=[name]))
+                into.sort(key=lambda item: item[0])
         self._messages = self._bag.read_messages(topics=[topic])
 
     def joy_at(self, stamp: float) -> Optional[tuple]:
         """The axes of the last recorded Joy message at or before ``stamp`` (None before the first)."""
-        import bisect
+        return _last_at(self.joy, stamp)
 
-        i = bisect.bisect_right([s for s, _ in self.joy], stamp) - 1
-        return self.joy[i][1] if i >= 0 else None
+    def user_at(self, stamp: float) -> Optional[tuple]:
+        """(u_op, omega_op) the chair's loop had at the last recorded frame at or before ``stamp`` (None before)."""
+        return _last_at(self.user, stamp)
+
+    def safety_at(self, stamp: float) -> Optional[dict]:
+        """The chair's recorded safety state (state, reasons, must_stop, stops, u, omega, ...) at the last recorded
+        frame at or before ``stamp`` (None before the first, or when the bag has none)."""
+        return _last_at(self.safety, stamp)
 
     def read(self, timeout: Optional[float] = None) -> Optional[Frame]:
         for _, msg, t in self._messages:

@@ -94,7 +94,8 @@ def features_msg(record: Dict):
     return msg
 
 
-SAFETY_KEYS = ("t", "state", "reasons", "must_stop", "stops", "last_stop_reasons", "u", "omega")
+SAFETY_KEYS = ("t", "state", "reasons", "must_stop", "stops", "last_stop_reasons", "u", "omega", "device_state",
+               "joystick_age_s")
 
 
 def safety_level(state: str) -> int:
@@ -110,11 +111,15 @@ def safety_level(state: str) -> int:
 
 
 def safety_status(name: str, t: float, state: str, reasons: str, must_stop: bool, stops: int,
-                  last_stop_reasons: str, u: float, omega: float):
+                  last_stop_reasons: str, u: float, omega: float, device_state: str = "",
+                  joystick_age_s: float = float("nan")):
     """A ``diagnostic_msgs/DiagnosticStatus`` of one control tick, for the node's ``~safety`` topic: the
     supervisor's ``state`` (message), its ``reasons``, ``must_stop`` (0/1), the disarm count ``stops`` and the
     ``last_stop_reasons``, and the command ``u`` [m/s], ``omega`` [rad/s] it sent on ``cmd_vel`` in that tick,
-    written in full (repr) so that a reader pairs the two exactly; ``t`` is the node loop's time in [s]."""
+    written in full (repr) so that a reader pairs the two exactly; ``t`` is the node loop's time in [s];
+    ``device_state`` the user device's state the tick had (devices.UserCommand.state: ok, stale, fault, none) and
+    ``joystick_age_s`` the age of its reading, in [s] (NaN: none reached the supervisor), so that a replay gives
+    its supervisor the same input (commands/replay.py)."""
     from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 
     st = DiagnosticStatus()
@@ -123,14 +128,15 @@ def safety_status(name: str, t: float, state: str, reasons: str, must_stop: bool
     st.level = safety_level(state)
     values = {"t": repr(float(t)), "state": state, "reasons": reasons, "must_stop": "1" if must_stop else "0",
               "stops": str(int(stops)), "last_stop_reasons": last_stop_reasons, "u": repr(float(u)),
-              "omega": repr(float(omega))}
+              "omega": repr(float(omega)), "device_state": device_state,
+              "joystick_age_s": repr(float(joystick_age_s))}
     st.values = [KeyValue(key=k, value=values[k]) for k in SAFETY_KEYS]
     return st
 
 
 def read_safety_status(msg) -> Dict:
-    """The fields of a :func:`safety_status` message: floats for t, u, omega, int for must_stop and stops,
-    strings for state, reasons and last_stop_reasons (a field it lacks is NaN, 0 or "")."""
+    """The fields of a :func:`safety_status` message: floats for t, u, omega, joystick_age_s, int for must_stop and stops,
+    strings for state, reasons, last_stop_reasons and device_state (a field it lacks is NaN, 0 or "")."""
     kv = {v.key: v.value for v in msg.values}
 
     def num(key, cast, default):
@@ -141,8 +147,9 @@ def read_safety_status(msg) -> Dict:
 
     return {"t": num("t", float, float("nan")), "u": num("u", float, float("nan")),
             "omega": num("omega", float, float("nan")), "must_stop": num("must_stop", int, 0),
+            "joystick_age_s": num("joystick_age_s", float, float("nan")),
             "stops": num("stops", int, 0), "state": kv.get("state", ""), "reasons": kv.get("reasons", ""),
-            "last_stop_reasons": kv.get("last_stop_reasons", "")}
+            "last_stop_reasons": kv.get("last_stop_reasons", ""), "device_state": kv.get("device_state", "")}
 
 
 def twist(u: float, omega: float):

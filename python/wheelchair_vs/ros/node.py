@@ -23,7 +23,8 @@ Topics (relative, remap them):
        ``phantom/force_feedback`` (omni_msgs/OmniFeedback, ``omni`` only), ``~features``
        (std_msgs/Float64MultiArray, one per new frame, fields in the layout label, frame_log.FEATURE_FIELDS),
        ``~safety`` (diagnostic_msgs/DiagnosticStatus, one per control tick after its cmd_vel: the supervisor's
-       state, reasons, must_stop, disarm count and the command sent, messages.safety_status),
+       state, reasons, must_stop, disarm count, the command sent, the user device's state and reading age,
+       messages.safety_status),
        ``/diagnostics`` (diagnostic_msgs/DiagnosticArray), ``~overlay`` (sensor_msgs/Image bgr8, drawn only
        while someone subscribes)
   live tuning (dynamic_reconfigure, ``reconfigure.py``): ``~parameter_descriptions``, ``~parameter_updates``,
@@ -170,7 +171,7 @@ class AssistanceNode:
     def _open_logs(self) -> None:
         """The CSV log and the rosbag, written by their own thread (a slow disk never delays cmd_vel)."""
         s = self.settings
-        self.logger = FrameLogger(s.log_csv, extra_columns=("frame_freshness", "joystick_freshness", "new_frame",
+        self.logger = FrameLogger(s.log_csv, extra_columns=("frame_freshness", "joystick_freshness", "joystick_age_s", "new_frame",
                                                             *self.tuning.values)) if s.log_csv else None
         self.bag = BagRecorder(s.rosbag, images=s.rosbag_images) if s.rosbag else None
         self._io_queue: queue.Queue = queue.Queue(maxsize=512)
@@ -344,7 +345,8 @@ class AssistanceNode:
     def publish_stop(self) -> None:
         self._send(0.0, 0.0, 0.0, 0.0)
 
-    def _publish_safety(self, state: str, reasons: str, must_stop: bool, u: float, omega: float) -> None:
+    def _publish_safety(self, state: str, reasons: str, must_stop: bool, u: float, omega: float,
+                        device_state: str = "", joystick_age_s: float = math.nan) -> None:
         """~safety: this tick's supervisor state beside the command it just sent (cmd_vel), every tick, so a
         reader (the SIL bridge, a rosbag) knows the state of each command, not a /diagnostics sample."""
         loop = self.loop
@@ -352,7 +354,7 @@ class AssistanceNode:
             self.safety_pub.publish(safety_status(
                 f"{rospy.get_name()}: safety", loop.last.record.get("t", math.nan) if loop and loop.last else math.nan,
                 state, reasons, must_stop, loop.stops if loop else 0, loop.last_stop_reasons if loop else "",
-                u, omega))
+                u, omega, device_state, joystick_age_s))
         except Exception as exc:
             rospy.logerr_throttle(5.0, f"wheelchair_vs: safety state not published: {exc}")
 
@@ -378,7 +380,8 @@ class AssistanceNode:
             self._publish_safety("stopping", "tick_error", True, 0.0, 0.0)
             return
         self._send(*values)
-        self._publish_safety(out.state, out.reasons, out.must_stop, out.u, out.omega)
+        self._publish_safety(out.state, out.reasons, out.must_stop, out.u, out.omega,
+                             str(out.record.get("device_state", "")), out.record.get("joystick_age_s", math.nan))
         self.last, self.last_record = out, out.record
         if not out.new_frame:
             return
@@ -393,7 +396,8 @@ class AssistanceNode:
             if self.bag is not None and self.bag.images:
                 image = next((img for r, img in list(self._images) if r is out.reading), None)
             try:
-                self._io_queue.put_nowait((dict(rec, **self.tuning.values) if self.logger else rec, image))
+                self._io_queue.put_nowait((dict(rec, **self.tuning.values) if self.logger else rec, image,
+                                           loop.stops, loop.last_stop_reasons))
             except queue.Full:
                 self.log_dropped += 1
                 rospy.logwarn_throttle(5.0, f"wheelchair_vs: log writer behind, {self.log_dropped} rows dropped")
@@ -404,12 +408,12 @@ class AssistanceNode:
             item = self._io_queue.get()
             if item is None:
                 return
-            rec, image = item
+            rec, image, stops, last_stop_reasons = item
             try:
                 if self.logger:
                     self.logger.write(rec)
                 if self.bag:
-                    self.bag.write(rec, image)
+                    self.bag.write(rec, image, stops, last_stop_reasons)
             except Exception as exc:
                 self.io_errors += 1
                 rospy.logerr_throttle(5.0, f"wheelchair_vs: log write failed: {exc}")

@@ -26,6 +26,7 @@ BAG_CMD_VEL = CMD_VEL
 BAG_FEATURES = "features"
 BAG_FORCE = "force"
 BAG_USER = "joy_command"
+BAG_SAFETY = "safety"            # diagnostic_msgs/DiagnosticStatus of the frame's tick (messages.safety_status)
 BAG_IMAGE = IMAGE
 
 
