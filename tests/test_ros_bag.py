@@ -169,9 +169,10 @@ def test_replay_of_a_chair_recorded_bag_reproduces_the_chairs_stops_and_commands
 
     res = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "replay", str(tmp_path / "chair.bag"),
                           "--camera", str(yud() / "ground_truth.json"), "--out", str(tmp_path / "replay"),
-                          "--no-video", "--no-plots", "--safety"], capture_output=True, text=True)
+                          "--no-video", "--safety"], capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
     assert "the chair-recorded joy_command" in res.stderr
+    assert (tmp_path / "replay" / "velocities.png").stat().st_size > 10000  # with the chair's u, ω beside
     log = read_log(tmp_path / "replay" / "log.csv")
     assert list(log["chair_safety_state"]) == states
     assert list(log["safety_state"]) == states

@@ -5,7 +5,8 @@ From one frame log (:func:`plot_log`, :func:`plot_records`: ``replay`` and ``plo
 - ``features.png``: x_f with h_xf and θ_m with h_θm (the paper's Figs. 17-18: feature on the left axis, its
   activation weight on the right axis, the safe and tolerated bounds as horizontal lines when given);
 - ``force.png``: f_x and f_y (Fig. 19);
-- ``velocities.png``: u_op vs u and ω_op vs ω (Fig. 20);
+- ``velocities.png``: u_op vs u and ω_op vs ω (Fig. 20), and what the chair sent (chair_u, chair_omega) in a replay
+  of a bag the chair wrote;
 - ``correction.png``: u_c and ω_c (Fig. 21).
 
 From simulated runs, one row or one line per mode (:func:`plot_runs`; the demo report, sim/report.py, adds
@@ -110,6 +111,9 @@ def plot_records(log: Dict[str, np.ndarray], out_dir, bounds: Optional[dict] = N
     axes[0].set_ylabel("[m/s]")
     axes[1].plot(t, _col(log, "omega_op", n), "k--", label=r"$\omega_{op}$")
     axes[1].plot(t, _col(log, "omega", n), "b-", label=r"$\omega$")
+    if "chair_u" in log:  # a replay of a bag the chair wrote: what the chair itself sent on each frame
+        axes[0].plot(t, _col(log, "chair_u", n), "r:", label="$u$ on the chair")
+        axes[1].plot(t, _col(log, "chair_omega", n), "r:", label=r"$\omega$ on the chair")
     axes[1].set_ylabel("[rad/s]")
     axes[1].set_xlabel("t [s]")
     axes[0].set_title("User and system velocities (Fig. 20)")
