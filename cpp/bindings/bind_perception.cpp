@@ -144,6 +144,8 @@ void bind_perception(py::module_& m) {
            "line tracking between full detections (LSD on strips along the predicted lines)");
     nested(fp, "tracking_revalidate_frames", &FeatureParams::tracking, &LineTrackerParams::revalidate_frames,
            "tracked frames in a row before a full detection re-validates");
+    nested(fp, "tracking_confirm_detection", &FeatureParams::tracking, &LineTrackerParams::confirm_detection,
+           "track from a full detection only when it continues a valid frame (VP within max_vp_jump_rad)");
     nested(fp, "tracking_band_px", &FeatureParams::tracking, &LineTrackerParams::band_px,
            "band half-width at the VP, in [px]");
     nested(fp, "tracking_extra_lines", &FeatureParams::tracking, &LineTrackerParams::extra_lines,

@@ -139,13 +139,46 @@ TEST(LineTracking, DeclaresLossOnAFrameWithNoCorridorAndRecoversByFullDetection)
     EXPECT_TRUE(has_stage(rs[6], "track"));
     EXPECT_TRUE(has_stage(rs[6], "lsd"));
     EXPECT_EQ(rs[6].status, PipelineStatus::NoVanishingPoint);
-    // Back in view: nothing to track from, so a full detection, and tracking from the frame after.
+    // Back in view: nothing to track from, so a full detection; it follows a frame without features, so the
+    // next frame is detected again (confirm_detection: `unconfirmed`), and tracking starts from that one.
     EXPECT_FALSE(rs[7].tracked);
     EXPECT_EQ(rs[7].track_loss, "not_ready");
     EXPECT_TRUE(rs[7].features.valid());
     EXPECT_NEAR(std::atan(rs[7].features.x_f), std::atan(seq[7].truth.x_f), 1.0 * kDeg);
-    EXPECT_TRUE(rs[8].tracked);
+    EXPECT_FALSE(rs[8].tracked);
+    EXPECT_EQ(rs[8].track_loss, "unconfirmed");
+    EXPECT_FALSE(has_stage(rs[8], "track"));
     EXPECT_TRUE(rs[9].tracked);
+    EXPECT_TRUE(rs[10].tracked);
+}
+
+TEST(LineTracking, WithoutConfirmationTheFirstDetectionIsTrackedFrom) {
+    FeatureParams p = tracking_on();
+    p.tracking.confirm_detection = false;
+    Pipeline pipe(sim_camera(), ControlParams::paper_defaults(), p);
+    std::string pattern;
+    for (int k = 0; k < 4; ++k) pattern += pipe.perceive(sequence()[k].image, sequence()[k].t).tracked ? 'T' : 'D';
+    EXPECT_EQ(pattern, "DTTT");
+}
+
+TEST(LineTracking, ADetectionThatJumpsFromTheLastValidFrameIsNotTrackedFrom) {
+    // confirm_detection: frame 0, then frame 0 mirrored left-right (the vanishing point moves to the other side
+    // of the image centre, far beyond max_vp_jump_rad): tracking from frame 0 is lost (vp_jump), the mirrored
+    // frame is fully detected, and as it does not continue frame 0 the next frame is detected again.
+    Pipeline pipe(sim_camera(), ControlParams::paper_defaults(), tracking_on());
+    const cv::Mat& a = sequence()[10].image;
+    cv::Mat b;
+    cv::flip(a, b, 1);
+    ASSERT_TRUE(pipe.perceive(a, 0.0).features.valid());
+    ASSERT_TRUE(pipe.perceive(a, 1.0 / 15).features.valid());  // continues frame 0: tracked from next
+    const PipelineResult r2 = pipe.perceive(b, 2.0 / 15);
+    ASSERT_FALSE(r2.tracked);
+    ASSERT_TRUE(r2.features.valid_vp) << r2.track_loss;
+    const PipelineResult r3 = pipe.perceive(b, 3.0 / 15);
+    EXPECT_FALSE(r3.tracked);
+    EXPECT_EQ(r3.track_loss, "unconfirmed");
+    const PipelineResult r4 = pipe.perceive(b, 4.0 / 15);
+    EXPECT_TRUE(r4.tracked) << r4.track_loss;
 }
 
 TEST(LineTracking, AnOccludedBoundaryIsLostAndFullyDetected) {
@@ -177,7 +210,7 @@ TEST(LineTracking, RevalidatesWithAFullDetectionAfterNTrackedFrames) {
     Pipeline pipe(sim_camera(), ControlParams::paper_defaults(), p);
     std::string pattern;
     for (int k = 0; k < 9; ++k) pattern += pipe.perceive(sequence()[k].image, sequence()[k].t).tracked ? 'T' : 'D';
-    EXPECT_EQ(pattern, "DTTTDTTTD");
+    EXPECT_EQ(pattern, "DDTTTDTTT");  // confirm_detection: the first detection is confirmed by the second
 }
 
 TEST(LineTracking, ParametersAreValidated) {
@@ -196,8 +229,11 @@ TEST(LineTracking, AnUnchangedFrameIsTrackedToTheFullDetectionsOwnPoint) {
     // LineTracker::calibrate: the offset of the strips' point from the detection's is measured on the
     // detection's own frame, so the same frame again is tracked to the same point (before: the strips' own
     // point, 0.02-0.3° away on these frames and on real photographs).
+    // Tracked from the first detection (confirm_detection off), whose filtered point is its measurement.
+    FeatureParams p = tracking_on();
+    p.tracking.confirm_detection = false;
     for (int k : {0, 10, 20}) {
-        Pipeline pipe(sim_camera(), ControlParams::paper_defaults(), tracking_on());
+        Pipeline pipe(sim_camera(), ControlParams::paper_defaults(), p);
         const PipelineResult a = pipe.perceive(sequence()[k].image, 0.0);
         const PipelineResult b = pipe.perceive(sequence()[k].image, 1.0 / 15.0);
         ASSERT_TRUE(a.features.valid() && b.features.valid()) << "frame " << k;

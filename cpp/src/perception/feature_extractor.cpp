@@ -97,7 +97,8 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
             }
         }
         const TrackLoss why = tracker_.loss();
-        if (why != TrackLoss::NotReady && why != TrackLoss::Revalidate) record("track");  // attempted
+        if (why != TrackLoss::NotReady && why != TrackLoss::Revalidate && why != TrackLoss::Unconfirmed)
+            record("track");  // attempted
     }
     if (!tracked_) {
         const auto raw = downscaled ? lsd_.detect_downscaled(gray, full) : lsd_.detect(gray);

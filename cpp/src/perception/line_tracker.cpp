@@ -42,6 +42,7 @@ const char* to_string(TrackLoss l) {
         case TrackLoss::BoundaryJump: return "boundary_jump";
         case TrackLoss::BoundarySupport: return "boundary_support";
         case TrackLoss::InconsistentWidth: return "inconsistent_width";
+        case TrackLoss::Unconfirmed: return "unconfirmed";
     }
     return "unknown";
 }
@@ -398,6 +399,7 @@ bool LineTracker::track(const cv::Mat& gray, const VanishingPointState& vp, doub
 }
 
 void LineTracker::calibrate(const cv::Mat& gray, double x_detected, double y_detected) {
+    if (untrackable_ == TrackLoss::Unconfirmed) return;  // observe(): not tracked from, nothing to calibrate
     clear_calibration();
     if (!ready_) return;
     std::vector<LineSegment> segments, vertical, non_vertical;
@@ -438,6 +440,12 @@ void LineTracker::observe(const CorridorFeatures& f, const std::vector<LineSegme
         return;
     }
     const double u = f.vp_u, v = f.vp_v;
+    // confirm_detection: does this detection continue the last valid frame (angle between the two directions)?
+    bool continues = false;
+    if (ready_) {
+        const Eigen::Vector3d a(camera_.x_of_u(vp_u_), camera_.y_of_v(vp_v_), 1.0), b(camera_.x_of_u(u), camera_.y_of_v(v), 1.0);
+        continues = std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) <= params_.max_vp_jump_rad;
+    }
     if (ready_) {
         vel_u_ = u - vp_u_;
         vel_v_ = v - vp_v_;
@@ -548,7 +556,10 @@ void LineTracker::observe(const CorridorFeatures& f, const std::vector<LineSegme
             }
     vp_u_ = u;
     vp_v_ = v;
-    if (!tracked) clear_calibration();  // calibrate() measures the new lines' offset
+    if (!tracked) {
+        clear_calibration();  // calibrate() measures the new lines' offset
+        if (params_.confirm_detection && !continues) untrackable_ = TrackLoss::Unconfirmed;
+    }
     tracked_in_row_ = tracked ? tracked_in_row_ + 1 : 0;
     ready_ = !lines_.empty();
 }

@@ -110,6 +110,11 @@ struct LineTrackerParams {
     double velocity_gain = 1.0;                   // g of the prediction (1: constant velocity, 0: position)
     int revalidate_frames = 10;                   // tracked frames in a row before a full detection
     int revalidate_missing_frames = 2;            // the same while one boundary is not tracked
+    // A full detection is tracked from only when it continues a valid frame: the frame before it had valid
+    // features and its vanishing point lies within max_vp_jump_rad of that frame's (else loss `unconfirmed` on
+    // the next frame, which is detected again). A wrong corridor that one detection lets through between refused
+    // frames is then re-checked on the next frame instead of followed for revalidate_frames.
+    bool confirm_detection = true;
 
     void validate() const;  // throws wvs::Error naming the first bad field
 };
@@ -125,6 +130,7 @@ enum class TrackLoss {
     BoundaryJump,     // a boundary beyond max_boundary_jump_rad of its prediction
     BoundarySupport,  // a boundary with less than min_support_px of segments on it
     InconsistentWidth,  // the tracked boundaries fail the integrity width check (declared by the caller)
+    Unconfirmed,      // the last full detection did not continue a valid frame (confirm_detection)
 };
 const char* to_string(TrackLoss l);
 
