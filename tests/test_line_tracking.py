@@ -47,7 +47,9 @@ def test_tracked_frames_match_full_detection_within_tolerance(sequence):
 def test_tracked_flag_and_timing_stages_are_exposed(sequence):
     cam, frames = sequence
     results = _run(cam, frames[:8])
-    assert [r.tracked for r in results][:3] == [False, True, True]
+    # The first detection has nothing to continue (confirm_detection): the second is detected too, then tracked.
+    assert [r.tracked for r in results][:4] == [False, False, True, True]
+    assert results[1].track_loss == "unconfirmed" and "track" not in results[1].timings_ms
     for r in results:
         stages = r.timings_ms
         assert isinstance(r.tracked, bool)
@@ -73,8 +75,10 @@ def test_a_cut_is_a_declared_loss_then_a_full_detection(sequence):
     assert results[4].tracked
     assert not results[5].tracked and results[5].track_loss == "vp_support"
     assert results[5].status == "no_vanishing_point"
-    assert not results[6].tracked and results[6].features.valid
-    assert results[7].tracked
+    assert not results[6].tracked and results[6].features.valid and results[6].track_loss == "not_ready"
+    # It follows a frame without features: confirmed by the next detection, tracked from there.
+    assert not results[7].tracked and results[7].track_loss == "unconfirmed"
+    assert results[8].tracked
 
 
 def test_real_photographs_turned_into_rotation_sequences_are_tracked_as_accurately_as_detected():
@@ -110,7 +114,9 @@ def test_an_unchanged_frame_is_tracked_to_its_full_detections_own_point():
     from wheelchair_vs import perception_eval as ev
     from corridor_scene import shared_data
 
-    frames = ev.evaluate_sequences(shared_data("yud-indoor"), True, n_frames=2, pan_deg=0.0, tilt_deg=0.0)
+    # Tracked from the first detection (confirm_detection off), whose filtered point is its measurement.
+    frames = ev.evaluate_sequences(shared_data("yud-indoor"), True, PerceptionParams(tracking_confirm_detection=False),
+                                   n_frames=2, pan_deg=0.0, tilt_deg=0.0)
     pairs = {}
     for f in frames:
         pairs.setdefault(f.image, []).append(f)

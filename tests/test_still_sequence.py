@@ -206,7 +206,9 @@ def test_tracking_holds_the_boundaries_that_a_detection_every_frame_swaps():
     lines for a boundary (a skirting's top or foot, a carpet border), and theta_m jumps with it; tracking keeps
     each boundary's identity. Measured on yud-indoor's 14 photographs x 30 frames: a boundary changed by more
     than 3 deg between consecutive frames in 231 of 614 pairs with detection on every frame, in 80 of 616 with
-    tracking; |d theta_m| median 4.75 deg against 0.62 deg."""
+    tracking; |d theta_m| median 4.75 deg against 0.62 deg (before the boundary hysteresis and the tracker's
+    confirm_detection). Here, 12 frames, with both (2026-12-22): swaps 48 of 240 pairs detected, 25 of 249 tracked
+    (19 of 235 without confirm_detection, which tracks from the first detection), median 1.32 against 0.66 deg."""
     from corridor_scene import shared_data
     from wheelchair_vs import perception_eval as ev
 
@@ -215,7 +217,7 @@ def test_tracking_holds_the_boundaries_that_a_detection_every_frame_swaps():
     on = ev.frame_to_frame(ev.evaluate_sequences(root, True, n_frames=12))
     assert off["boundary_pairs"] > 200 and on["boundary_pairs"] > 200
     assert on["boundary_changes_over"] < 0.6 * off["boundary_changes_over"], (on, off)
-    assert on["theta_m_jump_deg"]["median"] < 0.5 * off["theta_m_jump_deg"]["median"], (on, off)
+    assert on["theta_m_jump_deg"]["median"] < 0.6 * off["theta_m_jump_deg"]["median"], (on, off)
 
 
 def test_the_boundary_hysteresis_halves_the_swaps_of_a_detection_every_frame():
