@@ -55,6 +55,11 @@
 //     boundary on one 20 px piece), to less than 3/4 of what it had there;
 //  7. inconsistent_width: the caller's integrity width check (corridor_check.hpp) fails on the tracked
 //     boundaries (FeatureExtractor declares it with refuse());
+//  8. unconfirmed (confirm_detection): the last full detection did not continue a valid frame (the frame before
+//     it had no valid features, or its vanishing point lay more than max_vp_jump_rad away), so it is not tracked
+//     from and not calibrated on; the next detection that continues it starts the track. Measured on the 40
+//     out-of-frame photographs of yud-more as rotation sequences (30 frames, exact): frames ok but more than 5°
+//     off 48 with a detection every frame, 59 tracking without this rule, 49 with it (docs/line-tracking.md);
 // calibrate() runs the strips on the detection frame itself: when they give no point, or one farther than
 // max_vp_jump_rad from the detection's, or lose a boundary there, the lines cannot be tracked and the next
 // frame says so (vp_support, vp_jump, boundary_lost) without trying.
