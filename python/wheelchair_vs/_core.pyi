@@ -1101,6 +1101,14 @@ class PerceptionParams:
     def tracking_band_px(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def tracking_confirm_detection(self) -> bool:
+        """
+        track from a full detection only when it continues a valid frame (VP within max_vp_jump_rad)
+        """
+    @tracking_confirm_detection.setter
+    def tracking_confirm_detection(self, arg1: bool) -> None:
+        ...
+    @property
     def tracking_extra_lines(self) -> int:
         """
         vanishing-point lines tracked besides the two boundaries
