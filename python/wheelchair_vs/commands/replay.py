@@ -91,8 +91,9 @@ def _run(args) -> int:
     total = source.info.frame_count
     if args.max_frames:
         total = min(total or args.max_frames, args.max_frames)
-    print(f"replay: {source.info.summary()}; user command: "
-          f"{'recorded ' + args.joy_topic if use_joy else 'the chair-recorded joy_command' if use_recorded else f'constant u_op={args.u_op} omega_op={args.omega_op}'}; "
+    user = (f"recorded {args.joy_topic}" if use_joy else "the chair-recorded joy_command" if use_recorded
+            else f"constant u_op={args.u_op} omega_op={args.omega_op}")
+    print(f"replay: {source.info.summary()}; user command: {user}; "
           + ("the chair's loop (SafetySupervisor)" if args.safety else
              "the paper's law alone, UNBOUNDED (offline only: a chair always runs the SafetySupervisor)"),
           file=sys.stderr)
@@ -107,8 +108,8 @@ def _run(args) -> int:
     ms = []
     skipped: list = []  # unreadable frames of a folder: (path or index, why)
     same_state = compared = 0
-    with FrameLogger(out / "log.csv", extra_columns=CHAIR_COLUMNS if chair_safety else ()) as logger, tqdm(total=total, unit="frame", desc="replay",
-                                                         file=sys.stderr) as bar:
+    with FrameLogger(out / "log.csv", extra_columns=CHAIR_COLUMNS if chair_safety else ()) as logger, \
+            tqdm(total=total, unit="frame", desc="replay", file=sys.stderr) as bar:
         for frame in _readable_frames(source, skipped):
             if args.max_frames and n >= args.max_frames:
                 break
@@ -124,11 +125,11 @@ def _run(args) -> int:
                         cmd = UserCommand(state="fault", stamp=frame.stamp, detail=str(exc))
             elif use_recorded:  # the command, device state and reading age (stale, fault, ...) the chair's loop had
                 recorded = source.user_at(frame.stamp)
-                chair = (source.safety_at(frame.stamp) or {}) if chair_safety else {}
-                state = chair.get("device_state") or OK
+                on_chair = (source.safety_at(frame.stamp) or {}) if chair_safety else {}
+                state = on_chair.get("device_state") or OK
                 cmd = (UserCommand(state="none", stamp=frame.stamp, detail="no joy_command yet") if recorded is None
                        else UserCommand(*recorded, frame.stamp, state, detail="" if state == OK else "recorded"))
-                age = chair.get("joystick_age_s", math.nan)
+                age = on_chair.get("joystick_age_s", math.nan)
                 recorded_age = age if math.isfinite(age) and age >= 0.0 else 0.0
             else:
                 cmd = UserCommand(args.u_op, args.omega_op, frame.stamp, OK)
@@ -151,16 +152,16 @@ def _run(args) -> int:
                 if result is None:
                     record.update(u=0.0, omega=0.0, f_x=0.0, f_y=0.0)
             if chair_safety:
-                chair = source.safety_at(frame.stamp)
-                if chair is not None:
-                    record.update(chair_safety_state=chair["state"], chair_safety_reasons=chair["reasons"],
-                                  chair_u=chair["u"], chair_omega=chair["omega"])
+                on_chair = source.safety_at(frame.stamp)
+                if on_chair is not None:
+                    record.update(chair_safety_state=on_chair["state"], chair_safety_reasons=on_chair["reasons"],
+                                  chair_u=on_chair["u"], chair_omega=on_chair["omega"])
                     if loop is not None:  # the raw law has no supervisor state to compare
                         compared += 1
-                        same_state += chair["state"] == record.get("safety_state")
+                        same_state += on_chair["state"] == record.get("safety_state")
             logger.write(record)
             if bag:
-                bag.write(record, **({"stops": loop.stops, "last_stop_reasons": loop.last_stop_reasons} if loop else {}))
+                bag.write(record, *((loop.stops, loop.last_stop_reasons) if loop else ()))
             if record.get("valid_vp"):
                 valid += 1
             total_ms = record.get("ms_total")

@@ -26,10 +26,10 @@ class BagRecorder:
     """Writes each frame to a rosbag: ``cmd_vel`` (Twist), ``features`` (Float64MultiArray, :data:`FEATURE_FIELDS`),
     ``force`` (Vector3Stamped, the (f_x, f_y) of eq (14)), ``joy_command`` (Vector3Stamped: u_op, ω_op),
     ``safety`` (DiagnosticStatus, :func:`messages.safety_status`: the supervisor's state and reasons on that tick,
-    must_stop, the run's disarm count and last stop's reasons, the command sent, the user device's state and its reading's age), and the
-    input image on
-    ``camera/image_raw`` when ``images`` is true. All at the frame's capture stamp, so that ``replay`` of the bag
-    finds each frame's recorded user command and state (ros/bag_source.py)."""
+    must_stop, the run's disarm count and last stop's reasons, the command sent, the user device's state and its
+    reading's age), and the input image on ``camera/image_raw`` when ``images`` is true. All at the frame's
+    capture stamp, so that ``replay`` of the bag finds each frame's recorded user command and state
+    (ros/bag_source.py)."""
 
     def __init__(self, path, images: bool = False) -> None:
         import rosbag

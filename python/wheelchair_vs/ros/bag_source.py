@@ -13,14 +13,21 @@ from . import topics as bag_topics
 from .messages import camera_info_from_msg, image_from_msg, read_safety_status, stamp_or
 
 
-def _last_at(stamped: list, stamp: float, tolerance_s: float = 1e-6):
-    """The value of the last (stamp, value) of a stamp-sorted list at or before ``stamp`` + ``tolerance_s`` (None
-    before the first). The tolerance absorbs a stamp's round trip through float seconds and rospy.Time's integer
-    nanoseconds (a bag's header stamp can come out 1 ns before its bag time); frames are milliseconds apart."""
-    import bisect
+class _Stamped(list):
+    """(stamp [s], value) pairs sorted by stamp, with :meth:`at`: the value of the last at or before a stamp."""
 
-    i = bisect.bisect_right([s for s, _ in stamped], stamp + tolerance_s) - 1
-    return stamped[i][1] if i >= 0 else None
+    def sort_by_stamp(self) -> None:
+        self.sort(key=lambda item: item[0])
+        self._stamps = [s for s, _ in self]
+
+    def at(self, stamp: float, tolerance_s: float = 1e-6):
+        """The value of the last pair at or before ``stamp`` + ``tolerance_s`` (None before the first). The
+        tolerance absorbs a stamp's round trip through float seconds and rospy.Time's integer nanoseconds (a bag's
+        header stamp can come out 1 ns before its bag time); frames are milliseconds apart."""
+        import bisect
+
+        i = bisect.bisect_right(self._stamps, stamp + tolerance_s) - 1
+        return self[i][1] if i >= 0 else None
 
 
 class RosbagSource(FrameSource):
@@ -67,34 +74,32 @@ class RosbagSource(FrameSource):
                         self.camera_info_error = exc
                     break
                 break
-        self.joy: list = []  # (stamp, axes) sorted by stamp
-        if joy_topic and joy_topic in topics and topics[joy_topic].msg_type == "sensor_msgs/Joy":
-            for _, msg, t in self._bag.read_messages(topics=[joy_topic]):
-                self.joy.append((stamp_or(msg, t.to_sec()), tuple(msg.axes)))
-            self.joy.sort(key=lambda item: item[0])
-        self.user: list = []    # (stamp, (u_op [m/s], omega_op [rad/s])) of a chair-written bag's joy_command
-        self.safety: list = []  # (stamp, messages.read_safety_status dict) of its safety topic
+        self.joy = _Stamped()     # (stamp, axes) of the Joy topic
+        self.user = _Stamped()    # (stamp, (u_op [m/s], omega_op [rad/s])) of a chair-written bag's joy_command
+        self.safety = _Stamped()  # (stamp, messages.read_safety_status dict) of its safety topic
         for name, kind, into, read in (
+                (joy_topic, "sensor_msgs/Joy", self.joy, lambda m, t: (stamp_or(m, t), tuple(m.axes))),
                 (bag_topics.BAG_USER, "geometry_msgs/Vector3Stamped", self.user,
-                 lambda m: (float(m.vector.x), float(m.vector.z))),
-                (bag_topics.BAG_SAFETY, "diagnostic_msgs/DiagnosticStatus", self.safety, read_safety_status)):
-            if name in topics and topics[name].msg_type == kind:
-                into.extend((t.to_sec(), read(msg)) for _, msg, t in self._bag.read_messages(topics=[name]))
-                into.sort(key=lambda item: item[0])
+                 lambda m, t: (t, (float(m.vector.x), float(m.vector.z)))),
+                (bag_topics.BAG_SAFETY, "diagnostic_msgs/DiagnosticStatus", self.safety,
+                 lambda m, t: (t, read_safety_status(m)))):
+            if name and name in topics and topics[name].msg_type == kind:
+                into.extend(read(msg, t.to_sec()) for _, msg, t in self._bag.read_messages(topics=[name]))
+            into.sort_by_stamp()
         self._messages = self._bag.read_messages(topics=[topic])
 
     def joy_at(self, stamp: float) -> Optional[tuple]:
         """The axes of the last recorded Joy message at or before ``stamp`` (None before the first)."""
-        return _last_at(self.joy, stamp)
+        return self.joy.at(stamp)
 
     def user_at(self, stamp: float) -> Optional[tuple]:
         """(u_op, omega_op) the chair's loop had at the last recorded frame at or before ``stamp`` (None before)."""
-        return _last_at(self.user, stamp)
+        return self.user.at(stamp)
 
     def safety_at(self, stamp: float) -> Optional[dict]:
         """The chair's recorded safety state (state, reasons, must_stop, stops, u, omega, ...) at the last recorded
         frame at or before ``stamp`` (None before the first, or when the bag has none)."""
-        return _last_at(self.safety, stamp)
+        return self.safety.at(stamp)
 
     def read(self, timeout: Optional[float] = None) -> Optional[Frame]:
         for _, msg, t in self._messages:
