@@ -477,6 +477,8 @@ def test_every_cmd_vel_has_its_ticks_safety_state_on_the_safety_topic_and_a_stop
     assert all(r["must_stop"] == 1 and "stale_frame" in r["reasons"] for r in stopping)
     driving = [r for r in rows if r["state"] == "active" and r["u"] > 0.0]  # (a neutral stick is a must_stop)
     assert driving and all(r["must_stop"] == 0 for r in driving)
+    # The supervisor's user input that tick: the test publishes the stick at 15 Hz, under the 0.2 s timeout.
+    assert all(r["device_state"] == "ok" and 0.0 <= r["joystick_age_s"] < 0.2 for r in driving)
     assert rows[-1]["stops"] == rows[0]["stops"] + 1 and "stale_frame" in rows[-1]["last_stop_reasons"]
     assert "stale_frame" not in rows[-1]["reasons"]                  # the cause is gone, the count keeps it
     joy_node.drive(1.2, image=photo, axes=HALF)                      # a /diagnostics (1 Hz) since then
