@@ -237,7 +237,8 @@ def evaluate_faults_command(runs: int, seed: int, out: Path, users, widths, leng
     doc.update(runs_per_fault=runs, seed=seed, users=list(users), widths_m=list(widths), jobs=jobs,
                wall_time_s=time.perf_counter() - t0)
     (out / "faults.json").write_text(json.dumps(json_ready(doc), indent=2, allow_nan=False))
-    print(f"perception: {'line tracking between full detections' if tracking else 'full detection every frame'}, boundary hold "
+    mode = "line tracking between full detections" if tracking else "full detection every frame"
+    print(f"perception: {mode}, boundary hold "
           f"{boundary_hold:g}{' (off)' if not boundary_hold else ''}")
     print(format_fault_table(doc))
     print(f"wrote {out / 'faults.json'} in {doc['wall_time_s']:.0f} s")
