@@ -49,6 +49,9 @@ const char* to_string(TrackLoss l) {
 
 namespace {
 
+// Angle between two unit directions, in [rad] (a vanishing point's jump).
+double angle_rad(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return std::acos(std::min(1.0, a.dot(b))); }
+
 double wrap_pi(double a) {
     while (a > M_PI) a -= 2 * M_PI;
     while (a < -M_PI) a += 2 * M_PI;
@@ -211,7 +214,7 @@ bool LineTracker::measure_strips(const cv::Mat& gray, double pu, double pv, cons
     *non_vertical = std::move(cls.non_vertical);
 
     // Vanishing point: weighted least squares on the great circles near the predicted direction.
-    const Eigen::Vector3d d_pred = Eigen::Vector3d(camera_.x_of_u(pu), camera_.y_of_v(pv), 1.0).normalized();
+    const Eigen::Vector3d d_pred = direction_of(pu, pv);
     std::vector<Eigen::Vector3d> n(non_vertical->size());
     std::vector<double> w(non_vertical->size(), 0.0);
     double total = 0.0;
@@ -371,8 +374,7 @@ bool LineTracker::track(const cv::Mat& gray, const VanishingPointState& vp, doub
     m.x += bias_x_;
     m.y += bias_y_;
     m.direction = Eigen::Vector3d(m.x, m.y, 1.0).normalized();
-    const Eigen::Vector3d d_pred = Eigen::Vector3d(camera_.x_of_u(pu), camera_.y_of_v(pv), 1.0).normalized();
-    if (std::acos(std::min(1.0, m.direction.dot(d_pred))) > params_.max_vp_jump_rad) return lose(TrackLoss::VpJump);
+    if (angle_rad(m.direction, direction_of(pu, pv)) > params_.max_vp_jump_rad) return lose(TrackLoss::VpJump);
 
     // The point the temporal filter will hold (§4.1, f_t = α_f f_{t-1} + (1 - α_f) f_measured).
     const double fx = alpha_f * vp.x + (1.0 - alpha_f) * m.x, fy = alpha_f * vp.y + (1.0 - alpha_f) * m.y;
@@ -410,7 +412,7 @@ void LineTracker::calibrate(const cv::Mat& gray, double x_detected, double y_det
         return;
     }
     const Eigen::Vector3d det = Eigen::Vector3d(x_detected, y_detected, 1.0).normalized();
-    if (std::acos(std::min(1.0, det.dot(m.direction))) > params_.max_vp_jump_rad) {
+    if (angle_rad(det, m.direction) > params_.max_vp_jump_rad) {
         untrackable_ = TrackLoss::VpJump;  // the tracked lines do not meet where the full detection's point is
         return;
     }
@@ -440,12 +442,10 @@ void LineTracker::observe(const CorridorFeatures& f, const std::vector<LineSegme
         return;
     }
     const double u = f.vp_u, v = f.vp_v;
-    // confirm_detection: does this detection continue the last valid frame (angle between the two directions)?
-    bool continues = false;
-    if (ready_) {
-        const Eigen::Vector3d a(camera_.x_of_u(vp_u_), camera_.y_of_v(vp_v_), 1.0), b(camera_.x_of_u(u), camera_.y_of_v(v), 1.0);
-        continues = std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) <= params_.max_vp_jump_rad;
-    }
+    // confirm_detection: a full detection continues the last valid frame (its point within max_vp_jump_rad).
+    const bool continues = tracked || !params_.confirm_detection ||
+                           (ready_ && angle_rad(direction_of(vp_u_, vp_v_), direction_of(u, v)) <=
+                                          params_.max_vp_jump_rad);
     if (ready_) {
         vel_u_ = u - vp_u_;
         vel_v_ = v - vp_v_;
@@ -558,7 +558,7 @@ void LineTracker::observe(const CorridorFeatures& f, const std::vector<LineSegme
     vp_v_ = v;
     if (!tracked) {
         clear_calibration();  // calibrate() measures the new lines' offset
-        if (params_.confirm_detection && !continues) untrackable_ = TrackLoss::Unconfirmed;
+        if (!continues) untrackable_ = TrackLoss::Unconfirmed;
     }
     tracked_in_row_ = tracked ? tracked_in_row_ + 1 : 0;
     ready_ = !lines_.empty();

@@ -113,6 +113,7 @@ def _run(args) -> int:
         for frame in _readable_frames(source, skipped):
             if args.max_frames and n >= args.max_frames:
                 break
+            on_chair = source.safety_at(frame.stamp) if chair_safety else None  # the chair's record of this frame
             if use_joy:
                 axes = source.joy_at(frame.stamp)
                 if axes is None:
@@ -125,11 +126,10 @@ def _run(args) -> int:
                         cmd = UserCommand(state="fault", stamp=frame.stamp, detail=str(exc))
             elif use_recorded:  # the command, device state and reading age (stale, fault, ...) the chair's loop had
                 recorded = source.user_at(frame.stamp)
-                on_chair = (source.safety_at(frame.stamp) or {}) if chair_safety else {}
-                state = on_chair.get("device_state") or OK
+                state = (on_chair or {}).get("device_state") or OK
                 cmd = (UserCommand(state="none", stamp=frame.stamp, detail="no joy_command yet") if recorded is None
                        else UserCommand(*recorded, frame.stamp, state, detail="" if state == OK else "recorded"))
-                age = on_chair.get("joystick_age_s", math.nan)
+                age = (on_chair or {}).get("joystick_age_s", math.nan)
                 recorded_age = age if math.isfinite(age) and age >= 0.0 else 0.0
             else:
                 cmd = UserCommand(args.u_op, args.omega_op, frame.stamp, OK)
@@ -151,14 +151,12 @@ def _run(args) -> int:
                 record.update(t=frame.stamp, frame=n, gate="raw_law" if result is not None else "error")
                 if result is None:
                     record.update(u=0.0, omega=0.0, f_x=0.0, f_y=0.0)
-            if chair_safety:
-                on_chair = source.safety_at(frame.stamp)
-                if on_chair is not None:
-                    record.update(chair_safety_state=on_chair["state"], chair_safety_reasons=on_chair["reasons"],
-                                  chair_u=on_chair["u"], chair_omega=on_chair["omega"])
-                    if loop is not None:  # the raw law has no supervisor state to compare
-                        compared += 1
-                        same_state += on_chair["state"] == record.get("safety_state")
+            if on_chair is not None:
+                record.update(chair_safety_state=on_chair["state"], chair_safety_reasons=on_chair["reasons"],
+                              chair_u=on_chair["u"], chair_omega=on_chair["omega"])
+                if loop is not None:  # the raw law has no supervisor state to compare
+                    compared += 1
+                    same_state += on_chair["state"] == record.get("safety_state")
             logger.write(record)
             if bag:
                 bag.write(record, *((loop.stops, loop.last_stop_reasons) if loop else ()))

@@ -135,8 +135,8 @@ def safety_status(name: str, t: float, state: str, reasons: str, must_stop: bool
 
 
 def read_safety_status(msg) -> Dict:
-    """The fields of a :func:`safety_status` message: floats for t, u, omega, joystick_age_s, int for must_stop and stops,
-    strings for state, reasons, last_stop_reasons and device_state (a field it lacks is NaN, 0 or "")."""
+    """The fields of a :func:`safety_status` message: floats for t, u, omega, joystick_age_s, int for must_stop and
+    stops, strings for state, reasons, last_stop_reasons and device_state (a field it lacks is NaN, 0 or "")."""
     kv = {v.key: v.value for v in msg.values}
 
     def num(key, cast, default):

@@ -171,7 +171,8 @@ class AssistanceNode:
     def _open_logs(self) -> None:
         """The CSV log and the rosbag, written by their own thread (a slow disk never delays cmd_vel)."""
         s = self.settings
-        self.logger = FrameLogger(s.log_csv, extra_columns=("frame_freshness", "joystick_freshness", "joystick_age_s", "new_frame",
+        self.logger = FrameLogger(s.log_csv, extra_columns=("frame_freshness", "joystick_freshness", "joystick_age_s",
+                                                            "new_frame",
                                                             *self.tuning.values)) if s.log_csv else None
         self.bag = BagRecorder(s.rosbag, images=s.rosbag_images) if s.rosbag else None
         self._io_queue: queue.Queue = queue.Queue(maxsize=512)

@@ -73,6 +73,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Dense>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -211,6 +212,10 @@ public:
 private:
     bool lose(TrackLoss why);
     void clear_calibration();  // no offset, the default support, nothing declared untrackable
+    // Unit direction of the rectified full-resolution pixel (u, v): (x(u), y(v), 1) normalized.
+    Eigen::Vector3d direction_of(double u, double v) const {
+        return Eigen::Vector3d(camera_.x_of_u(u), camera_.y_of_v(v), 1.0).normalized();
+    }
     // Strips along `pred` (rays from (pu, pv), rectified [px]) and the window around that point: LSD on each,
     // merged, classified; the vanishing point by least squares from (pu, pv). False when it has too little
     // support (measurement->found false).
