@@ -102,7 +102,7 @@ def test_without_the_baseline_no_lsd_is_timed_and_the_text_says_so(static):
     r = _json(_eval_video(static.video, "--camera", static.camera, "--max-frames", 5, "--no-lsd-baseline",
                           "--json"))
     assert r["speed"]["lsd_frames"] == 0 and r["speed"]["total_over_lsd_alone"] is None
-    assert r["speed"]["tracking"] is False  # the default chair: tracking off
+    assert r["speed"]["tracking"] is True  # the default chair: tracking on
 
 
 def test_a_static_camera_has_small_jitter(static):

@@ -62,11 +62,20 @@ def test_tracked_flag_and_timing_stages_are_exposed(sequence):
     assert results[0].track_loss == "not_ready"
 
 
-def test_tracking_is_off_by_default_and_can_be_switched_on():
-    # off: a tracked frame keeps its detection's integrity verdict (line_tracker.hpp, docs/line-tracking.md)
-    assert PerceptionParams().tracking is False
-    p = PerceptionParams(tracking=True, tracking_revalidate_frames=5)
-    assert p.tracking is True and p.tracking_revalidate_frames == 5
+def test_tracking_is_on_by_default_everywhere_the_chair_is_built_and_can_be_switched_off():
+    """One default (line_tracker.hpp): the core's, a chair YAML's camera.tracking, the simulator's Scenario, the
+    batches' (evaluate, evaluate --faults) and the ROS node without a chair YAML (the core's) agree."""
+    from wheelchair_vs.commands.evaluate import _default_tracking
+    from wheelchair_vs.config import ChairConfig
+    from wheelchair_vs.sim import Scenario
+    from wheelchair_vs.sim.closed_loop import make_perception_params
+
+    assert PerceptionParams().tracking is True
+    assert ChairConfig().camera.tracking is True and ChairConfig().perception_params().tracking is True
+    assert Scenario().tracking is True and make_perception_params().tracking is True and _default_tracking() is True
+    p = PerceptionParams(tracking=False, tracking_revalidate_frames=5)
+    assert p.tracking is False and p.tracking_revalidate_frames == 5
+    assert make_perception_params(tracking=False).tracking is False
 
 
 def test_a_cut_is_a_declared_loss_then_a_full_detection(sequence):

@@ -74,10 +74,17 @@ def test_gray_and_bgr_give_the_same_features():
 
 
 def test_timings_name_every_stage():
-    res = _pipe().step(render(CAM, Scene()), t=0.0)
-    assert list(res.timings_ms) == ["rectify", "lsd", "merge", "vanishing_point", "boundaries", "control", "total"]
+    detect = ["rectify", "lsd", "merge", "vanishing_point", "boundaries"]
+    res = _pipe(tracking=False).step(render(CAM, Scene()), t=0.0)
+    assert list(res.timings_ms) == detect + ["control", "total"]
     assert all(v >= 0.0 for v in res.timings_ms.values())
     assert res.timings_ms["total"] >= res.timings_ms["lsd"]
+    # Tracking on (the default): a full detection also runs the strips on its own frame (track_calibrate); a
+    # tracked frame has no LSD over the whole image.
+    pipe, img = _pipe(), render(CAM, Scene())
+    stages = [list(pipe.step(img, t=k / 30.0).timings_ms) for k in range(3)]
+    assert stages[0] == stages[1] == detect + ["track_calibrate", "control", "total"]
+    assert stages[2] == ["rectify", "track", "boundaries", "control", "total"]
 
 
 @pytest.mark.parametrize("bad,needle", [

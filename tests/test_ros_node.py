@@ -305,10 +305,32 @@ def photo():
 
 
 def offline_features(photo, camera_file):
+    """The full detection of the photo: what the node's first frame gives. Its later frames are tracked (line
+    tracking is on by default) and come within PERCEPTION_TOLERANCE of it."""
     pipe = Pipeline(Camera.from_file(str(camera_file)), ControlParams.paper_defaults())
     res = pipe.perceive(photo, 0.0)
     assert res.status == "ok"
     return res.features
+
+
+# How far the node's tracked frames of the still photo may lie from its full detection (x_f, θ_m [rad]). The
+# photo's left boundary is a metal kick plate with two parallel edges 3-4° apart at the image border; the full
+# detection takes the top one, the tracked frames move to the bottom one within ten frames (θ_m 0.623 -> 0.550,
+# x_f within 0.002; offline, Pipeline(tracking=True) on 24 frames of the photo, docs/line-tracking.md).
+PERCEPTION_TOLERANCE = (0.005, 0.08)
+
+
+def row_law(row, u_op, omega_op):
+    """law() on the features one ~features row (or log row) says the node perceived on that frame."""
+    return law(SimpleNamespace(**{k: row[k] for k in ("x_f", "y_f", "theta_m", "rho_m")}), u_op, omega_op)
+
+
+def assert_perceived_the_photo(rows, features):
+    """Every row's features are the photo's corridor: within PERCEPTION_TOLERANCE of its full detection."""
+    dx, dth = PERCEPTION_TOLERANCE
+    assert rows and all(r["valid_vp"] == 1.0 for r in rows)
+    assert all(abs(r["x_f"] - features.x_f) <= dx and abs(r["theta_m"] - features.theta_m) <= dth for r in rows), (
+        [(r["x_f"], r["theta_m"]) for r in rows], features.x_f, features.theta_m)
 
 
 def law(features, u_op, omega_op):
@@ -331,22 +353,40 @@ def feature_rows(collector, t0, t1=math.inf):
     return [dict(zip(m.layout.dim[0].label.split(","), m.data)) for m in collector.between(t0, t1)]
 
 
-def assert_commands_are_the_supervised_law(window, rows, u, omega, u_op):
-    """A tick with a new frame runs the law on that frame's features; the ticks between run it on features
+def assert_commands_are_the_supervised_law(window, rows, features, u_op, omega_op=0.0):
+    """A tick with a new frame runs the law on that frame's features (its ~features row); the ticks between run it on features
     predicted from the commanded motion (eq 7-8). The test's camera does not move with the chair, so each new
     frame puts the features back where the prediction had moved them: cmd_vel saw-tooths around the law's
     command (0.03-0.134 m/s on this photo while turning at 0.8-0.95 rad/s: the bound 0.15 is that measured
     spread, which grew from 0.1 when the vanishing point's refinement moved this photo's features by 0.5 deg),
     the acceleration limit (0.033 m/s per tick) bounding each step of u. The turn rate of a tick with a new frame (~features) is the law's exactly
     (its rate limit, 0.13 rad/s per tick, does not bind); the law's own u on each new frame is in the log
-    (u_law, test_rosbag_and_csv...)."""
+    (u_law, test_rosbag_and_csv...). The frames' features are the photo's (assert_perceived_the_photo); the
+    commands between lie within those spreads of the range of the frames' laws."""
     assert window and rows
+    assert_perceived_the_photo(rows, features)
+    laws = [row_law(r, u_op, omega_op) for r in rows]
     us, ws = np.array([m.linear.x for m in window]), np.array([m.angular.z for m in window])
     assert np.all(np.abs(us) <= U_CAP + 1e-9) and np.all(np.abs(ws) <= OMEGA_CAP + 1e-9)
-    assert np.max(np.abs(us - u)) <= 0.15 and np.max(np.abs(ws - omega)) <= 0.1, (us, ws, u, omega)
+    lu, lw = [lw[0] for lw in laws], [lw[1] for lw in laws]
+    assert min(lu) - 0.15 <= us.min() and us.max() <= max(lu) + 0.15, (us, lu)
+    assert min(lw) - 0.1 <= ws.min() and ws.max() <= max(lw) + 0.1, (ws, lw)
     assert all(r["u_op"] == pytest.approx(u_op, abs=1e-12) for r in rows)
-    assert all(r["omega"] == pytest.approx(omega, abs=1e-6) for r in rows), ([r["omega"] for r in rows], omega)
-    assert all(abs(r["u"] - u) <= 0.15 for r in rows)
+    assert_turn_rates_are_the_law(rows, lw)
+    assert all(abs(r["u"] - u) <= 0.15 for r, u in zip(rows, lu))
+
+
+OMEGA_STEP = 4.0 / CONTROL_RATE  # SafetyParams.omega_accel_max over one control tick, in [rad/s]
+
+
+def assert_turn_rates_are_the_law(rows, omegas):
+    """The turn rate of a tick with a new frame is the law's on that frame's features, exactly, unless the
+    supervisor's acceleration limit held it: the tracked frames of the still photo move θ_m by up to 0.03 rad
+    from one frame to the next, the law's ω by up to 0.08 rad/s, and the tick before ran on a prediction. So most
+    rows are exact and every one lies within one tick's limit of its law."""
+    got = np.array([r["omega"] for r in rows])
+    exact = np.abs(got - np.asarray(omegas)) <= 1e-6
+    assert exact.mean() >= 0.75 and np.all(np.abs(got - omegas) <= OMEGA_STEP + 1e-6), (list(got), list(omegas))
 
 
 @pytest.fixture(scope="module")
@@ -371,14 +411,14 @@ def test_cmd_vel_is_the_supervised_law_on_every_control_tick_not_every_frame(joy
     joy_node.arm(photo)
     t0, t1 = joy_node.drive(3.0, image=photo, axes=[0.0, 1.0])        # full forward
     u, omega, _, raw = law(features, MAX_U, 0.0)
-    assert 0.0 < u < U_CAP and raw.u == pytest.approx(u)
+    assert 0.0 < u < U_CAP and raw.u == pytest.approx(u)   # the law on this photo is within the caps
     window = joy_node.cmd.between(t0 + 1.2, t1)                        # after the acceleration ramp
     span = t1 - (t0 + 1.2)
     assert CONTROL_RATE * span * 0.7 <= len(window) <= CONTROL_RATE * span * 1.3  # one per tick, at 30 Hz
     assert len(window) >= 1.5 * RATE * span                           # twice the camera rate
     rows = feature_rows(joy_node.feats, t0 + 1.2, t1)
     assert RATE * span * 0.7 <= len(rows) <= RATE * span * 1.3           # ~features: one per new frame
-    assert_commands_are_the_supervised_law(window, rows, u, omega, MAX_U)
+    assert_commands_are_the_supervised_law(window, rows, features, MAX_U)
     assert diag.wait(2, timeout=3)
     values = diag_values(diag.msgs[-1][1])
     assert RATE * 0.7 <= float(values["camera_rate_hz"]) <= RATE * 1.3
@@ -399,9 +439,9 @@ def test_turning_the_stick_left_gives_the_supervised_law_for_a_left_turn(joy_nod
     joy_node.drive(0.5, image=photo, axes=[0.0, 0.0])  # arm through a neutral stick (the start-up interlock)
     t0, t1 = joy_node.drive(2.0, image=photo, axes=[0.5, 0.5])
     su = (0.5 - 0.05) / 0.95  # the default dead zone rescales the deflection
-    u, omega, _, _ = law(features, su * MAX_U, su * MAX_OMEGA)
     assert_commands_are_the_supervised_law(joy_node.cmd.between(t0 + 1.2, t1),
-                                           feature_rows(joy_node.feats, t0 + 1.2, t1), u, omega, su * MAX_U)
+                                           feature_rows(joy_node.feats, t0 + 1.2, t1), features, su * MAX_U,
+                                           su * MAX_OMEGA)
 
 
 def test_neutral_stick_gives_zero_cmd_vel_although_the_assistance_would_move(joy_node, photo, features):
@@ -417,8 +457,9 @@ def test_neutral_stick_gives_zero_cmd_vel_although_the_assistance_would_move(joy
     assert len(rows) >= RATE * 0.5                      # one ~features per new frame
     row = rows[-1]
     assert row["valid_vp"] == 1.0 and row["u_op"] == 0.0 and row["u"] == 0.0
-    assert row["x_f"] == pytest.approx(features.x_f, abs=1e-9)
-    assert row["theta_m"] == pytest.approx(features.theta_m, abs=1e-9)
+    assert_perceived_the_photo(rows, features)                 # the corridor is seen, the chair still does not move
+    _, _, _, would_here = row_law(row, 0.0, 0.0)
+    assert abs(would_here.u) + abs(would_here.omega) > 1e-3
 
 
 def test_law_commands_beyond_the_limits_never_reach_cmd_vel(ros, tmp_path, camera_file):
@@ -627,11 +668,11 @@ def test_rosbag_and_csv_written_by_the_run_read_back(joy_node, photo, features):
     moving = {round(c[0], 9) for c in cmd if c[0] != 0.0}
     assert moving and moving <= {round(m.linear.x, 9) for m in received}  # what the chair got is what was logged
     # On a tick with a new frame the supervisor ran the paper's law on that frame's features: exactly.
-    _, _, _, raw = law(features, MAX_U, 0.0)
-    fwd = (log["u_op"] == MAX_U) & (log["safety_state"] == "active") & (log["valid_vp"] == 1)
-    assert fwd.sum() >= 10
-    assert np.allclose(log["u_law"][fwd], raw.u, atol=1e-9) and np.allclose(log["omega_law"][fwd], raw.omega,
-                                                                            atol=1e-9)
+    fwd = np.flatnonzero((log["u_op"] == MAX_U) & (log["safety_state"] == "active") & (log["valid_vp"] == 1))
+    assert len(fwd) >= 10
+    raws = [row_law({k: log[k][i] for k in ("x_f", "y_f", "theta_m", "rho_m")}, MAX_U, 0.0)[3] for i in fwd]
+    assert np.allclose(log["u_law"][fwd], [r.u for r in raws], atol=1e-9)
+    assert np.allclose(log["omega_law"][fwd], [r.omega for r in raws], atol=1e-9)
     # The recorded ride replays offline: same frames, same features.
     # The recorded ride replays offline through the chair's loop: same frames, same features, the user command
     # the chair's loop had (the bag's joy_command), and the chair's state on each frame logged beside the replay's.
@@ -905,7 +946,7 @@ def test_omni_stylus_drives_and_the_force_goes_back_capped_on_force_feedback(omn
     t0, t1 = omni_node.drive(2.5, image=photo, pose=(0.0, 0.0, -0.04))  # stylus pushed fully forward
     u, omega, force, raw = law(features, MAX_U, 0.0)
     assert_commands_are_the_supervised_law(omni_node.cmd.between(t0 + 1.2, t1),
-                                           feature_rows(omni_node.feats, t0 + 1.2, t1), u, omega, MAX_U)
+                                           feature_rows(omni_node.feats, t0 + 1.2, t1), features, MAX_U)
     assert np.linalg.norm(raw.force) > FORCE_CAP                     # this photo asks for more than the cap
     fx, fy = force
     device = np.array([fy, 0.0, -fx])        # f_x forward (-z), f_y to the user's right (+x)
@@ -992,9 +1033,8 @@ def zero_until_a_good_camera_info_then_the_law(node, photo, features, info=None,
     assert all(is_zero(m) for m in node.cmd.between(t0, t1))
     node.drive(0.6, image=photo, axes=[0.0, 0.0], info=camera_info_msg(yud() / "ground_truth.json"))
     t0, t1 = node.drive(2.5, image=photo, axes=[0.0, 1.0], info=camera_info_msg(yud() / "ground_truth.json"))
-    u, omega, _, _ = law(features, MAX_U, 0.0)
     assert_commands_are_the_supervised_law(node.cmd.between(t0 + 1.2, t1), feature_rows(node.feats, t0 + 1.2, t1),
-                                           u, omega, MAX_U)
+                                           features, MAX_U)
 
 
 def test_camera_info_topic_gives_the_calibration_when_no_file_is_given(ros, tmp_path, photo, features):
@@ -1060,7 +1100,6 @@ def test_roslaunch_file_starts_the_node_from_a_chair_config_with_remapped_topics
             img_pub.publish(image_to_msg(frame(photo, i)))
             i += 1
             time.sleep(1.0 / RATE)
-        u, omega, _, _ = law(features, 0.4, 0.0)                         # full stick = the config's max_u
         t_end = time.time()
         t_law = t_arm + ARM_S + 1.4
         # The launch is what this test is about: the node runs the supervised law from the config's max_u. Each
@@ -1071,9 +1110,11 @@ def test_roslaunch_file_starts_the_node_from_a_chair_config_with_remapped_topics
         window, rows = cmd.between(t_law, t_end), feature_rows(feats, t_law, t_end)
         assert window and rows
         assert all(0.0 < m.linear.x <= U_CAP + 1e-9 and abs(m.angular.z) <= OMEGA_CAP + 1e-9 for m in window)
-        assert all(r["u_op"] == pytest.approx(0.4, abs=1e-12) for r in rows)
-        assert all(r["omega"] == pytest.approx(omega, abs=1e-6) for r in rows), ([r["omega"] for r in rows], omega)
-        assert all(abs(r["u"] - u) <= 0.15 for r in rows)
+        assert all(r["u_op"] == pytest.approx(0.4, abs=1e-12) for r in rows)   # full stick = the config's max_u
+        assert_perceived_the_photo(rows, features)
+        laws = [row_law(r, 0.4, 0.0) for r in rows]
+        assert_turn_rates_are_the_law(rows, [w[1] for w in laws])
+        assert all(abs(r["u"] - w[0]) <= 0.15 for r, w in zip(rows, laws))
     finally:
         stop_process(launch, signal.SIGINT, timeout=15)
         log.close()

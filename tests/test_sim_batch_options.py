@@ -64,12 +64,13 @@ def test_block_shading_keeps_the_perception_figures_of_the_full_render():
 
 
 def test_the_tracking_option_reaches_the_perception_of_the_loop():
-    """Scenario.tracking (evaluate --tracking on) is the chair YAML's camera.tracking: frames are tracked."""
+    """Scenario.tracking (evaluate --tracking on/off) is the chair YAML's camera.tracking: frames are tracked by
+    default, every frame is detected with it off."""
     def tracked(sc):
         seen = []
         run(sc, "assist", frame_callback=lambda log, k, image, result, pipe, chair: seen.append(result.tracked))
         return seen
-    on, off = tracked(_short(tracking=True)), tracked(_short())
+    on, off = tracked(_short()), tracked(_short(tracking=False))  # on: the default
     assert len(on) > 20 and sum(on) > len(on) // 2, f"{sum(on)} of {len(on)} tracked"
     assert not any(off)
 
@@ -156,8 +157,8 @@ def test_the_fault_batch_passes_tracking_and_the_boundary_hold_to_every_run(monk
     tasks.clear()
     doc = fault_eval.evaluate_faults(1, 5, ["tremor"], [1.8], names=["frozen_camera"])
     # the default perception is in the task too (its cache key): a batch of the old default is not resumed as new
-    assert (tasks[0]["boundary_hold"], tasks[0]["tracking"]) == (3.0, False)
-    assert doc["perception"] == {"tracking": False, "boundary_hold": 3.0}
+    assert (tasks[0]["boundary_hold"], tasks[0]["tracking"]) == (3.0, True)
+    assert doc["perception"] == {"tracking": True, "boundary_hold": 3.0}
 
 
 def _fake_fault_row():
@@ -187,6 +188,11 @@ def test_evaluate_over_ros_refuses_a_hold_the_node_would_not_get_and_takes_the_c
     err = capsys.readouterr().err
     assert "--boundary-hold" in err and len(err.strip().splitlines()) == 1 and not calls
     assert main(base + ["--boundary-hold", "3"]) == 0 and len(calls) == 1
+    # The same for tracking: the node tracks by default (camera.tracking), so --tracking off is refused.
+    assert main(base + ["--tracking", "off"]) == 2
+    err = capsys.readouterr().err
+    assert "--tracking" in err and len(err.strip().splitlines()) == 1 and len(calls) == 1
+    assert main(base + ["--tracking", "on"]) == 0 and len(calls) == 2
 
 
 @pytest.mark.parametrize("bad", ["-1", "nan", "101"])

@@ -75,7 +75,7 @@ const std::vector<SeqFrame>& sequence() {
     return seq;
 }
 
-// Tracking is off by default (line_tracker.hpp); these tests turn it on.
+// Tracking is on by default (line_tracker.hpp); these tests set it, so that they do not follow the default.
 FeatureParams tracking_on() {
     FeatureParams p;
     p.tracking.enabled = true;

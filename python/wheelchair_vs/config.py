@@ -32,8 +32,8 @@ camera:
   fps: 90             # requested frame rate [Hz] (also the rate of an image folder)
   fourcc: ""          # requested pixel format of a device, e.g. MJPG for high rates on USB cameras; "" = driver's
   timeout: 0.25       # no frame for this long -> stop the chair [s], 0 < timeout <= 0.3
-  tracking: false     # line tracking between full detections, 2 ms instead of 6 per frame (docs/line-tracking.md);
-                      # off by default: it lets more wrong corridors through on out-of-frame scenes
+  tracking: true      # line tracking between full detections, ~2 ms instead of ~10 per frame (docs/line-tracking.md);
+                      # false: a full detection on every frame
   line_detector: lsd  # full detection: lsd (OpenCV's LSD) or edlines (EDLines, 5.4 instead of 11.4 ms; on the held-out
                       # photographs it let 2 of 21 wrong corridors through where lsd let none: docs/perception-integrity.md)
   boundary_hold: 3    # boundary hysteresis of a full detection (0 = off): a wall/floor line near the last frame's
@@ -207,7 +207,7 @@ class CameraConfig:
     fps: float = 30.0
     fourcc: str = ""
     timeout: float = 0.25
-    tracking: bool = False  # line tracking between full detections (docs/line-tracking.md)
+    tracking: bool = PerceptionParams().tracking  # line tracking between full detections; the core's default
     line_detector: str = "lsd"  # detector of a full detection: "lsd" or "edlines" (docs/perception-integrity.md)
     # boundary hysteresis gain of a full detection, 0 = off; the core's default (BoundaryParams::hold_gain)
     boundary_hold: float = PerceptionParams().boundary_hold_gain

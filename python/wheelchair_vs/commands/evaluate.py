@@ -55,9 +55,9 @@ def register(subparsers) -> None:
                         "photographs with the current pipeline, sim/perception_error.yaml, docs/perception-error.md), "
                         "stress (the first fit, on an older pipeline: wrong readings 30-58 deg off in 12.5 %% of "
                         "frames) or a YAML model's path")
-    p.add_argument("--tracking", choices=("on", "off"), default="off",
-                   help="line tracking between full detections in the perception (default off, as a chair YAML's "
-                        "camera.tracking; docs/line-tracking.md)")
+    p.add_argument("--tracking", choices=("on", "off"), default=None,
+                   help="line tracking between full detections in the perception (default: a chair YAML's "
+                        "camera.tracking default, on; off = a full detection on every frame; docs/line-tracking.md)")
     p.add_argument("--boundary-hold", metavar="GAIN", type=float, default=None,
                    help="boundary hysteresis of the full detection, 0 = off (default: a chair YAML's "
                         "camera.boundary_hold default, 3; docs/perception-integrity.md)")
@@ -98,7 +98,7 @@ def _draw(task: dict) -> dict:
 
     sc = Scenario(user=task["user"], width_m=task["width_m"], length_m=task["length_m"], seed=task["seed"],
                   perception=task["perception"], perception_error=task.get("perception_error", "none"),
-                  render_step=task.get("render_step", 1), tracking=bool(task.get("tracking", False)),
+                  render_step=task.get("render_step", 1), tracking=bool(task["tracking"]),
                   boundary_hold=float(task["boundary_hold"]),
                   control_overrides=dict(task["control_overrides"]))
     try:
@@ -115,7 +115,7 @@ def _draw(task: dict) -> dict:
 
 def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.0, oracle: bool = False,
              quiet: bool = False, law: str = "reach", overrides: dict = None, jobs: int = 1,
-             perception_error: str = "none", render_step: int = 2, tracking: bool = False,
+             perception_error: str = "none", render_step: int = 2, tracking: Optional[bool] = None,
              boundary_hold: Optional[float] = None) -> dict:
     from tqdm import tqdm
 
@@ -125,6 +125,7 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
 
     out = _prepare(runs, users, out)
     boundary_hold = _default_hold() if boundary_hold is None else float(boundary_hold)
+    tracking = _default_tracking() if tracking is None else bool(tracking)
     per_mode = {m: [] for m in MODES}
     skipped = []
     t0 = time.perf_counter()
@@ -151,7 +152,7 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
                f"--law {law}" + "".join(f" --set {k}={v:g}" for k, v in (overrides or {}).items())
                + ("" if perception_error == "none" else f" --perception-error {perception_error}")
                + ("" if oracle else f" --render-step {render_step}")
-               + (" --tracking on" if tracking and not oracle else "")
+               + ("" if oracle else f" --tracking {'on' if tracking else 'off'}")
                + ("" if oracle else f" --boundary-hold {boundary_hold:g}")
                + f" --jobs {jobs} --out {out}")
     doc = {"command": command, "date": time.strftime("%Y-%m-%d"), "length_m": length, "runs": runs, "seed": seed, "users": list(users), "widths_m": list(widths),
@@ -163,7 +164,7 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
     write_batch(out, doc, f"# wheelchair-vs evaluate: {runs} runs, seed {seed}, perception {doc['perception']}"
                           f"{'' if perception_error == 'none' else ' + error model ' + perception_error}"
                           f"{'' if oracle else f' (render step {render_step})'}"
-                          f"{', tracking on' if tracking and not oracle else ''}"
+                          f"{'' if oracle else (', tracking on' if tracking else ', tracking off')}"
                           f"{'' if oracle else f', boundary hold {boundary_hold:g}'}, "
                           f"law {law}, the chair's loop (loop.ChairLoop, SafetySupervisor)", length,
                 extra_lines=[f"{effort_line(modes)}.", "", f"Reproduce: `{command}`"])
@@ -216,7 +217,7 @@ def _floats(text: str):
 
 
 def evaluate_faults_command(runs: int, seed: int, out: Path, users, widths, length: float, quiet: bool,
-                            names=None, jobs: int = 1, tracking: bool = False,
+                            names=None, jobs: int = 1, tracking: Optional[bool] = None,
                             boundary_hold: Optional[float] = None) -> dict:
     from tqdm import tqdm
 
@@ -226,6 +227,7 @@ def evaluate_faults_command(runs: int, seed: int, out: Path, users, widths, leng
 
     out = _prepare(runs, users, out)
     boundary_hold = _default_hold() if boundary_hold is None else float(boundary_hold)
+    tracking = _default_tracking() if tracking is None else bool(tracking)
     t0 = time.perf_counter()
     names = list(names or FAULTS)
     with tqdm(total=runs * len(names), unit="run", disable=quiet, desc="faults") as bar:
@@ -252,13 +254,26 @@ def _default_hold() -> float:
     return float(CameraConfig.boundary_hold)
 
 
+def _default_tracking() -> bool:
+    """The chair's line tracking when not given: a chair YAML's camera.tracking default (the core's)."""
+    from ..config import CameraConfig
+
+    return bool(CameraConfig.tracking)
+
+
+def _tracking_option(value: Optional[str]) -> Optional[bool]:
+    """--tracking on/off, None when not given (the chair's default)."""
+    return None if value is None else value == "on"
+
+
 def _run(args) -> int:
     users = [u.strip() for u in args.users.split(",") if u.strip()]
     if args.ros:
         from ..config import ControlConfig
         from ..ros import sil as ros_sil
 
-        if (args.law != ControlConfig.law or args.set or args.perception_error != "none" or args.tracking == "on"
+        if (args.law != ControlConfig.law or args.set or args.perception_error != "none"
+                or (args.tracking is not None and _tracking_option(args.tracking) != _default_tracking())
                 or (args.boundary_hold is not None and args.boundary_hold != _default_hold())):
             # the node reads its parameters from its chair YAML: the run would silently measure the defaults
             raise ValueError("--ros runs the real node with the chair YAML's defaults (law "
@@ -285,12 +300,12 @@ def _run(args) -> int:
         evaluate_faults_command(args.runs, args.seed, Path(args.out), users, _floats(args.widths),
                                 length=min(args.length, 12.0), quiet=args.quiet,
                                 names=[n.strip() for n in args.fault.split(",") if n.strip()] if args.fault else None,
-                                jobs=_jobs(args.jobs), tracking=args.tracking == "on",
+                                jobs=_jobs(args.jobs), tracking=_tracking_option(args.tracking),
                                 boundary_hold=boundary_hold_option(args.boundary_hold))
         return 0
     evaluate(args.runs, args.seed, Path(args.out), users, _floats(args.widths), length=args.length,
              oracle=args.oracle, quiet=args.quiet, law=args.law, overrides=_overrides(args.set),
              jobs=_jobs(args.jobs), perception_error=_error_model(args.perception_error),
-             render_step=args.render_step, tracking=args.tracking == "on",
+             render_step=args.render_step, tracking=_tracking_option(args.tracking),
              boundary_hold=boundary_hold_option(args.boundary_hold))
     return 0

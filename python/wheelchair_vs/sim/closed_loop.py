@@ -75,7 +75,8 @@ class Scenario:
     # sim/perception_error.yaml: bias, AR(1) jitter, dropouts, bursts of wrong readings), "stress" (the first fit,
     # on an older pipeline, sim/perception_error_stress.yaml) or a YAML model's path.
     perception_error: str = "none"
-    tracking: bool = False              # line tracking between full detections (camera.tracking of a chair YAML)
+    # line tracking between full detections (camera.tracking of a chair YAML); the core's default
+    tracking: bool = PerceptionParams().tracking
     # boundary hysteresis of a full detection (camera.boundary_hold), 0 = off; the core's default
     boundary_hold: float = PerceptionParams().boundary_hold_gain
     odometry: bool = True               # the chair's measured velocity reaches the loop (as ROS odom would)
@@ -116,13 +117,14 @@ def make_world(sc: Scenario):
     return CorridorWorld(spec)
 
 
-def make_perception_params(tracking: bool = False, boundary_hold: Optional[float] = None):
+def make_perception_params(tracking: Optional[bool] = None, boundary_hold: Optional[float] = None):
     """The perception of the simulated chair: its camera is mounted level (camera_pose has no pitch), so the
     vanishing-point search may use the level camera's vertical when blur skews the measured one; tracking and
     the boundary hysteresis as a chair YAML's camera.tracking and camera.boundary_hold."""
     perception = PerceptionParams()
     perception.level_camera_prior = True
-    perception.tracking = bool(tracking)
+    if tracking is not None:  # None: the core's default
+        perception.tracking = bool(tracking)
     if boundary_hold is not None:  # None: the core's default
         perception.boundary_hold_gain = float(boundary_hold)
     return perception

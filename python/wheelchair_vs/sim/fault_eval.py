@@ -121,7 +121,7 @@ def fault_run(task: dict) -> dict:
 
 
 def evaluate_faults(runs: int, seed: int, users, widths, length: float = 12.0, progress=None, names=None,
-                    jobs: int = 1, cache_dir=None, tracking: bool = False, boundary_hold: Optional[float] = None) -> dict:
+                    jobs: int = 1, cache_dir=None, tracking: Optional[bool] = None, boundary_hold: Optional[float] = None) -> dict:
     """{"faults": {NAME: {"runs", "collisions", "unsafe_motion_events", "max_stop_latency_s", ...}},
     "perception": {"tracking", "boundary_hold"}}; ``names`` picks some of FAULTS (default: all); ``jobs``
     processes, resumable from ``cache_dir`` (sim/batch.py); ``tracking`` and ``boundary_hold`` set the
@@ -138,6 +138,7 @@ def evaluate_faults(runs: int, seed: int, users, widths, length: float = 12.0, p
     # The perception is in every task, hence in its cache key: a batch run before a default changed is not
     # taken for one with the new default.
     hold = Scenario.boundary_hold if boundary_hold is None else float(boundary_hold)
+    tracking = Scenario.tracking if tracking is None else bool(tracking)
     for task in tasks:
         task.update(tracking=bool(tracking), boundary_hold=hold)
     results = run_batch(fault_run, tasks, jobs=jobs, cache_dir=cache_dir,

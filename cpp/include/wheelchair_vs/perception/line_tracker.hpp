@@ -88,11 +88,12 @@
 namespace wvs {
 
 struct LineTrackerParams {
-    // Track between full detections (false: detect every frame). Off by default: a tracked frame keeps the
-    // integrity verdict of its detection, and on the out-of-frame photographs' rotation sequences that lets
-    // more wrong corridors through than a detection every frame (docs/line-tracking.md); SAFETY.md's fault
-    // table is measured with detection on every frame. A chair YAML turns it on with camera.tracking.
-    bool enabled = false;
+    // Track between full detections (false: detect every frame). On by default since 2026-12-23: with
+    // confirm_detection a tracked sequence lets through as many wrong corridors as a detection on every frame,
+    // to within one frame (out-of-frame photographs' rotation sequences: 49 against 48 of 1200 frames ok but
+    // more than 5° off, docs/line-tracking.md), SAFETY.md's fault tables are measured with it, and a frame
+    // costs ~2 ms instead of ~10. A chair YAML turns it off with camera.tracking: false.
+    bool enabled = true;
     double band_px = 10.0;                        // band half-width at the vanishing point, in [px]
     double band_angle_rad = 1.5 * M_PI / 180.0;   // band widening with the distance from the VP, in [rad]
     double extent_margin_px = 64.0;               // band beyond the last support along the line, in [px]
