@@ -426,6 +426,8 @@ def test_cmd_vel_is_the_supervised_law_on_every_control_tick_not_every_frame(joy
     assert RATE * 0.7 <= float(values["device_rate_hz"]) <= RATE * 1.3  # Joy published with each frame
     assert RATE * 0.7 <= float(values["perception_rate_hz"]) <= RATE * 1.3
     assert 0 < float(values["perception_ms_mean"]) < 1000 / RATE
+    # line tracking is on by default; the still photo's frames are tracked between its full detections
+    assert values["tracking"] == "on" and 0.5 <= float(values["tracked_share"]) < 1.0, values["tracked_share"]
     assert float(values["camera_timeout_s"]) == pytest.approx(0.3)     # the supervisor's frame timeout
     assert float(values["device_timeout_s"]) == pytest.approx(0.2)     # its joystick timeout
     assert values["safety_state"] == "active"

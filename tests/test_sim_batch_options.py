@@ -122,6 +122,9 @@ def test_the_shipped_monte_carlo_summary_is_the_products_batch_over_every_user_m
     s = load_shipped_summary()
     assert s is not None, "sim/monte_carlo_summary.json is not shipped"
     assert s["perception"] == "pipeline" and s["law"] == ControlConfig.law and s["skipped"] == 0
+    # the chair's own perception: its line tracking and boundary hysteresis defaults, no error model on top
+    assert s["tracking"] is CameraConfig.tracking and s["boundary_hold"] == CameraConfig.boundary_hold
+    assert s["perception_error"] == "none"
     assert set(s["by_user"]) == set(USER_MODELS) and s["runs"] >= 200
     assert s["command"].startswith("wheelchair-vs evaluate --runs ")
     lines = summary_lines(s)

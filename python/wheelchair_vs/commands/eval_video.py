@@ -55,7 +55,7 @@ def register(subparsers) -> None:
                    help="chair configuration: its mount and corridor width (default: the documented default chair)")
     p.add_argument("--tracking", choices=("on", "off"), default=None,
                    help="line tracking between full detections (default: the --config's camera.tracking, else "
-                        "off as on the chair by default; docs/line-tracking.md)")
+                        "on, as on the chair by default; docs/line-tracking.md)")
     p.add_argument("--no-lsd-baseline", action="store_true",
                    help="do not time OpenCV's LSD alone on each frame (the speed baseline; it costs about 35 ms a "
                         "640x480 frame)")

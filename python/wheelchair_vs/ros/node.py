@@ -157,6 +157,7 @@ class AssistanceNode:
         self.last_record: dict = {}
         self.frame_rate, self.cmd_rate, self.perception_rate = _Rate(), _Rate(), _Rate()
         self.perception_ms: deque = deque(maxlen=100)   # on_frame duration, in [ms]
+        self.tracked: deque = deque(maxlen=100)         # whether each of those frames was tracked (line tracking)
         self.frame_age_ms: deque = deque(maxlen=100)    # receipt -> first tick that uses it, in [ms]
         self.bad_images = 0                 # messages that did not convert (not frames)
         self.uncalibrated_images = 0        # frames before any calibration
@@ -218,10 +219,10 @@ class AssistanceNode:
         self.diag_timer = rospy.Timer(rospy.Duration(1.0 / s.diagnostics_rate), self.on_diagnostics)
         rospy.on_shutdown(self.shutdown)
         rospy.loginfo("wheelchair_vs: device %s%s, camera %s, control %.0f Hz, frame timeout %.2f s, "
-                      "device timeout %.2f s, max_u %.2f m/s, max_omega %.2f rad/s",
+                      "device timeout %.2f s, max_u %.2f m/s, max_omega %.2f rad/s, line tracking %s",
                       s.device, " (dead-man button)" if s.device == "omni" and s.require_button else "",
                       self.camera_file or "from camera_info", s.control_rate, s.camera_timeout,
-                      s.device_timeout, s.max_u, s.max_omega)
+                      s.device_timeout, s.max_u, s.max_omega, "on" if self.chair.perception_tracking() else "off")
 
     @property
     def control_params(self):
@@ -317,6 +318,7 @@ class AssistanceNode:
             t0 = time.monotonic()
             reading = loop.on_frame(image, stamp, received)  # never raises: an error is a frame without features
             self.perception_ms.append((time.monotonic() - t0) * 1e3)
+            self.tracked.append(bool(getattr(reading.result, "tracked", False)))
             self.perception_rate.tick()
             self._images.append((reading, image))
             try:
@@ -440,6 +442,10 @@ class AssistanceNode:
             "cmd_vel_rate_hz": self.cmd_rate.hz(), "device_rate_hz": self.device.message_rate(),
             "perception_ms_mean": sum(perc) / len(perc) if perc else math.nan,
             "perception_ms_max": max(perc) if perc else math.nan,
+            # line tracking (camera.tracking) and the share of the last 100 frames it tracked (the rest: full
+            # detections, at start, on a loss and every revalidate_frames)
+            "tracking": "on" if self.chair.perception_tracking() else "off",
+            "tracked_share": sum(self.tracked) / len(self.tracked) if self.tracked else math.nan,
             "frame_age_ms_mean": sum(ages) / len(ages) if ages else math.nan,
             "camera_timeout_s": s.camera_timeout, "device_timeout_s": s.device_timeout,
             "control_rate_hz": s.control_rate,

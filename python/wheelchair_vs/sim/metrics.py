@@ -186,7 +186,7 @@ def batch_summary(doc: dict) -> dict:
     """A batch's figures without the per-run rows: what ships with the package as the last measured Monte Carlo
     (sim/monte_carlo_summary.json, shown in the demo's report)."""
     keep = ("command", "date", "runs", "seed", "users", "widths_m", "length_m", "perception", "perception_error",
-            "render_step", "tracking",
+            "render_step", "tracking", "boundary_hold",
             "law", "overrides", "jobs", "wall_time_s", "loop", "transport")
     out = {k: doc[k] for k in keep if k in doc}
     out["modes"] = {m: {k: v for k, v in agg.items() if k != "per_run"} for m, agg in doc["modes"].items()}
