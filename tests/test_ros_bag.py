@@ -13,6 +13,7 @@ import rosbag
 import rospy
 from sensor_msgs.msg import CameraInfo, Joy
 
+from wheelchair_vs import PerceptionParams
 from wheelchair_vs.frame_log import FEATURE_FIELDS, read_log
 from wheelchair_vs.ros.bag_recorder import BagRecorder
 from wheelchair_vs.ros.bag_source import RosbagSource
@@ -102,13 +103,15 @@ def test_bag_recorder_writes_every_record_and_reads_back(tmp_path):
                 "safety_reasons": "stale_frame" if i == 3 else "", "gate": "stop" if i == 3 else "ok"}
                for i in range(5)]
     img = cv2.imread(str(sorted(yud().glob("*.jpg"))[0]))
-    with BagRecorder(tmp_path / "r.bag", images=True) as rec:
+    perception = PerceptionParams(tracking=False, boundary_hold_gain=1.5, line_detector="edlines")
+    with BagRecorder(tmp_path / "r.bag", images=True, perception=perception) as rec:
         for i, r in enumerate(records):
             rec.write(r, img, stops=int(i >= 3), last_stop_reasons="stale_frame" if i >= 3 else "")
     topics = ("cmd_vel", "features", "force", "joy_command", "safety", "camera/image_raw")
     with rosbag.Bag(str(tmp_path / "r.bag")) as bag:
         info = bag.get_type_and_topic_info().topics
         assert {t: info[t].message_count for t in topics} == dict.fromkeys(topics, 5)
+        assert info["perception"].message_count == 1              # the chair's perception settings, once
         twists = [(m.linear.x, m.angular.z, t.to_sec()) for _, m, t in bag.read_messages(topics=["cmd_vel"])]
         feats = [m for _, m, _ in bag.read_messages(topics=["features"])]
     assert np.allclose([tw[:2] for tw in twists], [(r["u"], r["omega"]) for r in records])
@@ -128,6 +131,8 @@ def test_bag_recorder_writes_every_record_and_reads_back(tmp_path):
                                                               int(r["gate"] == "stop"))
         assert (s["u"], s["omega"], s["t"]) == (r["u"], r["omega"], r["t"])    # exactly: written in full
     assert [src.safety_at(f.stamp)["stops"] for f in frames] == [0, 0, 0, 1, 1]
+    assert src.perception == {"tracking": False, "line_detector": "edlines", "boundary_hold_gain": 1.5,
+                              "level_camera_prior": False}
     assert src.safety_at(frames[4].stamp)["last_stop_reasons"] == "stale_frame"
 
 
@@ -144,12 +149,14 @@ def test_replay_of_a_chair_recorded_bag_reproduces_the_chairs_stops_and_commands
 
     photo = cv2.imread(str(sorted(yud().glob("*.jpg"))[0]))
     clock = [0.0]
-    chair = Chair(fps=1.0 / 0.07, clock=lambda: clock[0])
+    # A chair that detects every frame (camera.tracking: false; the default tracks): the bag records it, and the
+    # replay without --config perceives as that chair did, feature for feature.
+    chair = Chair(fps=1.0 / 0.07, clock=lambda: clock[0], perception_params=PerceptionParams(tracking=False))
     loop = chair.loop(perceive=chair.pipeline(camera_file=str(yud() / "ground_truth.json")).perceive)
     script = ["neutral"] * 12 + ["forward"] * 10 + ["silent"] * 5 + ["neutral"] * 10 + ["forward"] * 6 + ["nan"] \
         + ["neutral"] * 10 + ["forward"] * 5
     records = []
-    with BagRecorder(tmp_path / "chair.bag", images=True) as bag:
+    with BagRecorder(tmp_path / "chair.bag", images=True, perception=chair.perception()) as bag:
         for k, what in enumerate(script):
             t = 100.0 + 0.07 * k
             clock[0] = t
@@ -172,10 +179,46 @@ def test_replay_of_a_chair_recorded_bag_reproduces_the_chairs_stops_and_commands
                           "--no-video", "--safety"], capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
     assert "the chair-recorded joy_command" in res.stderr
+    assert "perception: the chair's, recorded in the bag: tracking off" in res.stderr
     assert (tmp_path / "replay" / "velocities.png").stat().st_size > 10000  # with the chair's u, ω beside
     log = read_log(tmp_path / "replay" / "log.csv")
+    ok = np.array([r["valid_vp"] == 1 for r in records])
+    assert ok.sum() > 20 and np.array_equal(log["x_f"][ok], np.array([r["x_f"] for r in records])[ok])
     assert list(log["chair_safety_state"]) == states
     assert list(log["safety_state"]) == states
     assert list(log["safety_reasons"]) == [r["safety_reasons"] for r in records]
     assert np.allclose(log["u"], [r["u"] for r in records], atol=1e-9)
     assert f"is the replay's on {len(script)} of {len(script)} frames" in res.stdout
+
+
+def test_replay_names_the_perception_it_runs_and_where_a_config_differs_from_the_chairs(tmp_path):
+    """A chair bag records the chair's perception settings; a replay with a --config that tracks where the chair
+    did not says so, naming the setting; a bag without them (written before 2026-12-23, or by another recorder)
+    is replayed on the defaults, and the line says how to replay a chair that detected every frame."""
+    photo = cv2.imread(str(sorted(yud().glob("*.jpg"))[0]))
+    for name, perception in (("chair.bag", PerceptionParams(tracking=False)), ("old.bag", None)):
+        with BagRecorder(tmp_path / name, images=True, perception=perception) as bag:
+            for k in range(3):
+                img = photo.copy()
+                img[0, k] ^= 1
+                bag.write({"t": 0.1 * k, "stamp": 10.0 + 0.1 * k, "u_op": 0.0, "omega_op": 0.0,
+                           "safety_state": "waiting_for_neutral"}, img)
+    chair_yaml = tmp_path / "chair.yaml"
+    chair_yaml.write_text(f"camera:\n  calibration: {yud() / 'ground_truth.json'}\n  tracking: true\n")
+
+    def replay(bag, *extra):
+        res = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "replay", str(tmp_path / bag), "--out",
+                              str(tmp_path / ("out_" + bag + "_".join(extra).replace("/", "_"))), "--no-video",
+                              "--no-plots", "--safety", *extra], capture_output=True, text=True)
+        assert res.returncode == 0, res.stderr
+        return [line for line in res.stderr.splitlines() if line.startswith("replay: perception: ")]
+
+    camera = ["--camera", str(yud() / "ground_truth.json")]
+    assert replay("chair.bag", *camera) == [
+        "replay: perception: the chair's, recorded in the bag: tracking off, line_detector lsd, "
+        "boundary_hold_gain 3, level_camera_prior off"]
+    [line] = replay("chair.bag", "--config", str(chair_yaml))
+    assert line.startswith("replay: perception: the --config's: tracking on")
+    assert line.endswith("; the chair recorded tracking off: the replay does not perceive as the chair did")
+    [line] = replay("old.bag", *camera)
+    assert line.startswith("replay: perception: the defaults': tracking on") and "camera.tracking: false" in line

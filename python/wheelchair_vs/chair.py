@@ -108,11 +108,15 @@ class Chair:
         """The perception ``Pipeline`` on this calibration (its ``step`` is the raw law: offline only)."""
         return make_perception(camera_file, camera_info, self.control_params, self.perception_params)
 
-    def perception_tracking(self) -> bool:
-        """Whether the perception tracks lines between full detections (its params, else the core's default)."""
+    def perception(self):
+        """The PerceptionParams the pipeline is built with: ``perception_params``, else the core's defaults."""
         from . import PerceptionParams
 
-        return bool((self.perception_params if self.perception_params is not None else PerceptionParams()).tracking)
+        return self.perception_params if self.perception_params is not None else PerceptionParams()
+
+    def perception_tracking(self) -> bool:
+        """Whether the perception tracks lines between full detections."""
+        return bool(self.perception().tracking)
 
     def perceive(self, camera_file=None, camera_info=None) -> Callable:
         """The perception of the loop: ``Pipeline(camera, control_params, perception_params).perceive`` (features

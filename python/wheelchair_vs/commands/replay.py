@@ -47,6 +47,39 @@ def register(subparsers) -> None:
     p.set_defaults(func=_run)
 
 
+def _describe(settings: dict) -> str:
+    return ", ".join(f"{k} {('on' if v else 'off') if isinstance(v, bool) else format(v, 'g') if isinstance(v, float) else v}"
+                     for k, v in settings.items())
+
+
+def _perception_of(source, configured, from_config: bool):
+    """The PerceptionParams of the replay and a line saying where they come from. A bag the chair wrote records
+    its perception settings (ros/bag_recorder.py): without --config the replay takes them, with --config the
+    config's win and each setting that differs from the recording is named."""
+    from .. import PerceptionParams
+    from ..ros.messages import perception_settings
+
+    recorded = getattr(source, "perception", None)
+    if recorded is None:
+        params = configured if configured is not None else PerceptionParams()
+        where = "the --config's" if from_config else "the defaults'"
+        return params, (f"{where}: {_describe(perception_settings(params))}"
+                        + (" (the source records none; a chair bag written before 2026-12-23 had none, and that chair"
+                           " detected every frame: replay it with camera.tracking: false in --config)"
+                           if getattr(source, "info", None) is not None and source.info.kind == "rosbag" else ""))
+    if not from_config:
+        params = configured if configured is not None else PerceptionParams()
+        for k, v in recorded.items():
+            setattr(params, k, v)
+        return params, f"the chair's, recorded in the bag: {_describe(perception_settings(params))}"
+    mine = perception_settings(configured)
+    differ = {k: v for k, v in recorded.items() if mine.get(k) != v}
+    note = f"the --config's: {_describe(mine)}"
+    if differ:
+        note += f"; the chair recorded {_describe(differ)}: the replay does not perceive as the chair did"
+    return configured, note
+
+
 def _run(args) -> int:
     from tqdm import tqdm
 
@@ -70,6 +103,7 @@ def _run(args) -> int:
         if args.camera is None and cfg.camera.calibration:
             args.camera = cfg.path(cfg.camera.calibration)
     source = open_source(args.source, fps=args.fps, topic=args.topic, pattern=args.pattern)
+    perception, perception_note = _perception_of(source, perception, bool(args.config))
     camera_info = getattr(source, "camera_info", None)
     if args.camera is None and camera_info is None:
         if getattr(source, "camera_info_error", None) is not None:
@@ -97,13 +131,14 @@ def _run(args) -> int:
           + ("the chair's loop (SafetySupervisor)" if args.safety else
              "the paper's law alone, UNBOUNDED (offline only: a chair always runs the SafetySupervisor)"),
           file=sys.stderr)
+    print(f"replay: perception: {perception_note}", file=sys.stderr)
 
     writer = fallback = None
     bag = None
     if args.bag:
         from ..ros.bag_recorder import BagRecorder
 
-        bag = BagRecorder(out / "log.bag")
+        bag = BagRecorder(out / "log.bag", perception=chair.perception())
     n = valid = 0
     ms = []
     skipped: list = []  # unreadable frames of a folder: (path or index, why)

@@ -63,7 +63,7 @@ def run(cfg, max_frames=None, duration=None, realtime=False, control_rate: float
     if cfg.output.rosbag:
         from ..ros.bag_recorder import BagRecorder
 
-        bag = BagRecorder(cfg.path(cfg.output.rosbag))
+        bag = BagRecorder(cfg.path(cfg.output.rosbag), perception=chair.perception())
 
     def publish(u, omega):
         if cmd_pub is not None:

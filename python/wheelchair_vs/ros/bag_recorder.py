@@ -10,7 +10,7 @@ from typing import Dict, Optional
 import numpy as np
 
 from . import topics
-from .messages import features_msg, image_to_msg, safety_status, twist
+from .messages import features_msg, image_to_msg, perception_msg, safety_status, twist
 
 
 def rosbag_missing() -> str:
@@ -29,15 +29,18 @@ class BagRecorder:
     must_stop, the run's disarm count and last stop's reasons, the command sent, the user device's state and its
     reading's age), and the input image on ``camera/image_raw`` when ``images`` is true. All at the frame's
     capture stamp, so that ``replay`` of the bag finds each frame's recorded user command and state
-    (ros/bag_source.py)."""
+    (ros/bag_source.py). ``perception``, the chair's ``PerceptionParams``, goes once on ``perception``
+    (messages.perception_msg: line tracking, the line detector, the boundary hold, the level-camera prior) at
+    the first frame's stamp, so that the replay perceives as the chair did."""
 
-    def __init__(self, path, images: bool = False) -> None:
+    def __init__(self, path, images: bool = False, perception=None) -> None:
         import rosbag
 
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._bag = rosbag.Bag(str(self.path), "w")
         self.images = images
+        self._perception = perception_msg(perception) if perception is not None else None
 
     def write(self, record: Dict, image: Optional[np.ndarray] = None, stops: int = 0,
               last_stop_reasons: str = "") -> None:
@@ -48,6 +51,9 @@ class BagRecorder:
 
         t_stamp = max(float(record.get("stamp") or 0.0), 1e-3)
         stamp = rospy.Time.from_sec(t_stamp)
+        if self._perception is not None:
+            self._bag.write(topics.BAG_PERCEPTION, self._perception, stamp)
+            self._perception = None
         self._bag.write(topics.BAG_CMD_VEL, twist(record.get("u") or 0.0, record.get("omega") or 0.0), stamp)
         self._bag.write(topics.BAG_FEATURES, features_msg(record), stamp)
         force = Vector3Stamped()

@@ -10,7 +10,7 @@ import numpy as np
 from ..camera import Camera
 from ..sources.frame_source import Frame, FrameSource, SourceError, SourceInfo, _check_image
 from . import topics as bag_topics
-from .messages import camera_info_from_msg, image_from_msg, read_safety_status, stamp_or
+from .messages import camera_info_from_msg, image_from_msg, read_perception_msg, read_safety_status, stamp_or
 
 
 class _Stamped(list):
@@ -37,7 +37,9 @@ class RosbagSource(FrameSource):
     collected alongside, so that a replay can use the recorded user command (:meth:`joy_at`). A bag that the
     chair wrote itself (ros/bag_recorder.py: the node's ``~rosbag`` with ``~rosbag_images``, ``run``'s
     ``output.rosbag``) has no Joy but, per frame, the user command the loop got (``joy_command``:
-    :meth:`user_at`) and the supervisor's state on that tick (``safety``: :meth:`safety_at`).
+    :meth:`user_at`) and the supervisor's state on that tick (``safety``: :meth:`safety_at`), and, since
+    2026-12-23, the chair's perception settings once (``perception``: a dict of messages.PERCEPTION_SETTINGS, None
+    when the bag has none).
     """
 
     def __init__(self, path, topic: Optional[str] = None, joy_topic: Optional[str] = "joy") -> None:
@@ -86,6 +88,11 @@ class RosbagSource(FrameSource):
             if name and name in topics and topics[name].msg_type == kind:
                 into.extend(read(msg, t.to_sec()) for _, msg, t in self._bag.read_messages(topics=[name]))
             into.sort_by_stamp()
+        self.perception: Optional[dict] = None
+        if bag_topics.BAG_PERCEPTION in topics:
+            for _, msg, _ in self._bag.read_messages(topics=[bag_topics.BAG_PERCEPTION]):
+                self.perception = read_perception_msg(msg)
+                break
         self._messages = self._bag.read_messages(topics=[topic])
 
     def joy_at(self, stamp: float) -> Optional[tuple]:

@@ -152,6 +152,53 @@ def read_safety_status(msg) -> Dict:
             "last_stop_reasons": kv.get("last_stop_reasons", ""), "device_state": kv.get("device_state", "")}
 
 
+# The perception settings a chair YAML sets (config.ChairConfig.perception_params), as PerceptionParams names:
+# what a bag records once so that a replay perceives as the chair did (ros/bag_recorder.py, commands/replay.py).
+PERCEPTION_SETTINGS = ("tracking", "line_detector", "boundary_hold_gain", "level_camera_prior")
+
+
+def perception_settings(params) -> Dict:
+    """The :data:`PERCEPTION_SETTINGS` of a ``PerceptionParams``: {name: bool, str or float}."""
+    return {"tracking": bool(params.tracking), "line_detector": str(params.line_detector),
+            "boundary_hold_gain": float(params.boundary_hold_gain),
+            "level_camera_prior": bool(params.level_camera_prior)}
+
+
+def perception_msg(params):
+    """A ``diagnostic_msgs/DiagnosticStatus`` named "wheelchair_vs: perception" with the chair's
+    :func:`perception_settings` (booleans "true"/"false", the gain written in full)."""
+    from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
+
+    st = DiagnosticStatus()
+    st.name = "wheelchair_vs: perception"
+    settings = perception_settings(params)
+    text = {k: ("true" if v else "false") if isinstance(v, bool) else repr(v) if isinstance(v, float) else v
+            for k, v in settings.items()}
+    st.values = [KeyValue(key=k, value=text[k]) for k in PERCEPTION_SETTINGS]
+    return st
+
+
+def read_perception_msg(msg) -> Dict:
+    """The settings of a :func:`perception_msg` it has, typed as :func:`perception_settings`; raises ValueError
+    naming a value it cannot read."""
+    out = {}
+    for kv in msg.values:
+        if kv.key not in PERCEPTION_SETTINGS:
+            continue
+        if kv.key in ("tracking", "level_camera_prior"):
+            if kv.value not in ("true", "false"):
+                raise ValueError(f"recorded perception {kv.key} = {kv.value!r} must be true or false")
+            out[kv.key] = kv.value == "true"
+        elif kv.key == "boundary_hold_gain":
+            try:
+                out[kv.key] = float(kv.value)
+            except ValueError:
+                raise ValueError(f"recorded perception boundary_hold_gain = {kv.value!r} is not a number") from None
+        else:
+            out[kv.key] = kv.value
+    return out
+
+
 def twist(u: float, omega: float):
     """A ``geometry_msgs/Twist`` with linear.x = u [m/s] and angular.z = omega [rad/s], the rest zero."""
     from geometry_msgs.msg import Twist

@@ -175,7 +175,8 @@ class AssistanceNode:
         self.logger = FrameLogger(s.log_csv, extra_columns=("frame_freshness", "joystick_freshness", "joystick_age_s",
                                                             "new_frame",
                                                             *self.tuning.values)) if s.log_csv else None
-        self.bag = BagRecorder(s.rosbag, images=s.rosbag_images) if s.rosbag else None
+        self.bag = BagRecorder(s.rosbag, images=s.rosbag_images, perception=self.chair.perception()) \
+            if s.rosbag else None
         self._io_queue: queue.Queue = queue.Queue(maxsize=512)
         self._io_thread = None
         if self.logger or self.bag:

@@ -27,6 +27,7 @@ BAG_FEATURES = "features"
 BAG_FORCE = "force"
 BAG_USER = "joy_command"
 BAG_SAFETY = "safety"            # diagnostic_msgs/DiagnosticStatus of the frame's tick (messages.safety_status)
+BAG_PERCEPTION = "perception"    # diagnostic_msgs/DiagnosticStatus, once: the chair's perception settings
 BAG_IMAGE = IMAGE
 
 
