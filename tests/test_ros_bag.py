@@ -222,3 +222,54 @@ def test_replay_names_the_perception_it_runs_and_where_a_config_differs_from_the
     assert line.endswith("; the chair recorded tracking off: the replay does not perceive as the chair did")
     [line] = replay("old.bag", *camera)
     assert line.startswith("replay: perception: the defaults': tracking on") and "camera.tracking: false" in line
+
+
+def test_frames_the_chair_perceived_but_never_ticked_on_are_in_its_bag_and_the_replay_perceives_them(tmp_path):
+    """The node's perception runs beside its control timer: when two frames arrive between two ticks, the tick
+    acts on the newer one, but the tracker and the vanishing point's filter moved on both. Its bag has the older
+    one's image alone (BagRecorder.write_perceived); the replay perceives it without ticking, and every logged
+    frame's features come out as the chair's, exactly. Without those images the replay's features part from the
+    chair's (the tracker's revalidation cycle shifts by a frame), so the check can fail."""
+    from wheelchair_vs.chair import Chair
+    from wheelchair_vs.devices import OK, UserCommand
+
+    photo = cv2.imread(str(sorted(yud().glob("*.jpg"))[0]))
+    records = {True: [], False: []}
+    for with_perceived in (True, False):
+        clock = [0.0]
+        chair = Chair(fps=15.0, clock=lambda: clock[0])              # the default perception: tracking on
+        assert chair.perception_tracking()
+        loop = chair.loop(perceive=chair.pipeline(camera_file=str(yud() / "ground_truth.json")).perceive)
+        with BagRecorder(tmp_path / f"chair_{with_perceived}.bag", images=True, perception=chair.perception()) as bag:
+            for k in range(36):
+                t = 50.0 + k / 15.0
+                if k % 4 == 3:  # a frame 30 ms earlier, replaced before the tick
+                    early = photo.copy()
+                    early[1, k % early.shape[1]] ^= 1
+                    clock[0] = t - 0.03
+                    loop.on_frame(early, t - 0.03, t - 0.03)
+                    if with_perceived:
+                        bag.write_perceived(early, t - 0.03)
+                img = photo.copy()
+                img[0, k % img.shape[1]] ^= 1
+                clock[0] = t
+                loop.on_frame(img, t, t)
+                loop.on_user(UserCommand(0.0, 0.0, t, OK), received=t)
+                out = loop.tick(t)
+                records[with_perceived].append(out.record)
+                bag.write(out.record, img, loop.stops, loop.last_stop_reasons)
+    chair_xf = np.array([r["x_f"] for r in records[True]])
+    assert np.array_equal(chair_xf, [r["x_f"] for r in records[False]])   # the same chair both times
+
+    def replay(name):
+        res = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "replay", str(tmp_path / name),
+                              "--camera", str(yud() / "ground_truth.json"), "--out", str(tmp_path / ("r_" + name)),
+                              "--no-video", "--no-plots", "--safety"], capture_output=True, text=True)
+        assert res.returncode == 0, res.stderr
+        return res.stdout, read_log(tmp_path / ("r_" + name) / "log.csv")
+
+    stdout, log = replay("chair_True.bag")
+    assert "9 frame(s) the chair perceived and replaced before a tick acted on them" in stdout
+    assert len(log["x_f"]) == 36 and np.array_equal(log["x_f"], chair_xf)
+    _, without = replay("chair_False.bag")
+    assert len(without["x_f"]) == 36 and not np.allclose(without["x_f"], chair_xf, atol=1e-9)

@@ -659,7 +659,11 @@ def test_rosbag_and_csv_written_by_the_run_read_back(joy_node, photo, features):
         forces = [m for _, m, _ in bag.read_messages(topics=["force"])]
         images = bag.get_message_count(topic_filters=["camera/image_raw"])
         safety = [read_safety_status(m) for _, m, _ in bag.read_messages(topics=["safety"])]
-    assert len(cmd) == len(feats) == len(forces) == images == len(safety) == len(log["t"]) > 20  # one per new frame
+    assert len(cmd) == len(feats) == len(forces) == len(safety) == len(log["t"]) > 20  # one per new frame
+    # and an image for each, plus one for each frame perceived and replaced before a tick acted on it (under load
+    # two frames can arrive between two ticks; the tracker moved on both: BagRecorder.write_perceived)
+    perceived_only = images - len(safety)
+    assert perceived_only >= 0
     # Each frame's supervisor state is in the bag beside its command, exactly as the CSV has it.
     assert [s["state"] for s in safety] == list(log["safety_state"])
     assert [s["u"] for s in safety] == [c[0] for c in cmd] and [s["t"] for s in safety] == list(log["t"])
@@ -692,6 +696,7 @@ def test_rosbag_and_csv_written_by_the_run_read_back(joy_node, photo, features):
     assert np.array_equal(again["chair_u"], log["u"])
     print(res.stdout)  # how many frames' states agree (docs/real-chair.md)
     assert "is the replay's on" in res.stdout and f"of {len(log['t'])} frames" in res.stdout
+    assert (f"{perceived_only} frame(s) the chair perceived" in res.stdout) == (perceived_only > 0), res.stdout
     # (The replay's own states differ from the chair's where the chair ticked without a new frame, as on this
     # node's camera-stall tests: those ticks are not in the bag. test_ros_bag.py replays a chair that ticked once
     # per frame, state for state.)

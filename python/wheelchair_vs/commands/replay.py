@@ -142,12 +142,26 @@ def _run(args) -> int:
     n = valid = 0
     ms = []
     skipped: list = []  # unreadable frames of a folder: (path or index, why)
-    same_state = compared = 0
+    same_state = compared = perceived_only = 0
     with FrameLogger(out / "log.csv", extra_columns=CHAIR_COLUMNS if chair_safety else ()) as logger, \
             tqdm(total=total, unit="frame", desc="replay", file=sys.stderr) as bar:
         for frame in _readable_frames(source, skipped):
             if args.max_frames and n >= args.max_frames:
                 break
+            if chair_safety and not source.ticked(frame.stamp):
+                # perceived on the chair and replaced before a tick acted on it: perceived here too, not logged
+                if loop is not None:
+                    replay_clock[0] = frame.stamp
+                    loop.on_frame(frame.image, frame.stamp, frame.stamp)
+                else:
+                    try:
+                        pipe.perceive(frame.image, frame.stamp)
+                    except Exception as exc:
+                        raw_errors += 1
+                        raw_first_error = raw_first_error or f"{type(exc).__name__}: {exc}"
+                perceived_only += 1
+                bar.update(1)
+                continue
             on_chair = source.safety_at(frame.stamp) if chair_safety else None  # the chair's record of this frame
             if use_joy:
                 axes = source.joy_at(frame.stamp)
@@ -227,7 +241,7 @@ def _run(args) -> int:
     if n == 0:
         raise ValueError(f"{args.source}: no frames" + (f" ({len(skipped)} unreadable, first: {skipped[0]})" if skipped else ""))
     errors, first_error = (loop.errors, loop.first_error) if loop is not None else (raw_errors, raw_first_error)
-    if errors == n:
+    if errors >= n:
         raise ValueError(f"every frame failed ({first_error}); log in {out / 'log.csv'}")
     if not args.no_plots:
         from ..plots import plot_log
@@ -243,6 +257,9 @@ def _run(args) -> int:
     if compared:
         print(f"replay: the chair's recorded safety state (bag topic safety) is the replay's on {same_state} of "
               f"{compared} frames (log.csv: chair_safety_state, chair_safety_reasons, chair_u, chair_omega)")
+    if perceived_only:
+        print(f"replay: {perceived_only} frame(s) the chair perceived and replaced before a tick acted on them: "
+              "perceived here too, not logged")
     if skipped:
         print(f"replay: skipped {len(skipped)} unreadable frame(s), first: {skipped[0]}")
     return 0

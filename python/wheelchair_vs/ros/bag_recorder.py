@@ -75,6 +75,20 @@ class BagRecorder:
         if self.images and image is not None:
             self._bag.write(topics.BAG_IMAGE, image_to_msg(image, t_stamp), stamp)  # the same Time as the bag's
 
+    def write_perceived(self, image: Optional[np.ndarray], stamp: Optional[float]) -> None:
+        """A frame the chair perceived but never acted on (a newer one replaced it before the next tick): its image
+        alone, at its stamp, so that a replay perceives it too (RosbagSource.ticked). Nothing without images."""
+        import rospy
+
+        if not self.images or image is None:
+            return
+        t_stamp = max(float(stamp or 0.0), 1e-3)
+        when = rospy.Time.from_sec(t_stamp)
+        if self._perception is not None:
+            self._bag.write(topics.BAG_PERCEPTION, self._perception, when)
+            self._perception = None
+        self._bag.write(topics.BAG_IMAGE, image_to_msg(image, t_stamp), when)
+
     def close(self) -> None:
         self._bag.close()
 

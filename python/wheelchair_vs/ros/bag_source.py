@@ -29,6 +29,13 @@ class _Stamped(list):
         i = bisect.bisect_right(self._stamps, stamp + tolerance_s) - 1
         return self[i][1] if i >= 0 else None
 
+    def has(self, stamp: float, tolerance_s: float = 1e-6) -> bool:
+        """Whether a pair lies within ``tolerance_s`` of ``stamp``."""
+        import bisect
+
+        i = bisect.bisect_right(self._stamps, stamp + tolerance_s) - 1
+        return i >= 0 and self._stamps[i] >= stamp - tolerance_s
+
 
 class RosbagSource(FrameSource):
     """The images of one topic of a rosbag (``sensor_msgs/Image`` or ``CompressedImage``), in bag order.
@@ -107,6 +114,14 @@ class RosbagSource(FrameSource):
         """The chair's recorded safety state (state, reasons, must_stop, stops, u, omega, ...) at the last recorded
         frame at or before ``stamp`` (None before the first, or when the bag has none)."""
         return self.safety.at(stamp)
+
+    def ticked(self, stamp: float) -> bool:
+        """Whether the chair's loop acted on the frame of this stamp. A chair-written bag has one ``safety`` per
+        frame a control tick acted on, and the image alone of a frame it perceived that a newer one replaced
+        before the next tick (the node's perception runs beside its 30 Hz timer); such a frame still moved the
+        perception's state (the line tracker, the vanishing point's filter), so a replay perceives it and does
+        not tick on it. Any other bag: every frame."""
+        return not self.safety or self.safety.has(stamp)
 
     def read(self, timeout: Optional[float] = None) -> Optional[Frame]:
         for _, msg, t in self._messages:

@@ -166,7 +166,9 @@ class AssistanceNode:
         self.io_errors = 0
         self.log_dropped = 0
         self.odom_messages = 0
-        self._images: deque = deque(maxlen=4)   # (reading, image) of the recent frames, for the bag
+        self._images: deque = deque(maxlen=8)   # (reading, image) of the recent frames, for the bag
+        self._bagged = None                     # the last reading whose frame went to the bag
+        self.bag_frames_lost = 0                # perceived frames that left _images before they reached the bag
         self._closed = False
 
     def _open_logs(self) -> None:
@@ -396,15 +398,33 @@ class AssistanceNode:
         except Exception as exc:
             rospy.logerr_throttle(5.0, f"wheelchair_vs: features not published: {exc}")
         if self._io_thread is not None:
-            image = None
+            image, perceived_only = None, []
             if self.bag is not None and self.bag.images:
-                image = next((img for r, img in list(self._images) if r is out.reading), None)
+                image, perceived_only = self._frames_for_bag(out.reading)
             try:
-                self._io_queue.put_nowait((dict(rec, **self.tuning.values) if self.logger else rec, image,
+                for stamp, img in perceived_only:
+                    self._io_queue.put_nowait(("perceived", stamp, img))
+                self._io_queue.put_nowait(("frame", dict(rec, **self.tuning.values) if self.logger else rec, image,
                                            loop.stops, loop.last_stop_reasons))
             except queue.Full:
                 self.log_dropped += 1
                 rospy.logwarn_throttle(5.0, f"wheelchair_vs: log writer behind, {self.log_dropped} rows dropped")
+
+    def _frames_for_bag(self, reading):
+        """The image of the frame this tick acted on, and (stamp, image) of the frames perceived since the last one
+        that went to the bag and replaced before a tick acted on them: the perception's state moved on them, so
+        the bag has them too (BagRecorder.write_perceived)."""
+        recent = list(self._images)
+        at = next((i for i, (r, _) in enumerate(recent) if r is reading), None)
+        if at is None:
+            return None, []
+        start = next((i + 1 for i, (r, _) in enumerate(recent[:at]) if r is self._bagged), None)
+        if start is None:
+            start = 0
+            if self._bagged is not None:  # the last bagged frame left the buffer: frames between are lost
+                self.bag_frames_lost += 1
+        self._bagged = reading
+        return recent[at][1], [(r.stamp, img) for r, img in recent[start:at]]
 
     def _io_worker(self) -> None:
         """CSV and rosbag writes, off the control timer (a slow disk never delays cmd_vel)."""
@@ -412,7 +432,14 @@ class AssistanceNode:
             item = self._io_queue.get()
             if item is None:
                 return
-            rec, image, stops, last_stop_reasons = item
+            if item[0] == "perceived":
+                try:
+                    self.bag.write_perceived(item[2], item[1])
+                except Exception as exc:
+                    self.io_errors += 1
+                    rospy.logerr_throttle(5.0, f"wheelchair_vs: bag write failed: {exc}")
+                continue
+            _, rec, image, stops, last_stop_reasons = item
             try:
                 if self.logger:
                     self.logger.write(rec)
@@ -465,6 +492,7 @@ class AssistanceNode:
             "perception_errors": perception_errors, "tick_errors": self.tick_errors,
             "errors": self.bad_images + perception_errors + self.tick_errors + self.io_errors,
             "device_faults": self.device.faults, "log_dropped": self.log_dropped,
+            "bag_frames_lost": self.bag_frames_lost,
             "odom_messages": self.odom_messages, "odom_used": rec.get("odom_used", 0),
             **self.tuning.diagnostic_values(),
         }
