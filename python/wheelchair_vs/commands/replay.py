@@ -48,8 +48,11 @@ def register(subparsers) -> None:
 
 
 def _describe(settings: dict) -> str:
-    return ", ".join(f"{k} {('on' if v else 'off') if isinstance(v, bool) else format(v, 'g') if isinstance(v, float) else v}"
-                     for k, v in settings.items())
+    """'tracking on, line_detector lsd, boundary_hold_gain 3, ...': booleans on/off, numbers as %g."""
+    def text(v):
+        return ("on" if v else "off") if isinstance(v, bool) else format(v, "g") if isinstance(v, float) else str(v)
+
+    return ", ".join(f"{k} {text(v)}" for k, v in settings.items())
 
 
 def _perception_of(source, configured, from_config: bool):
