@@ -50,6 +50,7 @@ def test_demo_writes_report_video_and_metrics(tmp_path, capsys):
         assert (out / name).stat().st_size > 0, name
     printed = capsys.readouterr().out
     assert "assist_haptic" in printed and "collisions" in printed
+    assert "perception: **pipeline**, line tracking on;" in (out / "report.md").read_text()  # the chair's default
     # one log schema: the demo's logs are the chair's frame log (frame_log.COLUMNS first), readable by `plot`
     from wheelchair_vs.frame_log import COLUMNS, read_log
 

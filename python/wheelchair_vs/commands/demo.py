@@ -176,7 +176,9 @@ def _write_report(out, sc, logs, modes, figures, video, wall):
         f"User **{sc.user}** (seed {sc.seed}) in a **{sc.width_m:.2f} m** corridor of {sc.length_m:.0f} m; camera "
         f"{sc.image_width}x{sc.image_height} at {sc.fps:.0f} fps, {sc.hfov_deg:.0f}° fov, lens k1 = {sc.distortion[0]}; "
         f"lighting {sc.lighting:g}; "
-        f"perception: **{sc.perception}**; the chair's loop (loop.ChairLoop, SafetySupervisor). "
+        f"perception: **{sc.perception}**"
+        + (f", line tracking {'on' if sc.tracking else 'off'}" if sc.perception == "pipeline" else "")
+        + "; the chair's loop (loop.ChairLoop, SafetySupervisor). "
         "Same user, same jerks, same corridor in every mode.",
         "",
         f"Intervals: x_f [{xi.min:.2f}, {xi.safe_min:.2f}, {xi.safe_max:.2f}, {xi.max:.2f}], θ_m "
