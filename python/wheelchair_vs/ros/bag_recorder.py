@@ -46,14 +46,9 @@ class BagRecorder:
               last_stop_reasons: str = "") -> None:
         """One frame's ``record`` (frame_log.COLUMNS); ``stops``, ``last_stop_reasons``: the loop's disarm count
         and the reasons of the last disarm at that tick (ChairLoop.stops, .last_stop_reasons)."""
-        import rospy
         from geometry_msgs.msg import Vector3Stamped
 
-        t_stamp = max(float(record.get("stamp") or 0.0), 1e-3)
-        stamp = rospy.Time.from_sec(t_stamp)
-        if self._perception is not None:
-            self._bag.write(topics.BAG_PERCEPTION, self._perception, stamp)
-            self._perception = None
+        t_stamp, stamp = self._at(record.get("stamp"))
         self._bag.write(topics.BAG_CMD_VEL, twist(record.get("u") or 0.0, record.get("omega") or 0.0), stamp)
         self._bag.write(topics.BAG_FEATURES, features_msg(record), stamp)
         force = Vector3Stamped()
@@ -78,16 +73,22 @@ class BagRecorder:
     def write_perceived(self, image: Optional[np.ndarray], stamp: Optional[float]) -> None:
         """A frame the chair perceived but never acted on (a newer one replaced it before the next tick): its image
         alone, at its stamp, so that a replay perceives it too (RosbagSource.ticked). Nothing without images."""
-        import rospy
-
         if not self.images or image is None:
             return
+        t_stamp, when = self._at(stamp)
+        self._bag.write(topics.BAG_IMAGE, image_to_msg(image, t_stamp), when)
+
+    def _at(self, stamp: Optional[float]):
+        """(seconds, rospy.Time) of a frame's stamp (at least 1 ms: a bag's times are positive), after writing the
+        pending perception settings there if this is the bag's first frame."""
+        import rospy
+
         t_stamp = max(float(stamp or 0.0), 1e-3)
         when = rospy.Time.from_sec(t_stamp)
         if self._perception is not None:
             self._bag.write(topics.BAG_PERCEPTION, self._perception, when)
             self._perception = None
-        self._bag.write(topics.BAG_IMAGE, image_to_msg(image, t_stamp), when)
+        return t_stamp, when
 
     def close(self) -> None:
         self._bag.close()

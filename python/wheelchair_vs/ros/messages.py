@@ -154,14 +154,14 @@ def read_safety_status(msg) -> Dict:
 
 # The perception settings a chair YAML sets (config.ChairConfig.perception_params), as PerceptionParams names:
 # what a bag records once so that a replay perceives as the chair did (ros/bag_recorder.py, commands/replay.py).
-PERCEPTION_SETTINGS = ("tracking", "line_detector", "boundary_hold_gain", "level_camera_prior")
+# Each with its type.
+PERCEPTION_SETTINGS = {"tracking": bool, "line_detector": str, "boundary_hold_gain": float,
+                       "level_camera_prior": bool}
 
 
 def perception_settings(params) -> Dict:
     """The :data:`PERCEPTION_SETTINGS` of a ``PerceptionParams``: {name: bool, str or float}."""
-    return {"tracking": bool(params.tracking), "line_detector": str(params.line_detector),
-            "boundary_hold_gain": float(params.boundary_hold_gain),
-            "level_camera_prior": bool(params.level_camera_prior)}
+    return {k: kind(getattr(params, k)) for k, kind in PERCEPTION_SETTINGS.items()}
 
 
 def perception_msg(params):
@@ -183,18 +183,17 @@ def read_perception_msg(msg) -> Dict:
     naming a value it cannot read."""
     out = {}
     for kv in msg.values:
-        if kv.key not in PERCEPTION_SETTINGS:
-            continue
-        if kv.key in ("tracking", "level_camera_prior"):
+        kind = PERCEPTION_SETTINGS.get(kv.key)
+        if kind is bool:
             if kv.value not in ("true", "false"):
                 raise ValueError(f"recorded perception {kv.key} = {kv.value!r} must be true or false")
             out[kv.key] = kv.value == "true"
-        elif kv.key == "boundary_hold_gain":
+        elif kind is float:
             try:
                 out[kv.key] = float(kv.value)
             except ValueError:
-                raise ValueError(f"recorded perception boundary_hold_gain = {kv.value!r} is not a number") from None
-        else:
+                raise ValueError(f"recorded perception {kv.key} = {kv.value!r} is not a number") from None
+        elif kind is str:
             out[kv.key] = kv.value
     return out
 
