@@ -273,3 +273,25 @@ def test_frames_the_chair_perceived_but_never_ticked_on_are_in_its_bag_and_the_r
     assert len(log["x_f"]) == 36 and np.array_equal(log["x_f"], chair_xf)
     _, without = replay("chair_False.bag")
     assert len(without["x_f"]) == 36 and not np.allclose(without["x_f"], chair_xf, atol=1e-9)
+
+
+@pytest.mark.parametrize("key,value,needle", [
+    ("tracking", "maybe", "recorded perception tracking = 'maybe' must be true or false"),
+    ("boundary_hold_gain", "lots", "recorded perception boundary_hold_gain = 'lots' is not a number")])
+def test_a_bad_recorded_perception_setting_is_one_line_naming_it(tmp_path, key, value, needle):
+    """A bag whose perception record cannot be read: replay ends in one line naming the setting and the value."""
+    from diagnostic_msgs.msg import KeyValue
+
+    from wheelchair_vs.ros.messages import perception_msg
+
+    msg = perception_msg(PerceptionParams())
+    msg.values = [KeyValue(key=kv.key, value=value if kv.key == key else kv.value) for kv in msg.values]
+    img = cv2.imread(str(sorted(yud().glob("*.jpg"))[0]))
+    with rosbag.Bag(str(tmp_path / "bad.bag"), "w") as bag:
+        bag.write("perception", msg, rospy.Time.from_sec(10.0))
+        bag.write("camera/image_raw", image_to_msg(img, 10.0), rospy.Time.from_sec(10.0))
+    res = subprocess.run([sys.executable, "-m", "wheelchair_vs.cli", "replay", str(tmp_path / "bad.bag"), "--camera",
+                          str(yud() / "ground_truth.json"), "--out", str(tmp_path / "out"), "--no-video"],
+                         capture_output=True, text=True)
+    assert res.returncode == 2 and needle in res.stderr, res.stderr
+    assert "Traceback" not in res.stderr and len(res.stderr.strip().splitlines()) == 1, res.stderr
