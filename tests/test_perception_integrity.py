@@ -12,11 +12,13 @@ import math
 import subprocess
 import sys
 
+import cv2
 import numpy as np
 import pytest
 
 from wheelchair_vs import Camera, ControlParams, PerceptionParams, Pipeline
 from wheelchair_vs import perception_eval as ev
+from wheelchair_vs.still_sequence import rotation_sequence
 from corridor_scene import Scene, render, shared_data
 
 CAM = Camera.from_fov(640, 480, math.radians(85.0))
@@ -73,16 +75,58 @@ def test_yud_indoor_corridors_stay_ok_and_accurate(indoor_rows):
     assert all(r.confidence > 0.3 for r in indoor_rows)
 
 
-@pytest.mark.parametrize("half,min_ok", [("tuning", 8), ("held-out", 5)])
+@pytest.mark.parametrize("half,min_ok", [("tuning", 7), ("held-out", 5)])
 def test_in_frame_photographs_of_yud_more_stay_mostly_ok_and_accurate(more_rows, half, min_ok):
     rows = [r for r in more_rows if r.in_frame and r.half == half]
     ok = [r for r in rows if r.status == "ok"]
-    # Measured: tuning 8 of 10 (P1080015 no_boundary, P1080020 not_a_corridor), held-out 5 of 7 (P1080084
-    # not_a_corridor; P1020856, ok at 5.8 deg before the Manhattan frame and the segment re-fit, is now
-    # no_vanishing_point).
+    # Measured: tuning 7 of 10 (P1080015 no_boundary, P1080020 not_a_corridor, P1020871 not_a_corridor since
+    # 2026-12-23: outdoor stairs whose best Manhattan frame has a rival with 95 % of its vote), held-out 5 of 7
+    # (P1080084 not_a_corridor; P1020856, ok at 5.8 deg before the Manhattan frame and the segment re-fit, is
+    # now no_vanishing_point).
     assert len(ok) >= min_ok, [(r.image, r.status) for r in rows]
     assert np.median([r.error_deg for r in ok]) <= 1.5
     assert sum(r.error_deg > 6.0 for r in ok) == 0
+
+
+def test_a_scene_with_two_manhattan_frames_voted_alike_is_ambiguous_not_a_corridor(more_rows):
+    # P1020871 (tuning, outdoor stairs): its best frame was right by a hair (1.2 deg), a frame more than 30 deg
+    # away had 95 % of its vote. It is refused, and the reason says so.
+    r = {r.image: r for r in more_rows}["P1020871.jpg"]
+    assert r.status == "not_a_corridor"
+    assert "ambiguous" in r.message, r.message
+
+
+def test_a_building_corner_seen_diagonally_is_not_followed_through_a_rotation_sequence():
+    # yud-more P1040779 (tuning, out of frame): a school's two façades at about 45 deg either side, a tree
+    # between. The still is refused (forward out of view), but the camera panning +-2.5 deg at a 1.15 zoom
+    # found a frame in the tree's branches: 26 of 30 frames ok at 58 deg off before the ambiguity rule (the
+    # façades' frame voted nearly as much). Now at most 2 (measured: 2), and the refusals name the ambiguity.
+    root = shared_data("yud-more")
+    doc = json.loads((root / "ground_truth.json").read_text())
+    item = next(i for i in doc["images"] if i["image"] == "P1040779.jpg")
+    cam = Camera.from_dict(doc, source=root / "ground_truth.json")
+    K = np.array([[cam.fx, 0.0, cam.cx], [0.0, cam.fy, cam.cy], [0.0, 0.0, 1.0]])
+    seq = rotation_sequence(cv2.imread(str(root / "P1040779.jpg")), K, n_frames=30)
+    kv = seq.K
+    vcam = Camera(cam.width, cam.height, kv[0, 0], kv[1, 1], kv[0, 2], kv[1, 2], [0.0] * 5)
+    pipe = Pipeline(vcam, ControlParams.paper_defaults(), ev.yud_perception(PerceptionParams(tracking=False)))
+    wrong, ambiguous = 0, 0
+    for k, frame in enumerate(seq.frames):
+        res = pipe.perceive(frame, k / seq.fps)
+        vp = res.features.measured_vp_px
+        err = 90.0 if vp is None else ev.angle_deg(ev.direction_of_pixel(vcam, *vp),
+                                                   seq.direction(k, item["forward_direction_camera"]))
+        wrong += res.status == "ok" and err > ev.WRONG_DEG
+        ambiguous += "ambiguous" in res.message
+        assert res.features.frame_rival is None or 0.0 <= res.features.frame_rival <= 1.0
+    assert wrong <= 2, wrong
+    assert ambiguous >= 20, ambiguous
+    # The rule off (max_rival_ratio 1: no frame outscores the best): the wrong corridor comes back.
+    p = ev.yud_perception(PerceptionParams(tracking=False))
+    p.max_rival_ratio = 1.0
+    pipe = Pipeline(vcam, ControlParams.paper_defaults(), p)
+    back = sum(pipe.perceive(f, k / seq.fps).status == "ok" for k, f in enumerate(seq.frames))
+    assert back >= 20, back
 
 
 def test_cmu_floor_iou_is_kept_whatever_the_status():

@@ -179,6 +179,9 @@ void bind_perception(py::module_& m) {
            "the scene's forward axis may project this fraction of the image width outside it");
     nested(fp, "agree_rad", &FeatureParams::check, &CorridorCheckParams::agree_rad,
            "azimuth gap allowed between the vanishing direction and the scene's forward axis, in [rad]");
+    nested(fp, "max_rival_ratio", &FeatureParams::check, &CorridorCheckParams::max_rival_ratio,
+           "a rival Manhattan frame with more than this share of the frame's horizon vote: not a corridor "
+           "(ambiguous); 1: never");
     nested(fp, "width_tolerance", &FeatureParams::check, &CorridorCheckParams::width_tolerance,
            "implied corridor width vs W_cor, relative; 0: no width check (unknown h and W_cor)");
 
@@ -239,6 +242,8 @@ void bind_perception(py::module_& m) {
             "share of the whole-horizon vote on the scene's forward axis, or None");
     or_none(cf, "lateral_support", &CorridorFeatures::lateral_support,
             "share of the whole-horizon vote on the scene's lateral axis, or None");
+    or_none(cf, "frame_rival", &CorridorFeatures::frame_rival,
+            "the best other Manhattan frame's horizon vote over the frame's (1: a tie), or None");
     or_none(cf, "measured_support", &CorridorFeatures::measured_support,
             "share of the whole-horizon vote at the vanishing direction's azimuth, or None");
     or_none(cf, "forward_u", &CorridorFeatures::forward_u,

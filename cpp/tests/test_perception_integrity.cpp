@@ -2,10 +2,12 @@
 // each status triggered by a scene that shows it, and the corridor ahead staying valid.
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "perception_scene.hpp"
+#include "wheelchair_vs/error.hpp"
 #include "wheelchair_vs/perception/corridor_check.hpp"
 #include "wheelchair_vs/perception/feature_extractor.hpp"
 #include "wheelchair_vs/perception/manhattan_horizon.hpp"
@@ -147,4 +149,78 @@ TEST(CorridorIntegrity, ManhattanHorizonPairsTheTwoHorizontalDirections) {
     EXPECT_NEAR(deg(h.forward_azimuth), 20.0, 0.5);
     EXPECT_GT(h.forward_support, h.lateral_support);
     EXPECT_GT(h.lateral_support, 0.0);
+}
+
+namespace {
+
+// Segments on a level camera towards the horizontal direction at azimuth az (0: straight ahead, > 0 right),
+// one per height y, each 1.5 m long from (x0, y, 3 m).
+void add_towards(std::vector<wvs::LineSegment>* segs, double az, double x0, std::initializer_list<double> ys) {
+    const Eigen::Vector3d d(std::sin(az), 0, std::cos(az));
+    for (double y : ys) {
+        const Eigen::Vector3d a(x0, y, 3.0), b = a + 1.5 * d;
+        segs->push_back({kCam.u_of_x(a.x() / a.z()), kCam.v_of_y(a.y() / a.z()), kCam.u_of_x(b.x() / b.z()),
+                         kCam.v_of_y(b.y() / b.z())});
+    }
+}
+
+double total_length(const std::vector<wvs::LineSegment>& segs, size_t from, size_t to) {
+    double s = 0.0;
+    for (size_t i = from; i < to; ++i) s += segs[i].length();
+    return s;
+}
+
+}  // namespace
+
+TEST(CorridorIntegrity, TwoManhattanFramesVotedAlikeAreAmbiguousAndNotACorridor) {
+    // Frame A: axes at 10.2° and -79.8°; frame B: 44.2° and -45.8° (a building corner seen diagonally), 34°
+    // from A. (Azimuths off the 0.5° bins' edges, so that each pencil votes in one bin.)
+    std::vector<wvs::LineSegment> segs;
+    add_towards(&segs, 10.2 * M_PI / 180.0, -0.5, {-1.0, -0.5, 0.6, 1.2, -1.3, -0.2, 0.9, 1.5});
+    const size_t a_end = segs.size();
+    add_towards(&segs, 44.2 * M_PI / 180.0, 0.3, {-1.1, -0.4, 0.7});
+    add_towards(&segs, -45.8 * M_PI / 180.0, -0.3, {-0.9, 1.0});
+    const size_t b_end = segs.size();
+    const auto h = wvs::estimate_manhattan_horizon(segs, Eigen::Vector3d(0, 1, 0), kCam);
+    ASSERT_TRUE(h.found);
+    // Independent count: each frame's score is the length of its segments over the voting length (every
+    // segment votes: none lies along the horizon), less what the 5-tap smoothing spreads out of its peak bin.
+    const double la = total_length(segs, 0, a_end), lb = total_length(segs, a_end, b_end);
+    const double best = std::max(la, lb), other = std::min(la, lb);
+    EXPECT_NEAR(h.voting_length, la + lb, 1e-6 * (la + lb));
+    EXPECT_NEAR(h.rival_score / h.frame_score, other / best, 0.15) << la << " " << lb;
+    EXPECT_NEAR(std::abs(std::remainder(h.rival_azimuth - h.forward_azimuth, M_PI / 2)), 34.0 * M_PI / 180.0,
+                1.0 * M_PI / 180.0);
+    ASSERT_GT(h.rival_score, 0.6 * h.frame_score) << "the scene is built to be ambiguous ";
+    wvs::CorridorCheckParams p;
+    const Eigen::Vector3d ahead = h.forward;  // even the frame's own forward axis is not trusted
+    const auto v = wvs::check_forward_direction(ahead, h, kCam, p);
+    EXPECT_EQ(v.check, wvs::CorridorCheck::NotACorridor);
+    EXPECT_NE(v.reason.find("ambiguous"), std::string::npos) << v.reason;
+    EXPECT_NE(v.reason.find("34 deg"), std::string::npos) << v.reason;
+    // max_rival_ratio 1: never ambiguous (a rival never outscores the best frame).
+    p.max_rival_ratio = 1.0;
+    EXPECT_EQ(wvs::check_forward_direction(ahead, h, kCam, p).check, wvs::CorridorCheck::Passed)
+        << wvs::check_forward_direction(ahead, h, kCam, p).reason;
+    p.max_rival_ratio = 1.5;
+    EXPECT_THROW(p.validate(), wvs::Error);
+}
+
+TEST(CorridorIntegrity, ADominantFrameWithAWeakRivalPasses) {
+    // The corridor's frame (0° / 90°) and a few clutter lines at 30° / -60°: rival well below 0.6.
+    std::vector<wvs::LineSegment> segs;
+    add_towards(&segs, 0.0, -0.5, {-1.2, -0.8, -0.4, 0.5, 0.9, 1.3});
+    add_towards(&segs, 0.0, 0.5, {-1.0, 0.7});
+    add_towards(&segs, 30.0 * M_PI / 180.0, 0.2, {0.3});
+    const auto h = wvs::estimate_manhattan_horizon(segs, Eigen::Vector3d(0, 1, 0), kCam);
+    ASSERT_TRUE(h.found);
+    EXPECT_LT(h.rival_score, 0.3 * h.frame_score);
+    EXPECT_EQ(wvs::check_forward_direction(h.forward, h, kCam, wvs::CorridorCheckParams{}).check,
+              wvs::CorridorCheck::Passed);
+    // Shoulders of the frame's own peak are no rival: a second pencil 5° from the first (inside the 20° gap).
+    add_towards(&segs, 5.0 * M_PI / 180.0, -0.4, {-1.1, -0.6, 0.6, 1.1, 1.4, -0.2});
+    const auto h2 = wvs::estimate_manhattan_horizon(segs, Eigen::Vector3d(0, 1, 0), kCam);
+    EXPECT_LT(h2.rival_score, 0.3 * h2.frame_score);
+    EXPECT_EQ(wvs::check_forward_direction(h2.forward, h2, kCam, wvs::CorridorCheckParams{}).check,
+              wvs::CorridorCheck::Passed);
 }

@@ -1033,6 +1033,14 @@ class PerceptionParams:
     def max_held_frames(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
+    def max_rival_ratio(self) -> float:
+        """
+        a rival Manhattan frame with more than this share of the frame's horizon vote: not a corridor (ambiguous); 1: never
+        """
+    @max_rival_ratio.setter
+    def max_rival_ratio(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def max_tilt_rad(self) -> float:
         """
         in [rad]
@@ -1240,6 +1248,11 @@ class CorridorFeatures(Features):
     def forward_u(self) -> typing.Any:
         """
         column where the scene's forward axis projects, rectified [px], or None (behind the camera)
+        """
+    @property
+    def frame_rival(self) -> typing.Any:
+        """
+        the best other Manhattan frame's horizon vote over the frame's (1: a tie), or None
         """
     @property
     def inlier_share(self) -> float:

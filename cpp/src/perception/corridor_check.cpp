@@ -20,6 +20,7 @@ void CorridorCheckParams::validate() const {
     require_in_range("check forward_margin", forward_margin, 0.0, 5.0);
     require_in_range("check agree_rad", agree_rad, 1e-4, M_PI / 2);
     require_in_range("check prior_gate_rad", prior_gate_rad, 1e-4, M_PI / 2);
+    require_in_range("check max_rival_ratio", max_rival_ratio, 0.0, 1.0);
     require_in_range("check width_tolerance", width_tolerance, 0.0, 10.0);
     manhattan.validate();
 }
@@ -48,6 +49,14 @@ CorridorVerdict check_forward_direction(const Eigen::Vector3d& d, const Manhatta
                                         const CorridorCheckParams& p) {
     CorridorVerdict v;
     if (!p.enabled || !h.found) return v;
+    if (h.rival_score > p.max_rival_ratio * h.frame_score) {
+        v.check = CorridorCheck::NotACorridor;
+        v.reason = fmt("not a corridor ahead: the scene's horizontal directions are ambiguous (a frame %.0f deg "
+                       "from the best one has %.0f %% of its vote)",
+                       deg(std::abs(std::remainder(h.rival_azimuth - h.forward_azimuth, M_PI / 2))),
+                       100.0 * h.rival_score / h.frame_score);
+        return v;
+    }
     if (!forward_in_view(h, camera, p)) {
         v.check = CorridorCheck::NotACorridor;
         const double u = h.forward.z() > 1e-6 ? camera.u_of_x(h.forward.x() / h.forward.z()) : NAN;

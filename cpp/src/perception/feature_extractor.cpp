@@ -165,12 +165,14 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
     if (tracked_) {
         f.forward_support = held_.forward_support;
         f.lateral_support = held_.lateral_support;
+        f.frame_rival = held_.frame_rival;
         f.forward_agreement_rad = held_.forward_agreement_rad;
         f.measured_support = held_.measured_support;
         f.forward_u = held_.forward_u;
     } else if (det.horizon.found) {
         f.forward_support = det.horizon.forward_support;
         f.lateral_support = det.horizon.lateral_support;
+        if (det.horizon.frame_score > 0) f.frame_rival = det.horizon.rival_score / det.horizon.frame_score;
         f.forward_agreement_rad =
             azimuth_gap(det.horizon.azimuth(det.measurement.direction), det.horizon.forward_azimuth);
         f.measured_support = det.horizon.support_at(det.measurement.direction);

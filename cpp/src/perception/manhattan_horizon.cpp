@@ -11,6 +11,7 @@ namespace wvs {
 void ManhattanHorizonParams::validate() const {
     require_in_range("manhattan bin_rad", bin_rad, 1e-4, 0.1);
     require_in_range("manhattan min_crossing_rad", min_crossing_rad, 0.0, M_PI / 4);
+    require_in_range("manhattan rival_gap_rad", rival_gap_rad, 0.0, M_PI / 4);
 }
 
 double azimuth_gap(double a, double b) { return std::abs(std::remainder(a - b, M_PI)); }
@@ -80,6 +81,23 @@ ManhattanHorizon estimate_manhattan_horizon(const std::vector<LineSegment>& segm
     }
     // The axis nearer the optical axis (φ = 0 ≡ π) is forward.
     auto dist0 = [&](int k) { return std::min(k, n - k); };
+    // The rival frame (see the header): frames repeat every π/2, so k and k + half are the same one.
+    int rival = -1;
+    double rival_s = 0.0;
+    for (int k = 0; k < half; ++k) {
+        if (std::abs(std::remainder((k - best) * M_PI / n, M_PI / 2)) < p.rival_gap_rad) continue;
+        const double s2 = sm[k] + sm[(k + half) % n];
+        if (s2 > rival_s) {
+            rival_s = s2;
+            rival = k;
+        }
+    }
+    out.frame_score = best_s / out.voting_length;
+    out.rival_score = rival_s / out.voting_length;
+    if (rival >= 0) {
+        const int r = dist0(rival) <= dist0(rival + half) ? rival : rival + half;
+        out.rival_azimuth = std::remainder((r + 0.5) * M_PI / n, M_PI);
+    }
     const int a = best, b = (best + half) % n;
     const int kf = dist0(a) <= dist0(b) ? a : b;
     const int kl = kf == a ? b : a;

@@ -3,6 +3,15 @@
 // with its reason and its features are NOT valid (the chair does not act on them).
 //
 // NotACorridor (forward direction, with the scene's Manhattan frame of manhattan_horizon.hpp):
+//  - ambiguous: the rival frame (another pair of horizontal directions, at least rival_gap_rad = 20° away)
+//    scores more than `max_rival_ratio` of the frame's own vote: the scene has no one forward direction to
+//    judge the vanishing point by (a corner seen diagonally, clutter, trees), so neither "in view" nor
+//    "agrees" can be trusted. Chosen on the tuning half's rotation sequences (eval-perception --sequences:
+//    the out-of-frame and in-frame photographs, 30 frames each, full detection every frame) and the
+//    simulator's rendered corridors: ratio 0.6 took 24 of 46 confident wrong frames out of the tuning half
+//    for 8 of 622 right ones (0.5: 25 for 15; 0.7: 19 for 4), 1 of 805 rendered frames and 1 of the 24 tuning
+//    in-frame stills (yud-more P1020871, outdoor stairs, rival 0.95). Held out: 3 of 20 wrong frames for 1 of
+//    149. All 40 out-of-frame sequences: 48 -> 21 of 1200 frames ok but > 5° off (tracking on: 49 -> 22).
 //  - out of view: the frame's forward axis f (the horizontal direction nearer the optical axis) projects
 //    at u = c_x + f_x f_x/f_z outside the image widened by `forward_margin` of its width (or behind the
 //    camera): the camera faces a wall or looks across the scene; the in-window vote can only be wrong.
@@ -42,6 +51,7 @@ struct CorridorCheckParams {
     double forward_margin = 0.05;                 // forward axis may project this fraction of the width outside
     double agree_rad = 7.0 * M_PI / 180.0;        // measured vs Manhattan forward azimuth, in [rad]
     double prior_gate_rad = 6.0 * M_PI / 180.0;   // gate of the second vote around the forward axis, in [rad]
+    double max_rival_ratio = 0.6;                 // rival frame's vote over the frame's above this: ambiguous
     double width_tolerance = 0.5;                 // relative to W_cor; 0: no width check
     ManhattanHorizonParams manhattan;
 

@@ -35,6 +35,7 @@ struct CorridorFeatures : Features {
     std::string check_reason;          // in words; empty when passed
     double forward_support = nan;      // share of the horizon vote on the scene's forward axis, in [0, 1]
     double lateral_support = nan;      // share on its lateral axis, in [0, 1]
+    double frame_rival = nan;          // the rival frame's vote over the frame's (manhattan_horizon.hpp), >= 0
     double measured_support = nan;     // share of the horizon vote at the vanishing direction's azimuth, in [0, 1]
     double forward_u = nan;            // column where that forward axis projects, rectified [px] (NaN: behind)
     double forward_agreement_rad = nan;  // azimuth gap between the vanishing direction and that axis, in [rad]

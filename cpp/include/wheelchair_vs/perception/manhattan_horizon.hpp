@@ -18,6 +18,10 @@
 // its axis nearer the optical axis (|φ| ≤ π/4) is `forward`, the other `lateral`; forward's azimuth is then
 // refined to the length-weighted mean of the crossings within 2° of its bin. Supports are fractions of the
 // voting length.
+// Rival frame: the best frame φ_r whose axes lie at least `rival_gap_rad` from φ*'s (|φ_r - φ*| mod π/2 ≥ the
+// gap), its score S(φ_r) + S(φ_r + π/2). A scene whose two best frames score alike has no one frame to judge a
+// vanishing point by (corridor_check.hpp: ambiguous). Within the gap lie the best frame's own shoulders: on
+// the simulator's weaving corridor the frame's peak has shoulders at 7-10° that score up to 0.8 of it.
 #pragma once
 #include <vector>
 
@@ -31,6 +35,7 @@ namespace wvs {
 struct ManhattanHorizonParams {
     double bin_rad = 0.5 * M_PI / 180.0;           // azimuth bin, in [rad]
     double min_crossing_rad = 5.0 * M_PI / 180.0;  // flatter crossings of the horizon do not vote, in [rad]
+    double rival_gap_rad = 20.0 * M_PI / 180.0;    // a rival frame lies this far from the best (mod π/2), [rad]
 
     void validate() const;  // throws wvs::Error naming the first bad field
 };
@@ -44,6 +49,9 @@ struct ManhattanHorizon {
     double forward_support = 0.0;         // S(forward) / voting length, in [0, 1]
     double lateral_support = 0.0;         // S(lateral) / voting length, in [0, 1]
     double voting_length = 0.0;           // in [px]
+    double frame_score = 0.0;             // (S(φ*) + S(φ* + π/2)) / voting length, in [0, 1]
+    double rival_score = 0.0;             // the same for the rival frame φ_r (0: none), in [0, 1]
+    double rival_azimuth = 0.0;           // φ_r of the rival frame's axis nearer the optical axis, in [rad]
     Eigen::Vector3d e1{0, 0, 1}, e2{1, 0, 0};  // horizon basis: optical axis on the horizon, and v × e1
     std::vector<double> support;          // smoothed vote per azimuth bin over [0, π), fraction of voting length
 
