@@ -99,8 +99,9 @@ def test_a_scene_with_two_manhattan_frames_voted_alike_is_ambiguous_not_a_corrid
 def test_a_building_corner_seen_diagonally_is_not_followed_through_a_rotation_sequence():
     # yud-more P1040779 (tuning, out of frame): a school's two façades at about 45 deg either side, a tree
     # between. The still is refused (forward out of view), but the camera panning +-2.5 deg at a 1.15 zoom
-    # found a frame in the tree's branches: 26 of 30 frames ok at 58 deg off before the ambiguity rule (the
-    # façades' frame voted nearly as much). Now at most 2 (measured: 2), and the refusals name the ambiguity.
+    # found a frame in the tree's branches: 25 of 30 frames ok at 58 deg off before the ambiguity rule (the
+    # façades' frame voted nearly as much). Now at most 2 (measured: 1), and the refusals name the ambiguity
+    # (measured: 28).
     root = shared_data("yud-more")
     doc = json.loads((root / "ground_truth.json").read_text())
     item = next(i for i in doc["images"] if i["image"] == "P1040779.jpg")
