@@ -151,21 +151,15 @@ def test_a_floor_edge_a_few_pixels_off_the_ray_is_tracked_through_camera_artifac
     default). The tracked frames stay on the truth."""
     import json
 
-    import cv2
-
     from corridor_scene import shared_data
     from wheelchair_vs import Camera
-    from wheelchair_vs.perception_eval import angle_deg, direction_of_pixel, yud_perception
-    from wheelchair_vs.still_sequence import CameraArtifacts, rotation_sequence
+    from wheelchair_vs.perception_eval import photo_sequence, sequence_error_deg, yud_perception
+    from wheelchair_vs.still_sequence import CameraArtifacts
 
     root = shared_data("yud-indoor")
     doc = json.loads((root / "ground_truth.json").read_text())
     item = next(i for i in doc["images"] if i["image"] == "P1040863.jpg")
-    cam = Camera.from_dict(doc)
-    K = np.array([[cam.fx, 0.0, cam.cx], [0.0, cam.fy, cam.cy], [0.0, 0.0, 1.0]])
-    seq = rotation_sequence(cv2.imread(str(root / item["image"])), K, n_frames=30, artifacts=CameraArtifacts())
-    kv = seq.K
-    vcam = Camera(cam.width, cam.height, kv[0, 0], kv[1, 1], kv[0, 2], kv[1, 2], [0.0] * 5)
+    seq, vcam = photo_sequence(root, item, Camera.from_dict(doc), n_frames=30, artifacts=CameraArtifacts())
 
     def run(**kw):
         p = yud_perception(PerceptionParams(tracking=True, **kw))
@@ -174,8 +168,7 @@ def test_a_floor_edge_a_few_pixels_off_the_ray_is_tracked_through_camera_artifac
         for k, frame in enumerate(seq.frames):
             r = pipe.perceive(frame, k / seq.fps)
             if r.tracked and r.status == "ok":
-                out.append(angle_deg(direction_of_pixel(vcam, *r.features.measured_vp_px),
-                                     seq.direction(k, item["forward_direction_camera"])))
+                out.append(sequence_error_deg(seq, vcam, k, item, r.features.measured_vp_px))
         return out
 
     assert PerceptionParams().tracking_piece_fit_px == 3.0

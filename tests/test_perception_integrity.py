@@ -12,13 +12,11 @@ import math
 import subprocess
 import sys
 
-import cv2
 import numpy as np
 import pytest
 
 from wheelchair_vs import Camera, ControlParams, PerceptionParams, Pipeline
 from wheelchair_vs import perception_eval as ev
-from wheelchair_vs.still_sequence import rotation_sequence
 from corridor_scene import Scene, render, shared_data
 
 CAM = Camera.from_fov(640, 480, math.radians(85.0))
@@ -105,18 +103,12 @@ def test_a_building_corner_seen_diagonally_is_not_followed_through_a_rotation_se
     root = shared_data("yud-more")
     doc = json.loads((root / "ground_truth.json").read_text())
     item = next(i for i in doc["images"] if i["image"] == "P1040779.jpg")
-    cam = Camera.from_dict(doc, source=root / "ground_truth.json")
-    K = np.array([[cam.fx, 0.0, cam.cx], [0.0, cam.fy, cam.cy], [0.0, 0.0, 1.0]])
-    seq = rotation_sequence(cv2.imread(str(root / "P1040779.jpg")), K, n_frames=30)
-    kv = seq.K
-    vcam = Camera(cam.width, cam.height, kv[0, 0], kv[1, 1], kv[0, 2], kv[1, 2], [0.0] * 5)
+    seq, vcam = ev.photo_sequence(root, item, Camera.from_dict(doc), n_frames=30)
     pipe = Pipeline(vcam, ControlParams.paper_defaults(), ev.yud_perception(PerceptionParams(tracking=False)))
     wrong, ambiguous = 0, 0
     for k, frame in enumerate(seq.frames):
         res = pipe.perceive(frame, k / seq.fps)
-        vp = res.features.measured_vp_px
-        err = 90.0 if vp is None else ev.angle_deg(ev.direction_of_pixel(vcam, *vp),
-                                                   seq.direction(k, item["forward_direction_camera"]))
+        err = ev.sequence_error_deg(seq, vcam, k, item, res.features.measured_vp_px)
         wrong += res.status == "ok" and err > ev.WRONG_DEG
         ambiguous += "ambiguous" in res.message
         assert res.features.frame_rival is None or 0.0 <= res.features.frame_rival <= 1.0

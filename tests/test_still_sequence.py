@@ -260,3 +260,14 @@ def test_eval_perception_hands_the_boundary_hold_to_every_sequence_and_refuses_a
         assert main(args + ["--boundary-hold", bad]) == 2
         err = capsys.readouterr().err
         assert "--boundary-hold" in err and len(err.strip().splitlines()) == 1
+
+
+def test_a_photograph_seen_through_a_distorted_camera_cannot_be_turned_into_a_sequence(tmp_path):
+    """photo_sequence (evaluate_sequences' per-photograph step) warps the photograph as a pinhole image: a camera
+    with lens distortion is refused, with its coefficients named, before the image is read."""
+    from wheelchair_vs import Camera
+    from wheelchair_vs import perception_eval as ev
+
+    cam = Camera(640, 480, 600.0, 600.0, 320.0, 240.0, [-0.25, 0.07, 0.0, 0.0, 0.0])
+    with pytest.raises(WheelchairVsError, match=r"undistorted camera \(distortion .*-0\.25"):
+        ev.photo_sequence(tmp_path, {"image": "missing.jpg"}, cam)

@@ -213,6 +213,29 @@ class SequenceFrame:
     theta_r: float = float("nan")
 
 
+def photo_sequence(root: Path, item: dict, cam: Camera, n_frames: int = 30, artifacts=None, **motion):
+    """(sequence, camera of its frames): the photograph ``item`` of a YUD set (an entry of its
+    ground_truth.json; ``cam`` the set's camera, which must be undistorted) turned into a rotation sequence
+    (still_sequence.rotation_sequence: n_frames, artifacts and motion as there), and the zoomed, distortion-free
+    camera its frames are seen through."""
+    from .still_sequence import rotation_sequence
+
+    if any(abs(c) > 0 for c in cam.dist):
+        raise WheelchairVsError(f"{root}: rotation sequences need an undistorted camera (distortion {cam.dist})")
+    K = np.array([[cam.fx, 0.0, cam.cx], [0.0, cam.fy, cam.cy], [0.0, 0.0, 1.0]])
+    seq = rotation_sequence(_imread(root / item["image"]), K, n_frames=n_frames, artifacts=artifacts, **motion)
+    kv = seq.K
+    return seq, Camera(cam.width, cam.height, kv[0, 0], kv[1, 1], kv[0, 2], kv[1, 2], [0.0] * 5)
+
+
+def sequence_error_deg(seq, vcam: Camera, k: int, item: dict, vp_px) -> float:
+    """Error of frame k's vanishing point ``vp_px`` (rectified [px] of ``vcam``, None: no point, 90) against that
+    frame's truth, the photograph's forward direction turned by R_k^T, in [deg]."""
+    if vp_px is None:
+        return 90.0
+    return angle_deg(direction_of_pixel(vcam, *vp_px), seq.direction(k, item["forward_direction_camera"]))
+
+
 def evaluate_sequences(root: Path, tracking: bool, perception: Optional[PerceptionParams] = None,
                        n_frames: int = 30, in_frame_only: bool = True, out_of_frame_only: bool = False,
                        lsd_baseline: bool = False, artifacts=None, **motion) -> list[SequenceFrame]:
@@ -225,13 +248,8 @@ def evaluate_sequences(root: Path, tracking: bool, perception: Optional[Percepti
     each frame, after the pipeline's step (SequenceFrame.lsd_ms). artifacts: a still_sequence.CameraArtifacts
     (motion blur, exposure drift, sensor noise, JPEG) applied to every frame, or None for the exact frames."""
 
-    from .still_sequence import rotation_sequence
-
     doc = json.loads((root / "ground_truth.json").read_text())
     cam = Camera.from_dict(doc, source=root / "ground_truth.json")
-    if any(abs(c) > 0 for c in cam.dist):
-        raise WheelchairVsError(f"{root}: rotation sequences need an undistorted camera (distortion {cam.dist})")
-    K = np.array([[cam.fx, 0.0, cam.cx], [0.0, cam.fy, cam.cy], [0.0, 0.0, 1.0]])
     p = yud_perception(perception if perception is not None else PerceptionParams())
     p.tracking = bool(tracking)
     lsd_full = LsdBaseline() if lsd_baseline else None
@@ -240,18 +258,14 @@ def evaluate_sequences(root: Path, tracking: bool, perception: Optional[Percepti
         in_frame = bool(item.get("forward_in_frame", True))
         if (in_frame_only and not in_frame) or (out_of_frame_only and in_frame):
             continue
-        seq = rotation_sequence(_imread(root / item["image"]), K, n_frames=n_frames, artifacts=artifacts, **motion)
-        kv = seq.K
-        vcam = Camera(cam.width, cam.height, kv[0, 0], kv[1, 1], kv[0, 2], kv[1, 2], [0.0] * 5)
+        seq, vcam = photo_sequence(root, item, cam, n_frames=n_frames, artifacts=artifacts, **motion)
         pipe = Pipeline(vcam, ControlParams.paper_defaults(), p)
         for k, frame in enumerate(seq.frames):
             t0 = time.perf_counter()
             res = pipe.perceive(frame, k / seq.fps)
             ms = (time.perf_counter() - t0) * 1e3
             f = res.features
-            vp = f.measured_vp_px
-            err = 90.0 if vp is None else angle_deg(direction_of_pixel(vcam, *vp),
-                                                   seq.direction(k, item["forward_direction_camera"]))
+            err = sequence_error_deg(seq, vcam, k, item, f.measured_vp_px)
             lsd_ms = lsd_full.time_ms(frame) if lsd_full is not None else float("nan")
             nan = float("nan")
             out.append(SequenceFrame(item["image"], k, bool(tracking), bool(res.tracked), bool(f.valid_vp), err, ms,
