@@ -189,9 +189,10 @@ TEST(CorridorIntegrity, TwoManhattanFramesVotedAlikeAreAmbiguousAndNotACorridor)
     const double best = std::max(la, lb), other = std::min(la, lb);
     EXPECT_NEAR(h.voting_length, la + lb, 1e-6 * (la + lb));
     EXPECT_NEAR(h.rival_score / h.frame_score, other / best, 0.15) << la << " " << lb;
+    EXPECT_DOUBLE_EQ(h.rival_ratio(), h.rival_score / h.frame_score);
     EXPECT_NEAR(std::abs(std::remainder(h.rival_azimuth - h.forward_azimuth, M_PI / 2)), 34.0 * M_PI / 180.0,
                 1.0 * M_PI / 180.0);
-    ASSERT_GT(h.rival_score, 0.6 * h.frame_score) << "the scene is built to be ambiguous ";
+    ASSERT_GT(h.rival_score, 0.6 * h.frame_score) << "the scene is built to be ambiguous";
     wvs::CorridorCheckParams p;
     const Eigen::Vector3d ahead = h.forward;  // even the frame's own forward axis is not trusted
     const auto v = wvs::check_forward_direction(ahead, h, kCam, p);

@@ -49,12 +49,12 @@ CorridorVerdict check_forward_direction(const Eigen::Vector3d& d, const Manhatta
                                         const CorridorCheckParams& p) {
     CorridorVerdict v;
     if (!p.enabled || !h.found) return v;
-    if (h.rival_score > p.max_rival_ratio * h.frame_score) {
+    if (h.rival_ratio() > p.max_rival_ratio) {
         v.check = CorridorCheck::NotACorridor;
         v.reason = fmt("not a corridor ahead: the scene's horizontal directions are ambiguous (a frame %.0f deg "
                        "from the best one has %.0f %% of its vote)",
                        deg(std::abs(std::remainder(h.rival_azimuth - h.forward_azimuth, M_PI / 2))),
-                       100.0 * h.rival_score / h.frame_score);
+                       100.0 * h.rival_ratio());
         return v;
     }
     if (!forward_in_view(h, camera, p)) {

@@ -172,7 +172,7 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
     } else if (det.horizon.found) {
         f.forward_support = det.horizon.forward_support;
         f.lateral_support = det.horizon.lateral_support;
-        if (det.horizon.frame_score > 0) f.frame_rival = det.horizon.rival_score / det.horizon.frame_score;
+        if (det.horizon.frame_score > 0) f.frame_rival = det.horizon.rival_ratio();
         f.forward_agreement_rad =
             azimuth_gap(det.horizon.azimuth(det.measurement.direction), det.horizon.forward_azimuth);
         f.measured_support = det.horizon.support_at(det.measurement.direction);

@@ -59,6 +59,8 @@ struct ManhattanHorizon {
     double azimuth(const Eigen::Vector3d& d) const;
     // Smoothed share of the vote at the azimuth of d, in [0, 1] (0 when not found).
     double support_at(const Eigen::Vector3d& d) const;
+    // The rival frame's score over the frame's, in [0, 1] (1: a tie; 0 when the frame has no vote).
+    double rival_ratio() const { return frame_score > 0.0 ? rival_score / frame_score : 0.0; }
 };
 
 // |φ_a - φ_b| folded to [0, π/2] (undirected azimuths), in [rad].
