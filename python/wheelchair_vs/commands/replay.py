@@ -63,24 +63,23 @@ def _perception_of(source, configured, from_config: bool):
     from ..ros.messages import perception_settings
 
     recorded = getattr(source, "perception", None)
+    params = configured if configured is not None else PerceptionParams()
     if recorded is None:
-        params = configured if configured is not None else PerceptionParams()
         where = "the --config's" if from_config else "the defaults'"
         return params, (f"{where}: {_describe(perception_settings(params))}"
                         + (" (the source records none; a chair bag written before 2026-12-23 had none, and that chair"
                            " detected every frame: replay it with camera.tracking: false in --config)"
                            if getattr(source, "info", None) is not None and source.info.kind == "rosbag" else ""))
     if not from_config:
-        params = configured if configured is not None else PerceptionParams()
         for k, v in recorded.items():
             setattr(params, k, v)
         return params, f"the chair's, recorded in the bag: {_describe(perception_settings(params))}"
-    mine = perception_settings(configured)
+    mine = perception_settings(params)
     differ = {k: v for k, v in recorded.items() if mine.get(k) != v}
     note = f"the --config's: {_describe(mine)}"
     if differ:
         note += f"; the chair recorded {_describe(differ)}: the replay does not perceive as the chair did"
-    return configured, note
+    return params, note
 
 
 def _run(args) -> int:

@@ -20,20 +20,22 @@ class _Stamped(list):
         self.sort(key=lambda item: item[0])
         self._stamps = [s for s, _ in self]
 
-    def at(self, stamp: float, tolerance_s: float = 1e-6):
-        """The value of the last pair at or before ``stamp`` + ``tolerance_s`` (None before the first). The
-        tolerance absorbs a stamp's round trip through float seconds and rospy.Time's integer nanoseconds (a bag's
-        header stamp can come out 1 ns before its bag time); frames are milliseconds apart."""
+    def _last(self, stamp: float, tolerance_s: float) -> int:
+        """Index of the last pair at or before ``stamp`` + ``tolerance_s`` (-1 before the first). The tolerance
+        absorbs a stamp's round trip through float seconds and rospy.Time's integer nanoseconds (a bag's header
+        stamp can come out 1 ns before its bag time); frames are milliseconds apart."""
         import bisect
 
-        i = bisect.bisect_right(self._stamps, stamp + tolerance_s) - 1
+        return bisect.bisect_right(self._stamps, stamp + tolerance_s) - 1
+
+    def at(self, stamp: float, tolerance_s: float = 1e-6):
+        """The value of the last pair at or before ``stamp`` + ``tolerance_s`` (None before the first)."""
+        i = self._last(stamp, tolerance_s)
         return self[i][1] if i >= 0 else None
 
     def has(self, stamp: float, tolerance_s: float = 1e-6) -> bool:
         """Whether a pair lies within ``tolerance_s`` of ``stamp``."""
-        import bisect
-
-        i = bisect.bisect_right(self._stamps, stamp + tolerance_s) - 1
+        i = self._last(stamp, tolerance_s)
         return i >= 0 and self._stamps[i] >= stamp - tolerance_s
 
 

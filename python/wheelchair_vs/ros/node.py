@@ -168,7 +168,7 @@ class AssistanceNode:
         self.odom_messages = 0
         self._images: deque = deque(maxlen=8)   # (reading, image) of the recent frames, for the bag
         self._bagged = None                     # the last reading whose frame went to the bag
-        self.bag_frames_lost = 0                # perceived frames that left _images before they reached the bag
+        self.bag_frames_lost = 0                # times perceived frames left _images before they reached the bag
         self._closed = False
 
     def _open_logs(self) -> None:
