@@ -8,7 +8,7 @@ import pytest
 from corridor_scene import shared_data
 
 KEYS = {"image", "vp_px", "left_boundary", "right_boundary", "x_f", "theta_m", "width_m", "status", "message",
-        "confidence", "ms"}
+        "confidence", "frame_rival", "ms"}
 
 
 def _detect(*args):
@@ -34,6 +34,22 @@ def test_json_gives_one_object_per_image_with_the_issue_fields():
         assert isinstance(out["ms"], float) and out["ms"] > 0
         assert out["status"] == "ok" and out["message"].startswith("ok")
         assert 0.0 < out["confidence"] <= 1.0
+        assert out["frame_rival"] is None or 0.0 <= out["frame_rival"] <= 0.6  # passed the ambiguity rule
+
+
+def test_json_gives_the_rival_frames_ratio_that_refused_an_ambiguous_scene():
+    """yud-more P1020871 (outdoor stairs): a second Manhattan frame 32 deg away has 95 % of the winner's vote,
+    the perception refuses it (docs/perception-integrity.md); --json carries that ratio, the text its 2 digits."""
+    more = shared_data("yud-more")
+    p = _detect("--camera", more / "ground_truth.json", "--json", more / "P1020871.jpg")
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert out["status"] == "not_a_corridor" and "ambiguous" in out["message"]
+    assert out["confidence"] == 0.0
+    assert 0.6 < out["frame_rival"] <= 1.0
+    assert f"{round(100 * out['frame_rival'])} % of its vote" in out["message"]
+    text = _detect("--camera", more / "ground_truth.json", more / "P1020871.jpg")
+    assert f"frame rival {out['frame_rival']:.2f}, not_a_corridor" in text.stdout
 
 
 def test_boundaries_are_pixel_segments_and_width_null_with_one_side():

@@ -128,3 +128,31 @@ def test_run_on_a_folder_skips_a_truncated_image_counts_it_and_drives_the_others
     assert "run: skipped 1 unreadable frame(s)" in res.stderr
     log = read_log(tmp_path / "out" / "log.csv")
     assert len(log["t"]) == 2, "the two readable images are frames of the run"
+
+
+def test_run_logs_the_rival_frames_ratio_of_each_frame_as_the_chair_loop_perceives_it(tmp_path):
+    """The frame log's frame_rival (frame_log.COLUMNS) is the perception's: yud-more P1020871, refused as an
+    ambiguous scene (a frame 32 deg away has 95 % of the vote), logs its ratio beside the refusal; a corridor
+    that passes logs the ratio its own detection gives (Pipeline.perceive on the same photograph)."""
+    from wheelchair_vs import Camera, Pipeline
+    from wheelchair_vs.config import default_control_params
+
+    more = DATA / "yud-more"
+    require(more / "ground_truth.json")
+    folder = tmp_path / "frames"
+    folder.mkdir()
+    corridor = _yud() / "P1020816.jpg"
+    for p in (corridor, more / "P1020871.jpg"):  # name order: the corridor first
+        shutil.copy(p, folder / p.name)
+    chair = tmp_path / "chair.yaml"
+    chair.write_text(f"camera:\n  source: {folder}\n  calibration: {more / 'ground_truth.json'}\n  fps: 10\n"
+                     "device:\n  backend: constant\n  constant_u: 0.0\n  constant_omega: 0.0\n"
+                     "output:\n  log_csv: out/log.csv\n  ros: false\n")
+    res = _cli("run", "--config", chair)
+    assert res.returncode == 0, res.stderr
+    log = read_log(tmp_path / "out" / "log.csv")
+    assert list(log["status"]) == ["ok", "not_a_corridor"]
+    assert 0.6 < log["frame_rival"][1] <= 1.0
+    pipe = Pipeline(Camera.from_file(more / "ground_truth.json"), default_control_params())
+    own = pipe.perceive(read_image_file(corridor), t=0.0).features.frame_rival
+    assert own is not None and log["frame_rival"][0] == pytest.approx(own, abs=1e-6)

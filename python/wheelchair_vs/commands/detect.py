@@ -17,7 +17,9 @@ def register(subparsers) -> None:
                     "[[x1, y1], [x2, y2]] (input-image pixels) or null, x_f, theta_m (rad), width_m or null, "
                     "status ('ok', 'no_vanishing_point', 'no_boundary', 'not_a_corridor', 'inconsistent_width'; "
                     "all but 'ok' mean the features are not valid), message (why), confidence (in [0, 1], "
-                    "calibrated: higher means a lower error; 0 when not valid), ms.")
+                    "calibrated: higher means a lower error; 0 when not valid), frame_rival (the best other "
+                    "Manhattan frame's vote over the winner's, or null; above max_rival_ratio the scene is "
+                    "refused as ambiguous), ms.")
     p.add_argument("images", metavar="IMAGE", nargs="+", help="image files (the camera's size)")
     p.add_argument("--camera", metavar="FILE", required=True,
                    help="calibration: ROS camera_info YAML, OpenCV YAML, JSON camera block or ViSP XML")
@@ -46,6 +48,9 @@ def result_json(path: str, res, ms: float) -> dict:
         "status": str(res.status),
         "message": str(res.message),
         "confidence": float(f.confidence),
+        # The best other Manhattan frame's vote over the winner's (None: no rival); above the perception's
+        # max_rival_ratio the scene is refused as ambiguous (docs/perception-integrity.md).
+        "frame_rival": _num(f.frame_rival),
         "ms": ms,
     }
 
@@ -92,7 +97,9 @@ def run(args) -> int:
             sides = "+".join(s for s, ok in (("left", f.valid_left), ("right", f.valid_right)) if ok) or "none"
             print(f"{path}: vp {vp}, x_f {f.x_f:.4f}, theta_m {f.theta_m:.4f} rad, boundaries {sides}, "
                   f"width {'-' if out['width_m'] is None else format(out['width_m'], '.2f') + ' m'}, "
-                  f"confidence {f.confidence:.2f}, {res.status}, {ms:.1f} ms")
+                  f"confidence {f.confidence:.2f}, "
+                  f"frame rival {'-' if out['frame_rival'] is None else format(out['frame_rival'], '.2f')}, "
+                  f"{res.status}, {ms:.1f} ms")
         if args.overlay is not None:
             cv2.imwrite(str(args.overlay / _overlay_name(Path(path), used)), pipe.overlay(img, res))
     return 2 if failures else 0

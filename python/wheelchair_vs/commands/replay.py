@@ -346,6 +346,7 @@ def record_from_result(result, stamp: float, cmd) -> dict:
         "valid_left": int(bool(_get(feats, "valid_left", default=False))),
         "valid_right": int(bool(_get(feats, "valid_right", default=False))),
         "confidence": _float(_get(feats, "confidence")),
+        "frame_rival": _float(_get(feats, "frame_rival", default=None)),
         "h_xf": h_xf, "h_thetam": h_th,
         "u_op": cmd.u_op, "omega_op": cmd.omega_op, "device_state": cmd.state,
         "u": _float(ctl("u")), "omega": _float(ctl("omega")),
