@@ -37,6 +37,16 @@ def photos(tmp_path):
     return folder, [folder / p.name for p in src]
 
 
+def _still_chair(tmp_path: Path, folder: Path, calibration: Path) -> Path:
+    """A chair YAML that runs on the image folder at 10 fps with a neutral constant stick, logging to out/log.csv
+    (relative to the YAML, so tmp_path / "out") and no ROS."""
+    chair = tmp_path / "chair.yaml"
+    chair.write_text(f"camera:\n  source: {folder}\n  calibration: {calibration}\n  fps: 10\n"
+                     "device:\n  backend: constant\n  constant_u: 0.0\n  constant_omega: 0.0\n"
+                     "output:\n  log_csv: out/log.csv\n  ros: false\n")
+    return chair
+
+
 def _truncate(path: Path, keep: float = 0.6) -> None:
     data = path.read_bytes()
     path.write_bytes(data[: int(len(data) * keep)])
@@ -117,11 +127,7 @@ def test_detect_overlays_of_images_with_the_same_name_do_not_overwrite_each_othe
 def test_run_on_a_folder_skips_a_truncated_image_counts_it_and_drives_the_others(photos, tmp_path):
     folder, files = photos
     _truncate(files[1])
-    chair = tmp_path / "chair.yaml"
-    chair.write_text(f"camera:\n  source: {folder}\n  calibration: {_yud() / 'ground_truth.json'}\n  fps: 10\n"
-                     "device:\n  backend: constant\n  constant_u: 0.0\n  constant_omega: 0.0\n"
-                     "output:\n  log_csv: out/log.csv\n  ros: false\n")
-    res = _cli("run", "--config", chair)
+    res = _cli("run", "--config", _still_chair(tmp_path, folder, _yud() / "ground_truth.json"))
     assert res.returncode == 0, res.stderr
     assert "Traceback" not in res.stderr
     assert "run: skipping" in res.stderr and files[1].name in res.stderr and "truncated JPEG" in res.stderr
@@ -144,11 +150,7 @@ def test_run_logs_the_rival_frames_ratio_of_each_frame_as_the_chair_loop_perceiv
     corridor = _yud() / "P1020816.jpg"
     for p in (corridor, more / "P1020871.jpg"):  # name order: the corridor first
         shutil.copy(p, folder / p.name)
-    chair = tmp_path / "chair.yaml"
-    chair.write_text(f"camera:\n  source: {folder}\n  calibration: {more / 'ground_truth.json'}\n  fps: 10\n"
-                     "device:\n  backend: constant\n  constant_u: 0.0\n  constant_omega: 0.0\n"
-                     "output:\n  log_csv: out/log.csv\n  ros: false\n")
-    res = _cli("run", "--config", chair)
+    res = _cli("run", "--config", _still_chair(tmp_path, folder, more / "ground_truth.json"))
     assert res.returncode == 0, res.stderr
     log = read_log(tmp_path / "out" / "log.csv")
     assert list(log["status"]) == ["ok", "not_a_corridor"]
