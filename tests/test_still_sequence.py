@@ -271,3 +271,22 @@ def test_a_photograph_seen_through_a_distorted_camera_cannot_be_turned_into_a_se
     cam = Camera(640, 480, 600.0, 600.0, 320.0, 240.0, [-0.25, 0.07, 0.0, 0.0, 0.0])
     with pytest.raises(WheelchairVsError, match=r"undistorted camera \(distortion .*-0\.25"):
         ev.photo_sequence(tmp_path, {"image": "missing.jpg"}, cam)
+
+
+def test_the_sequence_summary_names_the_photographs_its_wrong_frames_come_from(capsys):
+    """eval-perception --sequences: which photographs the confident wrong frames (ok, > 5 deg) come from, most
+    first, in the JSON and the printed table; a wrong frame the checks refused and a right frame are not counted."""
+    from wheelchair_vs.commands.eval_perception import print_sequences, sequence_summary
+    from wheelchair_vs.perception_eval import SequenceFrame
+
+    def fr(image, k, err, status="ok"):
+        return SequenceFrame(image, k, True, False, True, err, 1.0, status)
+
+    frames = [fr("A.jpg", 0, 7.0), fr("B.jpg", 0, 6.0), fr("B.jpg", 1, 12.0), fr("B.jpg", 2, 1.0),
+              fr("B.jpg", 3, 30.0, "not_a_corridor"), fr("C.jpg", 0, 0.5)]
+    s = sequence_summary(frames)
+    assert s["wrong_by_image"] == {"B.jpg": 2, "A.jpg": 1}
+    assert list(s["wrong_by_image"]) == ["B.jpg", "A.jpg"]
+    assert s["ok_all"]["wrong_ok"] == sum(s["wrong_by_image"].values()) == 3
+    print_sequences({"off": s, "on": s})
+    assert "tracking on  ok but > 5 deg, by photograph: B.jpg 2, A.jpg 1" in capsys.readouterr().out

@@ -103,7 +103,9 @@ def sequence_summary(frames) -> dict:
             "detected": part([f for f in ok if not f.tracked]),
             "median_ms_every_frame": float(np.median([f.ms for f in frames])) if frames else None,
             "track_loss": dict(Counter(f.track_loss for f in frames if f.tracking)),
-            "stability": frame_to_frame(frames)}
+            "stability": frame_to_frame(frames),
+            # Which photographs the confident wrong frames come from (ok, > 5 deg), most first.
+            "wrong_by_image": dict(Counter(f.image for f in ok if f.error_deg > WRONG_DEG).most_common())}
 
 
 def _lsd_median(frames):
@@ -139,6 +141,9 @@ def print_sequences(s: dict) -> None:
                  f"{_fmt(p['median_ms'], '.1f')} ms" for name, p in parts]
         print(f"  tracking {mode:<3} {m['ok']}/{m['frames']} ok | " + " | ".join(cells)
               + f" | every frame {_fmt(m['median_ms_every_frame'], '.1f')} ms median")
+        if m.get("wrong_by_image"):
+            print(f"  tracking {mode:<3} ok but > 5 deg, by photograph: "
+                  + ", ".join(f"{n} {k}" for n, k in m["wrong_by_image"].items()))
     for mode in ("off", "on"):
         st = s[mode]["stability"]
         j = st["theta_m_jump_deg"] or {}
@@ -367,10 +372,11 @@ def run(args) -> int:
         print_sequences(out["sequences"])
         for mode, m in out["sequences_out_of_frame"].items():
             if m["frames"]:
-                w = m["ok_all"]["wrong_ok"]
-                wrong_images = len({f.image for f in seq_out[mode] if f.status == "ok" and f.error_deg > WRONG_DEG})
+                w, by = m["ok_all"]["wrong_ok"], m["wrong_by_image"]
+                half = {r.image: r.half for r in mrows}
+                names = ", ".join(f"{n} {k} ({half.get(n, '?')})" for n, k in by.items())
                 print(f"  out of frame ({m['images']} yud-more photographs), tracking {mode}: {m['ok']}/{m['frames']} "
-                      f"frames ok, {w} of them ok but > 5 deg (from {wrong_images} photographs)")
+                      f"frames ok, {w} of them ok but > 5 deg (from {len(by)} photographs{': ' + names if by else ''})")
     if all_ms:
         print(f"Time: median {out['median_ms']:.1f} ms/image (YUD, ours)"
               + (f"; Lu2017 {out['peer_lu2017']['median_ms']:.1f} ms/image" if peer_ok else ""))
