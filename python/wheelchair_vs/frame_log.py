@@ -5,8 +5,9 @@ in pixels of the input image; ``x_f``, ``y_f``, ``rho_m`` normalized; ``theta_l`
 rad; ``width_m`` in m; ``valid_*`` 0/1; ``confidence`` in [0, 1]; ``frame_rival``: the best other Manhattan
 frame's horizon vote over the winning frame's, which the integrity check refuses above ``max_rival_ratio``,
 docs/perception-integrity.md; nan when the scene has no rival frame; a tracked frame keeps its detection's),
-the weights ``h_xf``, ``h_thetam`` of eq (9), the user's command ``u_op`` (m/s), ``omega_op`` (rad/s) and the device state, the command sent ``u``, ``omega``,
-the correction ``u_c``, ``omega_c`` (§6.3), the force ``f_x``, ``f_y`` (N), the gate that decided the command,
+the weights ``h_xf``, ``h_thetam`` of eq (9), the user's command ``u_op`` (m/s), ``omega_op`` (rad/s) and the
+device state, the command sent ``u``, ``omega``, the correction ``u_c``, ``omega_c`` (§6.3), the force ``f_x``,
+``f_y`` (N), the gate that decided the command,
 the safety layer's state and reasons, the law's own command ``u_law``, ``omega_law`` (before the safety layer
 and the gate), the latency (ms) and the per-stage timings ``ms_<stage>`` (ms).
 
