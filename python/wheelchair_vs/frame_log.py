@@ -4,7 +4,8 @@ Columns (units): ``t`` (s since the first frame), ``stamp`` (capture time, s), t
 in pixels of the input image; ``x_f``, ``y_f``, ``rho_m`` normalized; ``theta_l``, ``theta_r``, ``theta_m`` in
 rad; ``width_m`` in m; ``valid_*`` 0/1; ``confidence`` in [0, 1]; ``frame_rival``: the best other Manhattan
 frame's horizon vote over the winning frame's, which the integrity check refuses above ``max_rival_ratio``,
-docs/perception-integrity.md; nan when the scene has no rival frame; a tracked frame keeps its detection's),
+docs/perception-integrity.md; 0 when no other frame has votes, nan when no horizon vote was made; a tracked
+frame keeps its detection's),
 the weights ``h_xf``, ``h_thetam`` of eq (9), the user's command ``u_op`` (m/s), ``omega_op`` (rad/s) and the
 device state, the command sent ``u``, ``omega``, the correction ``u_c``, ``omega_c`` (§6.3), the force ``f_x``,
 ``f_y`` (N), the gate that decided the command,

@@ -18,8 +18,8 @@ def register(subparsers) -> None:
                     "status ('ok', 'no_vanishing_point', 'no_boundary', 'not_a_corridor', 'inconsistent_width'; "
                     "all but 'ok' mean the features are not valid), message (why), confidence (in [0, 1], "
                     "calibrated: higher means a lower error; 0 when not valid), frame_rival (the best other "
-                    "Manhattan frame's vote over the winner's, or null; above max_rival_ratio the scene is "
-                    "refused as ambiguous), ms.")
+                    "Manhattan frame's vote over the winner's, 0 when no other frame has votes, null when no "
+                    "horizon vote was made; above max_rival_ratio the scene is refused as ambiguous), ms.")
     p.add_argument("images", metavar="IMAGE", nargs="+", help="image files (the camera's size)")
     p.add_argument("--camera", metavar="FILE", required=True,
                    help="calibration: ROS camera_info YAML, OpenCV YAML, JSON camera block or ViSP XML")
@@ -48,8 +48,9 @@ def result_json(path: str, res, ms: float) -> dict:
         "status": str(res.status),
         "message": str(res.message),
         "confidence": float(f.confidence),
-        # The best other Manhattan frame's vote over the winner's (None: no rival); above the perception's
-        # max_rival_ratio the scene is refused as ambiguous (docs/perception-integrity.md).
+        # The best other Manhattan frame's vote over the winner's (0: no other frame has votes; None: no horizon
+        # vote was made); above the perception's max_rival_ratio the scene is refused as ambiguous
+        # (docs/perception-integrity.md).
         "frame_rival": _num(f.frame_rival),
         "ms": ms,
     }
