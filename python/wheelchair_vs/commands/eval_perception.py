@@ -370,10 +370,10 @@ def run(args) -> int:
               f"max {et.max():.4f} rad")
     if seq is not None:
         print_sequences(out["sequences"])
+        half = {r.image: r.half for r in mrows}
         for mode, m in out["sequences_out_of_frame"].items():
             if m["frames"]:
                 w, by = m["ok_all"]["wrong_ok"], m["wrong_by_image"]
-                half = {r.image: r.half for r in mrows}
                 names = ", ".join(f"{n} {k} ({half.get(n, '?')})" for n, k in by.items())
                 print(f"  out of frame ({m['images']} yud-more photographs), tracking {mode}: {m['ok']}/{m['frames']} "
                       f"frames ok, {w} of them ok but > 5 deg (from {len(by)} photographs{': ' + names if by else ''})")
