@@ -53,7 +53,7 @@ CorridorVerdict check_forward_direction(const Eigen::Vector3d& d, const Manhatta
         v.check = CorridorCheck::NotACorridor;
         v.reason = fmt("not a corridor ahead: the scene's horizontal directions are ambiguous (a frame %.0f deg "
                        "from the best one has %.0f %% of its vote)",
-                       deg(std::abs(std::remainder(h.rival_azimuth - h.forward_azimuth, M_PI / 2))),
+                       deg(frame_gap(h.rival_azimuth, h.forward_azimuth)),
                        100.0 * h.rival_ratio());
         return v;
     }

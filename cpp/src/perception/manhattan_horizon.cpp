@@ -15,6 +15,7 @@ void ManhattanHorizonParams::validate() const {
 }
 
 double azimuth_gap(double a, double b) { return std::abs(std::remainder(a - b, M_PI)); }
+double frame_gap(double a, double b) { return std::abs(std::remainder(a - b, M_PI / 2)); }
 
 double ManhattanHorizon::azimuth(const Eigen::Vector3d& d) const {
     return std::remainder(std::atan2(d.dot(e2), d.dot(e1)), M_PI);
@@ -85,7 +86,7 @@ ManhattanHorizon estimate_manhattan_horizon(const std::vector<LineSegment>& segm
     int rival = -1;
     double rival_s = 0.0;
     for (int k = 0; k < half; ++k) {
-        if (std::abs(std::remainder((k - best) * M_PI / n, M_PI / 2)) < p.rival_gap_rad) continue;
+        if (frame_gap((k - best) * M_PI / n, 0.0) < p.rival_gap_rad) continue;  // bins apart first, as before
         const double s2 = sm[k] + sm[(k + half) % n];
         if (s2 > rival_s) {
             rival_s = s2;

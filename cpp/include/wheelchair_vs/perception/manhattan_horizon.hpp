@@ -65,6 +65,8 @@ struct ManhattanHorizon {
 
 // |φ_a - φ_b| folded to [0, π/2] (undirected azimuths), in [rad].
 double azimuth_gap(double a, double b);
+// |φ_a - φ_b| folded to [0, π/4]: how far apart two Manhattan frames are (a frame repeats every π/2), in [rad].
+double frame_gap(double a, double b);
 
 // segments: non-vertical, rectified pixels; vertical: the unit vertical direction to use.
 ManhattanHorizon estimate_manhattan_horizon(const std::vector<LineSegment>& segments, const Eigen::Vector3d& vertical,
