@@ -176,3 +176,26 @@ def test_a_floor_edge_a_few_pixels_off_the_ray_is_tracked_through_camera_artifac
     assert len(tracked) >= 18, f"{len(tracked)} of 30 tracked"
     assert max(tracked) < 2.0
     assert len(run(tracking_piece_fit_px=2.0)) <= 12  # the old tolerance: the chain of detections
+
+
+def test_every_timing_stage_has_a_frame_log_column_whichever_frame_comes_first(sequence, tmp_path):
+    """frame_log.STAGES names every stage the pipeline times (perceive and step, tracked and detected frames),
+    so a chair log whose first row is a full detection still has the tracked frames' ms_track, and a log
+    whose first row had no frame still has the stage columns."""
+    from wheelchair_vs.frame_log import STAGES, FrameLogger, read_log
+
+    cam, frames = sequence
+    results = _run(cam, frames[:8])
+    pipe = Pipeline(cam, ControlParams.paper_defaults(), PerceptionParams(tracking=True))
+    stepped = [pipe.step(f.image, t=f.t, u_op=0.3, omega_op=0.0) for f in frames[:4]]
+    seen = {k for r in results + stepped for k in r.timings_ms}
+    assert {"track", "lsd", "control", "total"} <= seen and seen <= set(STAGES)
+    with FrameLogger(tmp_path / "log.csv") as log:
+        log.write({"t": 0.0, "status": "no_frame"})  # a tick before the first frame: no timings
+        for r in results:
+            log.write({"t": 1.0, "status": r.status, **{f"ms_{k}": v for k, v in r.timings_ms.items()}})
+    back = read_log(tmp_path / "log.csv")
+    assert all(f"ms_{s}" in back for s in STAGES)
+    tracked = np.array([False] + [r.tracked for r in results])
+    assert tracked.any() and np.isfinite(back["ms_track"][tracked]).all()
+    assert np.isnan(back["ms_lsd"][tracked]).all() and np.isfinite(back["ms_lsd"][1:][~tracked[1:]]).all()

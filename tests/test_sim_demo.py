@@ -1,6 +1,7 @@
 """``wheelchair-vs demo`` and ``evaluate`` (short versions) run and write metrics.json in the issue's format."""
 import json
-import math
+
+import numpy as np
 
 from wheelchair_vs.cli import main
 
@@ -60,6 +61,18 @@ def test_demo_writes_report_video_and_metrics(tmp_path, capsys):
     assert len(log["t"]) > 10 and {"clearance", "x_f_gt", "x", "y"} <= set(log)
     assert set(log["safety_state"]) <= {"waiting_for_neutral", "active", "degraded", "stopping"}
     assert main(["plot", str(out / "log_assist.csv"), "--out", str(tmp_path / "fig")]) == 0
+    # every chair column is filled, as in the chair's own log (ChairLoop's record of each frame)
+    ok = log["status"] == "ok"
+    assert ok.sum() > 10
+    for c in ("stamp", "frame", "vp_u", "vp_v", "y_f", "rho_m", "frame_rival", "latency_ms", "joystick_age_s"):
+        assert np.isfinite(log[c][ok]).all(), c
+    assert (log["valid_vp"][ok] == 1).all() and set(log["gate"]) <= {"ok", "stop"}
+    assert np.all(np.diff(log["frame"]) >= 0) and log["frame"][-1] == len(log["t"])
+    tracked = np.isfinite(log["ms_track"]) & np.isnan(log["ms_lsd"])
+    assert tracked.sum() > 5  # the tracked frames' stage time (line tracking is the default)
+    manual = read_log(out / "log_manual.csv")  # the loop drives nothing there: no supervisor columns
+    assert set(manual["gate"]) == {""} and set(manual["safety_state"]) == {""}
+    assert np.isfinite(manual["vp_u"][manual["status"] == "ok"]).all()
 
 
 def test_evaluate_aggregates_runs_per_mode(tmp_path):

@@ -35,6 +35,12 @@ COLUMNS = [
 ]
 TEXT_COLUMNS = {"device_state", "gate", "status", "safety_state", "safety_reasons"}
 
+# Every stage of PipelineResult.timings_ms, in pipeline order (cpp/src/pipeline.cpp, feature_extractor.cpp):
+# a full detection times lsd, merge and vanishing_point; a tracked frame times track (and the boundaries);
+# `control` only Pipeline.step. The log has a ms_<stage> column for each, whichever frame comes first.
+STAGES = ["rectify", "track", "lsd", "merge", "vanishing_point", "boundaries", "track_calibrate", "control",
+          "total"]
+
 # What the Float64MultiArray on ~features carries, in this order (its layout label lists them too).
 FEATURE_FIELDS = ["stamp", "x_f", "y_f", "theta_m", "rho_m", "theta_l", "theta_r", "vp_u", "vp_v", "width_m",
                   "valid_vp", "valid_left", "valid_right", "confidence", "h_xf", "h_thetam",
@@ -54,7 +60,9 @@ def _fmt(value) -> str:
 
 
 class FrameLogger:
-    """CSV writer. The timing columns ``ms_<stage>`` are fixed by the first row's timings."""
+    """CSV writer. The timing columns are ``ms_<stage>`` for every stage of STAGES, then any other ``ms_*`` key
+    of the first row (a tracked frame's stages and a detected frame's share the header, and a first row
+    without a frame still gives the timing columns)."""
 
     def __init__(self, path, extra_columns: Iterable[str] = ()) -> None:
         self.path = Path(path)
@@ -68,7 +76,8 @@ class FrameLogger:
     def write(self, record: Dict) -> None:
         if self._writer is None:
             extra = [c for c in self._extra if c not in COLUMNS]
-            timings = [k for k in record if k.startswith("ms_") and k not in extra]
+            timings = [f"ms_{s}" for s in STAGES if f"ms_{s}" not in extra]
+            timings += [k for k in record if k.startswith("ms_") and k not in extra and k not in timings]
             self.columns = COLUMNS + extra + timings
             self._writer = csv.writer(self._file)
             self._writer.writerow(self.columns)
@@ -81,7 +90,8 @@ class FrameLogger:
         if self._file.closed:
             return
         if self._writer is None:  # no frame: still a valid, empty log
-            csv.writer(self._file).writerow(COLUMNS + [c for c in self._extra if c not in COLUMNS])
+            extra = [c for c in self._extra if c not in COLUMNS]
+            csv.writer(self._file).writerow(COLUMNS + extra + [f"ms_{s}" for s in STAGES if f"ms_{s}" not in extra])
         self._file.close()
 
     def __enter__(self):

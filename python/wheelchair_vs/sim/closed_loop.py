@@ -172,6 +172,7 @@ class RunLog:
         self.xf_interval = None
         self.theta_star = math.nan
         self.perceived = True  # False: a manual batch run that rendered no frames and ran no perception
+        self.chair_records: list[dict] = []  # ChairLoop's frame-log row of every frame (frame_log.COLUMNS)
 
     def add(self, **kw) -> None:
         unknown = set(kw) - set(self.COLUMNS)
@@ -359,6 +360,7 @@ def run(sc: Scenario, mode: str, frame_callback: Optional[Callable] = None, prog
         result = reading.result if reading is not None else None
         feats = getattr(result, "features", None)
         rec = out.record
+        log.chair_records.append(rec)
         u_op, omega_op = float(cmd.u_op), float(cmd.omega_op)
         if mode == "manual":
             # No assistance: the stick drives the chair (the chair's own controller, not ours).

@@ -11,6 +11,9 @@ from ..plots import plot_runs as plot_run_figures
 
 __all__ = ["plot_runs", "write_log_csv", "MODE_COLOURS"]
 
+# ChairLoop's record beyond frame_log.COLUMNS (loop.ChairLoop._record; the ROS node logs the first four too).
+CHAIR_EXTRA_COLUMNS = ("frame_freshness", "joystick_freshness", "joystick_age_s", "new_frame", "odom_used")
+
 
 def plot_runs(logs, world, out: Path) -> list[Path]:
     """Writes the figures for a list of runs (one per mode) into `out`: plots.plot_runs's, then the map; returns
@@ -52,14 +55,30 @@ def plot_runs(logs, world, out: Path) -> list[Path]:
 
 def write_log_csv(log, path: Path) -> Path:
     """A simulated run as the chair's frame log (frame_log.FrameLogger: the same columns and writer as ``run``
-    and the ROS node, so ``wheelchair-vs plot`` reads it), plus the simulator's own columns (pose, ground truth,
-    clearance, render time)."""
+    and the ROS node, so ``wheelchair-vs plot`` and a chair log's readers read it), plus the simulator's own
+    columns (pose, ground truth, clearance, render time).
+
+    Every frame-log column is ChairLoop's record of that frame (``RunLog.chair_records``: stamp, vanishing
+    point, validity flags, frame_rival, the supervisor's gate and reasons, latency, per-stage ``ms_*`` and the
+    node's freshness columns), but for what the simulated chair did, which the RunLog holds: the command
+    applied (u, omega; in manual mode the stick's), the force applied (0 without haptics), the correction
+    applied and the status (``no_new_frame`` between frames). In manual mode nothing of the loop drives the
+    chair, so its supervisor columns (safety_state, gate, safety_reasons) are empty; the law's own columns
+    (h, u_law, omega_law) still say what it computed."""
     from ..frame_log import COLUMNS, FrameLogger
 
     keys = list(log.cols.keys())
-    with FrameLogger(path, extra_columns=[k for k in keys if k not in COLUMNS]) as out:
-        for i in range(len(log.cols["t"])):
-            row = {k: float(log.cols[k][i]) for k in keys}
+    n = len(log.cols["t"])
+    records = list(getattr(log, "chair_records", ()))
+    records = records if len(records) == n else [{}] * n  # a RunLog built by hand: the simulator's columns only
+    chair_extra = [k for k in CHAIR_EXTRA_COLUMNS if n and k in records[0]]
+    manual = log.mode == "manual"
+    with FrameLogger(path, extra_columns=chair_extra + [k for k in keys if k not in COLUMNS]) as out:
+        for i in range(n):
+            row = {k: v for k, v in records[i].items() if k in COLUMNS or k in chair_extra or k.startswith("ms_")}
+            row.update({k: float(log.cols[k][i]) for k in keys})
             row.update(status=log.status[i], safety_state=log.safety_state[i])
+            if manual:
+                row.update(gate="", safety_reasons="")
             out.write(row)
     return Path(path)
