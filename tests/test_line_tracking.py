@@ -199,3 +199,38 @@ def test_every_timing_stage_has_a_frame_log_column_whichever_frame_comes_first(s
     tracked = np.array([False] + [r.tracked for r in results])
     assert tracked.any() and np.isfinite(back["ms_track"][tracked]).all()
     assert np.isnan(back["ms_lsd"][tracked]).all() and np.isfinite(back["ms_lsd"][1:][~tracked[1:]]).all()
+
+
+def test_a_high_resolution_camera_is_perceived_at_the_working_width_and_tracks_as_at_640():
+    """A 1280x960 camera (the simulator's lens, the same field of view) on the same drive: frames wider than
+    PerceptionParams.working_width (640) are perceived through the camera resized to it, so the pixel
+    thresholds tuned at 640 px hold: every frame valid, tracked about as often as at 640x480, the features as
+    accurate, and the pixel outputs in the 1280 image's own pixels (the truth's vanishing point there)."""
+    from wheelchair_vs.corridor_sequence import sequence_camera
+
+    big = sequence_camera(1280, 960)
+    cam, frames = render_sequence(n_frames=16, camera=big)
+    pipe = Pipeline(cam, ControlParams.paper_defaults(), PerceptionParams(tracking=True))
+    assert (pipe.camera.width, pipe.working_camera.width, pipe.working_camera.height) == (1280, 640, 480)
+    assert pipe.working_camera.dist == pytest.approx(list(cam.dist))
+    results = [pipe.perceive(f.image, f.t) for f in frames]
+    small_cam, small_frames = render_sequence(n_frames=16)
+    small = _run(small_cam, small_frames)
+    assert all(r.features.valid for r in results)
+    assert sum(r.tracked for r in results) >= sum(r.tracked for r in small) - 2
+    for r, f in zip(results, frames):
+        assert math.degrees(abs(math.atan(r.features.x_f) - math.atan(f.truth.x_f))) < 1.0, f.t
+        assert math.degrees(abs(r.features.theta_m - f.truth.theta_m)) < 1.0, f.t
+    # the vanishing point in the input (distorted) 1280 image: its own direction (x_f, y_f) projected by OpenCV
+    # through the 1280 camera (the truth's lies within the 1 degree above: 12 px at this focal length)
+    import cv2
+
+    K = np.array([[cam.fx, 0, cam.cx], [0, cam.fy, cam.cy], [0, 0, 1.0]])
+    for r in results:
+        px, _ = cv2.projectPoints(np.array([[r.features.x_f, r.features.y_f, 1.0]]), np.zeros(3), np.zeros(3), K,
+                                  np.array(cam.dist, float))
+        assert np.hypot(*(np.array(r.features.vp_px) - px.ravel())) < 0.5, (r.features.vp_px, px.ravel())
+    with pytest.raises(Exception, match="working_width = 100"):
+        Pipeline(cam, ControlParams.paper_defaults(), PerceptionParams(working_width=100))
+    own = Pipeline(cam, ControlParams.paper_defaults(), PerceptionParams(working_width=0))
+    assert own.working_camera.width == 1280

@@ -112,6 +112,9 @@ void bind_perception(py::module_& m) {
            "EDLines: largest RMS line-fit error, in [px] at the processing scale");
     nested(fp, "processing_scale", &FeatureParams::lsd, &LineSegmentDetectorParams::processing_scale,
            "scale LSD runs at, in (0, 1]");
+    fp.def_readwrite("working_width", &FeatureParams::working_width,
+                     "frames wider are resized to this width before perception (the pixel thresholds were tuned at "
+                     "640 px), in [px]; 0: every frame at its own size");
     nested(fp, "lsd_refine", &FeatureParams::lsd, &LineSegmentDetectorParams::refine,
            "");
     nested(fp, "min_length_px", &FeatureParams::lsd, &LineSegmentDetectorParams::min_length_px,
@@ -322,6 +325,9 @@ void bind_perception(py::module_& m) {
         .def_property_readonly("corridor_width",
                                [](const PyPipeline& p) { return p.pipe.feature_params().corridor_width; }, "[m]")
         .def_property_readonly("camera", [](const PyPipeline& p) { return p.pipe.camera(); })
+        .def_property_readonly("working_camera", [](const PyPipeline& p) { return p.pipe.working_camera(); },
+                               "the camera the features are computed through: camera resized to the perception's "
+                               "working_width when the frames are wider, else camera")
         .def_property_readonly("theta_star", [](const PyPipeline& p) { return p.pipe.controller().theta_star(); })
         .def_property_readonly("xf_interval", [](const PyPipeline& p) { return p.pipe.controller().xf_interval(); })
         .def_property_readonly("theta_interval",

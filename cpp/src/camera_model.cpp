@@ -26,6 +26,20 @@ bool CameraModel::has_distortion() const {
 
 double CameraModel::horizontal_fov() const { return 2.0 * std::atan(width / (2.0 * fx)); }
 
+CameraModel CameraModel::resized(int w, int h) const {
+    if (w <= 0 || h <= 0)
+        throw Error("resized camera size " + std::to_string(w) + "x" + std::to_string(h) + " must be positive");
+    const double sx = static_cast<double>(w) / width, sy = static_cast<double>(h) / height;
+    CameraModel c = *this;
+    c.width = w;
+    c.height = h;
+    c.fx = fx * sx;
+    c.fy = fy * sy;
+    c.cx = (cx + 0.5) * sx - 0.5;
+    c.cy = (cy + 0.5) * sy - 0.5;
+    return c;
+}
+
 CameraModel CameraModel::from_fov(int w, int h, double hfov_rad) {
     require_in_range("hfov_rad", hfov_rad, 1e-3, M_PI - 1e-3);
     CameraModel c;

@@ -32,13 +32,46 @@ FeatureParams with_control(FeatureParams f, const ControlParams& c) {
 
 using Clock = std::chrono::steady_clock;
 
+// FeatureParams::working_width: the camera as seen through a frame resized to that width (aspect kept).
+CameraModel working_camera_of(const CameraModel& camera, const FeatureParams& f) {
+    camera.validate();
+    if (f.working_width != 0 && (f.working_width < 160 || f.working_width > 8192))
+        throw Error("working_width = " + std::to_string(f.working_width) + " must be 0 (off) or in [160, 8192] px");
+    if (f.working_width == 0 || camera.width <= f.working_width) return camera;
+    const int h = std::max(1, static_cast<int>(std::lround(static_cast<double>(camera.height) * f.working_width /
+                                                           camera.width)));
+    return camera.resized(f.working_width, h);
+}
+
+// Pixel fields of the features from one image's pixels to another's, sizes in ratio (sx, sy) = to / from
+// (cv::resize's pixel centres).
+void rescale_pixels(CorridorFeatures& f, double sx, double sy) {
+    auto u = [sx](double& x) { x = (x + 0.5) * sx - 0.5; };
+    auto v = [sy](double& y) { y = (y + 0.5) * sy - 0.5; };
+    u(f.vp_u);
+    v(f.vp_v);
+    for (auto* s : {&f.left_boundary, &f.right_boundary}) {
+        u((*s)[0]);
+        v((*s)[1]);
+        u((*s)[2]);
+        v((*s)[3]);
+    }
+    v(f.floor_end_v);
+    u(f.forward_u);
+}
+
 }  // namespace
 
 Pipeline::Pipeline(const CameraModel& camera, const ControlParams& control, const FeatureParams& features)
-    : rectifier_(camera), extractor_(camera, with_control(features, control)), controller_(control) {
+    : input_camera_(camera),
+      rectifier_(working_camera_of(camera, features)),
+      extractor_(rectifier_.camera(), with_control(features, control)),
+      controller_(control) {
+    sx_ = static_cast<double>(rectifier_.camera().width) / camera.width;
+    sy_ = static_cast<double>(rectifier_.camera().height) / camera.height;
     // Speed: rectify straight to the processing scale (one remap of a quarter of the pixels at 1/2).
     const cv::Size small = extractor_.processing_size();
-    downscaled_ = small != cv::Size(camera.width, camera.height);
+    downscaled_ = small != cv::Size(rectifier_.camera().width, rectifier_.camera().height);
     if (downscaled_) rectifier_.prepare_downscaled(small);
 }
 
@@ -76,10 +109,11 @@ PipelineResult Pipeline::perceive(const cv::Mat& image, double t, FeatureDetails
     if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
         throw Error("image type " + std::to_string(image.type()) +
                     " is neither 8-bit gray (CV_8UC1) nor 8-bit BGR (CV_8UC3)");
-    const CameraModel& cam = rectifier_.camera();
-    if (image.cols != cam.width || image.rows != cam.height)
+    if (image.cols != input_camera_.width || image.rows != input_camera_.height)
         throw Error("image size " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
-                    " does not match the camera's " + std::to_string(cam.width) + "x" + std::to_string(cam.height));
+                    " does not match the camera's " + std::to_string(input_camera_.width) + "x" +
+                    std::to_string(input_camera_.height));
+    const CameraModel& cam = rectifier_.camera();  // the working camera
     if (has_last_t_ && t < last_t_) extractor_.reset();  // a new sequence: the filter must not mix them
     has_last_t_ = true;
     last_t_ = t;
@@ -93,6 +127,10 @@ PipelineResult Pipeline::perceive(const cv::Mat& image, double t, FeatureDetails
     if (image.channels() == 3) {
         cv::cvtColor(image, gray_, cv::COLOR_BGR2GRAY);
         gray = &gray_;
+    }
+    if (sx_ < 1.0 || sy_ < 1.0) {  // wider than working_width: perceived at the working size
+        cv::resize(*gray, work_, cv::Size(cam.width, cam.height), 0, 0, cv::INTER_AREA);
+        gray = &work_;
     }
     if (downscaled_)
         rectifier_.rectify_downscaled(*gray, rectified_);
@@ -146,6 +184,7 @@ PipelineResult Pipeline::perceive(const cv::Mat& image, double t, FeatureDetails
     const bool width_rejected = f.check == CorridorCheck::InconsistentWidth;
     if (f.valid_left || (width_rejected && std::isfinite(f.theta_l))) map_segment(f.left_boundary);
     if (f.valid_right || (width_rejected && std::isfinite(f.theta_r))) map_segment(f.right_boundary);
+    if (sx_ != 1.0 || sy_ != 1.0) rescale_pixels(f, 1.0 / sx_, 1.0 / sy_);  // working -> input image
     r.features = f;
 
     if (f.check == CorridorCheck::NotACorridor) {
@@ -179,7 +218,19 @@ cv::Mat Pipeline::overlay(const cv::Mat& image, const PipelineResult& result, co
     in.xf_interval = controller_.xf_interval();
     in.theta_interval = controller_.theta_interval();
     if (result.status != PipelineStatus::Ok) in.status = result.message;
-    return overlay_copy(image, in, rectifier_);
+    if (sx_ == 1.0 && sy_ == 1.0) return overlay_copy(image, in, rectifier_);
+    // A frame perceived at the working size: drawn there, then shown at the input's size.
+    if (image.cols != input_camera_.width || image.rows != input_camera_.height)
+        throw Error("overlay: image size " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                    " does not match the camera's " + std::to_string(input_camera_.width) + "x" +
+                    std::to_string(input_camera_.height));
+    cv::Mat small, drawn;
+    const CameraModel& w = rectifier_.camera();
+    cv::resize(image, small, cv::Size(w.width, w.height), 0, 0, cv::INTER_AREA);
+    rescale_pixels(in.features, sx_, sy_);
+    if (in.truth) rescale_pixels(*in.truth, sx_, sy_);
+    cv::resize(overlay_copy(small, in, rectifier_), drawn, image.size(), 0, 0, cv::INTER_LINEAR);
+    return drawn;
 }
 
 }  // namespace wvs

@@ -1208,6 +1208,14 @@ class PerceptionParams:
     @width_tolerance.setter
     def width_tolerance(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+    @property
+    def working_width(self) -> int:
+        """
+        frames wider are resized to this width before perception (the pixel thresholds were tuned at 640 px), in [px]; 0: every frame at its own size
+        """
+    @working_width.setter
+    def working_width(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
 class CorridorFeatures(Features):
     """
     The visual features of one frame (§4) as measured; pixels of the input image.
@@ -1441,6 +1449,11 @@ class Pipeline:
     @property
     def theta_star(self) -> float:
         ...
+    @property
+    def working_camera(self) -> Camera:
+        """
+        the camera the features are computed through: camera resized to the perception's working_width when the frames are wider, else camera
+        """
     @property
     def xf_interval(self) -> Interval:
         ...

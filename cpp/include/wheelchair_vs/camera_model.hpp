@@ -31,6 +31,11 @@ struct CameraModel {
     // Horizontal field of view, in [rad]: 2 atan(width / (2 fx)).
     double horizontal_fov() const;
 
+    // The same camera seen through an image resized to width x height (cv::resize's pixel centres: u' + ½ =
+    // (u + ½) s_x, s_x = width / this->width): fx' = s_x fx, cx' = s_x (cx + ½) - ½, and the same along v.
+    // The distortion acts on normalized coordinates, so it is unchanged. Throws wvs::Error for a size <= 0.
+    CameraModel resized(int width, int height) const;
+
     // A distortion-free camera of the given size and horizontal field of view (rad), centred principal point.
     static CameraModel from_fov(int width, int height, double hfov_rad);
 

@@ -2,6 +2,8 @@
 // On the chair (and in the simulator) only perceive() runs: the SafetySupervisor is the only caller of the
 // law there. step() is the paper's unbounded law, for offline use only (detect, replay without --safety).
 // Rectification and the processing-scale downscaling are one remap (Rectifier::rectify_downscaled).
+// A frame wider than FeatureParams::working_width is first resized to it (INTER_AREA) and perceived through
+// the camera resized alike (working_camera()); pixel outputs are mapped back to the input image.
 // Safety rule: when the features are not valid (no vanishing point, no boundary at all, or a failed
 // integrity check: not a corridor ahead, a width other than W_cor) the pipeline
 // does NOT call the controller and commands no motion: u = ω = 0, force = 0, h = 0, with `status` saying why.
@@ -58,18 +60,22 @@ public:
     // W_cor "estimated once at start" (§6.1), e.g. from features.width_m: re-derives the controller's θ_m
     // intervals and the width used to infer a hidden boundary. In [m].
     void set_corridor_width(double width_m);
-    const CameraModel& camera() const { return rectifier_.camera(); }
+    const CameraModel& camera() const { return input_camera_; }
+    // The camera the features are computed through: camera() resized to working_width, or camera() itself.
+    const CameraModel& working_camera() const { return rectifier_.camera(); }
     const AssistanceController& controller() const { return controller_; }
     const FeatureParams& feature_params() const { return extractor_.params(); }
 
 private:
+    CameraModel input_camera_;
+    double sx_ = 1.0, sy_ = 1.0;  // working / input size (1: frames perceived at their own size)
     Rectifier rectifier_;
     FeatureExtractor extractor_;
     AssistanceController controller_;
     bool downscaled_ = false;  // rectification writes the processing-scale image directly
     bool has_last_t_ = false;
     double last_t_ = 0.0;
-    cv::Mat gray_, rectified_;  // reused buffers
+    cv::Mat gray_, work_, rectified_;  // reused buffers
 };
 
 }  // namespace wvs

@@ -22,6 +22,8 @@ void FeatureParams::validate() const {
     floor_end.validate();
     check.validate();
     tracking.validate();
+    if (working_width != 0 && (working_width < 160 || working_width > 8192))
+        throw Error("working_width = " + std::to_string(working_width) + " must be 0 (off) or in [160, 8192] px");
 }
 
 namespace {

@@ -43,6 +43,11 @@ struct FeatureParams {
     FloorEndParams floor_end;
     CorridorCheckParams check;      // integrity checks (corridor_check.hpp)
     LineTrackerParams tracking;     // line tracking between full detections (line_tracker.hpp)
+    // Frames wider than this are resized to it (INTER_AREA, aspect kept) before anything else, and perceived
+    // through the camera resized alike (CameraModel::resized): the thresholds in pixels (segment lengths,
+    // merge gaps, boundary feet, tracking strips) were tuned on 640-pixel-wide frames, and LSD's cost grows
+    // with the pixels. In [px]; 0: every frame at its own size. Used by the Pipeline.
+    int working_width = 640;
 
     void validate() const;  // throws wvs::Error naming the first bad field
 };
