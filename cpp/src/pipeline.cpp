@@ -35,8 +35,7 @@ using Clock = std::chrono::steady_clock;
 // FeatureParams::working_width: the camera as seen through a frame resized to that width (aspect kept).
 CameraModel working_camera_of(const CameraModel& camera, const FeatureParams& f) {
     camera.validate();
-    if (f.working_width != 0 && (f.working_width < 160 || f.working_width > 8192))
-        throw Error("working_width = " + std::to_string(f.working_width) + " must be 0 (off) or in [160, 8192] px");
+    f.validate();
     if (f.working_width == 0 || camera.width <= f.working_width) return camera;
     const int h = std::max(1, static_cast<int>(std::lround(static_cast<double>(camera.height) * f.working_width /
                                                            camera.width)));
@@ -64,7 +63,7 @@ void rescale_pixels(CorridorFeatures& f, double sx, double sy) {
 
 Pipeline::Pipeline(const CameraModel& camera, const ControlParams& control, const FeatureParams& features)
     : input_camera_(camera),
-      rectifier_(working_camera_of(camera, features)),
+      rectifier_(working_camera_of(camera, with_control(features, control))),
       extractor_(rectifier_.camera(), with_control(features, control)),
       controller_(control) {
     sx_ = static_cast<double>(rectifier_.camera().width) / camera.width;
