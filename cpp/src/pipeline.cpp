@@ -59,6 +59,14 @@ void rescale_pixels(CorridorFeatures& f, double sx, double sy) {
     u(f.forward_u);
 }
 
+// Throws wvs::Error naming both sizes when the image is not the camera's size.
+void require_camera_size(const cv::Mat& image, const CameraModel& camera, const char* what) {
+    if (image.cols != camera.width || image.rows != camera.height)
+        throw Error(std::string(what) + "image size " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                    " does not match the camera's " + std::to_string(camera.width) + "x" +
+                    std::to_string(camera.height));
+}
+
 }  // namespace
 
 Pipeline::Pipeline(const CameraModel& camera, const ControlParams& control, const FeatureParams& features)
@@ -108,10 +116,7 @@ PipelineResult Pipeline::perceive(const cv::Mat& image, double t, FeatureDetails
     if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
         throw Error("image type " + std::to_string(image.type()) +
                     " is neither 8-bit gray (CV_8UC1) nor 8-bit BGR (CV_8UC3)");
-    if (image.cols != input_camera_.width || image.rows != input_camera_.height)
-        throw Error("image size " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
-                    " does not match the camera's " + std::to_string(input_camera_.width) + "x" +
-                    std::to_string(input_camera_.height));
+    require_camera_size(image, input_camera_, "");
     const CameraModel& cam = rectifier_.camera();  // the working camera
     if (has_last_t_ && t < last_t_) extractor_.reset();  // a new sequence: the filter must not mix them
     has_last_t_ = true;
@@ -219,10 +224,7 @@ cv::Mat Pipeline::overlay(const cv::Mat& image, const PipelineResult& result, co
     if (result.status != PipelineStatus::Ok) in.status = result.message;
     if (sx_ == 1.0 && sy_ == 1.0) return overlay_copy(image, in, rectifier_);
     // A frame perceived at the working size: drawn there, then shown at the input's size.
-    if (image.cols != input_camera_.width || image.rows != input_camera_.height)
-        throw Error("overlay: image size " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
-                    " does not match the camera's " + std::to_string(input_camera_.width) + "x" +
-                    std::to_string(input_camera_.height));
+    require_camera_size(image, input_camera_, "overlay: ");
     cv::Mat small, drawn;
     const CameraModel& w = rectifier_.camera();
     cv::resize(image, small, cv::Size(w.width, w.height), 0, 0, cv::INTER_AREA);
