@@ -1052,6 +1052,35 @@ def test_camera_info_topic_gives_the_calibration_when_no_file_is_given(ros, tmp_
         node.stop()
 
 
+def test_a_1280_pixel_camera_on_the_chair_gives_the_supervised_law_and_its_own_pixels(ros, tmp_path, photo,
+                                                                                     camera_file):
+    """A 1280x960 camera on the chair (camera_info of the YUD camera resized, the photo upscaled): a Pipeline
+    of that camera perceives at the working width (PerceptionParams.working_width, 640); the node, calibrated
+    from the camera_info, drives cmd_vel by the supervised law of the photo's features as that Pipeline gives
+    them, and its ~features report the vanishing point in the 1280 image's pixels."""
+    big = cv2.resize(photo, (1280, 960), interpolation=cv2.INTER_CUBIC)
+    c = json.loads(Path(camera_file).read_text())["camera"]
+    sx = 1280 / c["width"]
+    resized = dict(width=1280, height=960, fx=c["fx"] * sx, fy=c["fy"] * sx, cx=(c["cx"] + 0.5) * sx - 0.5,
+                   cy=(c["cy"] + 0.5) * sx - 0.5, distortion=None)
+    big_file = tmp_path / "camera_1280.json"
+    big_file.write_text(json.dumps({"camera": resized}))
+    pipe = Pipeline(Camera.from_file(str(big_file)), ControlParams.paper_defaults())
+    assert pipe.working_camera.width == 640
+    features = offline_features(big, big_file)
+    node = NodeUnderTest(ros, "/bigtest", [], tmp_path)
+    try:
+        node.drive(0.6, image=big, axes=[0.0, 0.0], info=camera_info_msg(big_file))
+        t0, t1 = node.drive(2.5, image=big, axes=[0.0, 1.0], info=camera_info_msg(big_file))
+        rows = feature_rows(node.feats, t0 + 1.2, t1)
+        assert_commands_are_the_supervised_law(node.cmd.between(t0 + 1.2, t1), rows, features, MAX_U)
+        vp = np.array([[r["vp_u"], r["vp_v"]] for r in rows])
+        assert len(vp) > 10 and np.all(np.hypot(*(vp - np.array(features.vp_px)).T) < 15.0)  # 1280-pixel image
+        assert np.all(vp[:, 0] > 700)  # u = 736 here, 368 in the photo's 640 pixels
+    finally:
+        node.stop()
+
+
 def test_a_bad_camera_info_is_refused_cmd_vel_stays_zero_and_a_good_one_then_calibrates(ros, tmp_path, photo,
                                                                                          features):
     """A camera_info with a NaN fx: the node's callback logs the refusal naming the value and lives, cmd_vel
