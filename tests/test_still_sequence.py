@@ -290,3 +290,35 @@ def test_the_sequence_summary_names_the_photographs_its_wrong_frames_come_from(c
     assert s["ok_all"]["wrong_ok"] == sum(s["wrong_by_image"].values()) == 3
     print_sequences({"off": s, "on": s})
     assert "tracking on  ok but > 5 deg, by photograph: B.jpg 2, A.jpg 1" in capsys.readouterr().out
+
+
+def test_an_upscaled_photograph_is_a_higher_resolution_camera_of_the_same_scene_perceived_alike():
+    """photo_sequence(upscale=2): 1280x960 frames seen through the photograph's camera resized alike (the truth's
+    direction projects where the frame shows it, the same place in the scene as at 640x480), and
+    evaluate_sequences on them (the pipeline perceiving at its working width) answers as at the photograph's
+    own size: same statuses on most frames, errors within half a degree. An upscale below 1 is refused."""
+    import json
+
+    from corridor_scene import shared_data
+    from wheelchair_vs import perception_eval as ev
+    from wheelchair_vs.camera import Camera
+
+    root = shared_data("yud-indoor")
+    doc = json.loads((root / "ground_truth.json").read_text())
+    cam = Camera.from_dict(doc, source=root / "ground_truth.json")
+    item = sorted(doc["images"], key=lambda i: i["image"])[0]
+    small, vsmall = ev.photo_sequence(root, item, cam, n_frames=3)
+    big, vbig = ev.photo_sequence(root, item, cam, n_frames=3, upscale=2.0)
+    assert big.frames[0].shape[:2] == (960, 1280) and (vbig.width, vbig.height) == (1280, 960)
+    assert vbig.fx == pytest.approx(2 * vsmall.fx) and vbig.cx + 0.5 == pytest.approx(2 * (vsmall.cx + 0.5))
+    d = big.direction(1, item["forward_direction_camera"])
+    u_big, u_small = vbig.cx + vbig.fx * d[0] / d[2], vsmall.cx + vsmall.fx * d[0] / d[2]
+    assert u_big + 0.5 == pytest.approx(2 * (u_small + 0.5))
+    a = ev.evaluate_sequences(root, True, n_frames=6)
+    b = ev.evaluate_sequences(root, True, n_frames=6, upscale=2.0)
+    assert len(a) == len(b) == 6 * len(doc["images"])
+    same = [(x, y) for x, y in zip(a, b) if x.status == y.status == "ok"]
+    assert len(same) >= 0.8 * sum(x.status == "ok" for x in a)
+    assert np.median([abs(x.error_deg - y.error_deg) for x, y in same]) < 0.5
+    with pytest.raises(WheelchairVsError, match="upscale = 0.5"):
+        ev.photo_sequence(root, item, cam, n_frames=3, upscale=0.5)

@@ -213,19 +213,33 @@ class SequenceFrame:
     theta_r: float = float("nan")
 
 
-def photo_sequence(root: Path, item: dict, cam: Camera, n_frames: int = 30, artifacts=None, **motion):
+def photo_sequence(root: Path, item: dict, cam: Camera, n_frames: int = 30, artifacts=None, upscale: float = 1.0,
+                   **motion):
     """(sequence, camera of its frames): the photograph ``item`` of a YUD set (an entry of its
     ground_truth.json; ``cam`` the set's camera, which must be undistorted) turned into a rotation sequence
     (still_sequence.rotation_sequence: n_frames, artifacts and motion as there), and the zoomed, distortion-free
-    camera its frames are seen through."""
+    camera its frames are seen through. upscale >= 1: the photograph first resized by this factor (INTER_CUBIC)
+    and its camera with it (cv::resize's pixel centres: c' + 1/2 = (c + 1/2) s), as a camera of higher resolution
+    would see the scene (a 640x480 photograph at 2: 1280x960 frames)."""
+    import cv2
+
     from .still_sequence import rotation_sequence
 
     if any(abs(c) > 0 for c in cam.dist):
         raise WheelchairVsError(f"{root}: rotation sequences need an undistorted camera (distortion {cam.dist})")
-    K = np.array([[cam.fx, 0.0, cam.cx], [0.0, cam.fy, cam.cy], [0.0, 0.0, 1.0]])
-    seq = rotation_sequence(_imread(root / item["image"]), K, n_frames=n_frames, artifacts=artifacts, **motion)
+    if not (math.isfinite(upscale) and 1.0 <= upscale <= 8.0):
+        raise WheelchairVsError(f"rotation sequences: upscale = {upscale} must be in [1, 8]")
+    img = _imread(root / item["image"])
+    h, w = img.shape[:2]
+    W, H = int(round(w * upscale)), int(round(h * upscale))
+    sx, sy = W / w, H / h
+    if (W, H) != (w, h):
+        img = cv2.resize(img, (W, H), interpolation=cv2.INTER_CUBIC)
+    K = np.array([[cam.fx * sx, 0.0, (cam.cx + 0.5) * sx - 0.5], [0.0, cam.fy * sy, (cam.cy + 0.5) * sy - 0.5],
+                  [0.0, 0.0, 1.0]])
+    seq = rotation_sequence(img, K, n_frames=n_frames, artifacts=artifacts, **motion)
     kv = seq.K
-    return seq, Camera(cam.width, cam.height, kv[0, 0], kv[1, 1], kv[0, 2], kv[1, 2], [0.0] * 5)
+    return seq, Camera(W, H, kv[0, 0], kv[1, 1], kv[0, 2], kv[1, 2], [0.0] * 5)
 
 
 def sequence_error_deg(seq, vcam: Camera, k: int, item: dict, vp_px) -> float:
@@ -238,7 +252,8 @@ def sequence_error_deg(seq, vcam: Camera, k: int, item: dict, vp_px) -> float:
 
 def evaluate_sequences(root: Path, tracking: bool, perception: Optional[PerceptionParams] = None,
                        n_frames: int = 30, in_frame_only: bool = True, out_of_frame_only: bool = False,
-                       lsd_baseline: bool = False, artifacts=None, **motion) -> list[SequenceFrame]:
+                       lsd_baseline: bool = False, artifacts=None, upscale: float = 1.0,
+                       **motion) -> list[SequenceFrame]:
     """Each photograph of a YUD set turned into a rotation sequence (still_sequence.py: exact, real textures),
     perceived frame after frame as the chair does (Pipeline.perceive, the temporal filter across frames, a reset
     between photographs), tracking on or off. The error of frame k is against R_k^T f of the photograph's truth.
@@ -246,7 +261,8 @@ def evaluate_sequences(root: Path, tracking: bool, perception: Optional[Percepti
     all); motion: rotation_sequence's pan_deg, tilt_deg, period_s, zoom (e.g. pan_deg=0, tilt_deg=0 for a
     still camera). lsd_baseline: also time OpenCV's LSD alone (default parameters, full size, as ``bench``) on
     each frame, after the pipeline's step (SequenceFrame.lsd_ms). artifacts: a still_sequence.CameraArtifacts
-    (motion blur, exposure drift, sensor noise, JPEG) applied to every frame, or None for the exact frames."""
+    (motion blur, exposure drift, sensor noise, JPEG) applied to every frame, or None for the exact frames.
+    upscale: the photographs resized by this factor first (photo_sequence), a camera of higher resolution."""
 
     doc = json.loads((root / "ground_truth.json").read_text())
     cam = Camera.from_dict(doc, source=root / "ground_truth.json")
@@ -258,7 +274,8 @@ def evaluate_sequences(root: Path, tracking: bool, perception: Optional[Percepti
         in_frame = bool(item.get("forward_in_frame", True))
         if (in_frame_only and not in_frame) or (out_of_frame_only and in_frame):
             continue
-        seq, vcam = photo_sequence(root, item, cam, n_frames=n_frames, artifacts=artifacts, **motion)
+        seq, vcam = photo_sequence(root, item, cam, n_frames=n_frames, artifacts=artifacts, upscale=upscale,
+                                   **motion)
         pipe = Pipeline(vcam, ControlParams.paper_defaults(), p)
         for k, frame in enumerate(seq.frames):
             t0 = time.perf_counter()

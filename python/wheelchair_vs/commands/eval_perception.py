@@ -40,6 +40,13 @@ def register(subparsers) -> None:
                    help="with --sequences: give every frame what a video camera adds (still_sequence.CameraArtifacts: "
                         "motion blur over 1/30 s, auto-exposure drift, 2 DN noise, JPEG at quality 75, the "
                         "simulator's camera settings) instead of the exact warp")
+    p.add_argument("--upscale", metavar="F", type=float, default=1.0,
+                   help="with --sequences: resize every photograph by F (INTER_CUBIC) and its camera with it before "
+                        "the sequence, as a camera of F times the resolution would see it (2: 1280x960 frames; the "
+                        "pipeline perceives frames wider than its working_width, 640, at that width)")
+    p.add_argument("--working-width", metavar="PX", type=int, default=None,
+                   help="frames wider are perceived at this width (PerceptionParams.working_width; default the "
+                        "pipeline's, 640; 0: every frame at its own size)")
     p.add_argument("--boundary-hold", metavar="GAIN", type=float, default=None,
                    help="boundary hysteresis of a full detection (a chair YAML's camera.boundary_hold; default: "
                         "the pipeline's). It acts between frames only: the rotation sequences (--sequences) show it, "
@@ -132,6 +139,8 @@ def print_sequences(s: dict) -> None:
         f"+-{100 * a['exposure_drift']:.0f} %, noise {a['noise_dn']:g} DN, JPEG {a['jpeg_quality']}")
     if s.get("boundary_hold"):
         frames += f"; boundary hold {s['boundary_hold']:g}"
+    if s.get("upscale", 1.0) != 1.0:
+        frames += f"; photographs upscaled x{s['upscale']:g}"
     print(f"Rotation sequences ({on['images']} in-frame YUD photographs x 30 frames: pan +-2.5 deg, tilt +-0.7 deg, "
           f"15 fps, {frames}; error of the frames left ok, deg; > 5 deg counted)")
     for mode in ("off", "on"):
@@ -204,6 +213,8 @@ def run(args) -> int:
 
     if args.artifacts and not args.sequences:
         raise WheelchairVsError("--artifacts changes the rotation sequences: give it with --sequences")
+    if args.upscale != 1.0 and not args.sequences:
+        raise WheelchairVsError("--upscale changes the rotation sequences: give it with --sequences")
     hold = boundary_hold_option(args.boundary_hold)
     # One thread (the core's OpenCV and the cv2 module's, which the peer uses), as bench: the times compare.
     set_num_threads(1)
@@ -215,7 +226,8 @@ def run(args) -> int:
         raise WheelchairVsError(f"no yud-indoor/, cmu-corridor/ or yud-more/ with a ground_truth.json under {data}: "
                                 "point --data at the shared data folder")
     overrides = {k: v for k, v in (("processing_scale", args.scale), ("line_detector", args.detector),
-                                   ("boundary_hold_gain", hold)) if v is not None}
+                                   ("boundary_hold_gain", hold), ("working_width", args.working_width))
+                 if v is not None}
     perception = (lambda: PerceptionParams(**overrides)) if overrides else (lambda: None)
     yrows = ev.evaluate_yud(yud, perception()) if yud in present else []
     mrows = ev.evaluate_yud(more, perception(), halves=True) if more in present else []
@@ -235,11 +247,12 @@ def run(args) -> int:
         # Tracking on also times OpenCV's LSD alone on each frame (the same frames, the same run).
         art = CameraArtifacts() if args.artifacts else None
         seq_sets = {mode: {d.name: ev.evaluate_sequences(d, mode == "on", perception(), lsd_baseline=mode == "on",
-                                                         artifacts=art)
+                                                         artifacts=art, upscale=args.upscale)
                            for d in (yud, more) if d in present} for mode in ("off", "on")}
         seq = {mode: [f for frames in sets.values() for f in frames] for mode, sets in seq_sets.items()}
         seq_out = {mode: ev.evaluate_sequences(more, mode == "on", perception(), in_frame_only=False,
-                                               out_of_frame_only=True, artifacts=art) if more in present else []
+                                               out_of_frame_only=True, artifacts=art, upscale=args.upscale)
+                   if more in present else []
                    for mode in ("off", "on")}
     m_in = [r for r in mrows if r.in_frame]
     m_out = [r for r in mrows if not r.in_frame]
@@ -271,7 +284,8 @@ def run(args) -> int:
         "sequences": None if seq is None else {**{mode: sequence_summary(frames) for mode, frames in seq.items()},
                                                "speed_on": sequence_speed(seq_sets["on"]),
                                                "artifacts": None if art is None else dataclasses.asdict(art),
-                                               "boundary_hold": PerceptionParams(**overrides).boundary_hold_gain},
+                                               "boundary_hold": PerceptionParams(**overrides).boundary_hold_gain,
+                                               "upscale": args.upscale},
         "sequences_out_of_frame": None if seq is None else {mode: sequence_summary(frames)
                                                             for mode, frames in seq_out.items()},
         "peer_lu2017": None if not peer_ok else {
