@@ -73,12 +73,16 @@ class FrameLogger:
         self.columns: list = []
         self.rows = 0
 
+    def _header(self, first: Dict) -> list:
+        """COLUMNS, the extra columns, ms_<stage> of every STAGES, then the first row's other ms_* keys."""
+        extra = [c for c in self._extra if c not in COLUMNS]
+        timings = [f"ms_{s}" for s in STAGES if f"ms_{s}" not in extra]
+        timings += [k for k in first if k.startswith("ms_") and k not in extra and k not in timings]
+        return COLUMNS + extra + timings
+
     def write(self, record: Dict) -> None:
         if self._writer is None:
-            extra = [c for c in self._extra if c not in COLUMNS]
-            timings = [f"ms_{s}" for s in STAGES if f"ms_{s}" not in extra]
-            timings += [k for k in record if k.startswith("ms_") and k not in extra and k not in timings]
-            self.columns = COLUMNS + extra + timings
+            self.columns = self._header(record)
             self._writer = csv.writer(self._file)
             self._writer.writerow(self.columns)
         self._writer.writerow([_fmt(record.get(c)) for c in self.columns])
@@ -90,8 +94,7 @@ class FrameLogger:
         if self._file.closed:
             return
         if self._writer is None:  # no frame: still a valid, empty log
-            extra = [c for c in self._extra if c not in COLUMNS]
-            csv.writer(self._file).writerow(COLUMNS + extra + [f"ms_{s}" for s in STAGES if f"ms_{s}" not in extra])
+            csv.writer(self._file).writerow(self._header({}))
         self._file.close()
 
     def __enter__(self):
