@@ -76,6 +76,7 @@ Pipeline::Pipeline(const CameraModel& camera, const ControlParams& control, cons
       controller_(control) {
     sx_ = static_cast<double>(rectifier_.camera().width) / camera.width;
     sy_ = static_cast<double>(rectifier_.camera().height) / camera.height;
+    resized_ = rectifier_.camera().width != camera.width || rectifier_.camera().height != camera.height;
     // Speed: rectify straight to the processing scale (one remap of a quarter of the pixels at 1/2).
     const cv::Size small = extractor_.processing_size();
     downscaled_ = small != cv::Size(rectifier_.camera().width, rectifier_.camera().height);
@@ -132,7 +133,7 @@ PipelineResult Pipeline::perceive(const cv::Mat& image, double t, FeatureDetails
         cv::cvtColor(image, gray_, cv::COLOR_BGR2GRAY);
         gray = &gray_;
     }
-    if (sx_ < 1.0 || sy_ < 1.0) {  // wider than working_width: perceived at the working size
+    if (resized_) {  // wider than working_width: perceived at the working size
         cv::resize(*gray, work_, cv::Size(cam.width, cam.height), 0, 0, cv::INTER_AREA);
         gray = &work_;
     }
@@ -188,7 +189,7 @@ PipelineResult Pipeline::perceive(const cv::Mat& image, double t, FeatureDetails
     const bool width_rejected = f.check == CorridorCheck::InconsistentWidth;
     if (f.valid_left || (width_rejected && std::isfinite(f.theta_l))) map_segment(f.left_boundary);
     if (f.valid_right || (width_rejected && std::isfinite(f.theta_r))) map_segment(f.right_boundary);
-    if (sx_ != 1.0 || sy_ != 1.0) rescale_pixels(f, 1.0 / sx_, 1.0 / sy_);  // working -> input image
+    if (resized_) rescale_pixels(f, 1.0 / sx_, 1.0 / sy_);  // working -> input image
     r.features = f;
 
     if (f.check == CorridorCheck::NotACorridor) {
@@ -222,7 +223,7 @@ cv::Mat Pipeline::overlay(const cv::Mat& image, const PipelineResult& result, co
     in.xf_interval = controller_.xf_interval();
     in.theta_interval = controller_.theta_interval();
     if (result.status != PipelineStatus::Ok) in.status = result.message;
-    if (sx_ == 1.0 && sy_ == 1.0) return overlay_copy(image, in, rectifier_);
+    if (!resized_) return overlay_copy(image, in, rectifier_);
     // A frame perceived at the working size: drawn there, then shown at the input's size.
     require_camera_size(image, input_camera_, "overlay: ");
     cv::Mat small, drawn;

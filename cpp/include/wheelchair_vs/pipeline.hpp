@@ -68,6 +68,7 @@ public:
 
 private:
     CameraModel input_camera_;
+    bool resized_ = false;        // frames are resized to the working camera's size (working_width)
     double sx_ = 1.0, sy_ = 1.0;  // working / input size (1: frames perceived at their own size)
     Rectifier rectifier_;
     FeatureExtractor extractor_;
