@@ -90,6 +90,9 @@ void bind_perception(py::module_& m) {
             "k1, k2, p1, p2, k3")
         .def_property_readonly("horizontal_fov", &CameraModel::horizontal_fov, "in [rad]")
         .def_property_readonly("has_distortion", &CameraModel::has_distortion)
+        .def("resized", &CameraModel::resized, py::arg("width"), py::arg("height"),
+             "the same camera seen through the image resized to width x height (cv::resize's pixel centres; "
+             "the distortion unchanged)")
         .def_static("from_fov", &CameraModel::from_fov, py::arg("width"), py::arg("height"), py::arg("hfov_rad"))
         .def("__repr__", &CameraModel::to_string);
 

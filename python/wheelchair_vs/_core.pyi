@@ -858,6 +858,10 @@ class Camera:
         ...
     def __repr__(self) -> str:
         ...
+    def resized(self, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex) -> Camera:
+        """
+        the same camera seen through the image resized to width x height (cv::resize's pixel centres; the distortion unchanged)
+        """
     @property
     def cx(self) -> float:
         """

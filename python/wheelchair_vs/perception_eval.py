@@ -219,7 +219,7 @@ def photo_sequence(root: Path, item: dict, cam: Camera, n_frames: int = 30, arti
     ground_truth.json; ``cam`` the set's camera, which must be undistorted) turned into a rotation sequence
     (still_sequence.rotation_sequence: n_frames, artifacts and motion as there), and the zoomed, distortion-free
     camera its frames are seen through. upscale >= 1: the photograph first resized by this factor (INTER_CUBIC)
-    and its camera with it (cv::resize's pixel centres: c' + 1/2 = (c + 1/2) s), as a camera of higher resolution
+    and its camera with it (Camera.resized: cv::resize's pixel centres), as a camera of higher resolution
     would see the scene (a 640x480 photograph at 2: 1280x960 frames)."""
     import cv2
 
@@ -232,11 +232,10 @@ def photo_sequence(root: Path, item: dict, cam: Camera, n_frames: int = 30, arti
     img = _imread(root / item["image"])
     h, w = img.shape[:2]
     W, H = int(round(w * upscale)), int(round(h * upscale))
-    sx, sy = W / w, H / h
     if (W, H) != (w, h):
         img = cv2.resize(img, (W, H), interpolation=cv2.INTER_CUBIC)
-    K = np.array([[cam.fx * sx, 0.0, (cam.cx + 0.5) * sx - 0.5], [0.0, cam.fy * sy, (cam.cy + 0.5) * sy - 0.5],
-                  [0.0, 0.0, 1.0]])
+    big = cam.resized(W, H)  # CameraModel::resized, the pipeline's own convention
+    K = np.array([[big.fx, 0.0, big.cx], [0.0, big.fy, big.cy], [0.0, 0.0, 1.0]])
     seq = rotation_sequence(img, K, n_frames=n_frames, artifacts=artifacts, **motion)
     kv = seq.K
     return seq, Camera(W, H, kv[0, 0], kv[1, 1], kv[0, 2], kv[1, 2], [0.0] * 5)
