@@ -2,6 +2,7 @@
 errors for missing or bad calibrations."""
 import json
 
+import numpy as np
 import pytest
 
 from wheelchair_vs import Camera, WheelchairVsError
@@ -227,6 +228,49 @@ def test_from_camera_info_is_the_camera_of_a_camera_info_message():
            [-0.28, 0.09, 0.001, -0.0005, 0.0])
 
 
+RATIONAL_D = [0.8, -0.05, 0.0004, -0.0003, 0.0, 1.1, 0.1, 0.0]  # a wide-angle lens (OpenCV's rational model)
+
+
+def test_a_rational_polynomial_calibration_is_read_with_its_eight_coefficients(tmp_path):
+    from types import SimpleNamespace
+
+    from wheelchair_vs.camera import camera_info_yaml
+    from wheelchair_vs.ros.messages import camera_info_from_msg
+
+    K = [500.5, 0.0, 321.5, 0.0, 501.25, 239.75, 0.0, 0.0, 1.0]
+    cam = camera_info_from_msg(SimpleNamespace(width=640, height=480, K=K, D=RATIONAL_D,
+                                               distortion_model="rational_polynomial"))
+    _check(cam, RATIONAL_D)
+    assert cam.distortion_model == "rational_polynomial" and cam.has_distortion
+    # a 14-coefficient D whose thin-prism and tilt terms are zero is the same lens
+    _check(Camera.from_camera_info(640, 480, K, RATIONAL_D + [0.0] * 6, "rational_polynomial"), RATIONAL_D)
+    # a D labelled plumb_bob but holding 8 coefficients is read as OpenCV (and so image_geometry, image_proc)
+    # reads it: all 8, never the first 5
+    _check(Camera.from_camera_info(640, 480, K, RATIONAL_D, "plumb_bob"), RATIONAL_D)
+    # written as a camera_info YAML and read back: the same 8 coefficients, the model named
+    text = camera_info_yaml(cam)
+    assert "distortion_model: rational_polynomial\n" in text and "  cols: 8\n" in text
+    p = tmp_path / "camera.yaml"
+    p.write_text(text)
+    back = Camera.from_file(p)
+    _check(back, RATIONAL_D)
+    assert back.distortion_model == "rational_polynomial"
+    # OpenCV's own calibration file (cv2.calibrateCamera with CALIB_RATIONAL_MODEL writes a 1x8 distortion)
+    import cv2
+
+    q = tmp_path / "calib.yml"
+    fs = cv2.FileStorage(str(q), cv2.FILE_STORAGE_WRITE)
+    fs.write("image_width", 640)
+    fs.write("image_height", 480)
+    fs.write("camera_matrix", np.array(K).reshape(3, 3))
+    fs.write("distortion_coefficients", np.array(RATIONAL_D).reshape(1, 8))
+    fs.release()
+    _check(Camera.from_file(q), RATIONAL_D)
+    # the 5-coefficient model still reads back as 5 values
+    assert Camera.from_camera_info(640, 480, K, RATIONAL_D[:5]).dist == pytest.approx(RATIONAL_D[:5])
+    assert Camera.from_camera_info(640, 480, K, RATIONAL_D[:5]).distortion_model == "plumb_bob"
+
+
 @pytest.mark.parametrize("change, words", [
     ({"K": [0.0] * 9}, "fx = 0.0 px is implausible"),
     ({"K": [float("nan"), 0.0, 321.5, 0.0, 501.25, 239.75, 0.0, 0.0, 1.0]}, "camera_matrix[0] = nan must be finite"),
@@ -234,9 +278,11 @@ def test_from_camera_info_is_the_camera_of_a_camera_info_message():
     ({"width": 0}, "image_width = 0 must be a positive integer"),
     ({"D": [float("nan")] * 5}, "distortion_coefficients[0] = nan must be finite"),
     ({"distortion_model": "equidistant"}, "distortion_model 'equidistant' is not supported"),
-    # a rational_polynomial calibration (8 coefficients): k4-k6 would be silently dropped, so it is refused
-    ({"D": [-0.28, 0.09, 0.001, -0.0005, 0.0, 0.02, 0.0, 0.0], "distortion_model": "rational_polynomial"},
-     "distortion_coefficients has 8 coefficients; only OpenCV's 5-coefficient model"),
+    # OpenCV's 14-coefficient model (thin prism s1-s4, tilt): its extra terms would be silently dropped, so it is
+    # refused while they are not zero
+    ({"D": [0.8, -0.05, 0.0, 0.0, 0.0, 1.1, 0.1, 0.0, 0.002, 0.0, 0.0, 0.0, 0.0, 0.0],
+      "distortion_model": "rational_polynomial"},
+     "distortion_coefficients has 14 coefficients with nonzero thin-prism or tilt terms (0.002, 0.0"),
 ])
 def test_a_bad_camera_info_message_is_refused_naming_the_value(change, words):
     from types import SimpleNamespace

@@ -1024,8 +1024,8 @@ def camera_info_msg(camera_file):
     c = json.loads(Path(camera_file).read_text())["camera"]
     m = CameraInfo()
     m.width, m.height = c["width"], c["height"]
-    m.distortion_model = "plumb_bob"
-    m.D = [0.0] * 5
+    m.D = [float(v) for v in (c.get("distortion") or [0.0] * 5)]
+    m.distortion_model = "rational_polynomial" if len(m.D) == 8 else "plumb_bob"
     m.K = [c["fx"], 0.0, c["cx"], 0.0, c["fy"], c["cy"], 0.0, 0.0, 1.0]
     m.R = [1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0]
     m.P = [c["fx"], 0.0, c["cx"], 0.0, 0.0, c["fy"], c["cy"], 0.0, 0.0, 0.0, 1.0, 0.0]
@@ -1077,6 +1077,40 @@ def test_a_1280_pixel_camera_on_the_chair_gives_the_supervised_law_and_its_own_p
         vp = np.array([[r["vp_u"], r["vp_v"]] for r in rows])
         assert len(vp) > 10 and np.all(np.hypot(*(vp - np.array(features.vp_px)).T) < 15.0)  # 1280-pixel image
         assert np.all(vp[:, 0] > 700)  # u = 736 here, 368 in the photo's 640 pixels
+    finally:
+        node.stop()
+
+
+def test_a_rational_polynomial_camera_on_the_chair_is_rectified_with_its_eight_coefficients(ros, tmp_path, photo,
+                                                                                           camera_file, features):
+    """A wide-angle camera calibrated with OpenCV's rational model (camera_info rational_polynomial, 8
+    coefficients; what depth and wide-angle cameras' drivers publish): the photo seen through that lens (each
+    pixel of the lens's image sampled from the photo where cv2.undistortPoints puts it). The node, calibrated
+    from the camera_info, drives cmd_vel by the supervised law of the features a Pipeline of that camera gives,
+    and those are the photo's own; read with k4-k6 dropped, the same frames give another corridor."""
+    rational = [0.8, -0.05, 0.0004, -0.0003, 0.0, 1.1, 0.1, 0.0]
+    c = json.loads(Path(camera_file).read_text())["camera"]
+    K = np.array([[c["fx"], 0.0, c["cx"]], [0.0, c["fy"], c["cy"]], [0.0, 0.0, 1.0]])
+    h, w = photo.shape[:2]
+    uv = np.stack(np.meshgrid(np.arange(w, dtype=np.float64), np.arange(h, dtype=np.float64)), -1).reshape(-1, 1, 2)
+    src = cv2.undistortPoints(uv, K, np.array(rational), P=K).reshape(h, w, 2).astype(np.float32)
+    lens_image = cv2.remap(photo, src[..., 0], src[..., 1], cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+    lens_file = tmp_path / "camera_rational.json"
+    lens_file.write_text(json.dumps({"camera": dict(c, distortion=rational)}))
+    lens_features = offline_features(lens_image, lens_file)
+    assert abs(lens_features.x_f - features.x_f) < 0.01 and abs(lens_features.theta_m - features.theta_m) < 0.05
+    dropped_file = tmp_path / "camera_dropped.json"
+    dropped_file.write_text(json.dumps({"camera": dict(c, distortion=rational[:5])}))
+    dropped = offline_features(lens_image, dropped_file)
+    assert abs(dropped.theta_m - features.theta_m) > PERCEPTION_TOLERANCE[1]
+    node = NodeUnderTest(ros, "/rationaltest", [], tmp_path)
+    try:
+        info = camera_info_msg(lens_file)
+        assert info.distortion_model == "rational_polynomial" and len(info.D) == 8
+        node.drive(0.6, image=lens_image, axes=[0.0, 0.0], info=info)
+        t0, t1 = node.drive(2.5, image=lens_image, axes=[0.0, 1.0], info=info)
+        assert_commands_are_the_supervised_law(node.cmd.between(t0 + 1.2, t1), feature_rows(node.feats, t0 + 1.2, t1),
+                                               lens_features, MAX_U)
     finally:
         node.stop()
 

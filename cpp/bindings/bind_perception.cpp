@@ -61,7 +61,8 @@ void nested(py::class_<FeatureParams>& c, const char* name, Sub FeatureParams::*
 
 void bind_perception(py::module_& m) {
     py::class_<CameraModel>(m, "Camera",
-                            "Calibrated pinhole camera, OpenCV 5-coefficient distortion (k1, k2, p1, p2, k3).")
+                            "Calibrated pinhole camera, OpenCV's distortion: 5 coefficients (k1, k2, p1, p2, k3) or 8 "
+                            "(k4, k5, k6 too: the rational model).")
         .def(py::init([](int width, int height, double fx, double fy, double cx, double cy,
                          const std::vector<double>& dist) {
                  CameraModel c;
@@ -71,8 +72,9 @@ void bind_perception(py::module_& m) {
                  c.fy = fy;
                  c.cx = cx;
                  c.cy = cy;
-                 if (dist.size() > 5)
-                     throw Error("camera dist has " + std::to_string(dist.size()) + " coefficients, at most 5");
+                 if (dist.size() > c.dist.size())
+                     throw Error("camera dist has " + std::to_string(dist.size()) +
+                                 " coefficients, at most 8 (k1, k2, p1, p2, k3, k4, k5, k6)");
                  for (size_t i = 0; i < dist.size(); ++i) c.dist[i] = dist[i];
                  c.validate();
                  return c;
@@ -86,8 +88,15 @@ void bind_perception(py::module_& m) {
         .def_readonly("cx", &CameraModel::cx, "in [px]")
         .def_readonly("cy", &CameraModel::cy, "in [px]")
         .def_property_readonly(
-            "dist", [](const CameraModel& c) { return std::vector<double>(c.dist.begin(), c.dist.end()); },
-            "k1, k2, p1, p2, k3")
+            "dist",
+            [](const CameraModel& c) {
+                return std::vector<double>(c.dist.begin(), c.dist.begin() + c.distortion_count());
+            },
+            "k1, k2, p1, p2, k3 (and k4, k5, k6 for the rational model)")
+        .def_property_readonly(
+            "distortion_model",
+            [](const CameraModel& c) { return c.is_rational() ? "rational_polynomial" : "plumb_bob"; },
+            "the ROS name of the distortion model: plumb_bob (5 coefficients) or rational_polynomial (8)")
         .def_property_readonly("horizontal_fov", &CameraModel::horizontal_fov, "in [rad]")
         .def_property_readonly("has_distortion", &CameraModel::has_distortion)
         .def("resized", &CameraModel::resized, py::arg("width"), py::arg("height"),

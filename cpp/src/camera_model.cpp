@@ -14,14 +14,26 @@ void CameraModel::validate() const {
     require_positive("camera fy", fy);
     require_in_range("camera cx", cx, 0.0, width);
     require_in_range("camera cy", cy, 0.0, height);
-    const char* names[5] = {"camera k1", "camera k2", "camera p1", "camera p2", "camera k3"};
-    for (int i = 0; i < 5; ++i) require_finite(names[i], dist[i]);
+    const char* names[8] = {"camera k1", "camera k2", "camera p1", "camera p2",
+                            "camera k3", "camera k4", "camera k5", "camera k6"};
+    for (int i = 0; i < 8; ++i) require_finite(names[i], dist[i]);
 }
 
 bool CameraModel::has_distortion() const {
     for (double d : dist)
         if (d != 0.0) return true;
     return false;
+}
+
+bool CameraModel::is_rational() const { return dist[5] != 0.0 || dist[6] != 0.0 || dist[7] != 0.0; }
+
+void CameraModel::distort(double x, double y, double* xd, double* yd) const {
+    const double k1 = dist[0], k2 = dist[1], p1 = dist[2], p2 = dist[3], k3 = dist[4];
+    const double k4 = dist[5], k5 = dist[6], k6 = dist[7];
+    const double r2 = x * x + y * y;
+    const double g = (1.0 + r2 * (k1 + r2 * (k2 + r2 * k3))) / (1.0 + r2 * (k4 + r2 * (k5 + r2 * k6)));
+    *xd = x * g + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
+    *yd = y * g + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y;
 }
 
 double CameraModel::horizontal_fov() const { return 2.0 * std::atan(width / (2.0 * fx)); }
@@ -55,8 +67,9 @@ CameraModel CameraModel::from_fov(int w, int h, double hfov_rad) {
 std::string CameraModel::to_string() const {
     std::ostringstream os;
     os << "CameraModel(" << width << "x" << height << ", fx=" << fx << ", fy=" << fy << ", cx=" << cx
-       << ", cy=" << cy << ", dist=[" << dist[0] << ", " << dist[1] << ", " << dist[2] << ", " << dist[3]
-       << ", " << dist[4] << "])";
+       << ", cy=" << cy << ", dist=[";
+    for (int i = 0; i < distortion_count(); ++i) os << (i ? ", " : "") << dist[i];
+    os << "])";
     return os.str();
 }
 

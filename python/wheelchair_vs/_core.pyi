@@ -849,7 +849,7 @@ class SafetySupervisor:
         ...
 class Camera:
     """
-    Calibrated pinhole camera, OpenCV 5-coefficient distortion (k1, k2, p1, p2, k3).
+    Calibrated pinhole camera, OpenCV's distortion: 5 coefficients (k1, k2, p1, p2, k3) or 8 (k4, k5, k6 too: the rational model).
     """
     @staticmethod
     def from_fov(width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, hfov_rad: typing.SupportsFloat | typing.SupportsIndex) -> Camera:
@@ -875,7 +875,12 @@ class Camera:
     @property
     def dist(self) -> list[float]:
         """
-        k1, k2, p1, p2, k3
+        k1, k2, p1, p2, k3 (and k4, k5, k6 for the rational model)
+        """
+    @property
+    def distortion_model(self) -> str:
+        """
+        the ROS name of the distortion model: plumb_bob (5 coefficients) or rational_polynomial (8)
         """
     @property
     def fx(self) -> float:

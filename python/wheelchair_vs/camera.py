@@ -1,10 +1,14 @@
-"""The calibrated camera: intrinsics (fx, fy, cx, cy in pixels) and OpenCV's 5-coefficient distortion
-(k1, k2, p1, p2, k3), read from the calibration files found around a wheelchair camera.
+"""The calibrated camera: intrinsics (fx, fy, cx, cy in pixels) and OpenCV's distortion, 5 coefficients
+(k1, k2, p1, p2, k3: ROS ``plumb_bob``) or 8 (k4, k5, k6 too: OpenCV's rational model, ROS
+``rational_polynomial``, which wide-angle and depth cameras report), read from the calibration files found
+around a wheelchair camera. OpenCV's thin-prism and tilt terms (a 12- or 14-coefficient calibration) are
+refused unless they are zero, never dropped.
 
 Formats read by :meth:`Camera.from_file`:
 
 - ROS ``camera_info`` YAML, as written by ``camera_calibration`` (``image_width``, ``camera_matrix.data``,
-  ``distortion_model: plumb_bob``, ``distortion_coefficients.data``), or a dumped ``sensor_msgs/CameraInfo``
+  ``distortion_model: plumb_bob`` or ``rational_polynomial``, ``distortion_coefficients.data``), or a dumped
+  ``sensor_msgs/CameraInfo``
   (``width``, ``K``, ``D``);
 - OpenCV FileStorage YAML/XML (``%YAML:1.0`` header, ``!!opencv-matrix`` nodes ``camera_matrix`` /
   ``cameraMatrix`` / ``K`` and ``distortion_coefficients`` / ``dist_coeffs`` / ``D``, ``image_width`` /
@@ -54,14 +58,20 @@ def _size(path, name: str, value: Any) -> int:
     return int(v)
 
 
-def _dist5(path, name: str, values: Sequence[Any] | None) -> list[float]:
+MODELS = ("plumb_bob", "rational_polynomial")  # the ROS distortion models the camera reads
+
+
+def _dist(path, name: str, values: Sequence[Any] | None) -> list[float]:
+    """k1, k2, p1, p2, k3, k4, k5, k6 (zeros where not given), as OpenCV reads a list of that length."""
     if values is None:
-        return [0.0] * 5
+        return [0.0] * 8
     d = [_number(path, f"{name}[{i}]", v) for i, v in enumerate(values)]
-    if len(d) > 5 and any(x != 0.0 for x in d[5:]):
-        raise _fail(path, f"{name} has {len(d)} coefficients; only OpenCV's 5-coefficient model "
-                          "(k1, k2, p1, p2, k3) is supported")
-    return (d + [0.0] * 5)[:5]
+    if len(d) > 8 and any(x != 0.0 for x in d[8:]):
+        raise _fail(path, f"{name} has {len(d)} coefficients with nonzero thin-prism or tilt terms "
+                          f"({', '.join(repr(x) for x in d[8:])}); supported: OpenCV's 5-coefficient model "
+                          "(plumb_bob: k1, k2, p1, p2, k3) and its rational model (rational_polynomial: k4, k5, "
+                          "k6 too)")
+    return (d + [0.0] * 8)[:8]
 
 
 def _matrix3(path, name: str, data: Sequence[Any] | None) -> tuple[float, float, float, float]:
@@ -88,7 +98,9 @@ def _data(node: Any) -> Any:
 
 
 class Camera(_CoreCamera):
-    """A calibrated camera: ``Camera(width, height, fx, fy, cx, cy, dist=[k1, k2, p1, p2, k3])``."""
+    """A calibrated camera: ``Camera(width, height, fx, fy, cx, cy, dist=[k1, k2, p1, p2, k3])``, or with
+    ``dist=[k1, k2, p1, p2, k3, k4, k5, k6]`` for OpenCV's rational model; ``dist`` reads back 5 or 8 values
+    and ``distortion_model`` is the ROS name of the model (plumb_bob or rational_polynomial)."""
 
     @classmethod
     def from_file(cls, path: str | Path) -> "Camera":
@@ -135,7 +147,7 @@ class Camera(_CoreCamera):
             return cls._checked(source, _size(source, "width", doc["width"]), _size(source, "height", doc["height"]),
                                 _number(source, "fx", doc["fx"]), _number(source, "fy", doc["fy"]),
                                 _number(source, "cx", doc["cx"]), _number(source, "cy", doc["cy"]),
-                                _dist5(source, "distortion", _data(dist)))
+                                _dist(source, "distortion", _data(dist)))
         # ROS camera_info (camera_calibration's YAML, or a dumped sensor_msgs/CameraInfo)
         width = _first(doc, "image_width", "width")
         height = _first(doc, "image_height", "height")
@@ -145,20 +157,21 @@ class Camera(_CoreCamera):
         if K is None:
             raise _fail(source, "missing camera_matrix (or K)")
         model = _first(doc, "distortion_model")
-        if model is not None and str(model) not in ("plumb_bob", "rational_polynomial"):
-            raise _fail(source, f"distortion_model {model!r} is not supported (plumb_bob: k1, k2, p1, p2, k3)")
+        if model is not None and str(model) not in MODELS:
+            raise _fail(source, f"distortion_model {model!r} is not supported (plumb_bob: k1, k2, p1, p2, k3; "
+                                "rational_polynomial: k1, k2, p1, p2, k3, k4, k5, k6)")
         fx, fy, cx, cy = _matrix3(source, "camera_matrix", K)
         D = _data(_first(doc, "distortion_coefficients", "D", "d"))
         return cls._checked(source, _size(source, "image_width", width), _size(source, "image_height", height),
-                            fx, fy, cx, cy, _dist5(source, "distortion_coefficients", D))
+                            fx, fy, cx, cy, _dist(source, "distortion_coefficients", D))
 
     @classmethod
     def from_camera_info(cls, width, height, K, D, distortion_model: str = "plumb_bob",
                          source: str | Path = "camera_info") -> "Camera":
         """The calibration of a ``sensor_msgs/CameraInfo``: ``K`` the 3x3 camera matrix row-major (9 values),
-        ``D`` the distortion coefficients (k1, k2, p1, p2, k3; more only as zeros: a rational_polynomial
-        calibration's k4-k6 are refused, never dropped); checked as :meth:`from_dict` checks a camera_info
-        YAML, an error names ``source`` and the value."""
+        ``D`` the distortion coefficients (k1, k2, p1, p2, k3, and k4, k5, k6 for rational_polynomial; terms
+        beyond the eighth only as zeros: they are refused, never dropped); checked as :meth:`from_dict` checks
+        a camera_info YAML, an error names ``source`` and the value."""
         return cls.from_dict({"image_width": width, "image_height": height, "K": list(K), "D": list(D),
                               "distortion_model": distortion_model or "plumb_bob"}, source=source)
 
@@ -204,7 +217,7 @@ class Camera(_CoreCamera):
             return cls._checked(p, _size(p, "image_width", width), _size(p, "image_height", height),
                                 _number(p, "fx", k[0]), _number(p, "fy", k[4]), _number(p, "cx", k[2]),
                                 _number(p, "cy", k[5]),
-                                _dist5(p, "distortion_coefficients", None if Dm is None else Dm.ravel().tolist()))
+                                _dist(p, "distortion_coefficients", None if Dm is None else Dm.ravel().tolist()))
         finally:
             fs.release()
 
@@ -235,7 +248,7 @@ class Camera(_CoreCamera):
         width, height = val(cam, "image_width"), val(cam, "image_height")
         kud = val(model, "kud") if (model.findtext("type") or "").strip() == "perspectiveProjWithDistortion" else 0.0
         return cls._checked(p, _size(p, "image_width", width), _size(p, "image_height", height), val(model, "px"),
-                            val(model, "py"), val(model, "u0"), val(model, "v0"), [kud, 0.0, 0.0, 0.0, 0.0])
+                            val(model, "py"), val(model, "u0"), val(model, "v0"), [kud])
 
     @classmethod
     def _checked(cls, source, width, height, fx, fy, cx, cy, dist) -> "Camera":
@@ -269,20 +282,21 @@ def camera_matrix(camera) -> list:
 
 
 def camera_info_yaml(camera, camera_name: str = "camera", P=None, header=()) -> str:
-    """A ROS ``camera_info`` YAML text (what camera_calibration writes) for a :class:`Camera` (plumb_bob):
-    ``P`` the 3x4 projection (default [K | 0]), ``header`` lines written first as # comments."""
+    """A ROS ``camera_info`` YAML text (what camera_calibration writes) for a :class:`Camera` (plumb_bob with
+    5 coefficients, or rational_polynomial with 8): ``P`` the 3x4 projection (default [K | 0]), ``header``
+    lines written first as # comments."""
     def matrix(name, rows, cols, data):
         values = ", ".join(repr(float(v)) for v in data)
         return f"{name}:\n  rows: {rows}\n  cols: {cols}\n  data: [{values}]\n"
 
-    d = list(camera.dist)[:5] + [0.0] * max(0, 5 - len(camera.dist))
+    d = list(camera.dist)
     k = camera_matrix(camera)
     p = [k[0], k[1], k[2], 0.0, k[3], k[4], k[5], 0.0, k[6], k[7], k[8], 0.0] if P is None \
         else [float(v) for v in np.asarray(P, float).ravel()]
     return ("".join(f"# {h}\n" for h in header)
             + f"image_width: {int(camera.width)}\nimage_height: {int(camera.height)}\ncamera_name: {camera_name}\n"
             + matrix("camera_matrix", 3, 3, k)
-            + "distortion_model: plumb_bob\n"
-            + matrix("distortion_coefficients", 1, 5, d)
+            + f"distortion_model: {camera.distortion_model}\n"
+            + matrix("distortion_coefficients", 1, len(d), d)
             + matrix("rectification_matrix", 3, 3, [1, 0, 0, 0, 1, 0, 0, 0, 1])
             + matrix("projection_matrix", 3, 4, p))

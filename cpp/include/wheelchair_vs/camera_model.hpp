@@ -1,4 +1,6 @@
-// Calibrated pinhole camera with OpenCV's 5-coefficient distortion model.
+// Calibrated pinhole camera with OpenCV's distortion model: 5 coefficients (k1, k2, p1, p2, k3; ROS
+// `plumb_bob`) or 8 (k4, k5, k6 too: OpenCV's rational model, ROS `rational_polynomial`, which wide-angle
+// and depth cameras report).
 //   pixel (u, v) = (fx * x + cx, fy * y + cy) with (x, y) the normalized (distortion-free)
 //   image coordinates of the paper (x right, y down, z forward).
 #pragma once
@@ -14,13 +16,23 @@ struct CameraModel {
     double fy = 0.0;                              // focal length along v, in [px]
     double cx = 0.0;                              // principal point u, in [px]
     double cy = 0.0;                              // principal point v, in [px]
-    std::array<double, 5> dist{0, 0, 0, 0, 0};    // k1, k2, p1, p2, k3 (OpenCV order), unitless
+    // k1, k2, p1, p2, k3, k4, k5, k6 (OpenCV order), unitless; k4 = k5 = k6 = 0 is the 5-coefficient model.
+    std::array<double, 8> dist{0, 0, 0, 0, 0, 0, 0, 0};
 
     // Throws wvs::Error naming the first bad field (size <= 0, focal <= 0, non-finite values,
     // principal point outside the image).
     void validate() const;
 
     bool has_distortion() const;
+    // k4, k5 or k6 nonzero: the rational model (8 coefficients); else the 5-coefficient one.
+    bool is_rational() const;
+    // How many coefficients the model has, as OpenCV takes them: 5 or 8 (dist.data() holds them in order).
+    int distortion_count() const { return is_rational() ? 8 : 5; }
+
+    // Distorted normalized coordinates (x_d, y_d) of an undistorted normalized point (x, y), OpenCV's model:
+    //   r² = x² + y²,  g = (1 + k1 r² + k2 r⁴ + k3 r⁶) / (1 + k4 r² + k5 r⁴ + k6 r⁶)
+    //   x_d = x g + 2 p1 x y + p2 (r² + 2 x²),  y_d = y g + p1 (r² + 2 y²) + 2 p2 x y
+    void distort(double x, double y, double* xd, double* yd) const;
 
     // Normalized coordinates of a rectified pixel, and back.
     double x_of_u(double u) const { return (u - cx) / fx; }

@@ -12,8 +12,7 @@ Rectifier::Rectifier(const CameraModel& camera) : camera_(camera) {
     camera_.validate();
     identity_ = !camera_.has_distortion();
     K_ = (cv::Mat_<double>(3, 3) << camera_.fx, 0, camera_.cx, 0, camera_.fy, camera_.cy, 0, 0, 1);
-    dist_ = cv::Mat(1, 5, CV_64F);
-    for (int i = 0; i < 5; ++i) dist_.at<double>(0, i) = camera_.dist[i];
+    dist_ = cv::Mat(1, camera_.distortion_count(), CV_64F, camera_.dist.data()).clone();
     if (!identity_) {
         // Rectified camera = same intrinsics, no distortion: computed once, CV_16SC2 fixed point (~0.7 ms remap).
         cv::initUndistortRectifyMap(K_, dist_, cv::Mat(), K_, cv::Size(camera_.width, camera_.height), CV_16SC2,
@@ -70,13 +69,8 @@ void Rectifier::rectify_downscaled(const cv::Mat& input, cv::Mat& output) const 
 cv::Point2d Rectifier::to_input(const cv::Point2d& p) const {
     if (identity_) return p;
     // Normalized undistorted point -> OpenCV's distortion model -> input pixel.
-    const double x = camera_.x_of_u(p.x), y = camera_.y_of_v(p.y);
-    const double k1 = camera_.dist[0], k2 = camera_.dist[1], p1 = camera_.dist[2], p2 = camera_.dist[3],
-                 k3 = camera_.dist[4];
-    const double r2 = x * x + y * y;
-    const double radial = 1 + k1 * r2 + k2 * r2 * r2 + k3 * r2 * r2 * r2;
-    const double xd = x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x);
-    const double yd = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y;
+    double xd, yd;
+    camera_.distort(camera_.x_of_u(p.x), camera_.y_of_v(p.y), &xd, &yd);
     return {camera_.u_of_x(xd), camera_.v_of_y(yd)};
 }
 

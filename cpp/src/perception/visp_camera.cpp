@@ -6,8 +6,8 @@ namespace wvs {
 
 vpCameraParameters to_visp(const CameraModel& c) {
     c.validate();
-    const char* names[5] = {"k1", "k2", "p1", "p2", "k3"};
-    for (int i = 1; i < 5; ++i)
+    const char* names[8] = {"k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6"};
+    for (int i = 1; i < 8; ++i)
         if (c.dist[i] != 0.0)
             throw Error(std::string("camera ") + names[i] + " = " + std::to_string(c.dist[i]) +
                         " has no counterpart in ViSP's perspectiveProjWithDistortion model (only k1 = kud)");

@@ -272,7 +272,7 @@ std::vector<float> unit_rays(const CameraModel& camera, const std::vector<cv::Po
     std::vector<cv::Point2f> und;
     if (camera.has_distortion()) {
         const cv::Matx33d K(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
-        const cv::Mat D(1, 5, CV_64F, const_cast<double*>(camera.dist.data()));
+        const cv::Mat D(1, camera.distortion_count(), CV_64F, const_cast<double*>(camera.dist.data()));
         cv::undistortPoints(px, und, K, D, cv::noArray(), cv::noArray(),
                             cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 40, 1e-10));
     } else {

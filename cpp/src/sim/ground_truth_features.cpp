@@ -7,11 +7,8 @@
 namespace wvs::sim {
 
 void distort_point(const CameraModel& c, double x, double y, double* u, double* v) {
-    const double k1 = c.dist[0], k2 = c.dist[1], p1 = c.dist[2], p2 = c.dist[3], k3 = c.dist[4];
-    const double r2 = x * x + y * y;
-    const double radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-    const double xd = x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
-    const double yd = y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y;
+    double xd, yd;
+    c.distort(x, y, &xd, &yd);
     *u = c.fx * xd + c.cx;
     *v = c.fy * yd + c.cy;
 }

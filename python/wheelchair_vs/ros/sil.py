@@ -393,7 +393,8 @@ class SimBridge:
 
     # publishing
     def publish_camera_info(self, camera) -> None:
-        """``camera`` (the simulated one) as a ``sensor_msgs/CameraInfo``, plumb_bob, P = [K | 0]."""
+        """``camera`` (the simulated one) as a ``sensor_msgs/CameraInfo``: plumb_bob (5 coefficients) or
+        rational_polynomial (8), as the camera's ``distortion_model`` says; P = [K | 0]."""
         from sensor_msgs.msg import CameraInfo
 
         from ..camera import camera_matrix
@@ -402,9 +403,8 @@ class SimBridge:
         msg.header.stamp = self.rospy.Time.now()
         msg.header.frame_id = "camera"
         msg.width, msg.height = int(camera.width), int(camera.height)
-        msg.distortion_model = "plumb_bob"
-        d = list(camera.dist)
-        msg.D = (d + [0.0] * max(0, 5 - len(d)))[:5]
+        msg.distortion_model = camera.distortion_model
+        msg.D = [float(v) for v in camera.dist]
         k = camera_matrix(camera)
         msg.K = list(k)
         msg.R = [1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0]

@@ -58,7 +58,7 @@ class Scenario:
     image_width: int = 640
     image_height: int = 480
     hfov_deg: float = 85.0
-    distortion: tuple = (-0.25, 0.07, 0.0, 0.0, 0.0)  # k1, k2, p1, p2, k3 of the simulated lens
+    distortion: tuple = (-0.25, 0.07, 0.0, 0.0, 0.0)  # k1, k2, p1, p2, k3 (k4, k5, k6: rational) of the lens
     noise_sigma: float = 2.0            # sensor noise, in [DN]
     exposure_drift: float = 0.15        # auto-exposure oscillation amplitude (relative)
     exposure_period_s: float = 9.0
