@@ -59,12 +59,12 @@ def _pose(p):
     return R, t
 
 
-def _normalized_rays() -> np.ndarray:
+def _normalized_rays(dist=DIST) -> np.ndarray:
     """For each supersampled pixel of the distorted image, its undistorted normalized coordinates."""
     u, v = np.meshgrid((np.arange(W * SS) + 0.5) / SS - 0.5, (np.arange(H * SS) + 0.5) / SS - 0.5)
     pts = np.stack([u.ravel(), v.ravel()], axis=1).reshape(-1, 1, 2)
     crit = (cv2.TERM_CRITERIA_COUNT + cv2.TERM_CRITERIA_EPS, 50, 1e-12)
-    n = cv2.undistortPointsIter(pts, K, DIST, None, None, crit).reshape(H * SS, W * SS, 2)  # 4.x: the Iter variant
+    n = cv2.undistortPointsIter(pts, K, dist, None, None, crit).reshape(H * SS, W * SS, 2)  # 4.x: the Iter variant
     return n
 
 
@@ -85,27 +85,30 @@ def render(pose, rays, tex, rng) -> np.ndarray:
     return np.clip(img, 0, 255).astype(np.uint8)
 
 
-def true_corners(pose) -> np.ndarray:
+def true_corners(pose, dist=DIST) -> np.ndarray:
     from wheelchair_vs.calibration import object_points
 
     R, t = _pose(pose)
     rv, _ = cv2.Rodrigues(R)
-    proj, _ = cv2.projectPoints(object_points(BOARD, SQUARE).astype(np.float64), rv, t, K, DIST)
+    proj, _ = cv2.projectPoints(object_points(BOARD, SQUARE).astype(np.float64), rv, t, K, dist)
     return proj.reshape(-1, 2)
 
 
-@pytest.fixture(scope="module")
-def board_images(tmp_path_factory):
-    """12 views: PNG and JPEG files in one folder."""
-    folder = tmp_path_factory.mktemp("boards")
-    rays, tex, rng = _normalized_rays(), _texture(), np.random.default_rng(7)
-    for i, pose in enumerate(POSES):
-        c = true_corners(pose)
+def _write_boards(folder, dist=DIST, poses=POSES):
+    rays, tex, rng = _normalized_rays(dist), _texture(), np.random.default_rng(7)
+    for i, pose in enumerate(poses):
+        c = true_corners(pose, dist)
         assert c[:, 0].min() > 15 and c[:, 0].max() < W - 15 and c[:, 1].min() > 15 and c[:, 1].max() < H - 15, pose
         ext = "jpg" if i % 4 == 3 else "png"
         params = [cv2.IMWRITE_JPEG_QUALITY, 95] if ext == "jpg" else []
         assert cv2.imwrite(str(folder / f"view_{i:02d}.{ext}"), render(pose, rays, tex, rng), params)
     return folder
+
+
+@pytest.fixture(scope="module")
+def board_images(tmp_path_factory):
+    """12 views: PNG and JPEG files in one folder."""
+    return _write_boards(tmp_path_factory.mktemp("boards"))
 
 
 def _run(capsys, *argv):
@@ -166,6 +169,53 @@ def test_calibrate_images_recovers_the_camera(board_images, tmp_path, capsys):
     assert "12 images, board 9x6 found in 12" in stdout and "coverage:" in stdout
     assert len(list(preview.glob("*.png"))) == 13  # 12 views + coverage.png
     assert err == ""  # good views, whole image covered: no warning
+
+
+# A lens of OpenCV's rational model (numerator and denominator), and views of the board that reach the image's
+# corners.
+RATIONAL_DIST = np.array([0.8, -0.05, 0.0008, -0.0006, 0.0, 1.1, 0.1, 0.0])
+CORNER_POSES = POSES + [
+    (10, -15, 0, -0.16, -0.12, 0.62), (-10, 15, 0, 0.16, 0.12, 0.62), (-10, -15, 0, 0.16, -0.12, 0.62),
+    (10, 15, 0, -0.16, 0.12, 0.62),
+]
+
+
+def _lens_error_px(dist_a, dist_b, K_b, margin=0.1) -> float:
+    """Largest pixel distance between the same rays through (K, dist_a) and (K_b, dist_b), over the rays of
+    the image (a grid of K's pixels, `margin` of the size inside the border, where the boards' corners
+    reach): rational coefficients are not unique, what they map is."""
+    u, v = np.meshgrid(np.linspace(margin * W, (1 - margin) * W, 19), np.linspace(margin * H, (1 - margin) * H, 15))
+    px = np.stack([u.ravel(), v.ravel()], 1).reshape(-1, 1, 2)
+    crit = (cv2.TERM_CRITERIA_COUNT + cv2.TERM_CRITERIA_EPS, 50, 1e-12)
+    rays = cv2.undistortPointsIter(px, K, dist_a, None, None, crit).reshape(-1, 2)
+    pts = np.column_stack([rays, np.ones(len(rays))])
+    back, _ = cv2.projectPoints(pts, np.zeros(3), np.zeros(3), K_b, np.asarray(dist_b, float))
+    return float(np.max(np.linalg.norm(back.reshape(-1, 2) - px.reshape(-1, 2), axis=1)))
+
+
+def test_calibrate_rational_recovers_a_wide_angle_lens_as_rational_polynomial(tmp_path, capsys):
+    """Boards seen through a lens of OpenCV's rational model: --rational writes rational_polynomial with 8
+    coefficients that map the image within 1 px of the true lens, and the file reads back as that camera."""
+    (tmp_path / "boards").mkdir()
+    boards = _write_boards(tmp_path / "boards", RATIONAL_DIST, CORNER_POSES)
+    out = tmp_path / "rational.yaml"
+    rc, stdout, err = _run(capsys, "--images", boards, "--board", "9x6", "--square", SQUARE, "--out", out,
+                           "--rational")
+    assert rc == 0, err
+    assert "(rational_polynomial)" in stdout and ", k6 " in stdout
+    doc = yaml.safe_load(out.read_text())
+    assert doc["distortion_model"] == "rational_polynomial"
+    assert doc["distortion_coefficients"]["cols"] == 8 and len(doc["distortion_coefficients"]["data"]) == 8
+    cam = Camera.from_file(out)
+    assert cam.distortion_model == "rational_polynomial" and len(cam.dist) == 8
+    assert list(cam.dist) == pytest.approx(doc["distortion_coefficients"]["data"])
+    assert cam.fx == pytest.approx(FX, rel=0.01) and cam.cx == pytest.approx(CX, abs=3.0)
+    K_fit = np.array([[cam.fx, 0, cam.cx], [0, cam.fy, cam.cy], [0, 0, 1.0]])
+    # within 1 px of the true lens over the image (intrinsics and distortion together: the fit's fx, cx alone
+    # are 0.1-0.5 % off, 0.3-1 px at the border)
+    assert _lens_error_px(RATIONAL_DIST, cam.dist, K_fit) < 1.0
+    rms = float(stdout.split("RMS reprojection error ")[1].split()[0])
+    assert rms < 0.3, stdout
 
 
 def test_poor_coverage_is_warned(board_images, tmp_path, capsys):

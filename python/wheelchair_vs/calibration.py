@@ -1,7 +1,8 @@
 """Chessboard calibration of the chair's camera (OpenCV), written as a ROS ``camera_info`` YAML.
 
 ROS-free: the board is found with ``cv2.findChessboardCorners`` + ``cv2.cornerSubPix``, the intrinsics and
-OpenCV's plumb_bob distortion (k1, k2, p1, p2, k3) come from ``cv2.calibrateCamera``, and the file has the
+OpenCV's plumb_bob distortion (k1, k2, p1, p2, k3), or its rational model (k4, k5, k6 too: ROS
+``rational_polynomial``, for wide-angle lenses), come from ``cv2.calibrateCamera``, and the file has the
 fields of ``camera_calibration``'s output (``image_width``, ``image_height``, ``camera_name``,
 ``camera_matrix``, ``distortion_model``, ``distortion_coefficients``, ``rectification_matrix``,
 ``projection_matrix``), so :meth:`wheelchair_vs.Camera.from_file` and ROS's ``camera_info_manager`` both
@@ -233,7 +234,7 @@ class Calibration:
     width: int
     height: int
     K: np.ndarray            # 3x3
-    D: np.ndarray            # 5: k1, k2, p1, p2, k3
+    D: np.ndarray            # 5: k1, k2, p1, p2, k3; 8 (k4, k5, k6 too) for the rational model
     P: np.ndarray            # 3x4 projection of the rectified (undistorted) image
     rms: float               # RMS reprojection error over all corners, in [px]
     views: list
@@ -256,11 +257,13 @@ class Calibration:
 
 
 def calibrate(views: Sequence[View], board: tuple[int, int], square: float, size: tuple[int, int],
-              k3: bool = False) -> Calibration:
+              k3: bool = False, rational: bool = False) -> Calibration:
     """``cv2.calibrateCamera`` over the views; fills each view's error, tilt and distance.
 
     k3=False fixes k3 = 0 (as ROS camera_calibration does by default: enough for a normal lens, and a free
-    k3 over few views tends to overfit)."""
+    k3 over few views tends to overfit). rational=True estimates OpenCV's rational model
+    (``CALIB_RATIONAL_MODEL``: g = (1 + k1 r² + k2 r⁴ + k3 r⁶) / (1 + k4 r² + k5 r⁴ + k6 r⁶), k3 free; ROS
+    camera_calibration's ``--k-coefficients 6``): for wide-angle lenses, with views reaching the corners."""
     import cv2
 
     if len(views) < 3:
@@ -268,11 +271,12 @@ def calibrate(views: Sequence[View], board: tuple[int, int], square: float, size
     obj = object_points(board, square)
     objs = [obj] * len(views)
     imgs = [v.corners for v in views]
-    flags = 0 if k3 else cv2.CALIB_FIX_K3
+    flags = cv2.CALIB_RATIONAL_MODEL if rational else (0 if k3 else cv2.CALIB_FIX_K3)
     criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 100, 1e-9)
     rms, K, D, rvecs, tvecs = cv2.calibrateCamera(objs, imgs, size, None, None, flags=flags, criteria=criteria)
+    n = 8 if rational else 5
     D = np.asarray(D, float).ravel()
-    D = np.concatenate([D, np.zeros(max(0, 5 - D.size))])[:5]
+    D = np.concatenate([D, np.zeros(max(0, n - D.size))])[:n]
     for v, r, t in zip(views, rvecs, tvecs):
         proj, _ = cv2.projectPoints(obj, r, t, K, D)
         v.error = float(np.sqrt(np.mean(np.sum((proj.reshape(-1, 2) - v.corners.reshape(-1, 2)) ** 2, axis=1))))
@@ -294,10 +298,10 @@ def camera_info_yaml(cal: Calibration, camera_name: str = "camera", header: Sequ
 
     if not re.fullmatch(r"[A-Za-z0-9_./-]+", camera_name):
         raise ValueError(f"--camera-name {camera_name!r}: use letters, digits and _ . / - only")
-    k, d = np.asarray(cal.K, float).ravel(), list(np.asarray(cal.D, float).ravel()[:5])
+    k, d = np.asarray(cal.K, float).ravel(), [float(v) for v in np.asarray(cal.D, float).ravel()]
     # The model's own checks only: the command reads the written file back with Camera.from_file, whose
     # plausibility checks then name the file.
-    camera = Camera(cal.width, cal.height, k[0], k[4], k[2], k[5], d + [0.0] * (5 - len(d)))
+    camera = Camera(cal.width, cal.height, k[0], k[4], k[2], k[5], d)
     return write(camera, camera_name=camera_name, P=cal.P, header=header)
 
 

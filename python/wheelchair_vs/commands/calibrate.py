@@ -17,7 +17,8 @@ def register(subparsers) -> None:
         "calibrate", help="camera intrinsics + distortion from chessboard views -> camera_info YAML",
         description="Finds a chessboard in every image of --images DIR, or in the frames of a --source (taking a "
                     "view each time the board is found somewhere new, until --views or --timeout), calibrates "
-                    "with OpenCV (plumb_bob: k1, k2, p1, p2, k3) and writes a ROS camera_info YAML to --out. "
+                    "with OpenCV (plumb_bob: k1, k2, p1, p2, k3; --rational: rational_polynomial, k4-k6 too) and "
+                    "writes a ROS camera_info YAML to --out. "
                     "Prints the corners' coverage of the image, the spread of board size and tilt, the RMS "
                     "reprojection error and each view's error. docs/calibration.md.")
     src = p.add_mutually_exclusive_group(required=True)
@@ -35,6 +36,10 @@ def register(subparsers) -> None:
                    help="refuse to calibrate with fewer views of the board (default 8)")
     p.add_argument("--k3", action="store_true",
                    help="also estimate k3 (default: k3 = 0, as ROS camera_calibration; for wide-angle lenses)")
+    p.add_argument("--rational", action="store_true",
+                   help="OpenCV's rational model, 8 coefficients (k1-k6, p1, p2; written as rational_polynomial; "
+                        "ROS camera_calibration's --k-coefficients 6): for wide-angle lenses whose 5-coefficient "
+                        "fit leaves a large error in the corners; needs views reaching the image corners")
     p.add_argument("--preview", metavar="DIR", type=Path, default=None,
                    help="write PNGs of the views with the detected corners and the coverage so far")
     live = p.add_argument_group("--source only")
@@ -203,11 +208,13 @@ def run(args) -> int:
         raise ValueError(f"found the {board[0]}x{board[1]} board {len(views)} time(s) {where}, need at least "
                          f"{args.min_views} views: {advice}")
 
-    cal = calibrate(views, board, square, size, k3=args.k3)
+    cal = calibrate(views, board, square, size, k3=args.k3, rational=args.rational)
     cov = coverage(views, size)
+    rational = "".join(f", k{i} {cal.D[i + 1]:.4f}" for i in (4, 5, 6)) if cal.D.size == 8 else ""
     print(f"calibrated {cal.width}x{cal.height} from {len(views)} views: fx {cal.fx:.2f}, fy {cal.fy:.2f}, "
           f"cx {cal.cx:.2f}, cy {cal.cy:.2f} px; k1 {cal.D[0]:.4f}, k2 {cal.D[1]:.4f}, p1 {cal.D[2]:.5f}, "
-          f"p2 {cal.D[3]:.5f}, k3 {cal.D[4]:.4f}")
+          f"p2 {cal.D[3]:.5f}, k3 {cal.D[4]:.4f}{rational}"
+          + (" (rational_polynomial)" if rational else ""))
     print(f"RMS reprojection error {cal.rms:.3f} px")
     print("per view: RMS error, board tilt, distance, size in the image")
     for v in views:
