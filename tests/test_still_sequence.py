@@ -244,16 +244,18 @@ def test_eval_perception_hands_the_boundary_hold_to_every_sequence_and_refuses_a
     from wheelchair_vs import perception_eval as ev
     from wheelchair_vs.cli import main
 
+    labelled = {"camera": {"width": 640, "height": 480, "fx": 600.0, "fy": 600.0, "cx": 320.0, "cy": 240.0},
+                "images": [{"image": "a.jpg", "forward_direction_camera": [0.0, 0.0, 1.0]}]}
     for name in ("yud-indoor", "yud-more"):
         (tmp_path / name).mkdir()
-        (tmp_path / name / "ground_truth.json").write_text("{}")
+        (tmp_path / name / "ground_truth.json").write_text(json.dumps(labelled))
     gains = []
-    monkeypatch.setattr(ev, "evaluate_yud", lambda root, p=None, halves=False: [])
+    monkeypatch.setattr(ev, "evaluate_yud", lambda root, p=None, halves=False, label="tuning": [])
     monkeypatch.setattr(ev, "evaluate_sequences",
                         lambda root, tracking, p=None, **kw: gains.append(p.boundary_hold_gain) or [])
     args = ["eval-perception", "--data", str(tmp_path), "--no-peer", "--no-synthetic", "--sequences", "--json"]
     assert main(args + ["--boundary-hold", "3"]) == 0
-    assert gains == [3.0] * 6  # (off, on) x (yud-indoor, yud-more) in frame, (off, on) out of frame
+    assert gains == [3.0] * 8  # (off, on) x (yud-indoor, yud-more), in frame and out of frame
     doc = json.loads(capsys.readouterr().out)
     assert doc["sequences"]["boundary_hold"] == 3.0
     for bad in ("-1", "nan", "101"):

@@ -10,6 +10,11 @@
 - Halves: the integrity checks and the confidence were tuned on yud-indoor and the TUNING half of yud-more
   (images sorted by name, even positions 0, 2, 4, ...); the odd positions are HELD OUT (``yud_more_half``).
 
+- Any other set (``find_sets``: every folder of ``--data`` holding a ``ground_truth.json``, or ``--data`` itself):
+  by what its images are labelled with (``set_kind``): ``forward_direction_camera`` as YUD, ``floor_mask`` as
+  CMU. Nothing was tuned on it: its rows are held-out. ``forward_in_frame``, when not given, is whether the
+  forward direction projects into the frame.
+
 YUD's camera height and corridor widths are unknown (hand-held photographs), so the width check
 (``width_tolerance``) is off for YUD; it is on for CMU and the rendered scenes. Each image is a new sequence
 (the temporal filter is reset), and the data are read in place.
@@ -87,6 +92,58 @@ def iou(a: np.ndarray, b: np.ndarray) -> float:
 WRONG_DEG = 5.0  # an "ok" direction farther than this from the truth is a confident wrong corridor
 
 
+VP_SET, FLOOR_SET = "vanishing_point", "floor"
+KNOWN_SETS = {"yud-indoor": VP_SET, "yud-more": VP_SET, "cmu-corridor": FLOOR_SET}  # tuned on (in part)
+
+
+def find_sets(data: Path) -> list[Path]:
+    """The sets under ``data``: ``data`` itself when it holds a ground_truth.json, else each folder in it that
+    does (name order)."""
+    if (data / "ground_truth.json").is_file():
+        return [data]
+    if not data.is_dir():
+        raise WheelchairVsError(f"--data {data} is not a folder")
+    return sorted(d for d in data.iterdir() if d.is_dir() and (d / "ground_truth.json").is_file())
+
+
+def set_kind(root: Path) -> str:
+    """VP_SET when the images are labelled with ``forward_direction_camera``, FLOOR_SET with ``floor_mask``;
+    WheelchairVsError naming the folder otherwise (or when its ground_truth.json is not a set's)."""
+    gt = root / "ground_truth.json"
+    try:
+        doc = json.loads(gt.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise WheelchairVsError(f"{gt}: not a readable JSON document ({exc})") from None
+    items = doc.get("images") if isinstance(doc, dict) else None
+    if not isinstance(doc, dict) or "camera" not in doc or not isinstance(items, list) or not items \
+            or not all(isinstance(i, dict) and "image" in i for i in items):
+        raise WheelchairVsError(f"{gt}: needs a 'camera' block and a non-empty 'images' list of {{'image': ...}}")
+    if all("forward_direction_camera" in i for i in items):
+        return VP_SET
+    if all("floor_mask" in i for i in items):
+        return FLOOR_SET
+    raise WheelchairVsError(f"{gt}: every image needs 'forward_direction_camera' (a vanishing-point set) or "
+                            "'floor_mask' (a floor set)")
+
+
+def _pixel_of(cam: Camera, direction) -> Optional[tuple]:
+    """The pixel a camera-frame direction projects to through the intrinsics, None behind the camera."""
+    d = np.asarray(direction, float)
+    if not d[2] > 0:
+        return None
+    return (float(cam.fx * d[0] / d[2] + cam.cx), float(cam.fy * d[1] / d[2] + cam.cy))
+
+
+def forward_in_frame(item: dict, cam: Camera) -> bool:
+    """``forward_in_frame`` of the image when given, else whether its forward direction lies ahead of the
+    camera and projects inside the frame (through the intrinsics; the distortion moves no point across the
+    border of a lens that maps the image onto itself)."""
+    if "forward_in_frame" in item:
+        return bool(item["forward_in_frame"])
+    px = _pixel_of(cam, item["forward_direction_camera"])
+    return px is not None and 0.0 <= px[0] <= cam.width and 0.0 <= px[1] <= cam.height
+
+
 def yud_more_half(names) -> dict:
     """name -> "tuning" (even position in name order) or "held-out" (odd position)."""
     return {n: ("tuning" if k % 2 == 0 else "held-out") for k, n in enumerate(sorted(names))}
@@ -106,7 +163,7 @@ class YudRow:
     error_deg: float
     ms: float
     detected_px: Optional[tuple]
-    truth_px: tuple
+    truth_px: Optional[tuple]  # the set's forward_vp_px, None when it gives none
     status: str = "ok"
     confidence: float = 0.0
     in_frame: bool = True
@@ -138,8 +195,9 @@ class Report:
     peer: list = field(default_factory=list)  # (image, error_deg, ms) of Lu et al. 2017 when installed
 
 
-def evaluate_yud(root: Path, perception: Optional[PerceptionParams] = None, halves: bool = False) -> list[YudRow]:
-    """One row per image (in name order). halves: label the rows with yud_more_half (else all "tuning")."""
+def evaluate_yud(root: Path, perception: Optional[PerceptionParams] = None, halves: bool = False,
+                 label: str = "tuning") -> list[YudRow]:
+    """One row per image (in name order). halves: label the rows with yud_more_half (else all ``label``)."""
     doc = json.loads((root / "ground_truth.json").read_text())
     cam = Camera.from_dict(doc, source=root / "ground_truth.json")
     pipe = Pipeline(cam, ControlParams.paper_defaults(), yud_perception(perception))
@@ -154,10 +212,14 @@ def evaluate_yud(root: Path, perception: Optional[PerceptionParams] = None, halv
         ms = (time.perf_counter() - t0) * 1e3
         vp = res.features.measured_vp_px  # also a point the integrity check refused: its error is shown
         truth = item["forward_direction_camera"]
-        err = 90.0 if vp is None else angle_deg(direction_of_pixel(cam, *vp), truth)
-        rows.append(YudRow(item["image"], err, ms, vp, tuple(item["forward_vp_px"]), res.status,
-                           float(res.features.confidence), bool(item.get("forward_in_frame", True)),
-                           half.get(item["image"], "tuning"), res.message))
+        # The measured direction (x_f, y_f, 1): normalized, undistorted coordinates, so a set whose camera has
+        # distortion is scored right too (measured_vp_px is in the lens's own pixels).
+        f = res.features
+        err = 90.0 if vp is None else angle_deg([f.x_f, f.y_f, 1.0], truth)
+        truth_px = tuple(item["forward_vp_px"]) if item.get("forward_vp_px") is not None else _pixel_of(cam, truth)
+        rows.append(YudRow(item["image"], err, ms, vp, truth_px, res.status,
+                           float(res.features.confidence), forward_in_frame(item, cam),
+                           half.get(item["image"], label), res.message))
     return rows
 
 
@@ -270,7 +332,7 @@ def evaluate_sequences(root: Path, tracking: bool, perception: Optional[Percepti
     lsd_full = LsdBaseline() if lsd_baseline else None
     out = []
     for item in sorted(doc["images"], key=lambda i: i["image"]):
-        in_frame = bool(item.get("forward_in_frame", True))
+        in_frame = forward_in_frame(item, cam)
         if (in_frame_only and not in_frame) or (out_of_frame_only and in_frame):
             continue
         seq, vcam = photo_sequence(root, item, cam, n_frames=n_frames, artifacts=artifacts, upscale=upscale,

@@ -6,6 +6,11 @@ camera faces a wall or looks across): status and error (integrity: "ok" with mor
 a confident wrong corridor); CMU corridor: floor IoU. Lu et al. 2017 (PyPI ``lu-vp-detect``) side by side
 when it is installed. YUD more is reported per half: the checks were tuned on the even positions in name
 order (tuning) and not on the odd ones (held-out). Then the confidence curve: confidence bins vs median error.
+
+Any other folder of --data with a ground_truth.json (or --data itself, when it has one) is a set of its own,
+reported the same way by what it labels: ``forward_direction_camera`` per image (accuracy in frame, integrity
+out of frame; ``forward_in_frame`` computed from the direction when not given) or ``floor_mask`` (floor IoU).
+Nothing was tuned on such a set: its rows are held-out.
 """
 from __future__ import annotations
 
@@ -26,14 +31,15 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("eval-perception", help="accuracy of the perception chain on ../shared/data",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--data", type=Path, default=Path("../shared/data"),
-                   help="folder holding yud-indoor/, cmu-corridor/ and yud-more/ (default ../shared/data)")
+                   help="folder of sets, each a folder with a ground_truth.json (yud-indoor/, yud-more/, "
+                        "cmu-corridor/, and any other labelled alike), or one such set (default ../shared/data)")
     p.add_argument("--scale", type=float, default=None, help="LSD processing scale (default: the pipeline's)")
     p.add_argument("--detector", choices=("lsd", "edlines"), default=None,
                    help="line detector of a full detection (default: the pipeline's)")
     p.add_argument("--no-peer", action="store_true", help="do not run lu-vp-detect even when installed")
     p.add_argument("--no-synthetic", action="store_true", help="skip the rendered sweep of poses")
     p.add_argument("--sequences", action="store_true",
-                   help="also turn every in-frame YUD photograph into a rotation sequence (still_sequence.py: the "
+                   help="also turn every in-frame photograph of the vanishing-point sets into a rotation sequence (still_sequence.py: the "
                         "camera panning +-2.5 deg, tilting +-0.7 deg at 15 fps, 30 frames; exact, real textures) "
                         "and perceive it with tracking off and on: tracked vs detected frames, error and time")
     p.add_argument("--artifacts", action="store_true",
@@ -141,7 +147,7 @@ def print_sequences(s: dict) -> None:
         frames += f"; boundary hold {s['boundary_hold']:g}"
     if s.get("upscale", 1.0) != 1.0:
         frames += f"; photographs upscaled x{s['upscale']:g}"
-    print(f"Rotation sequences ({on['images']} in-frame YUD photographs x 30 frames: pan +-2.5 deg, tilt +-0.7 deg, "
+    print(f"Rotation sequences ({on['images']} in-frame photographs x 30 frames: pan +-2.5 deg, tilt +-0.7 deg, "
           f"15 fps, {frames}; error of the frames left ok, deg; > 5 deg counted)")
     for mode in ("off", "on"):
         m = s[mode]
@@ -174,12 +180,33 @@ def print_sequences(s: dict) -> None:
 
 def _row_json(r, peer_by):
     d = {"image": r.image, "status": r.status, "error_deg": r.error_deg, "confidence": r.confidence,
-         "ms": r.ms, "vp_px": list(r.detected_px) if r.detected_px else None, "truth_px": list(r.truth_px),
+         "ms": r.ms, "vp_px": list(r.detected_px) if r.detected_px else None, "truth_px": list(r.truth_px) if r.truth_px else None,
          "in_frame": r.in_frame, "half": r.half, "message": r.message}
     if r.image in peer_by:
         e, ms, fe = peer_by[r.image]
         d["peer_lu2017"] = {"closest_error_deg": e, "forward_error_deg": fe, "ms": ms}
     return d
+
+
+def _cmu_json(r):
+    return {"image": r.image, "iou": r.iou, "iou_without_floor_end": r.iou_no_end, "left": r.left, "right": r.right,
+            "floor_end_v": r.floor_end_v, "status": r.status, "ms": r.ms}
+
+
+def _print_floor(title, rows):
+    print(f"{title} ({len(rows)} images): floor IoU below the vanishing point "
+          "(floor = boundaries + image bottom + detected far end; in brackets without the far end)")
+    for r in rows:
+        sides = "both boundaries" if r.left and r.right else ("left only" if r.left else
+                                                              ("right only" if r.right else "no boundary"))
+        end = "no far end" if r.floor_end_v is None else f"far end at row {r.floor_end_v:.0f}"
+        print(f"  {r.image:<14} IoU {r.iou:.3f} ({r.iou_no_end:.3f})  ({sides}, {end}, status {r.status}, "
+              f"{r.ms:.1f} ms)")
+    both = [r.iou for r in rows if r.left and r.right]
+    if both:
+        print(f"  both sides visible: mean IoU {np.mean(both):.3f} (target >= 0.85)")
+    if rows:
+        print(f"  every image: min IoU {min(r.iou for r in rows):.3f} (target >= 0.90 on every frame)")
 
 
 def _fmt(v, spec="7.2f"):
@@ -220,27 +247,45 @@ def run(args) -> int:
     set_num_threads(1)
     cv2.setNumThreads(1)
     data = args.data
-    yud, cmu, more = data / "yud-indoor", data / "cmu-corridor", data / "yud-more"
-    present = [d for d in (yud, cmu, more) if (d / "ground_truth.json").is_file()]
-    if not present:
-        raise WheelchairVsError(f"no yud-indoor/, cmu-corridor/ or yud-more/ with a ground_truth.json under {data}: "
-                                "point --data at the shared data folder")
+    sets = ev.find_sets(data)
+    kinds = {}
+    for d in sets:
+        try:
+            kinds[d] = ev.set_kind(d)
+        except WheelchairVsError as exc:  # one malformed set does not hide the others
+            print(f"wheelchair-vs eval-perception: warning: skipped {d}: {exc}", file=sys.stderr)
+    if not kinds:
+        raise WheelchairVsError(f"no set with a ground_truth.json under {data} (yud-indoor/, yud-more/, "
+                                "cmu-corridor/ or any folder labelled alike): point --data at the shared data folder "
+                                "or at one set")
+    by_name = {d.name: d for d in kinds}
+    yud, more, cmu = by_name.get("yud-indoor"), by_name.get("yud-more"), by_name.get("cmu-corridor")
+    if yud is not None and kinds[yud] != ev.VP_SET or more is not None and kinds[more] != ev.VP_SET:
+        raise WheelchairVsError("yud-indoor/ and yud-more/ must label forward_direction_camera")
+    if cmu is not None and kinds[cmu] != ev.FLOOR_SET:
+        raise WheelchairVsError("cmu-corridor/ must label floor_mask")
+    # Sets nobody tuned on: every row held-out.
+    other_vp = [d for d, k in kinds.items() if k == ev.VP_SET and d not in (yud, more)]
+    other_floor = [d for d, k in kinds.items() if k == ev.FLOOR_SET and d != cmu]
+    vp_sets = [d for d in (yud, more) if d is not None] + other_vp
     overrides = {k: v for k, v in (("processing_scale", args.scale), ("line_detector", args.detector),
                                    ("boundary_hold_gain", hold), ("working_width", args.working_width))
                  if v is not None}
     perception = (lambda: PerceptionParams(**overrides)) if overrides else (lambda: None)
-    yrows = ev.evaluate_yud(yud, perception()) if yud in present else []
-    mrows = ev.evaluate_yud(more, perception(), halves=True) if more in present else []
-    crows = ev.evaluate_cmu(cmu, perception(), args.overlay) if cmu in present else []
+    yrows = ev.evaluate_yud(yud, perception()) if yud is not None else []
+    mrows = ev.evaluate_yud(more, perception(), halves=True) if more is not None else []
+    xrows = {d.name: ev.evaluate_yud(d, perception(), label="held-out") for d in other_vp}
+    crows = ev.evaluate_cmu(cmu, perception(), args.overlay) if cmu is not None else []
+    xcrows = {d.name: ev.evaluate_cmu(d, perception(), None if args.overlay is None else args.overlay / d.name)
+              for d in other_floor}
     peer_by = {}
     peer_ok = False
     if not args.no_peer:
-        for d in (yud, more):
-            if d in present:
-                p = ev.evaluate_peer_yud(d)
-                if p is not None:
-                    peer_ok = True
-                    peer_by.update({n: (e, ms, fe) for n, e, ms, fe in p})
+        for d in vp_sets:
+            p = ev.evaluate_peer_yud(d)
+            if p is not None:
+                peer_ok = True
+                peer_by.update({n: (e, ms, fe) for n, e, ms, fe in p})
     srows = None if args.no_synthetic else ev.evaluate_synthetic(perception=perception())
     seq = None
     if args.sequences:
@@ -248,16 +293,17 @@ def run(args) -> int:
         art = CameraArtifacts() if args.artifacts else None
         seq_sets = {mode: {d.name: ev.evaluate_sequences(d, mode == "on", perception(), lsd_baseline=mode == "on",
                                                          artifacts=art, upscale=args.upscale)
-                           for d in (yud, more) if d in present} for mode in ("off", "on")}
+                           for d in vp_sets} for mode in ("off", "on")}
         seq = {mode: [f for frames in sets.values() for f in frames] for mode, sets in seq_sets.items()}
-        seq_out = {mode: ev.evaluate_sequences(more, mode == "on", perception(), in_frame_only=False,
-                                               out_of_frame_only=True, artifacts=art, upscale=args.upscale)
-                   if more in present else []
+        seq_out = {mode: [f for d in vp_sets
+                          for f in ev.evaluate_sequences(d, mode == "on", perception(), in_frame_only=False,
+                                                         out_of_frame_only=True, artifacts=art, upscale=args.upscale)]
                    for mode in ("off", "on")}
     m_in = [r for r in mrows if r.in_frame]
     m_out = [r for r in mrows if not r.in_frame]
     halves = ("tuning", "held-out")
-    all_ms = [r.ms for r in yrows + mrows]
+    every_vp = yrows + mrows + [r for rows in xrows.values() for r in rows]
+    all_ms = [r.ms for r in every_vp]
     out = {
         "yud": {"images": [_row_json(r, peer_by) for r in yrows], **_accuracy(yrows),
                 "median_ms": float(np.median([r.ms for r in yrows])) if yrows else None,
@@ -271,12 +317,17 @@ def run(args) -> int:
             "target_out_of_frame_wrong_ok_share": 0.05},
         # The issue-13 target is on every in-frame image of both YUD sets together (yud-indoor + yud-more's).
         "in_frame_all": {**_accuracy(yrows + m_in), "target": {"median_deg": 0.6, "p90_deg": 1.5}},
-        "confidence_curve": {h: confidence_curve([r for r in yrows + mrows if r.half == h]) for h in halves}
-        | {"all": confidence_curve(yrows + mrows)},
+        "sets": {**{name: {"kind": ev.VP_SET, "images": [_row_json(r, peer_by) for r in rows],
+                           "in_frame": _accuracy([r for r in rows if r.in_frame]),
+                           "out_of_frame": _integrity([r for r in rows if not r.in_frame], peer_by)}
+                    for name, rows in xrows.items()},
+                 **{name: {"kind": ev.FLOOR_SET, "images": [_cmu_json(r) for r in rows]}
+                    for name, rows in xcrows.items()}},
+        "in_frame_every_set": _accuracy([r for r in every_vp if r.in_frame]),
+        "confidence_curve": {h: confidence_curve([r for r in every_vp if r.half == h]) for h in halves}
+        | {"all": confidence_curve(every_vp)},
         "median_ms": float(np.median(all_ms)) if all_ms else None,
-        "cmu": {"images": [{"image": r.image, "iou": r.iou, "iou_without_floor_end": r.iou_no_end, "left": r.left,
-                            "right": r.right, "floor_end_v": r.floor_end_v, "status": r.status, "ms": r.ms}
-                           for r in crows],
+        "cmu": {"images": [_cmu_json(r) for r in crows],
                 "target_iou_both_sides": 0.85},
         "synthetic": None if srows is None else {
             "poses": [{"y_m": r.y_m, "yaw_rad": r.yaw_rad, "valid": r.valid, "x_f_error": r.x_f_error,
@@ -344,10 +395,34 @@ def run(args) -> int:
                 line += f"; Lu2017 forward > 5 deg: {g['peer_forward_wrong']}/{g['images']}"
             print(line)
         print("  target: ok but wrong in at most 5 % of the out-of-frame images")
+    for name, rows in xrows.items():
+        s_in, s_out = [r for r in rows if r.in_frame], [r for r in rows if not r.in_frame]
+        o = out["sets"][name]
+        if s_in:
+            _print_rows(f"{name} (not tuned on), forward in frame ({len(s_in)} images): accuracy, angular error [deg]",
+                        s_in, pb)
+            print(acc_line("ours", o["in_frame"]))
+            if peer_ok:
+                same = _summary([pb[r.image][2] for r in s_in if r.status == "ok" and r.image in pb])
+                alls = _summary([pb[r.image][2] for r in s_in if r.image in pb])
+                print(f"  Lu2017 forward, the same ok images: median {_fmt(same['median_deg'], '.2f')}, p90 "
+                      f"{_fmt(same['p90_deg'], '.2f')} deg; all {alls['n']}: median {_fmt(alls['median_deg'], '.2f')}, "
+                      f"p90 {_fmt(alls['p90_deg'], '.2f')} deg")
+        if s_out:
+            _print_rows(f"{name} (not tuned on), forward OUT of frame ({len(s_out)} images): integrity", s_out, pb,
+                        integrity=True)
+            g = o["out_of_frame"]
+            line = (f"  ok but wrong {g['wrong_ok']}/{g['images']} ({100.0 * g['wrong_ok'] / max(1, g['images']):.0f} %), "
+                    f"ok {g['ok']}")
+            if peer_ok:
+                line += f"; Lu2017 forward > 5 deg: {g['peer_forward_wrong']}/{g['images']}"
+            print(line + " (target: at most 5 %)")
+    if xrows:
+        print(acc_line(f"every set, in frame ({out['in_frame_every_set']['images']} images)", out["in_frame_every_set"]))
     print(f"  {peer_note}")
-    if yrows or mrows:
-        print("Confidence curve (YUD indoor + more; not valid = confidence 0): bin, images, median error [deg], "
-              "share > 5 deg")
+    if every_vp:
+        print("Confidence curve (every vanishing-point set; not valid = confidence 0): bin, images, median error "
+              "[deg], share > 5 deg")
         for h in halves:
             cells = []
             for b in out["confidence_curve"][h]:
@@ -358,17 +433,9 @@ def run(args) -> int:
                 cells.append(f"{name}: {b['images']}, {med}, {ws}")
             print(f"  {h:<8} " + " | ".join(cells))
     if crows:
-        print(f"CMU corridor ({len(crows)} images): floor IoU below the vanishing point "
-              "(floor = boundaries + image bottom + detected far end; in brackets without the far end)")
-        for r in crows:
-            sides = "both boundaries" if r.left and r.right else ("left only" if r.left else
-                                                                  ("right only" if r.right else "no boundary"))
-            end = "no far end" if r.floor_end_v is None else f"far end at row {r.floor_end_v:.0f}"
-            print(f"  {r.image:<14} IoU {r.iou:.3f} ({r.iou_no_end:.3f})  ({sides}, {end}, status {r.status}, "
-                  f"{r.ms:.1f} ms)")
-        both = [r.iou for r in crows if r.left and r.right]
-        if both:
-            print(f"  both sides visible: mean IoU {np.mean(both):.3f} (target >= 0.85)")
+        _print_floor("CMU corridor", crows)
+    for name, rows in xcrows.items():
+        _print_floor(f"{name} (floor set, not tuned on)", rows)
     if srows is None:
         print("Synthetic sweep: skipped or simulator not available")
     else:
@@ -384,14 +451,14 @@ def run(args) -> int:
               f"max {et.max():.4f} rad")
     if seq is not None:
         print_sequences(out["sequences"])
-        half = {r.image: r.half for r in mrows}
+        half = {r.image: r.half for r in every_vp}
         for mode, m in out["sequences_out_of_frame"].items():
             if m["frames"]:
                 w, by = m["ok_all"]["wrong_ok"], m["wrong_by_image"]
                 names = ", ".join(f"{n} {k} ({half.get(n, '?')})" for n, k in by.items())
-                print(f"  out of frame ({m['images']} yud-more photographs), tracking {mode}: {m['ok']}/{m['frames']} "
+                print(f"  out of frame ({m['images']} photographs), tracking {mode}: {m['ok']}/{m['frames']} "
                       f"frames ok, {w} of them ok but > 5 deg (from {len(by)} photographs{': ' + names if by else ''})")
     if all_ms:
-        print(f"Time: median {out['median_ms']:.1f} ms/image (YUD, ours)"
+        print(f"Time: median {out['median_ms']:.1f} ms/image ({len(all_ms)} photographs of the vanishing-point sets, ours)"
               + (f"; Lu2017 {out['peer_lu2017']['median_ms']:.1f} ms/image" if peer_ok else ""))
     return 0
