@@ -10,8 +10,11 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "wheelchair_vs/error.hpp"
+#include "wheelchair_vs/perception/feature_extractor.hpp"
+#include "wheelchair_vs/perception/line_tracker.hpp"
 #include "wheelchair_vs/pipeline.hpp"
 #include "wheelchair_vs/sim/corridor_renderer.hpp"
 #include "wheelchair_vs/sim/ground_truth_features.hpp"
@@ -271,4 +274,80 @@ TEST(LineTracking, ABoundaryReplacedByAnotherLineHasNoRate) {
     tr.observe(f, none, none, {}, left_at(151.0), false);
     EXPECT_NEAR(tr.lines()[0].angle, 151.0 * kDeg, 1e-9);
     EXPECT_EQ(tr.lines()[0].rate, 0.0);
+}
+
+TEST(LineTracking, ABoundaryTheStripsCannotFindOnTheDetectionFrameIsNotTrackedTheOtherIs) {
+    // The detection frame's right boundary hidden from the strips (a wedge of ±8° about it painted with the
+    // floor's mean grey, on the frame calibrate() and track() see): the right line stays a line of the
+    // vanishing point, the left boundary is tracked. Before, the whole frame was untrackable (boundary_lost) and
+    // every frame like it was a full detection.
+    const CameraModel cam = CameraModel::from_fov(640, 480, 85.0 * kDeg);
+    CorridorSpec spec;
+    spec.width = 1.5;
+    spec.length = 25.0;
+    spec.seed = 5;
+    const CorridorWorld world(spec);
+    const cv::Mat img = CorridorRenderer(cam).render(world, {camera_pose(ChairPose{2.0, 0.1, 0.05}, CameraMount{})},
+                                                     0.0, RenderSettings{});
+    const FeatureParams p = tracking_on();
+    FeatureExtractor fe(cam, p);
+    FeatureDetails det;
+    const CorridorFeatures f = fe.extract(img, nullptr, &det);
+    ASSERT_TRUE(f.valid() && det.boundaries.left.found && det.boundaries.right.found);
+
+    const auto& s = det.boundaries.right.segment;  // vanishing point -> image border
+    const double a = std::atan2(s[3] - s[1], s[2] - s[0]), r = 2000.0;
+    const cv::Point apex(cvRound(f.vp_u), cvRound(f.vp_v));
+    const std::vector<cv::Point> wedge{
+        apex, {cvRound(f.vp_u + r * std::cos(a - 8 * kDeg)), cvRound(f.vp_v + r * std::sin(a - 8 * kDeg))},
+        {cvRound(f.vp_u + r * std::cos(a + 8 * kDeg)), cvRound(f.vp_v + r * std::sin(a + 8 * kDeg))}};
+    cv::Mat mask(img.size(), CV_8UC1, cv::Scalar(0));
+    cv::fillConvexPoly(mask, wedge, cv::Scalar(255));
+    cv::Mat hidden = img.clone();
+    hidden.setTo(cv::mean(img, mask), mask);
+
+    // Observed twice: a detection that continues a valid frame (confirm_detection) is tracked from.
+    LineTracker tr(cam, p.tracking, p.lsd, p.merger, p.vertical_tolerance_rad, p.vp, p.boundary);
+    for (int k = 0; k < 2; ++k) tr.observe(f, det.segments, det.non_vertical, det.vp_inlier, det.boundaries, false);
+    auto kinds = [&](TrackedLine::Kind k) {
+        return std::count_if(tr.lines().begin(), tr.lines().end(), [k](const TrackedLine& l) { return l.kind == k; });
+    };
+    const auto others = kinds(TrackedLine::Kind::Other);
+    ASSERT_EQ(kinds(TrackedLine::Kind::Right), 1);
+    tr.calibrate(hidden, det.measurement.x, det.measurement.y);
+    EXPECT_EQ(kinds(TrackedLine::Kind::Left), 1);
+    EXPECT_EQ(kinds(TrackedLine::Kind::Right), 0);
+    EXPECT_EQ(kinds(TrackedLine::Kind::Other), others + 1);  // the right line still votes for the point
+
+    VanishingPointState st;
+    st.valid = true;
+    st.x = f.x_f;
+    st.y = f.y_f;
+    std::vector<LineSegment> segments, vertical, non_vertical;
+    VanishingPointMeasurement m;
+    Boundaries b;
+    int raw = 0;
+    ASSERT_TRUE(tr.track(hidden, st, p.vp.alpha_f, &segments, &vertical, &non_vertical, &m, &b, &raw))
+        << to_string(tr.loss());
+    EXPECT_TRUE(b.left.found);
+    EXPECT_FALSE(b.right.found);
+    EXPECT_NEAR(b.left.theta, det.boundaries.left.theta, 0.5 * kDeg);
+    EXPECT_NEAR(std::atan(m.x), std::atan(f.x_f), 0.5 * kDeg);
+
+    // With both boundaries hidden there is nothing to track: the next frame is detected, and says why.
+    LineTracker none(cam, p.tracking, p.lsd, p.merger, p.vertical_tolerance_rad, p.vp, p.boundary);
+    for (int k = 0; k < 2; ++k) none.observe(f, det.segments, det.non_vertical, det.vp_inlier, det.boundaries, false);
+    cv::Mat blank = hidden.clone();
+    const auto& sl = det.boundaries.left.segment;
+    const double al = std::atan2(sl[3] - sl[1], sl[2] - sl[0]);
+    const std::vector<cv::Point> wl{
+        apex, {cvRound(f.vp_u + r * std::cos(al - 8 * kDeg)), cvRound(f.vp_v + r * std::sin(al - 8 * kDeg))},
+        {cvRound(f.vp_u + r * std::cos(al + 8 * kDeg)), cvRound(f.vp_v + r * std::sin(al + 8 * kDeg))}};
+    cv::Mat ml(img.size(), CV_8UC1, cv::Scalar(0));
+    cv::fillConvexPoly(ml, wl, cv::Scalar(255));
+    blank.setTo(cv::mean(img, ml), ml);
+    none.calibrate(blank, det.measurement.x, det.measurement.y);
+    EXPECT_FALSE(none.track(blank, st, p.vp.alpha_f, &segments, &vertical, &non_vertical, &m, &b, &raw));
+    EXPECT_NE(none.loss(), TrackLoss::None);
+    EXPECT_NE(none.loss(), TrackLoss::NotReady);
 }

@@ -418,18 +418,34 @@ void LineTracker::calibrate(const cv::Mat& gray, double x_detected, double y_det
     }
     bias_x_ = x_detected - m.x;
     bias_y_ = y_detected - m.y;
-    // The boundaries through the detection's own point, as a tracked frame would measure them.
-    for (const auto& l : lines_) {
+    // The boundaries through the detection's own point, as a tracked frame would measure them. A boundary the
+    // strips cannot find there while the other one is found stays a line of the vanishing point (kind Other:
+    // its strip keeps voting, so the offset above still holds) and is not tracked as a boundary; the other is,
+    // and the missing-boundary rule (revalidate_missing_frames) looks for it again with a full detection.
+    TrackedLine* unfound = nullptr;
+    TrackLoss unfound_why = TrackLoss::None;
+    int found = 0;
+    for (auto& l : lines_) {
         if (l.kind == TrackedLine::Kind::Other) continue;
         Boundary got;
         double on_line = 0.0;
         const TrackLoss why = measure_boundary(l, vp_u_, vp_v_, segments, vertical, &got, &on_line, nullptr);
         if (why != TrackLoss::None) {
-            untrackable_ = why;
-            return;
+            if (!unfound) {
+                unfound = &l;
+                unfound_why = why;
+            }
+            continue;
         }
+        ++found;
         ref_support_[l.kind == TrackedLine::Kind::Left ? 0 : 1] = on_line;
     }
+    if (!unfound) return;
+    if (found == 0) {
+        untrackable_ = unfound_why;  // no boundary to track: the next frame is detected
+        return;
+    }
+    unfound->kind = TrackedLine::Kind::Other;
 }
 
 void LineTracker::observe(const CorridorFeatures& f, const std::vector<LineSegment>& segments,

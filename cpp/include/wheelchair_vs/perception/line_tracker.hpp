@@ -61,8 +61,14 @@
 //     out-of-frame photographs of yud-more as rotation sequences (30 frames, exact): frames ok but more than 5°
 //     off 48 with a detection every frame, 59 tracking without this rule, 49 with it (docs/line-tracking.md);
 // calibrate() runs the strips on the detection frame itself: when they give no point, or one farther than
-// max_vp_jump_rad from the detection's, or lose a boundary there, the lines cannot be tracked and the next
-// frame says so (vp_support, vp_jump, boundary_lost) without trying.
+// max_vp_jump_rad from the detection's, or lose every boundary there, the lines cannot be tracked and the next
+// frame says so (vp_support, vp_jump, boundary_lost) without trying. When they lose one boundary of two, that
+// line stays a line of the vanishing point (kind Other: its strip keeps voting, so the offset b holds) and the
+// other boundary is tracked; rule 1's missing-boundary revalidation looks for the lost one again. (Before
+// 2026-12-24 one lost boundary made the frame untrackable: a boundary the full detection finds on some frames
+// and not on others, which the strips cannot follow, then cost a full detection on every frame. YUD rotation
+// sequences with camera artifacts, tracking on: tracked 355 -> 383 of 930 in-frame frames, ok but > 5° off 16 ->
+// 15, out of frame unchanged; docs/line-tracking.md.)
 // Line identity: a line's rate is taken from the nearest previous line of its kind within 3° (a full
 // detection may pick another line for a boundary: on P1080092 of yud-indoor the left one alternated between
 // two lines 9° apart, whose difference extrapolated lost the next frame); on tracked frames the extra lines
