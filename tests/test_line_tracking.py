@@ -146,9 +146,11 @@ def test_an_unchanged_frame_is_tracked_to_its_full_detections_own_point():
 def test_a_floor_edge_a_few_pixels_off_the_ray_is_tracked_through_camera_artifacts():
     """P1040863 of yud-indoor as a rotation sequence with camera artifacts (blur, exposure drift, noise, JPEG:
     still_sequence.CameraArtifacts): the strips' pieces of its left floor edge lie 2.1-2.5 px from the ray through
-    the detection's point, so with a 2 px piece tolerance calibrate() declared the lines untrackable on most
-    detection frames and a chain of full detections followed (10 of 30 frames tracked; 22 with 3 px, the
-    default). The tracked frames stay on the truth."""
+    the detection's point, so with a 2 px piece tolerance calibrate() lost that boundary on most detection frames:
+    a chain of full detections followed (10 of 30 frames tracked), and since a lost boundary of two stays a line of
+    the vanishing point (line_tracker.hpp), frames tracked with the other boundary alone, re-detected every third
+    frame (10 tracked with both boundaries, 11 with one). With 3 px, the default, 22 are tracked with both. The
+    tracked frames stay on the truth."""
     import json
 
     from corridor_scene import shared_data
@@ -164,18 +166,21 @@ def test_a_floor_edge_a_few_pixels_off_the_ray_is_tracked_through_camera_artifac
     def run(**kw):
         p = yud_perception(PerceptionParams(tracking=True, **kw))
         pipe = Pipeline(vcam, ControlParams.paper_defaults(), p)
-        out = []
+        out = []  # (error, both boundaries tracked) of the tracked frames
         for k, frame in enumerate(seq.frames):
             r = pipe.perceive(frame, k / seq.fps)
             if r.tracked and r.status == "ok":
-                out.append(sequence_error_deg(seq, vcam, k, item, r.features.measured_vp_px))
+                f = r.features
+                out.append((sequence_error_deg(seq, vcam, k, item, f.measured_vp_px), f.valid_left and f.valid_right))
         return out
 
     assert PerceptionParams().tracking_piece_fit_px == 3.0
     tracked = run()
-    assert len(tracked) >= 18, f"{len(tracked)} of 30 tracked"
-    assert max(tracked) < 2.0
-    assert len(run(tracking_piece_fit_px=2.0)) <= 12  # the old tolerance: the chain of detections
+    both = sum(b for _, b in tracked)
+    assert both >= 18, f"{both} of 30 tracked with both boundaries"
+    assert max(e for e, _ in tracked) < 2.0
+    # the old tolerance: the left boundary lost on the detection frames
+    assert sum(b for _, b in run(tracking_piece_fit_px=2.0)) <= 12
 
 
 def test_every_timing_stage_has_a_frame_log_column_whichever_frame_comes_first(sequence, tmp_path):
