@@ -236,3 +236,32 @@ def test_detrended_jitter_removes_a_steady_turn_and_keeps_the_noise():
     gap = eval_video.jitter(np.r_[0:10, 20:30], np.r_[np.zeros(10), np.ones(10)], window=9)
     assert gap["pairs"] == 18 and gap["median"] == 0.0  # the jump across the gap is no pair
     assert not math.isnan(gap["p90"])
+
+
+def test_footage_without_a_calibration_runs_with_an_assumed_field_of_view(tmp_path):
+    """--hfov DEG: a pinhole of that field of view at the frames' size, centred, no distortion. On YUD photographs
+    (undistorted; the true principal point 12 px left of the centre) the assumed camera of the true field of view
+    gives the calibrated statuses, and x_f within that offset, 12.4 / fx = 0.018."""
+    yud = shared_data("yud-indoor")
+    doc = json.loads((yud / "ground_truth.json").read_text())["camera"]
+    folder = tmp_path / "yud"
+    folder.mkdir()
+    for name in ("P1020816.jpg", "P1040801.jpg", "P1080062.jpg"):
+        (folder / name).symlink_to(yud / name)
+    hfov = math.degrees(2.0 * math.atan(doc["width"] / (2.0 * doc["fx"])))
+    calibrated = _json(_eval_video(folder, "--camera", yud / "ground_truth.json", "--tracking", "off", "--json",
+                                   "--csv", tmp_path / "cal.csv", "--no-lsd-baseline"))
+    assumed = _json(_eval_video(folder, "--hfov", f"{hfov:.4f}", "--tracking", "off", "--json",
+                                "--csv", tmp_path / "fov.csv", "--no-lsd-baseline"))
+    assert assumed["source"]["camera"].startswith("assumed (--hfov ") and "no distortion" in assumed["source"]["camera"]
+    assert (assumed["source"]["width"], assumed["source"]["height"]) == (640, 480)
+    assert assumed["status"] == calibrated["status"]
+    for a, c in zip(_read_csv(tmp_path / "fov.csv"), _read_csv(tmp_path / "cal.csv")):
+        if c["status"] == "ok":
+            assert abs(float(a["x_f"]) - float(c["x_f"])) < 0.025, (a, c)
+    # refused, naming the value: out of range, with --camera, and no calibration at all
+    for extra, words in ((["--hfov", "200"], "--hfov = 200.0 deg"),
+                         (["--hfov", "60", "--camera", str(yud / "ground_truth.json")], "not both"),
+                         ([], "--hfov DEG to assume one")):
+        p = _eval_video(folder, *extra)
+        assert p.returncode == 2 and "Traceback" not in p.stderr and words in p.stderr, p.stderr

@@ -40,6 +40,7 @@ SIM_WIDTH_M = 1.8             # simulated corridor width, in [m]: the default ch
 SIM_EXPOSURE_S = 1.0 / 30.0   # simulated exposure, in [s]: three poses over it are averaged (motion blur)
 MIN_RATE_CHANGES = 3          # changes a window needs for its median to be a rate
 MOTIONS = ("drive", "static", "pan")
+HFOV_MIN_DEG, HFOV_MAX_DEG = 10.0, 170.0  # --hfov: a pinhole's plausible horizontal field of view, in [deg]
 FOURCC = {".avi": "MJPG", ".mp4": "mp4v", ".m4v": "mp4v", ".mov": "mp4v", ".mkv": "MJPG"}
 
 
@@ -51,6 +52,10 @@ def register(subparsers) -> None:
     p.add_argument("--camera", metavar="FILE", default=None,
                    help="calibration of the camera at the frames' size (ROS camera_info YAML, OpenCV YAML, JSON "
                         "camera block, ViSP XML); default: the --config's camera.calibration")
+    p.add_argument("--hfov", metavar="DEG", type=float, default=None,
+                   help="footage without a calibration: assume a pinhole camera of this horizontal field of view at "
+                        "the frames' size, principal point at the centre, no distortion (the x_f and theta_m then "
+                        "rest on the guess; a lens with visible distortion bends the lines it sees)")
     p.add_argument("--config", metavar="CHAIR.yaml", default=None,
                    help="chair configuration: its mount and corridor width (default: the documented default chair)")
     p.add_argument("--tracking", choices=("on", "off"), default=None,
@@ -100,7 +105,7 @@ def run(args) -> int:
         raise WheelchairVsError(f"--trend-window = {args.trend_window}: expected an integer >= 1 frames")
     if args.simulate:
         for given, name in ((args.video, "VIDEO"), (args.camera, "--camera"), (args.config, "--config"),
-                            (args.truth, "--truth")):
+                            (args.truth, "--truth"), (args.hfov, "--hfov")):
             if given is not None:
                 raise WheelchairVsError(f"{name} is not used with --simulate (it writes the video, its camera YAML "
                                         "and its ground truth: re-run without --simulate to evaluate other files)")
@@ -116,6 +121,12 @@ def run(args) -> int:
               f"--camera {args.camera} --truth {args.truth}", file=sys.stderr)
     elif args.video is None:
         raise WheelchairVsError("give VIDEO (a video file or a folder of images), or --simulate --out-video FILE")
+    if args.hfov is not None:
+        if args.camera is not None:
+            raise WheelchairVsError("--hfov assumes a camera: give it or --camera FILE, not both")
+        if not (HFOV_MIN_DEG <= args.hfov <= HFOV_MAX_DEG):
+            raise WheelchairVsError(f"--hfov = {args.hfov!r} deg: expected a horizontal field of view from "
+                                    f"{HFOV_MIN_DEG:g} to {HFOV_MAX_DEG:g} deg")
     report, rows = evaluate(args)
     if args.csv is not None:
         write_csv(args.csv, rows)
@@ -147,24 +158,34 @@ def _open(video: str, fps, pattern):
                                 ".avi, or a folder of images)") from None
 
 
-def _pipeline(args):
+def _pipeline(args, size=None):
+    """(Pipeline, the calibration's name, tracking on?); with --hfov the camera is assumed at ``size``
+    (the first frame's width, height)."""
     from .. import Camera, Pipeline, WheelchairVsError
     from ..config import default_control_params, load_config
 
+    hfov = getattr(args, "hfov", None)
     control, perception, camera_file = default_control_params(), None, args.camera
     if args.config:
         cfg = load_config(args.config)
         control, perception = cfg.control_params(), cfg.perception_params()
         if camera_file is None and cfg.camera.calibration:
             camera_file = cfg.path(cfg.camera.calibration)
-    if camera_file is None:
-        raise WheelchairVsError("no calibration: give --camera FILE (or a --config with camera.calibration)")
+    if camera_file is None and hfov is None:
+        raise WheelchairVsError("no calibration: give --camera FILE (or a --config with camera.calibration), or "
+                                "--hfov DEG to assume one")
     from .. import PerceptionParams
 
     perception = perception if perception is not None else PerceptionParams()
     if getattr(args, "tracking", None) is not None:
         perception.tracking = args.tracking == "on"
-    return Pipeline(Camera.from_file(camera_file), control, perception), str(camera_file), bool(perception.tracking)
+    if hfov is not None and args.camera is None:
+        camera = Camera.from_fov(int(size[0]), int(size[1]), math.radians(hfov))
+        camera_file = (f"assumed (--hfov {hfov:g}): pinhole {size[0]}x{size[1]}, fx = fy = {camera.fx:.1f} px, "
+                       "principal point at the centre, no distortion")
+    else:
+        camera = Camera.from_file(camera_file)
+    return Pipeline(camera, control, perception), str(camera_file), bool(perception.tracking)
 
 
 def tracking_of(result):
@@ -220,8 +241,9 @@ def evaluate(args):
     # module's another build: both are set).
     set_num_threads(1)
     cv2.setNumThreads(1)
-    pipe, camera_file, tracking = _pipeline(args)
-    cam = pipe.camera
+    # With --hfov the camera is assumed at the first frame's size: the pipeline is made then.
+    pipe, camera_file, tracking = (None, None, None) if getattr(args, "hfov", None) is not None else _pipeline(args)
+    cam = None if pipe is None else pipe.camera
     lsd_alone = None if getattr(args, "no_lsd_baseline", False) else LsdBaseline()
     source = _open(args.video, args.fps, args.pattern)
     truth = read_truth(args.truth) if args.truth is not None else None
@@ -244,6 +266,9 @@ def evaluate(args):
             if frame is None:
                 break
             h, w = frame.image.shape[:2]
+            if pipe is None:
+                pipe, camera_file, tracking = _pipeline(args, (w, h))
+                cam = pipe.camera
             if (w, h) != (cam.width, cam.height):
                 raise WheelchairVsError(
                     f"{frame.path or args.video}: frames are {w}x{h}, the calibration {camera_file} is for "
