@@ -129,8 +129,8 @@ def test_a_bad_focal_length_is_named(tmp_path):
 
 def test_an_unsupported_distortion_model_is_refused(tmp_path):
     p = tmp_path / "camera.yaml"
-    p.write_text(ROS_YAML.replace("plumb_bob", "equidistant"))
-    with pytest.raises(WheelchairVsError, match="equidistant"):
+    p.write_text(ROS_YAML.replace("plumb_bob", "omni"))  # Kalibr's omnidirectional model
+    with pytest.raises(WheelchairVsError, match="distortion_model 'omni' is not supported"):
         Camera.from_file(p)
 
 
@@ -271,13 +271,59 @@ def test_a_rational_polynomial_calibration_is_read_with_its_eight_coefficients(t
     assert Camera.from_camera_info(640, 480, K, RATIONAL_D[:5]).distortion_model == "plumb_bob"
 
 
+FISHEYE_D = [0.02, -0.01, 0.003, -0.0005]  # OpenCV's fisheye model, k1-k4 (ROS equidistant)
+
+
+def test_an_equidistant_calibration_is_read_as_opencvs_fisheye_model(tmp_path):
+    """ROS camera_calibration's fisheye calibration (distortion_model: equidistant, D = k1-k4): the camera's
+    fisheye model, never a pinhole's 4-coefficient D (k1, k2, p1, p2), in every format that names the model."""
+    from types import SimpleNamespace
+
+    from wheelchair_vs.camera import camera_info_yaml
+    from wheelchair_vs.ros.messages import camera_info_from_msg
+
+    K = [500.5, 0.0, 321.5, 0.0, 501.25, 239.75, 0.0, 0.0, 1.0]
+    cam = camera_info_from_msg(SimpleNamespace(width=640, height=480, K=K, D=FISHEYE_D, distortion_model="equidistant"))
+    _check(cam, FISHEYE_D)
+    assert cam.fisheye and cam.distortion_model == "equidistant" and cam.has_distortion
+    # the same 4 numbers without the model name are a pinhole's k1, k2, p1, p2
+    pinhole = Camera.from_camera_info(640, 480, K, FISHEYE_D, "plumb_bob")
+    assert not pinhole.fisheye and pinhole.dist == pytest.approx(FISHEYE_D + [0.0])
+    # camera_info YAML, JSON block and OpenCV FileStorage with a distortion_model node: read back the same
+    p = tmp_path / "fisheye.yaml"
+    p.write_text(camera_info_yaml(cam))
+    assert "distortion_model: equidistant\n" in p.read_text() and "  cols: 4\n" in p.read_text()
+    q = tmp_path / "fisheye.json"
+    q.write_text(json.dumps({"camera": cam.to_dict()}))
+    import cv2
+
+    r = tmp_path / "fisheye.yml"
+    fs = cv2.FileStorage(str(r), cv2.FILE_STORAGE_WRITE)
+    fs.write("image_width", 640)
+    fs.write("image_height", 480)
+    fs.write("camera_matrix", np.array(K).reshape(3, 3))
+    fs.write("distortion_model", "equidistant")
+    fs.write("distortion_coefficients", np.array(FISHEYE_D).reshape(1, 4))
+    fs.release()
+    for f in (p, q, r):
+        back = Camera.from_file(f)
+        _check(back, FISHEYE_D)
+        assert back.fisheye, f
+    # resized for the working width: still the fisheye model, the same coefficients
+    big = cam.resized(1280, 960)
+    assert big.fisheye and big.dist == pytest.approx(FISHEYE_D)
+
+
 @pytest.mark.parametrize("change, words", [
     ({"K": [0.0] * 9}, "fx = 0.0 px is implausible"),
     ({"K": [float("nan"), 0.0, 321.5, 0.0, 501.25, 239.75, 0.0, 0.0, 1.0]}, "camera_matrix[0] = nan must be finite"),
     ({"K": [500.5, 0.0, 321.5, 0.0, 501.25, 239.75]}, "camera_matrix has 6 values, a 3x3 camera matrix needs 9"),
     ({"width": 0}, "image_width = 0 must be a positive integer"),
     ({"D": [float("nan")] * 5}, "distortion_coefficients[0] = nan must be finite"),
-    ({"distortion_model": "equidistant"}, "distortion_model 'equidistant' is not supported"),
+    ({"distortion_model": "omni"}, "distortion_model 'omni' is not supported"),
+    # the fisheye model has 4 coefficients: a fifth nonzero one is not OpenCV's fisheye
+    ({"D": [0.02, -0.01, 0.003, -0.0005, 0.1], "distortion_model": "equidistant"},
+     "distortion_coefficients has 5 coefficients; the equidistant (fisheye) model has 4 (k1-k4)"),
     # OpenCV's 14-coefficient model (thin prism s1-s4, tilt): its extra terms would be silently dropped, so it is
     # refused while they are not zero
     ({"D": [0.8, -0.05, 0.0, 0.0, 0.0, 1.1, 0.1, 0.0, 0.002, 0.0, 0.0, 0.0, 0.0, 0.0],

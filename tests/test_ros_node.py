@@ -1025,7 +1025,7 @@ def camera_info_msg(camera_file):
     m = CameraInfo()
     m.width, m.height = c["width"], c["height"]
     m.D = [float(v) for v in (c.get("distortion") or [0.0] * 5)]
-    m.distortion_model = "rational_polynomial" if len(m.D) == 8 else "plumb_bob"
+    m.distortion_model = c.get("distortion_model") or ("rational_polynomial" if len(m.D) == 8 else "plumb_bob")
     m.K = [c["fx"], 0.0, c["cx"], 0.0, c["fy"], c["cy"], 0.0, 0.0, 1.0]
     m.R = [1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0]
     m.P = [c["fx"], 0.0, c["cx"], 0.0, 0.0, c["fy"], c["cy"], 0.0, 0.0, 0.0, 1.0, 0.0]
@@ -1081,32 +1081,44 @@ def test_a_1280_pixel_camera_on_the_chair_gives_the_supervised_law_and_its_own_p
         node.stop()
 
 
-def test_a_rational_polynomial_camera_on_the_chair_is_rectified_with_its_eight_coefficients(ros, tmp_path, photo,
-                                                                                           camera_file, features):
-    """A wide-angle camera calibrated with OpenCV's rational model (camera_info rational_polynomial, 8
-    coefficients; what depth and wide-angle cameras' drivers publish): the photo seen through that lens (each
-    pixel of the lens's image sampled from the photo where cv2.undistortPoints puts it). The node, calibrated
-    from the camera_info, drives cmd_vel by the supervised law of the features a Pipeline of that camera gives,
-    and those are the photo's own; read with k4-k6 dropped, the same frames give another corridor."""
-    rational = [0.8, -0.05, 0.0004, -0.0003, 0.0, 1.1, 0.1, 0.0]
+# (ROS model, D, D read as the nearest 5-coefficient pinhole): OpenCV's rational model, its fisheye model
+LENSES = {"rational_polynomial": ([0.8, -0.05, 0.0004, -0.0003, 0.0, 1.1, 0.1, 0.0],
+                                  [0.8, -0.05, 0.0004, -0.0003, 0.0]),
+          "equidistant": ([-0.3, 0.05, 0.0, 0.0], [0.0] * 5)}
+
+
+@pytest.mark.parametrize("model", sorted(LENSES))
+def test_a_wide_angle_camera_on_the_chair_is_rectified_with_its_own_lens_model(ros, tmp_path, photo, camera_file,
+                                                                              features, model):
+    """A camera calibrated with OpenCV's rational model (camera_info rational_polynomial, 8 coefficients) or
+    its fisheye model (equidistant, k1-k4): what depth and wide-angle cameras' drivers publish. The photo seen
+    through that lens (each pixel of the lens's image sampled from the photo where OpenCV's undistortPoints
+    puts it). The node, calibrated from the camera_info, drives cmd_vel by the supervised law of the features a
+    Pipeline of that camera gives, and those are the photo's own; read as the nearest 5-coefficient pinhole,
+    the same frames give another corridor."""
+    D, as_pinhole = LENSES[model]
     c = json.loads(Path(camera_file).read_text())["camera"]
     K = np.array([[c["fx"], 0.0, c["cx"]], [0.0, c["fy"], c["cy"]], [0.0, 0.0, 1.0]])
     h, w = photo.shape[:2]
     uv = np.stack(np.meshgrid(np.arange(w, dtype=np.float64), np.arange(h, dtype=np.float64)), -1).reshape(-1, 1, 2)
-    src = cv2.undistortPoints(uv, K, np.array(rational), P=K).reshape(h, w, 2).astype(np.float32)
+    if model == "equidistant":
+        src = cv2.fisheye.undistortPoints(uv, K, np.array(D), P=K)
+    else:
+        src = cv2.undistortPoints(uv, K, np.array(D), P=K)
+    src = src.reshape(h, w, 2).astype(np.float32)
     lens_image = cv2.remap(photo, src[..., 0], src[..., 1], cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
-    lens_file = tmp_path / "camera_rational.json"
-    lens_file.write_text(json.dumps({"camera": dict(c, distortion=rational)}))
+    lens_file = tmp_path / "camera_lens.json"
+    lens_file.write_text(json.dumps({"camera": dict(c, distortion=D, distortion_model=model)}))
     lens_features = offline_features(lens_image, lens_file)
     assert abs(lens_features.x_f - features.x_f) < 0.01 and abs(lens_features.theta_m - features.theta_m) < 0.05
-    dropped_file = tmp_path / "camera_dropped.json"
-    dropped_file.write_text(json.dumps({"camera": dict(c, distortion=rational[:5])}))
-    dropped = offline_features(lens_image, dropped_file)
-    assert abs(dropped.theta_m - features.theta_m) > PERCEPTION_TOLERANCE[1]
-    node = NodeUnderTest(ros, "/rationaltest", [], tmp_path)
+    pinhole_file = tmp_path / "camera_pinhole.json"
+    pinhole_file.write_text(json.dumps({"camera": dict(c, distortion=as_pinhole)}))
+    pinhole = Pipeline(Camera.from_file(str(pinhole_file)), ControlParams.paper_defaults()).perceive(lens_image, 0.0)
+    assert pinhole.status != "ok" or abs(pinhole.features.theta_m - features.theta_m) > PERCEPTION_TOLERANCE[1]
+    node = NodeUnderTest(ros, "/lenstest", [], tmp_path)
     try:
         info = camera_info_msg(lens_file)
-        assert info.distortion_model == "rational_polynomial" and len(info.D) == 8
+        assert info.distortion_model == model and len(info.D) == len(D)
         node.drive(0.6, image=lens_image, axes=[0.0, 0.0], info=info)
         t0, t1 = node.drive(2.5, image=lens_image, axes=[0.0, 1.0], info=info)
         assert_commands_are_the_supervised_law(node.cmd.between(t0 + 1.2, t1), feature_rows(node.feats, t0 + 1.2, t1),

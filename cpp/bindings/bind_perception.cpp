@@ -61,10 +61,11 @@ void nested(py::class_<FeatureParams>& c, const char* name, Sub FeatureParams::*
 
 void bind_perception(py::module_& m) {
     py::class_<CameraModel>(m, "Camera",
-                            "Calibrated pinhole camera, OpenCV's distortion: 5 coefficients (k1, k2, p1, p2, k3) or 8 "
-                            "(k4, k5, k6 too: the rational model).")
+                            "Calibrated camera: a pinhole with OpenCV's distortion, 5 coefficients (k1, k2, p1, p2, k3) "
+                            "or 8 (k4, k5, k6 too: the rational model), or OpenCV's fisheye model (fisheye=True: "
+                            "k1-k4 on the angle, ROS equidistant).")
         .def(py::init([](int width, int height, double fx, double fy, double cx, double cy,
-                         const std::vector<double>& dist) {
+                         const std::vector<double>& dist, bool fisheye) {
                  CameraModel c;
                  c.width = width;
                  c.height = height;
@@ -76,11 +77,12 @@ void bind_perception(py::module_& m) {
                      throw Error("camera dist has " + std::to_string(dist.size()) +
                                  " coefficients, at most 8 (k1, k2, p1, p2, k3, k4, k5, k6)");
                  for (size_t i = 0; i < dist.size(); ++i) c.dist[i] = dist[i];
+                 c.fisheye = fisheye;
                  c.validate();
                  return c;
              }),
              py::arg("width"), py::arg("height"), py::arg("fx"), py::arg("fy"), py::arg("cx"), py::arg("cy"),
-             py::arg("dist") = std::vector<double>{})
+             py::arg("dist") = std::vector<double>{}, py::arg("fisheye") = false)
         .def_readonly("width", &CameraModel::width, "in [px]")
         .def_readonly("height", &CameraModel::height, "in [px]")
         .def_readonly("fx", &CameraModel::fx, "in [px]")
@@ -95,8 +97,12 @@ void bind_perception(py::module_& m) {
             "k1, k2, p1, p2, k3 (and k4, k5, k6 for the rational model)")
         .def_property_readonly(
             "distortion_model",
-            [](const CameraModel& c) { return c.is_rational() ? "rational_polynomial" : "plumb_bob"; },
-            "the ROS name of the distortion model: plumb_bob (5 coefficients) or rational_polynomial (8)")
+            [](const CameraModel& c) {
+                return c.fisheye ? "equidistant" : (c.is_rational() ? "rational_polynomial" : "plumb_bob");
+            },
+            "the ROS name of the distortion model: plumb_bob (5 coefficients), rational_polynomial (8) or "
+            "equidistant (OpenCV's fisheye, 4)")
+        .def_readonly("fisheye", &CameraModel::fisheye, "OpenCV's fisheye (equidistant) model")
         .def_property_readonly("horizontal_fov", &CameraModel::horizontal_fov, "in [rad]")
         .def_property_readonly("has_distortion", &CameraModel::has_distortion)
         .def("resized", &CameraModel::resized, py::arg("width"), py::arg("height"),

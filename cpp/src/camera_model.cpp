@@ -17,17 +17,38 @@ void CameraModel::validate() const {
     const char* names[8] = {"camera k1", "camera k2", "camera p1", "camera p2",
                             "camera k3", "camera k4", "camera k5", "camera k6"};
     for (int i = 0; i < 8; ++i) require_finite(names[i], dist[i]);
+    if (fisheye)
+        for (int i = 4; i < 8; ++i)
+            if (dist[i] != 0.0)
+                throw Error("camera dist[" + std::to_string(i) + "] = " + std::to_string(dist[i]) +
+                            " must be 0 for the fisheye model (its coefficients are k1-k4, dist[0..3])");
 }
 
 bool CameraModel::has_distortion() const {
+    if (fisheye) return true;
     for (double d : dist)
         if (d != 0.0) return true;
     return false;
 }
 
-bool CameraModel::is_rational() const { return dist[5] != 0.0 || dist[6] != 0.0 || dist[7] != 0.0; }
+bool CameraModel::is_rational() const {
+    return !fisheye && (dist[5] != 0.0 || dist[6] != 0.0 || dist[7] != 0.0);
+}
 
 void CameraModel::distort(double x, double y, double* xd, double* yd) const {
+    if (fisheye) {
+        const double r = std::sqrt(x * x + y * y);
+        if (r < 1e-12) {
+            *xd = x;
+            *yd = y;
+            return;
+        }
+        const double th = std::atan(r), t2 = th * th;
+        const double thd = th * (1.0 + t2 * (dist[0] + t2 * (dist[1] + t2 * (dist[2] + t2 * dist[3]))));
+        *xd = x * thd / r;
+        *yd = y * thd / r;
+        return;
+    }
     const double k1 = dist[0], k2 = dist[1], p1 = dist[2], p2 = dist[3], k3 = dist[4];
     const double k4 = dist[5], k5 = dist[6], k6 = dist[7];
     const double r2 = x * x + y * y;
@@ -67,7 +88,7 @@ CameraModel CameraModel::from_fov(int w, int h, double hfov_rad) {
 std::string CameraModel::to_string() const {
     std::ostringstream os;
     os << "CameraModel(" << width << "x" << height << ", fx=" << fx << ", fy=" << fy << ", cx=" << cx
-       << ", cy=" << cy << ", dist=[";
+       << ", cy=" << cy << (fisheye ? ", fisheye" : "") << ", dist=[";
     for (int i = 0; i < distortion_count(); ++i) os << (i ? ", " : "") << dist[i];
     os << "])";
     return os.str();

@@ -33,12 +33,30 @@ CameraModel rational_camera() {
     return c;
 }
 
-// OpenCV's projection of the normalized point (x, y, 1) through `c`, with the coefficients OpenCV takes.
+// A fisheye lens (OpenCV's fisheye model, ROS equidistant): 122° across the 640 px image, seen by the
+// perception through the pinhole of the same K (94° across).
+CameraModel fisheye_camera() {
+    CameraModel c = CameraModel::from_fov(640, 480, 90.0 * kDeg);
+    c.fx = c.fy = 300.0;
+    c.cx = 318.7;
+    c.cy = 241.9;
+    c.fisheye = true;
+    c.dist = {0.02, -0.01, 0.003, -0.0005, 0, 0, 0, 0};
+    return c;
+}
+
+// OpenCV's projection of the normalized point (x, y, 1) through `c`, with the coefficients OpenCV takes
+// (cv::fisheye::projectPoints for the fisheye model).
 cv::Point2d opencv_pixel(const CameraModel& c, double x, double y) {
     const cv::Mat K = (cv::Mat_<double>(3, 3) << c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
+    const std::vector<double> D(c.dist.begin(), c.dist.begin() + c.distortion_count());
     std::vector<cv::Point2d> out;
-    cv::projectPoints(std::vector<cv::Point3d>{{x, y, 1.0}}, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K,
-                      std::vector<double>(c.dist.begin(), c.dist.begin() + c.distortion_count()), out);
+    if (c.fisheye) {
+        std::vector<cv::Point3d> X{{x, y, 1.0}};
+        cv::fisheye::projectPoints(X, out, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D);
+    } else {
+        cv::projectPoints(std::vector<cv::Point3d>{{x, y, 1.0}}, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, out);
+    }
     return out[0];
 }
 
@@ -48,13 +66,19 @@ TEST(CameraModel, DistortIsOpenCvsProjectionForFiveAndEightCoefficients) {
     CameraModel five = CameraModel::from_fov(640, 480, 85.0 * kDeg);
     five.dist = {-0.28, 0.09, 0.001, -0.0005, -0.01};
     const CameraModel eight = rational_camera();
+    const CameraModel fish = fisheye_camera();
+    EXPECT_FALSE(fish.is_rational());
+    EXPECT_EQ(fish.distortion_count(), 4);
+    CameraModel plain_fisheye = fish;  // an equidistant projection even without coefficients
+    plain_fisheye.dist = {};
+    EXPECT_TRUE(plain_fisheye.has_distortion());
     EXPECT_FALSE(five.is_rational());
     EXPECT_EQ(five.distortion_count(), 5);
     EXPECT_TRUE(eight.is_rational());
     EXPECT_EQ(eight.distortion_count(), 8);
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> U(-1.0, 1.0);
-    for (const CameraModel& c : {five, eight}) {
+    for (const CameraModel& c : {five, eight, fish, plain_fisheye}) {
         for (int i = 0; i < 200; ++i) {
             const double x = 0.95 * U(rng), y = 0.7 * U(rng);  // out to the image corners
             double xd, yd;
@@ -65,6 +89,10 @@ TEST(CameraModel, DistortIsOpenCvsProjectionForFiveAndEightCoefficients) {
         }
     }
     EXPECT_NE(eight.to_string().find("0.1, 0]"), std::string::npos) << eight.to_string();  // all 8 printed
+    CameraModel wrong_fish = fish;
+    wrong_fish.dist[4] = 0.1;  // a fisheye has k1-k4 only
+    EXPECT_THROW(wrong_fish.validate(), Error);
+    EXPECT_NE(fish.to_string().find("fisheye"), std::string::npos);
     CameraModel bad = eight;
     bad.dist[6] = NAN;
     try {
@@ -75,8 +103,10 @@ TEST(CameraModel, DistortIsOpenCvsProjectionForFiveAndEightCoefficients) {
     }
 }
 
-TEST(Rectifier, ARationalLensMapsPointsBothWaysAsOpenCvProjectsThem) {
-    const CameraModel c = rational_camera();
+class LensModels : public ::testing::TestWithParam<bool> {};  // false: rational, true: fisheye
+
+TEST_P(LensModels, TheRectifierMapsPointsBothWaysAsOpenCvProjectsThem) {
+    const CameraModel c = GetParam() ? fisheye_camera() : rational_camera();
     Rectifier r(c);
     ASSERT_FALSE(r.is_identity());
     for (const cv::Point2d p : {cv::Point2d(15, 20), cv::Point2d(320, 240), cv::Point2d(610, 455)}) {
@@ -99,10 +129,11 @@ TEST(Rectifier, ARationalLensMapsPointsBothWaysAsOpenCvProjectsThem) {
     EXPECT_NEAR(mo.m01 / mo.m00, p.y, 1.0);
 }
 
-TEST(Pipeline, ACorridorSeenThroughARationalLensGivesTheGroundTruthFeatures) {
-    // The renderer looks through the lens with cv::undistortPoints, the ground truth with
-    // CameraModel::distort (checked against cv::projectPoints above), the pipeline rectifies with both.
-    const CameraModel cam = rational_camera();
+TEST_P(LensModels, ACorridorSeenThroughTheLensGivesTheGroundTruthFeatures) {
+    // The renderer looks through the lens with cv::undistortPoints (cv::fisheye's for the fisheye), the ground
+    // truth with CameraModel::distort (checked against OpenCV's projection above), the pipeline rectifies with
+    // both.
+    const CameraModel cam = GetParam() ? fisheye_camera() : rational_camera();
     sim::CorridorSpec spec;
     spec.width = 1.8;
     spec.length = 25.0;
@@ -123,10 +154,14 @@ TEST(Pipeline, ACorridorSeenThroughARationalLensGivesTheGroundTruthFeatures) {
     EXPECT_NEAR(r.features.vp_u, truth.vp_u, 3.0);  // in the lens's own (distorted) pixels
     EXPECT_NEAR(r.features.vp_v, truth.vp_v, 3.0);
 
-    // The same frame read with k4-k6 dropped (what a 5-coefficient reader of this calibration would do):
-    // the corridor's straight lines are curves for it, and what it measures is not the truth.
+    // The same frame read as the nearest 5-coefficient pinhole (k4-k6 dropped; the fisheye read as a plain
+    // pinhole): the corridor's straight lines are curves for it, and what it measures is not the truth.
     CameraModel dropped = cam;
     dropped.dist[5] = dropped.dist[6] = dropped.dist[7] = 0.0;
+    if (cam.fisheye) {
+        dropped.fisheye = false;
+        dropped.dist = {};
+    }
     Pipeline wrong(dropped, ControlParams::paper_defaults());
     const PipelineResult w = wrong.perceive(img, 0.0);
     const bool near_truth = w.status == PipelineStatus::Ok &&
@@ -135,3 +170,6 @@ TEST(Pipeline, ACorridorSeenThroughARationalLensGivesTheGroundTruthFeatures) {
     EXPECT_FALSE(near_truth) << "status " << to_string(w.status) << ", x_f " << w.features.x_f << " vs "
                              << truth.x_f << ", theta_m " << w.features.theta_m << " vs " << truth.theta_m;
 }
+
+INSTANTIATE_TEST_SUITE_P(RationalAndFisheye, LensModels, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "Fisheye" : "Rational"; });

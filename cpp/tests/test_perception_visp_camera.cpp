@@ -43,6 +43,19 @@ TEST(VispCamera, RefusesCoefficientsItCannotRepresent) {
     } catch (const wvs::Error& e) {
         EXPECT_NE(std::string(e.what()).find("k2"), std::string::npos);
     }
+    // k4-k6 of the rational model and the fisheye model have none either
+    wvs::CameraModel r = wvs::CameraModel::from_fov(640, 480, 1.2);
+    r.dist[6] = 0.1;
+    wvs::CameraModel f = wvs::CameraModel::from_fov(640, 480, 1.2);
+    f.fisheye = true;
+    for (const auto& [cam, word] : {std::pair{r, "k5"}, std::pair{f, "fisheye"}}) {
+        try {
+            (void)wvs::to_visp(cam);
+            FAIL() << "no error for " << cam.to_string();
+        } catch (const wvs::Error& e) {
+            EXPECT_NE(std::string(e.what()).find(word), std::string::npos) << e.what();
+        }
+    }
 }
 
 TEST(VispCamera, WithoutDistortionStaysWithout) {

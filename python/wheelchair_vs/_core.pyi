@@ -849,12 +849,12 @@ class SafetySupervisor:
         ...
 class Camera:
     """
-    Calibrated pinhole camera, OpenCV's distortion: 5 coefficients (k1, k2, p1, p2, k3) or 8 (k4, k5, k6 too: the rational model).
+    Calibrated camera: a pinhole with OpenCV's distortion, 5 coefficients (k1, k2, p1, p2, k3) or 8 (k4, k5, k6 too: the rational model), or OpenCV's fisheye model (fisheye=True: k1-k4 on the angle, ROS equidistant).
     """
     @staticmethod
     def from_fov(width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, hfov_rad: typing.SupportsFloat | typing.SupportsIndex) -> Camera:
         ...
-    def __init__(self, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, fx: typing.SupportsFloat | typing.SupportsIndex, fy: typing.SupportsFloat | typing.SupportsIndex, cx: typing.SupportsFloat | typing.SupportsIndex, cy: typing.SupportsFloat | typing.SupportsIndex, dist: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex] = []) -> None:
+    def __init__(self, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, fx: typing.SupportsFloat | typing.SupportsIndex, fy: typing.SupportsFloat | typing.SupportsIndex, cx: typing.SupportsFloat | typing.SupportsIndex, cy: typing.SupportsFloat | typing.SupportsIndex, dist: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex] = [], fisheye: bool = False) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -880,7 +880,12 @@ class Camera:
     @property
     def distortion_model(self) -> str:
         """
-        the ROS name of the distortion model: plumb_bob (5 coefficients) or rational_polynomial (8)
+        the ROS name of the distortion model: plumb_bob (5 coefficients), rational_polynomial (8) or equidistant (OpenCV's fisheye, 4)
+        """
+    @property
+    def fisheye(self) -> bool:
+        """
+        OpenCV's fisheye (equidistant) model
         """
     @property
     def fx(self) -> float:

@@ -1,8 +1,9 @@
 """The calibrated camera: intrinsics (fx, fy, cx, cy in pixels) and OpenCV's distortion, 5 coefficients
 (k1, k2, p1, p2, k3: ROS ``plumb_bob``) or 8 (k4, k5, k6 too: OpenCV's rational model, ROS
 ``rational_polynomial``, which wide-angle and depth cameras report), read from the calibration files found
-around a wheelchair camera. OpenCV's thin-prism and tilt terms (a 12- or 14-coefficient calibration) are
-refused unless they are zero, never dropped.
+around a wheelchair camera; or OpenCV's fisheye model (``cv::fisheye``, 4 coefficients k1-k4 on the angle
+from the optical axis: ROS ``equidistant``). OpenCV's thin-prism and tilt terms (a 12- or 14-coefficient
+calibration) are refused unless they are zero, never dropped.
 
 Formats read by :meth:`Camera.from_file`:
 
@@ -58,20 +59,35 @@ def _size(path, name: str, value: Any) -> int:
     return int(v)
 
 
-MODELS = ("plumb_bob", "rational_polynomial")  # the ROS distortion models the camera reads
+MODELS = ("plumb_bob", "rational_polynomial", "equidistant")  # the ROS distortion models the camera reads
 
 
-def _dist(path, name: str, values: Sequence[Any] | None) -> list[float]:
-    """k1, k2, p1, p2, k3, k4, k5, k6 (zeros where not given), as OpenCV reads a list of that length."""
+def _dist(path, name: str, values: Sequence[Any] | None, model: Any = None) -> list[float]:
+    """k1, k2, p1, p2, k3, k4, k5, k6 (zeros where not given), as OpenCV reads a list of that length; for the
+    ``equidistant`` (fisheye) model k1, k2, k3, k4."""
     if values is None:
-        return [0.0] * 8
+        return [0.0] * (4 if model == "equidistant" else 8)
     d = [_number(path, f"{name}[{i}]", v) for i, v in enumerate(values)]
+    if model == "equidistant":
+        if len(d) > 4 and any(x != 0.0 for x in d[4:]):
+            raise _fail(path, f"{name} has {len(d)} coefficients; the equidistant (fisheye) model has 4 (k1-k4)")
+        return (d + [0.0] * 4)[:4]
     if len(d) > 8 and any(x != 0.0 for x in d[8:]):
         raise _fail(path, f"{name} has {len(d)} coefficients with nonzero thin-prism or tilt terms "
                           f"({', '.join(repr(x) for x in d[8:])}); supported: OpenCV's 5-coefficient model "
                           "(plumb_bob: k1, k2, p1, p2, k3) and its rational model (rational_polynomial: k4, k5, "
                           "k6 too)")
     return (d + [0.0] * 8)[:8]
+
+
+def _model(path, model: Any) -> str | None:
+    """The distortion_model named (None when not given), refused by name when the camera does not read it."""
+    if model is None or model == "":
+        return None
+    if str(model) not in MODELS:
+        raise _fail(path, f"distortion_model {model!r} is not supported (plumb_bob: k1, k2, p1, p2, k3; "
+                          "rational_polynomial: k1, k2, p1, p2, k3, k4, k5, k6; equidistant: OpenCV's fisheye k1-k4)")
+    return str(model)
 
 
 def _matrix3(path, name: str, data: Sequence[Any] | None) -> tuple[float, float, float, float]:
@@ -98,9 +114,10 @@ def _data(node: Any) -> Any:
 
 
 class Camera(_CoreCamera):
-    """A calibrated camera: ``Camera(width, height, fx, fy, cx, cy, dist=[k1, k2, p1, p2, k3])``, or with
-    ``dist=[k1, k2, p1, p2, k3, k4, k5, k6]`` for OpenCV's rational model; ``dist`` reads back 5 or 8 values
-    and ``distortion_model`` is the ROS name of the model (plumb_bob or rational_polynomial)."""
+    """A calibrated camera: ``Camera(width, height, fx, fy, cx, cy, dist=[k1, k2, p1, p2, k3])``, with
+    ``dist=[k1, k2, p1, p2, k3, k4, k5, k6]`` for OpenCV's rational model, or ``dist=[k1, k2, k3, k4],
+    fisheye=True`` for its fisheye model; ``dist`` reads back 5, 8 or 4 values and ``distortion_model`` is the
+    ROS name of the model (plumb_bob, rational_polynomial or equidistant)."""
 
     @classmethod
     def from_file(cls, path: str | Path) -> "Camera":
@@ -144,10 +161,11 @@ class Camera(_CoreCamera):
                 if doc.get(k) is None:
                     raise _fail(source, f"missing {k}")
             dist = _first(doc, "distortion", "dist", "D")
+            model = _model(source, doc.get("distortion_model"))
             return cls._checked(source, _size(source, "width", doc["width"]), _size(source, "height", doc["height"]),
                                 _number(source, "fx", doc["fx"]), _number(source, "fy", doc["fy"]),
                                 _number(source, "cx", doc["cx"]), _number(source, "cy", doc["cy"]),
-                                _dist(source, "distortion", _data(dist)))
+                                _dist(source, "distortion", _data(dist), model), model == "equidistant")
         # ROS camera_info (camera_calibration's YAML, or a dumped sensor_msgs/CameraInfo)
         width = _first(doc, "image_width", "width")
         height = _first(doc, "image_height", "height")
@@ -156,22 +174,21 @@ class Camera(_CoreCamera):
             raise _fail(source, "missing image_width/image_height (or width/height)")
         if K is None:
             raise _fail(source, "missing camera_matrix (or K)")
-        model = _first(doc, "distortion_model")
-        if model is not None and str(model) not in MODELS:
-            raise _fail(source, f"distortion_model {model!r} is not supported (plumb_bob: k1, k2, p1, p2, k3; "
-                                "rational_polynomial: k1, k2, p1, p2, k3, k4, k5, k6)")
+        model = _model(source, _first(doc, "distortion_model"))
         fx, fy, cx, cy = _matrix3(source, "camera_matrix", K)
         D = _data(_first(doc, "distortion_coefficients", "D", "d"))
         return cls._checked(source, _size(source, "image_width", width), _size(source, "image_height", height),
-                            fx, fy, cx, cy, _dist(source, "distortion_coefficients", D))
+                            fx, fy, cx, cy, _dist(source, "distortion_coefficients", D, model),
+                            model == "equidistant")
 
     @classmethod
     def from_camera_info(cls, width, height, K, D, distortion_model: str = "plumb_bob",
                          source: str | Path = "camera_info") -> "Camera":
         """The calibration of a ``sensor_msgs/CameraInfo``: ``K`` the 3x3 camera matrix row-major (9 values),
         ``D`` the distortion coefficients (k1, k2, p1, p2, k3, and k4, k5, k6 for rational_polynomial; terms
-        beyond the eighth only as zeros: they are refused, never dropped); checked as :meth:`from_dict` checks
-        a camera_info YAML, an error names ``source`` and the value."""
+        beyond the eighth only as zeros: they are refused, never dropped; k1-k4 for equidistant, OpenCV's
+        fisheye); checked as :meth:`from_dict` checks a camera_info YAML, an error names ``source`` and the
+        value."""
         return cls.from_dict({"image_width": width, "image_height": height, "K": list(K), "D": list(D),
                               "distortion_model": distortion_model or "plumb_bob"}, source=source)
 
@@ -202,6 +219,8 @@ class Camera(_CoreCamera):
                 raise _fail(p, "camera_matrix is not a 3x3 matrix")
             D = node("distortion_coefficients", "dist_coeffs", "distCoeffs", "D", "Distortion_Coefficients")
             Dm = None if D is None else D.mat()
+            mnode = node("distortion_model")
+            model = _model(p, None if mnode is None else mnode.string())
             w = node("image_width", "width", "imageWidth")
             h = node("image_height", "height", "imageHeight")
             if w is None or h is None:
@@ -217,7 +236,8 @@ class Camera(_CoreCamera):
             return cls._checked(p, _size(p, "image_width", width), _size(p, "image_height", height),
                                 _number(p, "fx", k[0]), _number(p, "fy", k[4]), _number(p, "cx", k[2]),
                                 _number(p, "cy", k[5]),
-                                _dist(p, "distortion_coefficients", None if Dm is None else Dm.ravel().tolist()))
+                                _dist(p, "distortion_coefficients", None if Dm is None else Dm.ravel().tolist(),
+                                      model), model == "equidistant")
         finally:
             fs.release()
 
@@ -251,7 +271,7 @@ class Camera(_CoreCamera):
                             val(model, "py"), val(model, "u0"), val(model, "v0"), [kud])
 
     @classmethod
-    def _checked(cls, source, width, height, fx, fy, cx, cy, dist) -> "Camera":
+    def _checked(cls, source, width, height, fx, fy, cx, cy, dist, fisheye: bool = False) -> "Camera":
         # Plausible for a real lens: a horizontal field of view between about 1° and 170° (fx from 0.04 to 60
         # image widths), the principal point on the image, distortion coefficients of a lens, not of a typo.
         if not 8 <= width <= 20000 or not 8 <= height <= 20000:
@@ -266,14 +286,17 @@ class Camera(_CoreCamera):
             if abs(d) > 100.0:
                 raise _fail(source, f"distortion coefficient [{i}] = {d!r} is implausible (|d| <= 100)")
         try:
-            return cls(width, height, fx, fy, cx, cy, dist)
+            return cls(width, height, fx, fy, cx, cy, dist, fisheye)
         except WheelchairVsError as exc:
             raise _fail(source, str(exc)) from None
 
     def to_dict(self) -> dict:
         """The JSON camera block."""
-        return {"width": self.width, "height": self.height, "fx": self.fx, "fy": self.fy, "cx": self.cx,
-                "cy": self.cy, "distortion": list(self.dist)}
+        d = {"width": self.width, "height": self.height, "fx": self.fx, "fy": self.fy, "cx": self.cx,
+             "cy": self.cy, "distortion": list(self.dist)}
+        if self.fisheye:
+            d["distortion_model"] = "equidistant"
+        return d
 
 
 def camera_matrix(camera) -> list:
@@ -283,8 +306,8 @@ def camera_matrix(camera) -> list:
 
 def camera_info_yaml(camera, camera_name: str = "camera", P=None, header=()) -> str:
     """A ROS ``camera_info`` YAML text (what camera_calibration writes) for a :class:`Camera` (plumb_bob with
-    5 coefficients, or rational_polynomial with 8): ``P`` the 3x4 projection (default [K | 0]), ``header``
-    lines written first as # comments."""
+    5 coefficients, rational_polynomial with 8, or equidistant with 4): ``P`` the 3x4 projection (default
+    [K | 0]), ``header`` lines written first as # comments."""
     def matrix(name, rows, cols, data):
         values = ", ".join(repr(float(v)) for v in data)
         return f"{name}:\n  rows: {rows}\n  cols: {cols}\n  data: [{values}]\n"

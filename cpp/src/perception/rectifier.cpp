@@ -15,8 +15,11 @@ Rectifier::Rectifier(const CameraModel& camera) : camera_(camera) {
     dist_ = cv::Mat(1, camera_.distortion_count(), CV_64F, camera_.dist.data()).clone();
     if (!identity_) {
         // Rectified camera = same intrinsics, no distortion: computed once, CV_16SC2 fixed point (~0.7 ms remap).
-        cv::initUndistortRectifyMap(K_, dist_, cv::Mat(), K_, cv::Size(camera_.width, camera_.height), CV_16SC2,
-                                    map1_, map2_);
+        const cv::Size size(camera_.width, camera_.height);
+        if (camera_.fisheye)  // the pinhole of the same K: the wide field's edges are stretched, its rim cut off
+            cv::fisheye::initUndistortRectifyMap(K_, dist_, cv::Matx33d::eye(), K_, size, CV_16SC2, map1_, map2_);
+        else
+            cv::initUndistortRectifyMap(K_, dist_, cv::Mat(), K_, size, CV_16SC2, map1_, map2_);
     }
 }
 
@@ -77,8 +80,11 @@ cv::Point2d Rectifier::to_input(const cv::Point2d& p) const {
 cv::Point2d Rectifier::to_rectified(const cv::Point2d& p) const {
     if (identity_) return p;
     std::vector<cv::Point2d> in{p}, out;
-    cv::undistortPoints(in, out, K_, dist_, cv::noArray(), K_,
-                        cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 20, 1e-9));
+    const cv::TermCriteria stop(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 20, 1e-9);
+    if (camera_.fisheye)
+        cv::fisheye::undistortPoints(in, out, K_, dist_, cv::Matx33d::eye(), K_, stop);
+    else
+        cv::undistortPoints(in, out, K_, dist_, cv::noArray(), K_, stop);
     return out[0];
 }
 

@@ -6,6 +6,8 @@ namespace wvs {
 
 vpCameraParameters to_visp(const CameraModel& c) {
     c.validate();
+    if (c.fisheye) throw Error("camera model fisheye (equidistant) has no counterpart in ViSP's vpCameraParameters "
+                               "perspective models");
     const char* names[8] = {"k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6"};
     for (int i = 1; i < 8; ++i)
         if (c.dist[i] != 0.0)

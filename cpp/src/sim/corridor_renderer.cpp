@@ -273,8 +273,11 @@ std::vector<float> unit_rays(const CameraModel& camera, const std::vector<cv::Po
     if (camera.has_distortion()) {
         const cv::Matx33d K(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
         const cv::Mat D(1, camera.distortion_count(), CV_64F, const_cast<double*>(camera.dist.data()));
-        cv::undistortPoints(px, und, K, D, cv::noArray(), cv::noArray(),
-                            cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 40, 1e-10));
+        const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 40, 1e-10);
+        if (camera.fisheye)
+            cv::fisheye::undistortPoints(px, und, K, D, cv::noArray(), cv::noArray(), stop);
+        else
+            cv::undistortPoints(px, und, K, D, cv::noArray(), cv::noArray(), stop);
     } else {
         und.resize(px.size());
         for (std::size_t i = 0; i < px.size(); ++i)

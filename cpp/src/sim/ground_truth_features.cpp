@@ -25,9 +25,11 @@ bool visible_segment(const CameraModel& cam, const CameraPose& pose, const Corri
     const double s_hi = axis.end;
     const double s_lo = along_cam + 0.05;
     if (s_hi <= s_lo) return false;
-    // Undistorted extent the pinhole image can reach (with a 20 % margin for barrel distortion).
-    const double xmax = 1.2 * std::max(cam.cx, cam.width - cam.cx) / cam.fx;
-    const double ymax = 1.2 * std::max(cam.cy, cam.height - cam.cy) / cam.fy;
+    // Undistorted extent the pinhole image can reach (with a 20 % margin for barrel distortion); a fisheye's
+    // reaches far wider (θ_d ≈ θ: x up to tan of the half field), so any ray ahead of the camera is tried.
+    const double wide = std::tan(85.0 * M_PI / 180.0);
+    const double xmax = cam.fisheye ? wide : 1.2 * std::max(cam.cx, cam.width - cam.cx) / cam.fx;
+    const double ymax = cam.fisheye ? wide : 1.2 * std::max(cam.cy, cam.height - cam.cy) / cam.fy;
     bool any = false;
     const int n = 96;
     for (int i = 0; i <= n; ++i) {
