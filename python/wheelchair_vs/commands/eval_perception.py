@@ -209,6 +209,24 @@ def _print_floor(title, rows):
         print(f"  every image: min IoU {min(r.iou for r in rows):.3f} (target >= 0.90 on every frame)")
 
 
+def _print_peer_on(rows, pb):
+    """The peer's forward error on the ok ones of `rows` and on all of them."""
+    same = _summary([pb[r.image][2] for r in rows if r.status == "ok" and r.image in pb])
+    alls = _summary([pb[r.image][2] for r in rows if r.image in pb])
+    print(f"  Lu2017 forward, the same ok images: median {_fmt(same['median_deg'], '.2f')}, p90 "
+          f"{_fmt(same['p90_deg'], '.2f')} deg; all {alls['n']}: median {_fmt(alls['median_deg'], '.2f')}, "
+          f"p90 {_fmt(alls['p90_deg'], '.2f')} deg")
+
+
+def _integrity_line(prefix, g, peer_ok) -> str:
+    """Out-of-frame images: the confident wrong corridors, the ok ones, the peer's wrong forward directions."""
+    line = (f"{prefix}ok but wrong {g['wrong_ok']}/{g['images']} ({100.0 * g['wrong_ok'] / max(1, g['images']):.0f} %), "
+            f"ok {g['ok']}")
+    if peer_ok:
+        line += f"; Lu2017 forward > 5 deg: {g['peer_forward_wrong']}/{g['images']}"
+    return line
+
+
 def _fmt(v, spec="7.2f"):
     return format(v, spec) if v is not None else format("-", ">" + spec.split(".")[0])
 
@@ -380,20 +398,11 @@ def run(args) -> int:
             print(acc_line(f"all {len(every)} in-frame (yud-indoor + yud-more)", out["in_frame_all"])
                   + " (target: median <= 0.6, p90 <= 1.5, better than the peer)")
             if peer_ok:
-                same = _summary([pb[r.image][2] for r in every if r.status == "ok" and r.image in pb])
-                alls = _summary([pb[r.image][2] for r in every if r.image in pb])
-                print(f"  Lu2017 forward, the same ok images: median {same['median_deg']:.2f}, p90 "
-                      f"{same['p90_deg']:.2f} deg; all {alls['n']}: median {alls['median_deg']:.2f}, p90 "
-                      f"{alls['p90_deg']:.2f} deg")
+                _print_peer_on(every, pb)
         _print_rows(f"YUD more, forward OUT of frame ({len(m_out)} images): integrity (ok with > 5 deg = a "
                     "confident wrong corridor)", m_out, pb, integrity=True)
         for h in halves + ("all",):
-            g = out["yud_more"]["out_of_frame"][h]
-            line = (f"  {h}: ok but wrong {g['wrong_ok']}/{g['images']} ({100.0 * g['wrong_ok'] / max(1, g['images']):.0f} %), "
-                    f"ok {g['ok']}")
-            if peer_ok:
-                line += f"; Lu2017 forward > 5 deg: {g['peer_forward_wrong']}/{g['images']}"
-            print(line)
+            print(_integrity_line(f"  {h}: ", out["yud_more"]["out_of_frame"][h], peer_ok))
         print("  target: ok but wrong in at most 5 % of the out-of-frame images")
     for name, rows in xrows.items():
         s_in, s_out = [r for r in rows if r.in_frame], [r for r in rows if not r.in_frame]
@@ -403,20 +412,11 @@ def run(args) -> int:
                         s_in, pb)
             print(acc_line("ours", o["in_frame"]))
             if peer_ok:
-                same = _summary([pb[r.image][2] for r in s_in if r.status == "ok" and r.image in pb])
-                alls = _summary([pb[r.image][2] for r in s_in if r.image in pb])
-                print(f"  Lu2017 forward, the same ok images: median {_fmt(same['median_deg'], '.2f')}, p90 "
-                      f"{_fmt(same['p90_deg'], '.2f')} deg; all {alls['n']}: median {_fmt(alls['median_deg'], '.2f')}, "
-                      f"p90 {_fmt(alls['p90_deg'], '.2f')} deg")
+                _print_peer_on(s_in, pb)
         if s_out:
             _print_rows(f"{name} (not tuned on), forward OUT of frame ({len(s_out)} images): integrity", s_out, pb,
                         integrity=True)
-            g = o["out_of_frame"]
-            line = (f"  ok but wrong {g['wrong_ok']}/{g['images']} ({100.0 * g['wrong_ok'] / max(1, g['images']):.0f} %), "
-                    f"ok {g['ok']}")
-            if peer_ok:
-                line += f"; Lu2017 forward > 5 deg: {g['peer_forward_wrong']}/{g['images']}"
-            print(line + " (target: at most 5 %)")
+            print(_integrity_line("  ", o["out_of_frame"], peer_ok) + " (target: at most 5 %)")
     if xrows:
         print(acc_line(f"every set, in frame ({out['in_frame_every_set']['images']} images)", out["in_frame_every_set"]))
     print(f"  {peer_note}")
