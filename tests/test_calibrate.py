@@ -59,11 +59,13 @@ def _pose(p):
     return R, t
 
 
-def _normalized_rays(dist=DIST) -> np.ndarray:
+def _normalized_rays(dist=DIST, fisheye=False) -> np.ndarray:
     """For each supersampled pixel of the distorted image, its undistorted normalized coordinates."""
     u, v = np.meshgrid((np.arange(W * SS) + 0.5) / SS - 0.5, (np.arange(H * SS) + 0.5) / SS - 0.5)
     pts = np.stack([u.ravel(), v.ravel()], axis=1).reshape(-1, 1, 2)
     crit = (cv2.TERM_CRITERIA_COUNT + cv2.TERM_CRITERIA_EPS, 50, 1e-12)
+    if fisheye:
+        return cv2.fisheye.undistortPoints(pts, K, dist, criteria=crit).reshape(H * SS, W * SS, 2)
     n = cv2.undistortPointsIter(pts, K, dist, None, None, crit).reshape(H * SS, W * SS, 2)  # 4.x: the Iter variant
     return n
 
@@ -85,19 +87,23 @@ def render(pose, rays, tex, rng) -> np.ndarray:
     return np.clip(img, 0, 255).astype(np.uint8)
 
 
-def true_corners(pose, dist=DIST) -> np.ndarray:
+def true_corners(pose, dist=DIST, fisheye=False) -> np.ndarray:
     from wheelchair_vs.calibration import object_points
 
     R, t = _pose(pose)
     rv, _ = cv2.Rodrigues(R)
-    proj, _ = cv2.projectPoints(object_points(BOARD, SQUARE).astype(np.float64), rv, t, K, dist)
+    obj = object_points(BOARD, SQUARE).astype(np.float64)
+    if fisheye:
+        proj, _ = cv2.fisheye.projectPoints(obj.reshape(-1, 1, 3), rv, t, K, dist)
+    else:
+        proj, _ = cv2.projectPoints(obj, rv, t, K, dist)
     return proj.reshape(-1, 2)
 
 
-def _write_boards(folder, dist=DIST, poses=POSES):
-    rays, tex, rng = _normalized_rays(dist), _texture(), np.random.default_rng(7)
+def _write_boards(folder, dist=DIST, poses=POSES, fisheye=False):
+    rays, tex, rng = _normalized_rays(dist, fisheye), _texture(), np.random.default_rng(7)
     for i, pose in enumerate(poses):
-        c = true_corners(pose, dist)
+        c = true_corners(pose, dist, fisheye)
         assert c[:, 0].min() > 15 and c[:, 0].max() < W - 15 and c[:, 1].min() > 15 and c[:, 1].max() < H - 15, pose
         ext = "jpg" if i % 4 == 3 else "png"
         params = [cv2.IMWRITE_JPEG_QUALITY, 95] if ext == "jpg" else []
@@ -180,16 +186,21 @@ CORNER_POSES = POSES + [
 ]
 
 
-def _lens_error_px(dist_a, dist_b, K_b, margin=0.1) -> float:
+def _lens_error_px(dist_a, dist_b, K_b, margin=0.1, fisheye=False) -> float:
     """Largest pixel distance between the same rays through (K, dist_a) and (K_b, dist_b), over the rays of
     the image (a grid of K's pixels, `margin` of the size inside the border, where the boards' corners
     reach): rational coefficients are not unique, what they map is."""
     u, v = np.meshgrid(np.linspace(margin * W, (1 - margin) * W, 19), np.linspace(margin * H, (1 - margin) * H, 15))
     px = np.stack([u.ravel(), v.ravel()], 1).reshape(-1, 1, 2)
     crit = (cv2.TERM_CRITERIA_COUNT + cv2.TERM_CRITERIA_EPS, 50, 1e-12)
-    rays = cv2.undistortPointsIter(px, K, dist_a, None, None, crit).reshape(-1, 2)
-    pts = np.column_stack([rays, np.ones(len(rays))])
-    back, _ = cv2.projectPoints(pts, np.zeros(3), np.zeros(3), K_b, np.asarray(dist_b, float))
+    if fisheye:
+        rays = cv2.fisheye.undistortPoints(px, K, dist_a, criteria=crit).reshape(-1, 2)
+        pts = np.column_stack([rays, np.ones(len(rays))]).reshape(-1, 1, 3)
+        back, _ = cv2.fisheye.projectPoints(pts, np.zeros(3), np.zeros(3), K_b, np.asarray(dist_b, float))
+    else:
+        rays = cv2.undistortPointsIter(px, K, dist_a, None, None, crit).reshape(-1, 2)
+        pts = np.column_stack([rays, np.ones(len(rays))])
+        back, _ = cv2.projectPoints(pts, np.zeros(3), np.zeros(3), K_b, np.asarray(dist_b, float))
     return float(np.max(np.linalg.norm(back.reshape(-1, 2) - px.reshape(-1, 2), axis=1)))
 
 
@@ -216,6 +227,33 @@ def test_calibrate_rational_recovers_a_wide_angle_lens_as_rational_polynomial(tm
     assert _lens_error_px(RATIONAL_DIST, cam.dist, K_fit) < 1.0
     rms = float(stdout.split("RMS reprojection error ")[1].split()[0])
     assert rms < 0.3, stdout
+
+
+FISHEYE_DIST = np.array([-0.05, 0.02, -0.01, 0.002])  # OpenCV's fisheye model, k1-k4
+
+
+def test_calibrate_fisheye_recovers_a_fisheye_lens_as_equidistant(tmp_path, capsys):
+    """Boards seen through a lens of OpenCV's fisheye model: --fisheye writes equidistant with k1-k4, which
+    map the image within 1 px of the true lens, and the file reads back as a fisheye camera; --fisheye with
+    --rational is refused naming both."""
+    (tmp_path / "boards").mkdir()
+    boards = _write_boards(tmp_path / "boards", FISHEYE_DIST, CORNER_POSES, fisheye=True)
+    out = tmp_path / "fisheye.yaml"
+    rc, stdout, err = _run(capsys, "--images", boards, "--board", "9x6", "--square", SQUARE, "--out", out, "--fisheye")
+    assert rc == 0, err
+    assert "(equidistant)" in stdout and ", k4 " in stdout
+    doc = yaml.safe_load(out.read_text())
+    assert doc["distortion_model"] == "equidistant" and len(doc["distortion_coefficients"]["data"]) == 4
+    cam = Camera.from_file(out)
+    assert cam.fisheye and cam.distortion_model == "equidistant" and len(cam.dist) == 4
+    assert cam.fx == pytest.approx(FX, rel=0.01) and cam.cx == pytest.approx(CX, abs=3.0)
+    K_fit = np.array([[cam.fx, 0, cam.cx], [0, cam.fy, cam.cy], [0, 0, 1.0]])
+    assert _lens_error_px(FISHEYE_DIST, cam.dist, K_fit, fisheye=True) < 1.0
+    rms = float(stdout.split("RMS reprojection error ")[1].split()[0])
+    assert rms < 0.3, stdout
+    rc, _, err = _run(capsys, "--images", boards, "--board", "9x6", "--square", SQUARE, "--out", tmp_path / "x.yaml",
+                      "--fisheye", "--rational")
+    assert rc == 2 and "--fisheye" in _error_line(err) and "--rational" in _error_line(err)
 
 
 def test_poor_coverage_is_warned(board_images, tmp_path, capsys):

@@ -2,7 +2,8 @@
 
 ROS-free: the board is found with ``cv2.findChessboardCorners`` + ``cv2.cornerSubPix``, the intrinsics and
 OpenCV's plumb_bob distortion (k1, k2, p1, p2, k3), or its rational model (k4, k5, k6 too: ROS
-``rational_polynomial``, for wide-angle lenses), come from ``cv2.calibrateCamera``, and the file has the
+``rational_polynomial``, for wide-angle lenses), come from ``cv2.calibrateCamera`` (its fisheye model, ROS
+``equidistant``, from ``cv2.fisheye.calibrate``), and the file has the
 fields of ``camera_calibration``'s output (``image_width``, ``image_height``, ``camera_name``,
 ``camera_matrix``, ``distortion_model``, ``distortion_coefficients``, ``rectification_matrix``,
 ``projection_matrix``), so :meth:`wheelchair_vs.Camera.from_file` and ROS's ``camera_info_manager`` both
@@ -234,10 +235,11 @@ class Calibration:
     width: int
     height: int
     K: np.ndarray            # 3x3
-    D: np.ndarray            # 5: k1, k2, p1, p2, k3; 8 (k4, k5, k6 too) for the rational model
+    D: np.ndarray            # 5: k1, k2, p1, p2, k3; 8 (k4, k5, k6 too) for the rational model; 4 for the fisheye
     P: np.ndarray            # 3x4 projection of the rectified (undistorted) image
     rms: float               # RMS reprojection error over all corners, in [px]
     views: list
+    fisheye: bool = False    # OpenCV's fisheye model (cv2.fisheye, ROS equidistant): D = k1-k4
 
     @property
     def fx(self) -> float:
@@ -257,13 +259,15 @@ class Calibration:
 
 
 def calibrate(views: Sequence[View], board: tuple[int, int], square: float, size: tuple[int, int],
-              k3: bool = False, rational: bool = False) -> Calibration:
+              k3: bool = False, rational: bool = False, fisheye: bool = False) -> Calibration:
     """``cv2.calibrateCamera`` over the views; fills each view's error, tilt and distance.
 
     k3=False fixes k3 = 0 (as ROS camera_calibration does by default: enough for a normal lens, and a free
     k3 over few views tends to overfit). rational=True estimates OpenCV's rational model
     (``CALIB_RATIONAL_MODEL``: g = (1 + k1 r² + k2 r⁴ + k3 r⁶) / (1 + k4 r² + k5 r⁴ + k6 r⁶), k3 free; ROS
-    camera_calibration's ``--k-coefficients 6``): for wide-angle lenses, with views reaching the corners."""
+    camera_calibration's ``--k-coefficients 6``): for wide-angle lenses, with views reaching the corners.
+    fisheye=True: OpenCV's fisheye model (``cv2.fisheye.calibrate``, θ_d = θ (1 + k1 θ² + ... + k4 θ⁸), skew
+    fixed at 0, the extrinsics recomputed each iteration: what ROS camera_calibration does for a fisheye)."""
     import cv2
 
     if len(views) < 3:
@@ -271,24 +275,47 @@ def calibrate(views: Sequence[View], board: tuple[int, int], square: float, size
     obj = object_points(board, square)
     objs = [obj] * len(views)
     imgs = [v.corners for v in views]
-    flags = cv2.CALIB_RATIONAL_MODEL if rational else (0 if k3 else cv2.CALIB_FIX_K3)
+    if rational and fisheye:
+        raise ValueError("--rational and --fisheye are two lens models: give one")
     criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 100, 1e-9)
-    rms, K, D, rvecs, tvecs = cv2.calibrateCamera(objs, imgs, size, None, None, flags=flags, criteria=criteria)
-    n = 8 if rational else 5
+    if fisheye:
+        flags = cv2.fisheye.CALIB_RECOMPUTE_EXTRINSIC | cv2.fisheye.CALIB_FIX_SKEW
+        try:
+            rms, K, D, rvecs, tvecs = cv2.fisheye.calibrate(
+                [o.reshape(-1, 1, 3).astype(np.float64) for o in objs],
+                [np.asarray(i, np.float64).reshape(-1, 1, 2) for i in imgs], size, None, None, flags=flags,
+                criteria=criteria)
+        except cv2.error as exc:
+            raise ValueError(f"the fisheye calibration did not converge ({str(exc).strip().splitlines()[-1]}): "
+                             "more views, nearer the image's corners, or without --fisheye") from None
+    else:
+        flags = cv2.CALIB_RATIONAL_MODEL if rational else (0 if k3 else cv2.CALIB_FIX_K3)
+        rms, K, D, rvecs, tvecs = cv2.calibrateCamera(objs, imgs, size, None, None, flags=flags, criteria=criteria)
+    n = 4 if fisheye else (8 if rational else 5)
     D = np.asarray(D, float).ravel()
     D = np.concatenate([D, np.zeros(max(0, n - D.size))])[:n]
+
+    def project(r, t):
+        if fisheye:
+            return cv2.fisheye.projectPoints(obj.reshape(-1, 1, 3).astype(np.float64), r, t, K, D)
+        return cv2.projectPoints(obj, r, t, K, D)
+
     for v, r, t in zip(views, rvecs, tvecs):
-        proj, _ = cv2.projectPoints(obj, r, t, K, D)
+        proj, _ = project(r, t)
         v.error = float(np.sqrt(np.mean(np.sum((proj.reshape(-1, 2) - v.corners.reshape(-1, 2)) ** 2, axis=1))))
         R, _ = cv2.Rodrigues(r)
         v.tilt_deg = float(np.degrees(np.arccos(min(1.0, abs(R[2, 2])))))
         v.distance = float(np.linalg.norm(R @ obj.mean(axis=0) + np.ravel(t)))
-    # As ROS's mono calibrator with alpha = 0: the undistorted image keeps only valid pixels.
-    new_K, _ = cv2.getOptimalNewCameraMatrix(K, D, size, 0.0, size)
+    # As ROS's mono calibrator with alpha = 0: the undistorted image keeps only valid pixels (its fisheye:
+    # balance 0).
+    if fisheye:
+        new_K = cv2.fisheye.estimateNewCameraMatrixForUndistortRectify(K, D, size, np.eye(3), balance=0.0)
+    else:
+        new_K, _ = cv2.getOptimalNewCameraMatrix(K, D, size, 0.0, size)
     P = np.zeros((3, 4))
     P[:3, :3] = new_K
     return Calibration(width=int(size[0]), height=int(size[1]), K=np.asarray(K, float), D=D, P=P,
-                       rms=float(rms), views=list(views))
+                       rms=float(rms), views=list(views), fisheye=bool(fisheye))
 
 
 def camera_info_yaml(cal: Calibration, camera_name: str = "camera", header: Sequence[str] = ()) -> str:
@@ -301,7 +328,7 @@ def camera_info_yaml(cal: Calibration, camera_name: str = "camera", header: Sequ
     k, d = np.asarray(cal.K, float).ravel(), [float(v) for v in np.asarray(cal.D, float).ravel()]
     # The model's own checks only: the command reads the written file back with Camera.from_file, whose
     # plausibility checks then name the file.
-    camera = Camera(cal.width, cal.height, k[0], k[4], k[2], k[5], d)
+    camera = Camera(cal.width, cal.height, k[0], k[4], k[2], k[5], d, cal.fisheye)
     return write(camera, camera_name=camera_name, P=cal.P, header=header)
 
 

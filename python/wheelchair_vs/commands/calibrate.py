@@ -17,7 +17,8 @@ def register(subparsers) -> None:
         "calibrate", help="camera intrinsics + distortion from chessboard views -> camera_info YAML",
         description="Finds a chessboard in every image of --images DIR, or in the frames of a --source (taking a "
                     "view each time the board is found somewhere new, until --views or --timeout), calibrates "
-                    "with OpenCV (plumb_bob: k1, k2, p1, p2, k3; --rational: rational_polynomial, k4-k6 too) and "
+                    "with OpenCV (plumb_bob: k1, k2, p1, p2, k3; --rational: rational_polynomial, k4-k6 too; "
+                    "--fisheye: equidistant, OpenCV's fisheye k1-k4) and "
                     "writes a ROS camera_info YAML to --out. "
                     "Prints the corners' coverage of the image, the spread of board size and tilt, the RMS "
                     "reprojection error and each view's error. docs/calibration.md.")
@@ -40,6 +41,9 @@ def register(subparsers) -> None:
                    help="OpenCV's rational model, 8 coefficients (k1-k6, p1, p2; written as rational_polynomial; "
                         "ROS camera_calibration's --k-coefficients 6): for wide-angle lenses whose 5-coefficient "
                         "fit leaves a large error in the corners; needs views reaching the image corners")
+    p.add_argument("--fisheye", action="store_true",
+                   help="OpenCV's fisheye model (cv2.fisheye, k1-k4 on the angle from the optical axis; written as "
+                        "equidistant, as ROS camera_calibration writes a fisheye): for fisheye lenses")
     p.add_argument("--preview", metavar="DIR", type=Path, default=None,
                    help="write PNGs of the views with the detected corners and the coverage so far")
     live = p.add_argument_group("--source only")
@@ -75,6 +79,8 @@ def _check_args(args):
         raise ValueError(f"--views {args.views}: must be at least --min-views ({args.min_views})")
     if not (args.timeout > 0 and math.isfinite(args.timeout)):
         raise ValueError(f"--timeout {args.timeout}: must be > 0 seconds")
+    if args.fisheye and (args.rational or args.k3):
+        raise ValueError(f"--fisheye is a lens model of its own: not with {'--rational' if args.rational else '--k3'}")
     if not 0.0 <= args.min_move <= 1.0:
         raise ValueError(f"--min-move {args.min_move}: must be in [0, 1]")
     return board, square
@@ -208,13 +214,16 @@ def run(args) -> int:
         raise ValueError(f"found the {board[0]}x{board[1]} board {len(views)} time(s) {where}, need at least "
                          f"{args.min_views} views: {advice}")
 
-    cal = calibrate(views, board, square, size, k3=args.k3, rational=args.rational)
+    cal = calibrate(views, board, square, size, k3=args.k3, rational=args.rational, fisheye=args.fisheye)
     cov = coverage(views, size)
-    rational = "".join(f", k{i} {cal.D[i + 1]:.4f}" for i in (4, 5, 6)) if cal.D.size == 8 else ""
+    if cal.fisheye:
+        lens = ", ".join(f"k{i + 1} {cal.D[i]:.4f}" for i in range(4)) + " (equidistant)"
+    else:
+        rational = "".join(f", k{i} {cal.D[i + 1]:.4f}" for i in (4, 5, 6)) if cal.D.size == 8 else ""
+        lens = (f"k1 {cal.D[0]:.4f}, k2 {cal.D[1]:.4f}, p1 {cal.D[2]:.5f}, p2 {cal.D[3]:.5f}, k3 {cal.D[4]:.4f}"
+                + rational + (" (rational_polynomial)" if rational else ""))
     print(f"calibrated {cal.width}x{cal.height} from {len(views)} views: fx {cal.fx:.2f}, fy {cal.fy:.2f}, "
-          f"cx {cal.cx:.2f}, cy {cal.cy:.2f} px; k1 {cal.D[0]:.4f}, k2 {cal.D[1]:.4f}, p1 {cal.D[2]:.5f}, "
-          f"p2 {cal.D[3]:.5f}, k3 {cal.D[4]:.4f}{rational}"
-          + (" (rational_polynomial)" if rational else ""))
+          f"cx {cal.cx:.2f}, cy {cal.cy:.2f} px; {lens}")
     print(f"RMS reprojection error {cal.rms:.3f} px")
     print("per view: RMS error, board tilt, distance, size in the image")
     for v in views:
