@@ -92,3 +92,34 @@ def test_an_image_of_the_wrong_size_is_reported_and_the_others_still_run(tmp_pat
     assert p.returncode == 2
     assert "320x240" in p.stderr
     assert len(p.stdout.strip().splitlines()) == 1
+
+
+def test_images_nobody_calibrated_are_detected_with_an_assumed_field_of_view(tmp_path):
+    """--hfov DEG: the pinhole of that field of view at each image's size, centred, no distortion, said on
+    stderr once per size. YUD photographs (undistorted, principal point 12.4 px left of the centre) at their true
+    field of view: the calibrated statuses, x_f within the principal point's offset (12.4 / 675 = 0.018)."""
+    import math
+
+    import cv2
+
+    yud = shared_data("yud-indoor")
+    doc = json.loads((yud / "ground_truth.json").read_text())
+    c = doc["camera"]
+    hfov = math.degrees(2.0 * math.atan(c["width"] / (2.0 * c["fx"])))
+    images = [yud / i["image"] for i in doc["images"][:3]]
+    small = tmp_path / "small.png"  # another size: another assumed camera
+    assert cv2.imwrite(str(small), cv2.resize(cv2.imread(str(images[0])), (320, 240), interpolation=cv2.INTER_AREA))
+    cal = _detect("--camera", yud / "ground_truth.json", "--json", *images)
+    fov = _detect("--hfov", f"{hfov:.4f}", "--json", *images, small)
+    assert cal.returncode == 0 and fov.returncode == 0, fov.stderr
+    said = [line for line in fov.stderr.splitlines() if "camera assumed (--hfov" in line]
+    assert len(said) == 2 and "pinhole 640x480" in said[0] and "pinhole 320x240" in said[1], fov.stderr
+    rows = [json.loads(line) for line in fov.stdout.splitlines()]
+    for a, b in zip(rows, (json.loads(line) for line in cal.stdout.splitlines())):
+        assert a["status"] == b["status"]
+        assert abs(a["x_f"] - b["x_f"]) < 0.025, (a, b)
+    assert rows[3]["status"] == rows[0]["status"] and abs(rows[3]["x_f"] - rows[0]["x_f"]) < 0.01  # half size
+    for extra, words in ((["--hfov", "5"], "--hfov = 5.0 deg"),
+                         (["--hfov", "60", "--camera", str(yud / "ground_truth.json")], "not allowed with")):
+        p = _detect(*extra, images[0])
+        assert p.returncode == 2 and "Traceback" not in p.stderr and words in p.stderr, p.stderr

@@ -290,6 +290,22 @@ class Camera(_CoreCamera):
         except WheelchairVsError as exc:
             raise _fail(source, str(exc)) from None
 
+    HFOV_RANGE_DEG = (10.0, 170.0)  # assumed(): a pinhole's plausible horizontal field of view, in [deg]
+
+    @classmethod
+    def assumed(cls, width: int, height: int, hfov_deg: float, option: str = "--hfov") -> tuple["Camera", str]:
+        """For images nobody calibrated: the pinhole of horizontal field of view ``hfov_deg`` at width x height,
+        principal point at the centre, no distortion (fx = fy = (width / 2) / tan(hfov / 2)); with the sentence
+        that says it was assumed. A field of view outside HFOV_RANGE_DEG is refused naming ``option``."""
+        lo, hi = cls.HFOV_RANGE_DEG
+        if not (isinstance(hfov_deg, (int, float)) and lo <= hfov_deg <= hi):
+            raise WheelchairVsError(f"{option} = {hfov_deg!r} deg: expected a horizontal field of view from "
+                                    f"{lo:g} to {hi:g} deg")
+        f = width / (2.0 * math.tan(math.radians(hfov_deg) / 2.0))
+        cam = cls(int(width), int(height), f, f, width / 2.0, height / 2.0, [])
+        return cam, (f"assumed ({option} {hfov_deg:g}): pinhole {width}x{height}, fx = fy = {f:.1f} px, principal "
+                     "point at the centre, no distortion")
+
     def to_dict(self) -> dict:
         """The JSON camera block."""
         d = {"width": self.width, "height": self.height, "fx": self.fx, "fy": self.fy, "cx": self.cx,

@@ -1,5 +1,5 @@
-"""``wheelchair-vs detect --camera FILE [--json] [--overlay DIR] IMAGE...``: the corridor features of
-single photographs (each image on its own: the temporal filter is reset between them)."""
+"""``wheelchair-vs detect (--camera FILE | --hfov DEG) [--json] [--overlay DIR] IMAGE...``: the corridor
+features of single photographs (each image on its own: the temporal filter is reset between them)."""
 from __future__ import annotations
 
 import json
@@ -21,8 +21,13 @@ def register(subparsers) -> None:
                     "Manhattan frame's vote over the winner's, 0 when no other frame has votes, null when no "
                     "horizon vote was made; above max_rival_ratio the scene is refused as ambiguous), ms.")
     p.add_argument("images", metavar="IMAGE", nargs="+", help="image files (the camera's size)")
-    p.add_argument("--camera", metavar="FILE", required=True,
-                   help="calibration: ROS camera_info YAML, OpenCV YAML, JSON camera block or ViSP XML")
+    cam = p.add_mutually_exclusive_group(required=True)
+    cam.add_argument("--camera", metavar="FILE",
+                     help="calibration: ROS camera_info YAML, OpenCV YAML, JSON camera block or ViSP XML")
+    cam.add_argument("--hfov", metavar="DEG", type=float,
+                     help="images nobody calibrated: assume a pinhole of this horizontal field of view at each "
+                          "image's size, principal point at the centre, no distortion (x_f and theta_m then rest on "
+                          "the guess)")
     p.add_argument("--config", metavar="CHAIR.yaml", default=None,
                    help="chair configuration: its mount (h, w, l, level camera) and control parameters (default: "
                         "the documented default chair, 0.65 m wide, margins from its footprint)")
@@ -64,12 +69,18 @@ def run(args) -> int:
 
     from ..config import default_control_params, load_config
 
-    cam = Camera.from_file(args.camera)
-    if args.config:
-        cfg = load_config(args.config)
-        pipe = Pipeline(cam, cfg.control_params(), cfg.perception_params())
+    cfg = load_config(args.config) if args.config else None
+
+    def pipeline(cam):
+        if cfg is not None:
+            return Pipeline(cam, cfg.control_params(), cfg.perception_params())
+        return Pipeline(cam, default_control_params())
+
+    if args.hfov is not None:
+        Camera.assumed(640, 480, args.hfov)  # refused now, naming the value, rather than at the first image
+        pipes = {}  # (width, height) -> the Pipeline of the camera assumed at that size
     else:
-        pipe = Pipeline(cam, default_control_params())
+        pipe = pipeline(Camera.from_file(args.camera))
     if args.overlay is not None:
         args.overlay.mkdir(parents=True, exist_ok=True)
     failures = 0
@@ -77,6 +88,13 @@ def run(args) -> int:
     for path in args.images:
         try:
             img = read_image_file(path)  # a truncated or corrupt file is an error for that image, not features
+            if args.hfov is not None:
+                size = (img.shape[1], img.shape[0])
+                if size not in pipes:
+                    cam, said = Camera.assumed(size[0], size[1], args.hfov)
+                    print(f"wheelchair-vs detect: camera {said}", file=sys.stderr)
+                    pipes[size] = pipeline(cam)
+                pipe = pipes[size]
             pipe.reset()
             t0 = time.perf_counter()
             res = pipe.perceive(img, t=0.0)  # features only: detect prints no command

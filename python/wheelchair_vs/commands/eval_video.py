@@ -40,7 +40,6 @@ SIM_WIDTH_M = 1.8             # simulated corridor width, in [m]: the default ch
 SIM_EXPOSURE_S = 1.0 / 30.0   # simulated exposure, in [s]: three poses over it are averaged (motion blur)
 MIN_RATE_CHANGES = 3          # changes a window needs for its median to be a rate
 MOTIONS = ("drive", "static", "pan")
-HFOV_MIN_DEG, HFOV_MAX_DEG = 10.0, 170.0  # --hfov: a pinhole's plausible horizontal field of view, in [deg]
 FOURCC = {".avi": "MJPG", ".mp4": "mp4v", ".m4v": "mp4v", ".mov": "mp4v", ".mkv": "MJPG"}
 
 
@@ -95,7 +94,7 @@ def register(subparsers) -> None:
 
 # --------------------------------------------------------------------------------------------------------------
 def run(args) -> int:
-    from .. import WheelchairVsError
+    from .. import Camera, WheelchairVsError
 
     if args.overlay_every < 1:
         raise WheelchairVsError(f"--overlay-every = {args.overlay_every}: expected an integer >= 1")
@@ -124,9 +123,7 @@ def run(args) -> int:
     if args.hfov is not None:
         if args.camera is not None:
             raise WheelchairVsError("--hfov assumes a camera: give it or --camera FILE, not both")
-        if not (HFOV_MIN_DEG <= args.hfov <= HFOV_MAX_DEG):
-            raise WheelchairVsError(f"--hfov = {args.hfov!r} deg: expected a horizontal field of view from "
-                                    f"{HFOV_MIN_DEG:g} to {HFOV_MAX_DEG:g} deg")
+        Camera.assumed(640, 480, args.hfov)  # refused now, naming the value, rather than at the first frame
     report, rows = evaluate(args)
     if args.csv is not None:
         write_csv(args.csv, rows)
@@ -180,9 +177,7 @@ def _pipeline(args, size=None):
     if getattr(args, "tracking", None) is not None:
         perception.tracking = args.tracking == "on"
     if hfov is not None and args.camera is None:
-        camera = Camera.from_fov(int(size[0]), int(size[1]), math.radians(hfov))
-        camera_file = (f"assumed (--hfov {hfov:g}): pinhole {size[0]}x{size[1]}, fx = fy = {camera.fx:.1f} px, "
-                       "principal point at the centre, no distortion")
+        camera, camera_file = Camera.assumed(size[0], size[1], hfov)
     else:
         camera = Camera.from_file(camera_file)
     return Pipeline(camera, control, perception), str(camera_file), bool(perception.tracking)
