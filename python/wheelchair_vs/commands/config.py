@@ -192,10 +192,12 @@ def _check_calibration(cfg, state, report, **_) -> None:
         return
     hfov = math.degrees(camera.horizontal_fov)
     aspect = camera.fy / camera.fx
-    text = (f"{calib}: {camera.width}x{camera.height}, fx {camera.fx:.1f} fy {camera.fy:.1f} px (horizontal "
-            f"field of view {hfov:.1f} deg), cx {camera.cx:.1f} cy {camera.cy:.1f}, "
-            + ("distortion " + ", ".join(f"{v:.3g}" for v in camera.dist) if camera.has_distortion
-               else "no distortion"))
+    # A fisheye is perceived through the pinhole of its own K: the field of view said is that view's.
+    view = "the rectified view's horizontal field of view" if camera.fisheye else "horizontal field of view"
+    text = (f"{calib}: {camera.width}x{camera.height}, fx {camera.fx:.1f} fy {camera.fy:.1f} px ({view} "
+            f"{hfov:.1f} deg), cx {camera.cx:.1f} cy {camera.cy:.1f}, "
+            + (f"distortion {camera.distortion_model} " + ", ".join(f"{v:.3g}" for v in camera.dist)
+               if camera.has_distortion else "no distortion"))
     state.calibration = calib
     problems = []
     if not (HFOV_RANGE_DEG[0] <= hfov <= HFOV_RANGE_DEG[1]):
