@@ -123,3 +123,27 @@ def test_images_nobody_calibrated_are_detected_with_an_assumed_field_of_view(tmp
                          (["--hfov", "60", "--camera", str(yud / "ground_truth.json")], "not allowed with")):
         p = _detect(*extra, images[0])
         assert p.returncode == 2 and "Traceback" not in p.stderr and words in p.stderr, p.stderr
+
+
+def test_the_width_check_is_off_without_a_chair_config_and_on_when_asked():
+    """Photographs of unknown camera height and corridor width (YUD: hand-held, about 1.6 m up): without --config
+    the width check is off (said on stderr), so a corridor 6.6 m wide for the default chair's camera height is not
+    refused for that; --width-check on refuses it as inconsistent_width, as the default chair would; a --config
+    turns it on (its mount and corridor are the images')."""
+    from argparse import Namespace
+
+    from wheelchair_vs.commands import width_check_of
+
+    yud = shared_data("yud-indoor")
+    images = [yud / "P1040843.jpg", yud / "P1040860.jpg"]
+    off = _detect("--camera", yud / "ground_truth.json", *images)
+    assert off.returncode == 0, off.stderr
+    assert "width check off: no --config" in off.stderr
+    on = _detect("--camera", yud / "ground_truth.json", "--width-check", "on", "--json", *images)
+    statuses = [json.loads(line)["status"] for line in on.stdout.splitlines()]
+    assert statuses == ["inconsistent_width"] * 2, on.stdout
+    assert [json.loads(line)["status"] for line in
+            _detect("--camera", yud / "ground_truth.json", "--json", *images).stdout.splitlines()] == ["ok"] * 2
+    assert width_check_of(Namespace(config="chair.yaml", width_check=None))[0] is True
+    assert width_check_of(Namespace(config="chair.yaml", width_check="off"))[0] is False
+    assert width_check_of(Namespace(config=None, width_check=None))[0] is False

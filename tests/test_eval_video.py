@@ -265,3 +265,36 @@ def test_footage_without_a_calibration_runs_with_an_assumed_field_of_view(tmp_pa
                          ([], "--hfov DEG to assume one")):
         p = _eval_video(folder, *extra)
         assert p.returncode == 2 and "Traceback" not in p.stderr and words in p.stderr, p.stderr
+
+
+def test_the_width_check_follows_what_is_known_of_the_footage(tmp_path):
+    """Footage of unknown camera height and corridor width (a hand-held YUD photograph turned into 20 frames of a
+    panning camera, still_sequence): without --config the width check is off and the report says why; with
+    --width-check on the default chair's numbers refuse its frames (inconsistent_width). A simulated sequence
+    keeps it on: its chair and corridor are the default chair's."""
+    from wheelchair_vs import Camera
+    from wheelchair_vs.camera import camera_info_yaml
+    from wheelchair_vs.perception_eval import photo_sequence
+
+    yud = shared_data("yud-indoor")
+    doc = json.loads((yud / "ground_truth.json").read_text())
+    item = next(i for i in doc["images"] if i["image"] == "P1040843.jpg")
+    seq, vcam = photo_sequence(yud, item, Camera.from_dict(doc), n_frames=20)
+    folder = tmp_path / "frames"
+    folder.mkdir()
+    for k, frame in enumerate(seq.frames):
+        assert cv2.imwrite(str(folder / f"f_{k:03d}.png"), frame)
+    cam = tmp_path / "camera.yaml"
+    cam.write_text(camera_info_yaml(vcam))
+    off = _json(_eval_video(folder, "--camera", cam, "--json", "--no-lsd-baseline"))
+    assert off["width_check"]["on"] is False and "no --config" in off["width_check"]["why"]
+    assert "inconsistent_width" not in off["status"] and off["status"].get("ok", 0) >= 15, off["status"]
+    on = _json(_eval_video(folder, "--camera", cam, "--json", "--no-lsd-baseline", "--width-check", "on"))
+    assert on["width_check"]["on"] is True
+    assert on["status"].get("inconsistent_width", 0) >= 10, on["status"]
+    text = _eval_video(folder, "--camera", cam, "--no-lsd-baseline")
+    assert "width check: off: no --config" in text.stdout
+
+
+def test_a_simulated_sequence_is_checked_against_its_own_chair(static):
+    assert static.report["width_check"]["on"] is True and "simulated" in static.report["width_check"]["why"]

@@ -34,3 +34,23 @@ def boundary_hold_option(gain):
     if not (math.isfinite(gain) and 0.0 <= gain <= 100.0):
         raise WheelchairVsError(f"--boundary-hold = {gain}: expected a gain in [0, 100] (0: off)")
     return float(gain)
+
+
+WIDTH_CHECK_HELP = ("the integrity check of the corridor's width against the chair's (camera height h, W_cor; "
+                    "corridor_check.hpp). Default: on with --config (the chair's geometry), off without it: images of "
+                    "unknown camera height and corridor width would be refused by the documented default chair's "
+                    "numbers, not by what they show")
+
+
+def width_check_of(args) -> tuple[bool, str]:
+    """(on?, why): --width-check when given, else on with a --config (its mount and corridor are the footage's)
+    and off without (the documented default chair's h and W_cor are not the footage's)."""
+    given = getattr(args, "width_check", None)
+    if given is not None:
+        return given == "on", f"--width-check {given}"
+    if getattr(args, "config", None):
+        return True, "on: the --config's camera height and corridor width"
+    if getattr(args, "simulate", False):
+        return True, "on: the simulated chair and corridor are the default chair's"
+    return False, ("off: no --config, so the images' camera height and corridor width are unknown (give the "
+                   "chair's --config, or --width-check on for the default chair's)")

@@ -8,6 +8,8 @@ import sys
 import time
 from pathlib import Path
 
+from . import WIDTH_CHECK_HELP
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
@@ -31,6 +33,7 @@ def register(subparsers) -> None:
     p.add_argument("--config", metavar="CHAIR.yaml", default=None,
                    help="chair configuration: its mount (h, w, l, level camera) and control parameters (default: "
                         "the documented default chair, 0.65 m wide, margins from its footprint)")
+    p.add_argument("--width-check", choices=("on", "off"), default=None, help=WIDTH_CHECK_HELP)
     p.add_argument("--json", action="store_true", help="one JSON object per image on stdout")
     p.add_argument("--overlay", metavar="DIR", type=Path, default=None, help="write <image>_overlay.png here")
     p.set_defaults(func=run)
@@ -64,17 +67,23 @@ def result_json(path: str, res, ms: float) -> dict:
 def run(args) -> int:
     import cv2
 
-    from .. import Camera, Pipeline, WheelchairVsError
+    from .. import Camera, PerceptionParams, Pipeline, WheelchairVsError
+    from . import width_check_of
     from ..sources import SourceError, read_image_file
 
     from ..config import default_control_params, load_config
 
     cfg = load_config(args.config) if args.config else None
 
+    check, why = width_check_of(args)
+    if not args.json:
+        print(f"wheelchair-vs detect: width check {why}", file=sys.stderr)
+
     def pipeline(cam):
-        if cfg is not None:
-            return Pipeline(cam, cfg.control_params(), cfg.perception_params())
-        return Pipeline(cam, default_control_params())
+        perception = cfg.perception_params() if cfg is not None else PerceptionParams()
+        if not check:
+            perception.width_tolerance = 0.0  # corridor_check.hpp: 0 turns the width check off
+        return Pipeline(cam, cfg.control_params() if cfg is not None else default_control_params(), perception)
 
     if args.hfov is not None:
         Camera.assumed(640, 480, args.hfov)  # refused now, naming the value, rather than at the first image

@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import WIDTH_CHECK_HELP, width_check_of
 from ..lsd_baseline import SPEED_TARGETS, speed_ratio
 
 TREND_WINDOW = 9              # window of the local rate removed by the detrended jitter, in [frames] (0.6 s at 15 fps)
@@ -57,6 +58,7 @@ def register(subparsers) -> None:
                         "rest on the guess; a lens with visible distortion bends the lines it sees)")
     p.add_argument("--config", metavar="CHAIR.yaml", default=None,
                    help="chair configuration: its mount and corridor width (default: the documented default chair)")
+    p.add_argument("--width-check", choices=("on", "off"), default=None, help=WIDTH_CHECK_HELP)
     p.add_argument("--tracking", choices=("on", "off"), default=None,
                    help="line tracking between full detections (default: the --config's camera.tracking, else "
                         "on, as on the chair by default; docs/line-tracking.md)")
@@ -157,7 +159,7 @@ def _open(video: str, fps, pattern):
 
 def _pipeline(args, size=None):
     """(Pipeline, the calibration's name, tracking on?); with --hfov the camera is assumed at ``size``
-    (the first frame's width, height)."""
+    (the first frame's width, height). The width check as width_check_of(args) says."""
     from .. import Camera, Pipeline, WheelchairVsError
     from ..config import default_control_params, load_config
 
@@ -176,6 +178,8 @@ def _pipeline(args, size=None):
     perception = perception if perception is not None else PerceptionParams()
     if getattr(args, "tracking", None) is not None:
         perception.tracking = args.tracking == "on"
+    if not width_check_of(args)[0]:
+        perception.width_tolerance = 0.0  # corridor_check.hpp: 0 turns the width check off
     if hfov is not None and args.camera is None:
         camera, camera_file = Camera.assumed(size[0], size[1], hfov)
     else:
@@ -302,6 +306,7 @@ def evaluate(args):
                                 "readable part)")
     report = summarize(rows, trend_window=args.trend_window, errors=errors)
     report["speed"].update(threads=1, tracking=tracking)  # what this run set (above) and perceived with
+    report["width_check"] = dict(zip(("on", "why"), width_check_of(args)))
     report["source"] = {"video": str(args.video), "kind": source.info.kind, "camera": camera_file,
                         "width": cam.width, "height": cam.height, "fps": source.info.fps,
                         "frames_announced": announced, "frames_read": read, "unreadable_skipped": len(skipped),
@@ -578,6 +583,8 @@ def print_report(r: dict) -> None:
     s = r["source"]
     fps = f" @ {s['fps']:g} fps" if s["fps"] else ""
     print(f"{s['video']} ({s['kind']}, {s['width']}x{s['height']}{fps}), calibration {s['camera']}")
+    if r.get("width_check"):
+        print(f"width check: {r['width_check']['why']}")
     print(f"frames: {r['frames']} evaluated, {s['unreadable_skipped']} unreadable skipped"
           + (f" (first: {s['first_unreadable']})" if s["first_unreadable"] else "")
           + (f", {r['errors']['frames']} refused by the pipeline (first: {r['errors']['first']})"
