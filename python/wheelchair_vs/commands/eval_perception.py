@@ -39,8 +39,9 @@ def register(subparsers) -> None:
     p.add_argument("--no-peer", action="store_true", help="do not run lu-vp-detect even when installed")
     p.add_argument("--no-synthetic", action="store_true", help="skip the rendered sweep of poses")
     p.add_argument("--sequences", action="store_true",
-                   help="also turn every in-frame photograph of the vanishing-point sets into a rotation sequence (still_sequence.py: the "
-                        "camera panning +-2.5 deg, tilting +-0.7 deg at 15 fps, 30 frames; exact, real textures) "
+                   help="also turn every in-frame photograph of the vanishing-point sets into a rotation sequence "
+                        "(still_sequence.py: the camera panning +-2.5 deg, tilting +-0.7 deg at 15 fps, 30 frames; "
+                        "exact, real textures) "
                         "and perceive it with tracking off and on: tracked vs detected frames, error and time")
     p.add_argument("--artifacts", action="store_true",
                    help="with --sequences: give every frame what a video camera adds (still_sequence.CameraArtifacts: "
