@@ -59,6 +59,9 @@ class Scenario:
     image_height: int = 480
     hfov_deg: float = 85.0
     distortion: tuple = (-0.25, 0.07, 0.0, 0.0, 0.0)  # k1, k2, p1, p2, k3 (k4, k5, k6: rational) of the lens
+    # OpenCV's fisheye model instead (ROS equidistant): `distortion` is then its k1-k4, and hfov_deg the angle the
+    # image width spans, f = (W / 2) / (hfov / 2) (equidistant), not the pinhole's (W / 2) / tan(hfov / 2)
+    fisheye: bool = False
     noise_sigma: float = 2.0            # sensor noise, in [DN]
     exposure_drift: float = 0.15        # auto-exposure oscillation amplitude (relative)
     exposure_period_s: float = 9.0
@@ -99,9 +102,10 @@ class Scenario:
 
 def make_camera(sc: Scenario):
     """The simulated camera (distorted lens): what the perception is given as calibration too."""
-    f = sc.image_width / (2.0 * math.tan(math.radians(sc.hfov_deg) / 2.0))
+    half = math.radians(sc.hfov_deg) / 2.0
+    f = sc.image_width / (2.0 * (half if sc.fisheye else math.tan(half)))
     return Camera(sc.image_width, sc.image_height, f, f, sc.image_width / 2.0, sc.image_height / 2.0,
-                        list(sc.distortion))
+                  list(sc.distortion), bool(sc.fisheye))
 
 
 def make_world(sc: Scenario):
