@@ -24,6 +24,12 @@ void CameraModel::validate() const {
                             " must be 0 for the fisheye model (its coefficients are k1-k4, dist[0..3])");
 }
 
+void CameraModel::require_image_size(int cols, int rows, const std::string& what) const {
+    if (cols != width || rows != height)
+        throw Error(what + "image size " + std::to_string(cols) + "x" + std::to_string(rows) +
+                    " does not match the camera's " + std::to_string(width) + "x" + std::to_string(height));
+}
+
 bool CameraModel::has_distortion() const {
     if (fisheye) return true;
     for (double d : dist)

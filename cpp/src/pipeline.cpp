@@ -59,14 +59,6 @@ void rescale_pixels(CorridorFeatures& f, double sx, double sy) {
     u(f.forward_u);
 }
 
-// Throws wvs::Error naming both sizes when the image is not the camera's size.
-void require_camera_size(const cv::Mat& image, const CameraModel& camera, const char* what) {
-    if (image.cols != camera.width || image.rows != camera.height)
-        throw Error(std::string(what) + "image size " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
-                    " does not match the camera's " + std::to_string(camera.width) + "x" +
-                    std::to_string(camera.height));
-}
-
 }  // namespace
 
 Pipeline::Pipeline(const CameraModel& camera, const ControlParams& control, const FeatureParams& features)
@@ -117,7 +109,7 @@ PipelineResult Pipeline::perceive(const cv::Mat& image, double t, FeatureDetails
     if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
         throw Error("image type " + std::to_string(image.type()) +
                     " is neither 8-bit gray (CV_8UC1) nor 8-bit BGR (CV_8UC3)");
-    require_camera_size(image, input_camera_, "");
+    input_camera_.require_image_size(image.cols, image.rows);
     const CameraModel& cam = rectifier_.camera();  // the working camera
     if (has_last_t_ && t < last_t_) extractor_.reset();  // a new sequence: the filter must not mix them
     has_last_t_ = true;
@@ -225,7 +217,7 @@ cv::Mat Pipeline::overlay(const cv::Mat& image, const PipelineResult& result, co
     if (result.status != PipelineStatus::Ok) in.status = result.message;
     if (!resized_) return overlay_copy(image, in, rectifier_);
     // A frame perceived at the working size: drawn there, then shown at the input's size.
-    require_camera_size(image, input_camera_, "overlay: ");
+    input_camera_.require_image_size(image.cols, image.rows, "overlay: ");
     cv::Mat small, drawn;
     const CameraModel& w = rectifier_.camera();
     cv::resize(image, small, cv::Size(w.width, w.height), 0, 0, cv::INTER_AREA);

@@ -171,9 +171,7 @@ cv::Mat overlay_copy(const cv::Mat& image, const OverlayInput& in, const Rectifi
     if (image.empty()) throw Error("image is empty");
     if (image.depth() != CV_8U) throw Error("overlay: image type " + std::to_string(image.type()) + " is not 8-bit");
     const CameraModel& cam = rectifier.camera();
-    if (image.cols != cam.width || image.rows != cam.height)
-        throw Error("overlay: image size " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
-                    " does not match the camera's " + std::to_string(cam.width) + "x" + std::to_string(cam.height));
+    cam.require_image_size(image.cols, image.rows, "overlay: ");
     cv::Mat bgr;
     if (image.channels() == 1)
         cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);

@@ -25,11 +25,7 @@ Rectifier::Rectifier(const CameraModel& camera) : camera_(camera) {
 
 void Rectifier::rectify(const cv::Mat& input, cv::Mat& output) const {
     if (input.empty()) throw Error("image is empty");
-    if (input.cols != camera_.width || input.rows != camera_.height) {
-        throw Error("image size " + std::to_string(input.cols) + "x" + std::to_string(input.rows) +
-                    " does not match the camera's " + std::to_string(camera_.width) + "x" +
-                    std::to_string(camera_.height));
-    }
+    camera_.require_image_size(input.cols, input.rows);
     if (identity_) {
         output = input;
         return;
@@ -58,10 +54,7 @@ void Rectifier::prepare_downscaled(const cv::Size& size) {
 void Rectifier::rectify_downscaled(const cv::Mat& input, cv::Mat& output) const {
     if (small_size_.area() == 0) throw Error("rectify_downscaled: prepare_downscaled() was not called");
     if (input.empty()) throw Error("image is empty");
-    if (input.cols != camera_.width || input.rows != camera_.height)
-        throw Error("image size " + std::to_string(input.cols) + "x" + std::to_string(input.rows) +
-                    " does not match the camera's " + std::to_string(camera_.width) + "x" +
-                    std::to_string(camera_.height));
+    camera_.require_image_size(input.cols, input.rows);
     if (identity_) {
         cv::resize(input, output, small_size_, 0, 0, cv::INTER_AREA);
         return;
