@@ -8,9 +8,8 @@ calibration) are refused unless they are zero, never dropped.
 Formats read by :meth:`Camera.from_file`:
 
 - ROS ``camera_info`` YAML, as written by ``camera_calibration`` (``image_width``, ``camera_matrix.data``,
-  ``distortion_model: plumb_bob`` or ``rational_polynomial``, ``distortion_coefficients.data``), or a dumped
-  ``sensor_msgs/CameraInfo``
-  (``width``, ``K``, ``D``);
+  ``distortion_model: plumb_bob``, ``rational_polynomial`` or ``equidistant``, ``distortion_coefficients.data``),
+  or a dumped ``sensor_msgs/CameraInfo`` (``width``, ``K``, ``D``);
 - OpenCV FileStorage YAML/XML (``%YAML:1.0`` header, ``!!opencv-matrix`` nodes ``camera_matrix`` /
   ``cameraMatrix`` / ``K`` and ``distortion_coefficients`` / ``dist_coeffs`` / ``D``, ``image_width`` /
   ``image_height``);
@@ -301,10 +300,10 @@ class Camera(_CoreCamera):
         if not (isinstance(hfov_deg, (int, float)) and lo <= hfov_deg <= hi):
             raise WheelchairVsError(f"{option} = {hfov_deg!r} deg: expected a horizontal field of view from "
                                     f"{lo:g} to {hi:g} deg")
-        f = width / (2.0 * math.tan(math.radians(hfov_deg) / 2.0))
-        cam = cls(int(width), int(height), f, f, width / 2.0, height / 2.0, [])
-        return cam, (f"assumed ({option} {hfov_deg:g}): pinhole {width}x{height}, fx = fy = {f:.1f} px, principal "
-                     "point at the centre, no distortion")
+        c = _CoreCamera.from_fov(int(width), int(height), math.radians(hfov_deg))  # CameraModel::from_fov
+        cam = cls(c.width, c.height, c.fx, c.fy, c.cx, c.cy, [])
+        return cam, (f"assumed ({option} {hfov_deg:g}): pinhole {width}x{height}, fx = fy = {c.fx:.1f} px, "
+                     "principal point at the centre, no distortion")
 
     def to_dict(self) -> dict:
         """The JSON camera block."""

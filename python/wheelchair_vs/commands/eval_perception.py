@@ -278,14 +278,14 @@ def run(args) -> int:
                                 "cmu-corridor/ or any folder labelled alike): point --data at the shared data folder "
                                 "or at one set")
     by_name = {d.name: d for d in kinds}
+    for name, kind in ev.KNOWN_SETS.items():
+        if name in by_name and kinds[by_name[name]] != kind:
+            raise WheelchairVsError(f"{name}/ must label "
+                                    + ("forward_direction_camera" if kind == ev.VP_SET else "floor_mask"))
     yud, more, cmu = by_name.get("yud-indoor"), by_name.get("yud-more"), by_name.get("cmu-corridor")
-    if yud is not None and kinds[yud] != ev.VP_SET or more is not None and kinds[more] != ev.VP_SET:
-        raise WheelchairVsError("yud-indoor/ and yud-more/ must label forward_direction_camera")
-    if cmu is not None and kinds[cmu] != ev.FLOOR_SET:
-        raise WheelchairVsError("cmu-corridor/ must label floor_mask")
     # Sets nobody tuned on: every row held-out.
-    other_vp = [d for d, k in kinds.items() if k == ev.VP_SET and d not in (yud, more)]
-    other_floor = [d for d, k in kinds.items() if k == ev.FLOOR_SET and d != cmu]
+    other_vp = [d for d, k in kinds.items() if k == ev.VP_SET and d.name not in ev.KNOWN_SETS]
+    other_floor = [d for d, k in kinds.items() if k == ev.FLOOR_SET and d.name not in ev.KNOWN_SETS]
     vp_sets = [d for d in (yud, more) if d is not None] + other_vp
     overrides = {k: v for k, v in (("processing_scale", args.scale), ("line_detector", args.detector),
                                    ("boundary_hold_gain", hold), ("working_width", args.working_width))

@@ -393,8 +393,8 @@ class SimBridge:
 
     # publishing
     def publish_camera_info(self, camera) -> None:
-        """``camera`` (the simulated one) as a ``sensor_msgs/CameraInfo``: plumb_bob (5 coefficients) or
-        rational_polynomial (8), as the camera's ``distortion_model`` says; P = [K | 0]."""
+        """``camera`` (the simulated one) as a ``sensor_msgs/CameraInfo``: plumb_bob (5 coefficients),
+        rational_polynomial (8) or equidistant (4), as the camera's ``distortion_model`` says; P = [K | 0]."""
         from sensor_msgs.msg import CameraInfo
 
         from ..camera import camera_matrix
