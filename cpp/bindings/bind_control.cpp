@@ -71,7 +71,9 @@ void bind_control(py::module_& m) {
     WVS_FIELD(xf_safe_min, "x_f safe lower bound");
     WVS_FIELD(xf_safe_max, "x_f safe upper bound");
     WVS_FIELD(xf_max, "x_f tolerated upper limit");
-    WVS_FIELD(corridor_width, "W_cor [m]");
+    WVS_FIELD(corridor_width, "W_cor configured [m]: the θ_m intervals' width until the camera measured one");
+    WVS_FIELD(measured_width, "W_cor follows the width the camera measured over its last frames (within ±50 % of "
+                              "corridor_width); False: always corridor_width");
     WVS_FIELD(margin_l, "hard camera-to-left-wall margin [m]");
     WVS_FIELD(margin_r, "hard camera-to-right-wall margin [m]");
     WVS_FIELD(margin_act, "activation band [m]");

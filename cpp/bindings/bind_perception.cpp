@@ -205,6 +205,11 @@ void bind_perception(py::module_& m) {
            "(ambiguous); 1: never");
     nested(fp, "width_tolerance", &FeatureParams::check, &CorridorCheckParams::width_tolerance,
            "implied corridor width vs W_cor, relative; 0: no width check (unknown h and W_cor)");
+    nested(fp, "width_memory_s", &FeatureParams::width_memory, &CorridorWidthMemoryParams::window_s,
+           "a hidden boundary is inferred from the median width the two-boundary frames of the last this many "
+           "seconds measured (corridor_width_memory.hpp), in [s]; 0: always from the configured corridor width");
+    nested(fp, "width_memory_min_frames", &FeatureParams::width_memory, &CorridorWidthMemoryParams::min_frames,
+           "two-boundary frames within width_memory_s needed to use their width");
 
     // The features s (inherited from Features: x_f ... rho_m, NaN when not measured) and how they were measured.
     // Plain fields are def_readonly; a lambda only where Python gets another shape than the C++ field: None for
@@ -238,7 +243,9 @@ void bind_perception(py::module_& m) {
         .def_readonly("vp_inliers", &CorridorFeatures::vp_inliers, "of which through the vanishing point")
         .def_readonly("vp_directions", &CorridorFeatures::vp_directions, "distinct lines among the inliers")
         .def_readonly("theta_m_from_width", &CorridorFeatures::theta_m_from_width,
-                      "one boundary only: θ_m used the known corridor width")
+                      "one boundary only: θ_m used the corridor width inferred_width_m")
+        .def_readonly("inferred_width_measured", &CorridorFeatures::inferred_width_measured,
+                      "that W is the one the last frames measured (the width memory), not the configured W_cor")
         .def_readonly("inlier_share", &CorridorFeatures::inlier_share,
                       "inlier length / non-vertical length of the vanishing-point vote, in [0, 1]")
         .def_property_readonly(
@@ -255,6 +262,11 @@ void bind_perception(py::module_& m) {
             return os.str();
         });
     // Optional values: None in Python where the C++ field is NaN (not measured).
+    or_none(cf, "inferred_width_m", &CorridorFeatures::inferred_width_m,
+            "the width W a hidden boundary was inferred from, in [m]; None with both boundaries (or none)");
+    or_none(cf, "recent_width_m", &CorridorFeatures::recent_width_m,
+            "median width of the valid two-boundary frames of the last width_memory_s, this one included, in [m] "
+            "(the law's W_cor with ControlParams.measured_width); None: too few");
     or_none(cf, "width_m", &CorridorFeatures::width_m,
             "corridor width h |tan θ_l - tan θ_r| [m] (both boundaries), or None");
     or_none(cf, "floor_end_v", &CorridorFeatures::floor_end_v,

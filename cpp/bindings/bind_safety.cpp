@@ -57,6 +57,7 @@ void bind_safety(py::module_& m) {
     WVS_FIELD(t); WVS_FIELD(frame_t); WVS_FIELD(joystick_t); WVS_FIELD(frame_stamp); WVS_FIELD(joystick_stamp);
     WVS_FIELD(frame_digest); WVS_FIELD(enabled); WVS_FIELD(odom_t); WVS_FIELD(odom_u); WVS_FIELD(odom_omega);
     WVS_FIELD(u_op); WVS_FIELD(omega_op); WVS_FIELD(s); WVS_FIELD(features_valid); WVS_FIELD(confidence);
+    WVS_FIELD(corridor_width_m);
 #undef WVS_FIELD
 
     py::class_<SafetyOutput>(m, "SafetyOutput", "One tick of the safety layer: what goes to the motors and device.")
@@ -71,6 +72,8 @@ void bind_safety(py::module_& m) {
         .def_readonly("control", &SafetyOutput::control, "the paper's law before the safety rules")
         .def_readonly("feature_age", &SafetyOutput::feature_age, "[s]")
         .def_readonly("odom_used", &SafetyOutput::odom_used)
+        .def_readonly("corridor_width_m", &SafetyOutput::corridor_width_m,
+                      "W_cor of the law's θ_m intervals this tick (measured or configured) [m]")
         .def_property_readonly("frame_freshness",
                                [](const SafetyOutput& o) { return std::string(to_string(o.frame_freshness)); })
         .def_property_readonly("joystick_freshness",
@@ -85,6 +88,8 @@ void bind_safety(py::module_& m) {
         .def("set_control_params", &SafetySupervisor::set_control_params, py::arg("control"),
              "Live tuning: the law's parameters replaced between ticks, the safety state and limits kept.")
         .def_property_readonly("armed", &SafetySupervisor::armed)
+        .def_property_readonly("configured_corridor_width", &SafetySupervisor::configured_corridor_width,
+                               "ControlParams.corridor_width as given [m] (controller.params: the one in use)")
         // Copies, not references: a Python caller must not change the running supervisor's parameters
         // behind validate() (live tuning goes through set_control_params).
         .def_property_readonly("params", [](const SafetySupervisor& s) { return SafetyParams(s.params()); })

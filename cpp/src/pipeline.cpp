@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "wheelchair_vs/control/measured_corridor_width.hpp"
 #include "wheelchair_vs/error.hpp"
 #include "wheelchair_vs/perception/overlay.hpp"
 
@@ -27,6 +28,10 @@ namespace {
 FeatureParams with_control(FeatureParams f, const ControlParams& c) {
     f.camera_height = c.mount.h;
     f.corridor_width = c.corridor_width;
+    // One switch for both uses of the measured width: a hidden boundary inferred from one width and θ_m limits
+    // computed from another would put the activation (W_inferred - W_law) / 2 off on the visible side
+    // (measured_corridor_width.hpp), so without the law's measured width the perception infers from W_cor too.
+    if (!c.measured_width) f.width_memory.window_s = 0.0;
     return f;
 }
 
@@ -65,7 +70,8 @@ Pipeline::Pipeline(const CameraModel& camera, const ControlParams& control, cons
     : input_camera_(camera),
       rectifier_(working_camera_of(camera, with_control(features, control))),
       extractor_(rectifier_.camera(), with_control(features, control)),
-      controller_(control) {
+      controller_(control),
+      configured_width_(control.corridor_width) {
     sx_ = static_cast<double>(rectifier_.camera().width) / camera.width;
     sy_ = static_cast<double>(rectifier_.camera().height) / camera.height;
     resized_ = rectifier_.camera().width != camera.width || rectifier_.camera().height != camera.height;
@@ -78,6 +84,7 @@ Pipeline::Pipeline(const CameraModel& camera, const ControlParams& control, cons
 void Pipeline::set_corridor_width(double width_m) {
     controller_.set_corridor_width(width_m);  // validates (throws wvs::Error) before anything changes
     extractor_.set_corridor_width(width_m);
+    configured_width_ = width_m;
 }
 
 void Pipeline::reset() {
@@ -95,6 +102,12 @@ PipelineResult Pipeline::step(const cv::Mat& image, double t, double u_op, doubl
         in.s = r.features;  // the feature vector of the measurement
         in.u_op = u_op;
         in.omega_op = omega_op;
+        // The θ_m intervals at the width the last frames measured (measured_corridor_width.hpp), as the
+        // SafetySupervisor does with the features it holds.
+        ControlParams c = controller_.params();
+        c.corridor_width = configured_width_;
+        const double w = law_corridor_width(c, r.features.recent_width_m);
+        if (std::abs(w - controller_.params().corridor_width) > 0.005) controller_.set_corridor_width(w);
         r.control = controller_.step(in);
     }
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -139,7 +152,7 @@ PipelineResult Pipeline::perceive(const cv::Mat& image, double t, FeatureDetails
     // Without lens distortion the gray input is the full-size rectified frame: the segments found at the
     // processing scale are re-fitted on it (segment_refiner.hpp).
     const cv::Mat* fine = downscaled_ && !cam.has_distortion() ? gray : nullptr;
-    CorridorFeatures f = extractor_.extract(rectified_, &r.timings_ms, details, fine);
+    CorridorFeatures f = extractor_.extract(rectified_, &r.timings_ms, details, fine, t);
     r.tracked = extractor_.last_tracked();
     r.track_loss = to_string(extractor_.last_track_loss());
     // Pixels at the I/O edge: rectified -> input image.
@@ -198,7 +211,14 @@ PipelineResult Pipeline::perceive(const cv::Mat& image, double t, FeatureDetails
         r.message = "no wall/floor boundary in this frame: features not valid";
     } else {
         r.status = PipelineStatus::Ok;
-        r.message = f.theta_m_from_width ? "ok (one boundary; theta_m from the corridor width)" : "ok";
+        r.message = "ok";
+        if (f.theta_m_from_width) {
+            char w[32];
+            std::snprintf(w, sizeof w, "%.2f m", f.inferred_width_m);
+            r.message += f.inferred_width_measured
+                             ? std::string(" (one boundary; theta_m from the corridor width the last frames measured, ") + w + ")"
+                             : std::string(" (one boundary; theta_m from the configured corridor width, ") + w + ")";
+        }
     }
     const auto end = Clock::now();
     r.timings_ms.emplace_back("total", std::chrono::duration<double, std::milli>(end - start).count());

@@ -2,7 +2,8 @@
 
 Columns (units): ``t`` (s since the first frame), ``stamp`` (capture time, s), the features (``vp_u``, ``vp_v``
 in pixels of the input image; ``x_f``, ``y_f``, ``rho_m`` normalized; ``theta_l``, ``theta_r``, ``theta_m`` in
-rad; ``width_m`` in m; ``valid_*`` 0/1; ``confidence`` in [0, 1]; ``frame_rival``: the best other Manhattan
+rad; ``width_m`` in m (this frame's, both boundaries); ``law_width_m`` the W_cor of the law's θ_m intervals on
+that tick, in m (the width the last frames measured, or the configured one: ControlParams.measured_width); ``valid_*`` 0/1; ``confidence`` in [0, 1]; ``frame_rival``: the best other Manhattan
 frame's horizon vote over the winning frame's, which the integrity check refuses above ``max_rival_ratio``,
 docs/perception-integrity.md; 0 when no other frame has votes, nan when no horizon vote was made; a tracked
 frame keeps its detection's),
@@ -26,7 +27,7 @@ import numpy as np
 
 COLUMNS = [
     "t", "stamp", "frame",
-    "vp_u", "vp_v", "x_f", "y_f", "theta_l", "theta_r", "theta_m", "rho_m", "width_m",
+    "vp_u", "vp_v", "x_f", "y_f", "theta_l", "theta_r", "theta_m", "rho_m", "width_m", "law_width_m",
     "valid_vp", "valid_left", "valid_right", "confidence", "frame_rival",
     "h_xf", "h_thetam",
     "u_op", "omega_op", "device_state",

@@ -200,6 +200,8 @@ class ChairLoop:
             if finite:
                 si.s = Features(**law)
                 si.confidence = confidence
+                # the width the last frames measured: the law's W_cor (ControlParams.measured_width); NaN: none
+                si.corridor_width_m = _f(getattr(feats, "recent_width_m", math.nan))
             else:
                 si.confidence = 0.0
         if cmd.state in (OK, FAULT):
@@ -262,6 +264,7 @@ class ChairLoop:
             "latency_ms": (si.t - reading.received) * 1e3 if reading is not None else math.nan,
             "frame_freshness": out.frame_freshness, "joystick_freshness": out.joystick_freshness,
             "new_frame": int(new_frame), "odom_used": int(bool(out.odom_used)),
+            "law_width_m": _f(out.corridor_width_m),
         }
         timings = getattr(res, "timings_ms", None)
         if isinstance(timings, dict):

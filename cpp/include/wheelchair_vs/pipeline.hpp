@@ -57,8 +57,8 @@ public:
     cv::Mat overlay(const cv::Mat& image, const PipelineResult& result, const OverlayExtras& extras = {}) const;
 
     void reset();
-    // W_cor "estimated once at start" (§6.1), e.g. from features.width_m: re-derives the controller's θ_m
-    // intervals and the width used to infer a hidden boundary. In [m].
+    // The configured W_cor (§6.1): the width check's, and the θ_m intervals' and a hidden boundary's until the
+    // frames measured one (ControlParams.measured_width, measured_corridor_width.hpp). In [m].
     void set_corridor_width(double width_m);
     const CameraModel& camera() const { return input_camera_; }
     // The camera the features are computed through: camera() resized to working_width, or camera() itself.
@@ -73,6 +73,7 @@ private:
     Rectifier rectifier_;
     FeatureExtractor extractor_;
     AssistanceController controller_;
+    double configured_width_;  // ControlParams.corridor_width (or set_corridor_width's), in [m]
     bool downscaled_ = false;  // rectification writes the processing-scale image directly
     bool has_last_t_ = false;
     double last_t_ = 0.0;

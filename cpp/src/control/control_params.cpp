@@ -44,6 +44,7 @@ std::string ControlParams::to_string() const {
     std::ostringstream os;
     os << "ControlParams(h=" << mount.h << ", w=" << mount.w << ", l=" << mount.l << ", fov=" << fov << ", xf=[" << xf_min << ", "
        << xf_safe_min << ", " << xf_safe_max << ", " << xf_max << "], corridor_width=" << corridor_width
+       << ", measured_width=" << (measured_width ? "true" : "false")
        << ", margin_l=" << margin_l << ", margin_r=" << margin_r << ", margin_act=" << margin_act
        << ", lambda=" << lambda << ", alpha=" << alpha << ", f_max=" << f_max
        << ", force_sign=" << wvs::to_string(force_sign) << ", mode=" << wvs::to_string(mode)

@@ -22,6 +22,7 @@ void FeatureParams::validate() const {
     floor_end.validate();
     check.validate();
     tracking.validate();
+    width_memory.validate();
     if (working_width != 0 && (working_width < 160 || working_width > 8192))
         throw Error("working_width = " + std::to_string(working_width) + " must be 0 (off) or in [160, 8192] px");
 }
@@ -45,7 +46,8 @@ FeatureExtractor::FeatureExtractor(const CameraModel& camera, const FeatureParam
       lsd_(params.lsd),
       vp_(camera, params.vp),
       tracker_(camera, params.tracking, params.lsd, params.merger, params.vertical_tolerance_rad, params.vp,
-               params.boundary) {
+               params.boundary),
+      width_memory_(params.width_memory) {
     camera_.validate();
     params_.validate();
 }
@@ -61,7 +63,7 @@ cv::Size FeatureExtractor::processing_size() const {
 }
 
 CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* timings, FeatureDetails* details,
-                                           const cv::Mat* fine) {
+                                           const cv::Mat* fine, double t) {
     const cv::Size full(camera_.width, camera_.height), small = processing_size();
     const bool downscaled = gray.size() == small && small != full;
     if (gray.size() != full && !downscaled)
@@ -226,8 +228,11 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
     }
     // Level camera turned by ψ from the corridor (x_f = tan ψ): a floor line at lateral offset X has
     // tan θ = -X / (h cos ψ), cos ψ = 1/sqrt(1 + x_f²); aligned (x_f = 0) this is paper-notes item 2.
-    // A hidden boundary is inferred from the known width: X_r = X_l + W.
-    const double h = params_.camera_height, W = params_.corridor_width;
+    // A hidden boundary is inferred from the width: X_r = X_l + W, W the one the last frames measured with
+    // both boundaries (corridor_width_memory.hpp) or, when none is remembered, the configured W_cor.
+    const double h = params_.camera_height, W_cor = params_.corridor_width;
+    const double W_seen = width_memory_.width(t);
+    const double W = std::isfinite(W_seen) ? W_seen : W_cor;
     const double sec_psi = std::sqrt(1.0 + f.x_f * f.x_f);
     double theta_l = L.theta, theta_r = R.theta;
     if (L.found && R.found) {
@@ -239,6 +244,10 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
         theta_l = std::atan(std::tan(theta_r) + W * sec_psi / h);
         f.theta_m_from_width = true;
     }
+    if (f.theta_m_from_width) {
+        f.inferred_width_m = W;
+        f.inferred_width_measured = std::isfinite(W_seen);
+    }
     if (L.found || R.found) {
         f.floor_end_v =
             detect_floor_end(det.non_vertical, f.vp_u, f.vp_v, det.boundaries, camera_, params_.floor_end, &gray);
@@ -246,7 +255,8 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
         f.theta_m = median.theta_m;
         f.rho_m = median.rho_m;
         const CorridorVerdict w = check_corridor_width(f.x_f, L.found ? L.theta : CorridorFeatures::nan,
-                                                       R.found ? R.theta : CorridorFeatures::nan, h, W, params_.check);
+                                                       R.found ? R.theta : CorridorFeatures::nan, h, W_cor,
+                                                       params_.check);
         if (w.check != CorridorCheck::Passed && f.check == CorridorCheck::Passed) {
             // The boundaries are what disagrees: not valid (their segments stay for display).
             f.check = w.check;
@@ -266,6 +276,8 @@ CorridorFeatures FeatureExtractor::extract(const cv::Mat& gray, StageTimings* ti
         f.confidence = corridor_confidence(f, params_.check.agree_rad);
     }
     if (!tracked_ && f.valid()) held_ = f;
+    if (f.valid() && f.valid_left && f.valid_right) width_memory_.observe(t, f.width_m);
+    f.recent_width_m = width_memory_.width(t);
     last_boundaries_ = f.valid() ? det.boundaries : Boundaries{};  // a frame without a corridor holds nothing
     record("boundaries");
     tracker_.observe(f, det.segments, det.non_vertical, det.vp_inlier, det.boundaries, tracked_);

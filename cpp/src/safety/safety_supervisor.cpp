@@ -5,6 +5,7 @@
 
 #include "wheelchair_vs/error.hpp"
 #include "wheelchair_vs/control/feature_prediction.hpp"
+#include "wheelchair_vs/control/measured_corridor_width.hpp"
 
 namespace wvs {
 
@@ -70,7 +71,9 @@ SafetySupervisor::SafetySupervisor(const AssistanceController& controller, const
     : controller_(controller),
       params_(validated(params)),
       frame_clock_(params.frame_timeout, params.reanchor_time),
-      joystick_clock_(params.joystick_timeout, params.reanchor_time) {}
+      joystick_clock_(params.joystick_timeout, params.reanchor_time) {
+    configured_width_ = controller.params().corridor_width;
+}
 
 void SafetySupervisor::reset() {
     armed_ = false;
@@ -78,6 +81,7 @@ void SafetySupervisor::reset() {
     u_ = omega_ = 0.0;
     force_.setZero();
     have_features_ = false;
+    held_width_ = NAN;
     have_candidate_ = false;
     ever_trusted_ = false;
     blind_ = false;
@@ -92,6 +96,20 @@ void SafetySupervisor::reset() {
 void SafetySupervisor::set_control_params(const ControlParams& control) {
     AssistanceController next(control);  // validates (throws naming the field) before anything changes
     controller_ = next;
+    configured_width_ = control.corridor_width;  // the measured one, if any, is applied again at the next law run
+}
+
+void SafetySupervisor::apply_corridor_width() {
+    ControlParams c = controller_.params();
+    c.corridor_width = configured_width_;
+    const double w = law_corridor_width(c, held_width_);
+    if (std::abs(w - controller_.params().corridor_width) <= 0.005) return;  // 5 mm: θ_m limits move < 0.2°
+    try {
+        controller_.set_corridor_width(w);
+    } catch (const std::exception&) {
+        // law_corridor_width keeps the chair's free travel > 0, so the intervals are ordered; should the
+        // controller still refuse, the intervals in force stay (they were valid when set).
+    }
 }
 
 SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
@@ -190,6 +208,7 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
     if (have_candidate_ && now - candidate_t_ > p.feature_hold_time) have_candidate_ = false;  // a gap ends it
     if (good_reading && anchored && continuous) {
         held_ = reading;
+        held_width_ = in.corridor_width_m;
         features_t_ = now;
         have_candidate_ = false;  // the features in use are confirmed again
     } else if (good_reading) {
@@ -211,6 +230,7 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
         if (now - candidate_t0_ >= needed) {
             if (anchored) why |= kFeaturesReanchored;
             held_ = reading;
+            held_width_ = in.corridor_width_m;
             have_features_ = true;
             ever_trusted_ = true;
             features_t_ = now;
@@ -237,6 +257,7 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
     if (armed_) {
         const bool run_law = features_usable || features_predicted;
         if (run_law) {
+            apply_corridor_width();  // the width measured with the features in use (measured_corridor_width.hpp)
             ControlInput ci;
             ci.s = held_;
             ci.u_op = u_op;
@@ -346,6 +367,7 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
     out.force = force_;
     out.reasons = why;
     out.must_stop = !armed_ || stopping;
+    out.corridor_width_m = controller_.params().corridor_width;
     return out;
 }
 

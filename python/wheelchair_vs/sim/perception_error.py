@@ -189,7 +189,8 @@ def _copy_features(f) -> SimpleNamespace:
     out = {}
     for k in _FEATURE_KEYS:
         out[k] = getattr(f, k, math.nan if k not in ("valid", "valid_vp", "valid_left", "valid_right") else False)
-    for k in ("vp_px", "left_boundary", "right_boundary", "floor_end_v", "width_m", "theta_l", "theta_r"):
+    for k in ("vp_px", "left_boundary", "right_boundary", "floor_end_v", "width_m", "recent_width_m", "theta_l",
+              "theta_r"):
         if hasattr(f, k):
             out[k] = getattr(f, k)
     out["valid"] = bool(out["valid"])

@@ -39,7 +39,11 @@ struct ControlParams {
     double xf_max = 0.9;
 
     // θ_m intervals (eq 17-18, corrected, see theta_intervals.hpp) from the corridor and the margins.
-    double corridor_width = 1.8;  // W_cor, estimated once at start, in [m]
+    double corridor_width = 1.8;  // W_cor configured, in [m]: the intervals' width until one is measured
+    // W_cor follows the width the camera measured over its last frames (measured_corridor_width.hpp: the median
+    // of the two-boundary frames of the last PerceptionParams.width_memory_s, within ±50 % of corridor_width);
+    // false: always corridor_width.
+    bool measured_width = true;
     double margin_l = 0.15;       // hard camera-to-left-wall margin, in [m]
     double margin_r = 0.60;       // hard camera-to-right-wall margin, in [m]
     double margin_act = 0.30;     // activation band inside the hard margins, in [m]

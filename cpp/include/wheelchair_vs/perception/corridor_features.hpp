@@ -27,7 +27,13 @@ struct CorridorFeatures : Features {
     int vp_lines = 0;           // non-vertical segments that voted for the vanishing point this frame
     int vp_inliers = 0;         // of which passing through it (within the inlier band)
     int vp_directions = 0;      // distinct lines (orientations) among those inliers
-    bool theta_m_from_width = false;  // one boundary only: the other inferred from the known corridor width
+    bool theta_m_from_width = false;  // one boundary only: the other inferred from the corridor width below
+    double inferred_width_m = nan;    // the width W it was inferred from, in [m] (NaN with both boundaries)
+    // The width the valid two-boundary frames of the last width_memory_s measured, this one included (median,
+    // corridor_width_memory.hpp), in [m]; NaN: too few. The law's W_cor (measured_corridor_width.hpp).
+    double recent_width_m = nan;
+    bool inferred_width_measured = false;  // W is the one the last frames measured (corridor_width_memory.hpp),
+                                           // not the configured W_cor
     double floor_end_v = nan;   // input-image row where the floor ends (far wall or obstacle), in [px]; NaN: none
     double inlier_share = 0.0;  // inlier length / non-vertical length of the vote, in [0, 1]
     // Integrity (corridor_check.hpp): the scene's Manhattan frame over the whole horizon.

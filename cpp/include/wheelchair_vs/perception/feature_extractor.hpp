@@ -4,7 +4,9 @@
 // A level camera turned by ψ (x_f = tan ψ) sees a floor line at lateral offset X with tan θ = -X/(h cos ψ),
 // so the width is h |tan θ_l - tan θ_r| cos ψ (item 2 when aligned). With one boundary only (the chair
 // close to a wall) the other is inferred from the known corridor width W: tan θ_r = tan θ_l - W/(h cos ψ)
-// (or tan θ_l = tan θ_r + W/(h cos ψ)), θ_m follows, width_m stays NaN and `theta_m_from_width` says so.
+// (or tan θ_l = tan θ_r + W/(h cos ψ)), θ_m follows, width_m stays NaN and `theta_m_from_width` says so. W is
+// the width the last frames measured with both boundaries (corridor_width_memory.hpp, when the frames have a
+// time), else the configured W_cor; `inferred_width_m` says which was used.
 // Integrity (corridor_check.hpp): the vanishing point must be the forward axis, in view, of the scene's
 // Manhattan frame (voted over the whole horizon), and the boundaries must agree with h and W_cor; a frame
 // that fails keeps its measured point and its boundaries for display, sets `check` (so valid() is false),
@@ -21,6 +23,7 @@
 #include "wheelchair_vs/camera_model.hpp"
 #include "wheelchair_vs/perception/corridor_check.hpp"
 #include "wheelchair_vs/perception/corridor_features.hpp"
+#include "wheelchair_vs/perception/corridor_width_memory.hpp"
 #include "wheelchair_vs/perception/floor_end_detector.hpp"
 #include "wheelchair_vs/perception/line_segment_detector.hpp"
 #include "wheelchair_vs/perception/line_tracker.hpp"
@@ -33,7 +36,7 @@ namespace wvs {
 
 struct FeatureParams {
     double camera_height = 0.8;     // h, camera above the floor, in [m]
-    double corridor_width = 1.8;    // W_cor, to infer a boundary that is not visible, in [m]
+    double corridor_width = 1.8;    // W_cor: the width check's, and a hidden boundary's when none is remembered, [m]
     double vertical_tolerance_rad = 10.0 * M_PI / 180.0;  // segments nearer the v axis are vertical
     LineSegmentDetectorParams lsd;
     SegmentMergerParams merger;
@@ -43,6 +46,7 @@ struct FeatureParams {
     FloorEndParams floor_end;
     CorridorCheckParams check;      // integrity checks (corridor_check.hpp)
     LineTrackerParams tracking;     // line tracking between full detections (line_tracker.hpp)
+    CorridorWidthMemoryParams width_memory;  // the measured width a hidden boundary is inferred from
     // Frames wider than this are resized to it (INTER_AREA, aspect kept) before anything else, and perceived
     // through the camera resized alike (CameraModel::resized): the thresholds in pixels (segment lengths,
     // merge gaps, boundary feet, tracking strips) were tuned on 640-pixel-wide frames, and LSD's cost grows
@@ -76,15 +80,18 @@ public:
     // full-size rectified pixels here; the Pipeline maps them to input pixels. Appends stage times.
     // fine (optional): the same rectified frame at full size, 8-bit gray, on which the detected segments are
     // re-fitted (segment_refiner.hpp); without it they are re-fitted on `gray`.
+    // t: the frame's time in [s], for the width memory (corridor_width_memory.hpp); NaN (no time): a hidden
+    // boundary is inferred from the configured W_cor.
     CorridorFeatures extract(const cv::Mat& gray, StageTimings* timings = nullptr, FeatureDetails* details = nullptr,
-                             const cv::Mat* fine = nullptr);
+                             const cv::Mat* fine = nullptr, double t = CorridorFeatures::nan);
 
     void reset() {
         vp_.reset();
         tracker_.reset();
         last_boundaries_ = Boundaries{};
+        width_memory_.reset();
     }
-    // W_cor used to infer a missing boundary, in [m] (> 0, finite).
+    // W_cor of the width check and of a missing boundary when no width is remembered, in [m] (> 0, finite).
     void set_corridor_width(double width_m);
     // Size of the image LSD runs on: the camera's times lsd.processing_scale, rounded like cv::resize.
     cv::Size processing_size() const;
@@ -95,6 +102,7 @@ public:
     bool last_tracked() const { return tracked_; }
     TrackLoss last_track_loss() const { return tracker_.loss(); }
     const LineTracker& tracker() const { return tracker_; }
+    const CorridorWidthMemory& width_memory() const { return width_memory_; }
 
 private:
     CameraModel camera_;
@@ -102,6 +110,7 @@ private:
     LineSegmentDetector lsd_;
     VanishingPointEstimator vp_;
     LineTracker tracker_;
+    CorridorWidthMemory width_memory_;
     bool tracked_ = false;
     CorridorFeatures held_;  // the last valid full detection: integrity figures and confidence for tracked frames
     Boundaries last_boundaries_;  // the last valid frame's, for the boundary hysteresis (BoundaryParams::hold_gain)

@@ -171,6 +171,10 @@ struct SafetyInput {
     Features s;                // the newest features (x_f, y_f, θ_m, ρ_m are read; NaN: not measured)
     bool features_valid = false;  // the newest frame gave both features of the law (x_f and θ_m)
     double confidence = 0.0;   // their confidence, in [0, 1]
+    // The corridor width the perception measured over its last frames (CorridorFeatures.recent_width_m), in
+    // [m]; NaN: none. Taken with the features it came with: the law's θ_m intervals then use it
+    // (ControlParams.measured_width, measured_corridor_width.hpp), held and predicted features keep theirs.
+    double corridor_width_m = NAN;
 };
 
 struct SafetyOutput {
@@ -182,6 +186,7 @@ struct SafetyOutput {
     bool must_stop = false;         // a rule requires the chair to be stopping or stopped
     bool law_ran = false;           // `control` holds this tick's law output
     ControlOutput control;          // the paper's law, before the safety rules
+    double corridor_width_m = NAN;  // W_cor of the law's θ_m intervals this tick, in [m]
     double feature_age = 0.0;       // time since the last good features, in [s]
     bool odom_used = false;         // held features were predicted from the measured velocity this tick
     InputFreshness frame_freshness = InputFreshness::NoMessage;     // the camera stream's verdict
@@ -201,16 +206,23 @@ public:
     void reset();
 
     // Live tuning (a rehabilitation team's dynamic_reconfigure): the law's parameters (α, λ, margins, x_f
-    // limits, ...) are replaced between two ticks; the rules' state (armed, held features, ramps) is kept,
+    // limits, the configured corridor_width, ...) are replaced between two ticks; the rules' state (armed, held
+    // features and the width measured with them, ramps) is kept,
     // and every output stays within this supervisor's SafetyParams, which do not change. Throws wvs::Error
     // naming the bad field and keeps the parameters in force.
     void set_control_params(const ControlParams& control);
 
     const SafetyParams& params() const { return params_; }
+    // The law as it ran last: its params().corridor_width is the one in use (measured or configured).
     const AssistanceController& controller() const { return controller_; }
+    // The configured W_cor (ControlParams.corridor_width as given), in [m].
+    double configured_corridor_width() const { return configured_width_; }
     bool armed() const { return armed_; }
 
 private:
+    // The law's W_cor from the width held with the features (law_corridor_width), set when it moved > 5 mm.
+    void apply_corridor_width();
+
     AssistanceController controller_;
     SafetyParams params_;
     bool armed_ = false;
@@ -224,6 +236,8 @@ private:
     double blind_t_ = 0.0;       // loop clock, in [s]
     double features_t_ = 0.0;
     Features held_;  // the last good features, predicted from the motion since (rule 5)
+    double held_width_ = NAN;  // the corridor width measured with them (SafetyInput.corridor_width_m), in [m]
+    double configured_width_ = 0.0;  // ControlParams.corridor_width as given, in [m]
     // Candidate track (rule 5): consecutive good readings not yet trusted.
     bool have_candidate_ = false;
     double candidate_t0_ = 0.0, candidate_t_ = 0.0;  // its first and newest reading, loop clock, in [s]
