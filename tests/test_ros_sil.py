@@ -36,7 +36,9 @@ def control_fields(params) -> dict:
     Scenario(width_m=1.8, wall_clearance_m=0.08),
     Scenario(width_m=2.4, margins="paper"),
     Scenario(width_m=1.8, control_overrides={"xf_min": -0.6, "xf_max": 0.6, "lambda": 0.4}),
-], ids=["1.5", "1.8-clearance", "2.4-paper", "1.8-overrides"])
+    # a chair configured for another corridor (the node got the true width before 2026-12-24)
+    Scenario(width_m=1.2, control_overrides={"corridor_width": 1.8, "measured_width": False}),
+], ids=["1.5", "1.8-clearance", "2.4-paper", "1.8-overrides", "1.2-configured-1.8"])
 def test_chair_yaml_gives_the_node_the_simulators_control_params(sc, tmp_path):
     """The node's ControlParams (config.load_config(...).control_params(), what ros.node builds) equal
     make_control_params(sc) field by field; the perception, camera, timeouts and stick match the simulator's."""
@@ -174,6 +176,47 @@ def test_a_fault_over_ros_stops_the_chair_and_the_user_drives_on_after_re_centri
     assert r["max_rule_stop_latency_s"] is not None and r["max_rule_stop_latency_s"] <= 0.3, r
     assert r["max_stop_latency_s"] is not None and r["max_stop_latency_s"] <= 0.5, r
     assert r["reached_end"] == 1, run["end"]
+
+
+_MEASURED_WIDTH_OVER_ROS = r"""
+import json, sys
+from pathlib import Path
+from wheelchair_vs.ros.sil import RosMaster, init_ros, run_with_node
+from wheelchair_vs.sim import Scenario, run_metrics
+out = {}
+master = RosMaster().start()
+try:
+    init_ros("wvs_sil_width_test")
+    for measured in (False, True):
+        sc = Scenario(user="drifting", width_m=1.2, length_m=14.0, seed=3, render_step=2,
+                      control_overrides={"corridor_width": 1.8, "measured_width": measured})
+        log = run_with_node(sc, "assist", Path(sys.argv[1]) / f"measured_{measured}", f"width{int(measured)}")
+        m = run_metrics(log)
+        out[str(measured).lower()] = {"collision": bool(m["collision"]), "end": m["end"],
+                                      "min_clearance_m": float(m["min_clearance_m"])}
+finally:
+    master.stop()
+    out["master_pid"], out["master_stopped"] = master.pid, not master.running
+print("RESULT " + json.dumps(out))
+"""
+
+
+def test_over_ros_the_node_keeps_a_chair_configured_for_a_wider_corridor_off_the_walls(tmp_path):
+    """The real node over a rosmaster on loopback (started and stopped by PID), its chair YAML configured for the
+    default 1.8 m corridor, the simulator's drifting user in a 1.2 m one (seed 3): with control.measured_width
+    false the θ_m limits lie 0.3 m beyond the margins and the assisted chair hits the wall; with the default
+    (the width the node's camera measures) it reaches the goal. The same outcome as in-process
+    (test_measured_width.py)."""
+    env = {k: v for k, v in os.environ.items() if k not in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOSTNAME",
+                                                             "ROS_NAMESPACE")}
+    proc = subprocess.run([sys.executable, "-c", _MEASURED_WIDTH_OVER_ROS, str(tmp_path)], capture_output=True,
+                          text=True, timeout=240, env=env, cwd=tmp_path)
+    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("RESULT ")]
+    assert proc.returncode == 0 and lines, proc.stdout[-3000:] + proc.stderr[-3000:]
+    r = json.loads(lines[-1][len("RESULT "):])
+    assert r["false"]["collision"], r
+    assert not r["true"]["collision"] and "goal" in r["true"]["end"] and r["true"]["min_clearance_m"] > 0.1, r
+    assert r["master_stopped"] and not _alive(r["master_pid"]), r
 
 
 def test_sim_launch_names_both_nodes(tmp_path):

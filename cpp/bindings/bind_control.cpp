@@ -4,6 +4,7 @@
 #include "wheelchair_vs/control/continuous_inverse.hpp"
 #include "wheelchair_vs/error.hpp"
 #include "wheelchair_vs/control/feature_jacobian.hpp"
+#include "wheelchair_vs/control/measured_corridor_width.hpp"
 #include "wheelchair_vs/control/theta_intervals.hpp"
 
 using namespace wvs;
@@ -131,5 +132,9 @@ void bind_control(py::module_& m) {
     m.def("continuous_inverse", &continuous_inverse, py::arg("J"), py::arg("h"), "J^⊕H of eq (10), any k.");
     m.def("feature_jacobian", &feature_jacobian, py::arg("s"), py::arg("mount"),
           "J_s = L_s cWr rJr (eq 7) through ViSP, of the features s (x_f, y_f, theta_m, rho_m).");
+    m.def("law_corridor_width", &law_corridor_width, py::arg("params"), py::arg("measured_m"),
+          "The W_cor of the law's θ_m intervals for a measured width [m] (NaN: none): the measured one within "
+          "[max(0.5 corridor_width, margin_l + margin_r + 0.02), 1.5 corridor_width] with params.measured_width, "
+          "else corridor_width (measured_corridor_width.hpp).");
     m.def("theta_star", &theta_star, py::arg("w"), py::arg("h"), "θ_m* = atan(-w/h) (paper-notes item 4).");
 }

@@ -57,7 +57,10 @@ mount:                # camera on the chair, paper eq (1)-(2)
 
 control:
   mode: assist        # assist (eq 13) | passive (eq 16) | autonomous (corridor following)
-  corridor_width: 1.8 # W_cor [m]
+  corridor_width: 1.8 # W_cor [m]: the width check's reference; the theta_m limits use it until the camera measured one
+  measured_width: true  # the theta_m limits follow the width the camera measured over the last 3 s (within +-50 %
+                      # of corridor_width): with 1.8 m configured in a 1.2 m corridor the limits otherwise fall 0.3 m
+                      # beyond the margins, past the wall (docs/simulator.md, "Corridor width"); false: corridor_width
   wall_clearance: 0.05  # chair side to wall at the tolerated limits, with mount.chair_width > 0 [m]
   # margin_l: 0.15    # hard camera-to-left-wall margin [m], only with mount.chair_width: 0
   # margin_r: 0.60    # hard camera-to-right-wall margin [m], only with mount.chair_width: 0
@@ -236,6 +239,7 @@ class MountConfig:
 class ControlConfig:
     mode: str = "assist"
     corridor_width: float = 1.8
+    measured_width: bool = True  # ControlParams.measured_width: the law's W_cor is the one the camera measured
     wall_clearance: float = 0.05
     margin_l: float = 0.15
     margin_r: float = 0.60
@@ -330,7 +334,7 @@ class ChairConfig:
 
         c = self.control
         kwargs = {"mode": c.mode,
-                  "corridor_width": c.corridor_width, "margin_l": c.margin_l, "margin_r": c.margin_r,
+                  "corridor_width": c.corridor_width, "measured_width": bool(c.measured_width), "margin_l": c.margin_l, "margin_r": c.margin_r,
                   "margin_act": c.margin_act, "xf_min": c.xf_min, "xf_safe_min": c.xf_safe_min,
                   "xf_safe_max": c.xf_safe_max, "xf_max": c.xf_max, "lambda": c.lambda_, "alpha": c.alpha,
                   "f_max": c.f_max, "force_sign": c.force_sign, "u_star": c.u_star, "law": c.law,
@@ -414,6 +418,7 @@ def config_from_dict(data: Any, base_dir: Optional[Path] = None) -> ChairConfig:
     _fill(cfg.control, data.get("control"), "control", {
         "mode": lambda p, v: _choice(p, v, ("assist", "passive", "autonomous")),
         "corridor_width": lambda p, v: _number(p, v, minimum=0.5, maximum=20.0),
+        "measured_width": _boolean,
         "wall_clearance": lambda p, v: _number(p, v, minimum=0.0, maximum=1.0),
         "margin_l": lambda p, v: _number(p, v, minimum=0.0, maximum=3.0),
         "margin_r": lambda p, v: _number(p, v, minimum=0.0, maximum=3.0),

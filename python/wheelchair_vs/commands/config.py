@@ -552,6 +552,18 @@ def _check_control(cfg, state, report, **_) -> None:
     report.detail(f"theta_m [min, safe_min, safe_max, max] = [{th.min:.4f}, {th.safe_min:.4f}, {th.safe_max:.4f}, "
                   f"{th.max:.4f}] rad, theta_m* = {dp['theta_star']:.4f} rad (corridor_width {p.corridor_width:g} m, "
                   f"h {p.h:g} m)")
+    if p.measured_width:
+        from .. import PerceptionParams, law_corridor_width
+
+        lo, hi = law_corridor_width(p, 1e-9), law_corridor_width(p, 1e9)
+        report.detail(f"corridor width: measured (control.measured_width): the theta_m limits follow the width the "
+                      f"camera measures with both boundaries (median of the last {PerceptionParams().width_memory_s:g} "
+                      f"s), within [{lo:.2f}, {hi:.2f}] m; corridor_width {p.corridor_width:g} m until it has one, "
+                      f"and for the width check")
+    else:
+        report.detail(f"corridor width: configured (control.measured_width false): the theta_m limits always use "
+                      f"{p.corridor_width:g} m; in a corridor of another width they lie (W - {p.corridor_width:g}) / 2 "
+                      f"off the margins on each side")
     report.detail(f"x_f [min, safe_min, safe_max, max] = [{xf.min:.4f}, {xf.safe_min:.4f}, {xf.safe_max:.4f}, "
                   f"{xf.max:.4f}]")
     report.detail(f"safety caps in force: no frame for {sp.frame_timeout:.3f} s -> stop (camera.timeout "

@@ -63,7 +63,9 @@ def register(subparsers) -> None:
                         "camera.boundary_hold default, 3; docs/perception-integrity.md)")
     p.add_argument("--set", metavar="FIELD=VALUE", action="append", default=[],
                    help="override a ControlParams field for every run, e.g. --set response_time=0.8 --set "
-                        "gain_boost=1 (repeatable)")
+                        "gain_boost=1, or --set corridor_width=1.8 for a chair configured for 1.8 m in every corridor "
+                        "(default: each draw's true width), --set measured_width=false for its theta_m limits at "
+                        "that width whatever the camera measures (repeatable)")
     p.add_argument("--fault", metavar="NAMES", default=None,
                    help="with --faults: comma-separated fault names (default: all of sim/faults.py FAULTS)")
     p.add_argument("--ros", action="store_true",
@@ -149,7 +151,8 @@ def evaluate(runs: int, seed: int, out: Path, users, widths, length: float = 20.
     modes, by_user = summarize_batch(per_mode, users)
     command = (f"wheelchair-vs evaluate --runs {runs} --seed {seed} --users {','.join(users)} "
                f"--widths {','.join(f'{w:g}' for w in widths)} --length {length:g}{' --oracle' if oracle else ''} "
-               f"--law {law}" + "".join(f" --set {k}={v:g}" for k, v in (overrides or {}).items())
+               f"--law {law}" + "".join(f" --set {k}={str(v).lower() if isinstance(v, bool) else format(v, 'g')}"
+                                  for k, v in (overrides or {}).items())
                + ("" if perception_error == "none" else f" --perception-error {perception_error}")
                + ("" if oracle else f" --render-step {render_step}")
                + ("" if oracle else f" --tracking {'on' if tracking else 'off'}")
@@ -184,7 +187,8 @@ def _jobs(value) -> int:
 
 
 def _overrides(items) -> dict:
-    """--set FIELD=VALUE items -> {field: float}; an unknown field or a bad number names itself."""
+    """--set FIELD=VALUE items -> {field: float, or bool for a switch (true/false)}; an unknown field or a bad
+    value names itself."""
     from .. import ControlParams
 
     out = {}
@@ -194,6 +198,12 @@ def _overrides(items) -> dict:
         key = key.strip()
         if not sep or not hasattr(known, key) or key.startswith("_"):
             raise ValueError(f"--set {item!r}: must be FIELD=VALUE with a ControlParams field")
+        if isinstance(getattr(known, key), bool):
+            flag = value.strip().lower()
+            if flag not in ("true", "false"):
+                raise ValueError(f"--set {item!r}: {value!r} is not true or false")
+            out[key] = flag == "true"
+            continue
         try:
             out[key] = float(value)
         except ValueError:

@@ -120,7 +120,8 @@ def write_camera_yaml(sc: Scenario, path) -> Path:
 # ControlParams fields the chair YAML's control section sets (the others keep the core's defaults)
 _YAML_CONTROL = {"margin_act": "margin_act", "xf_min": "xf_min", "xf_safe_min": "xf_safe_min",
                  "xf_safe_max": "xf_safe_max", "xf_max": "xf_max", "lambda": "lambda", "alpha": "alpha",
-                 "f_max": "f_max", "force_sign": "force_sign", "u_star": "u_star", "mode": "mode"}
+                 "f_max": "f_max", "force_sign": "force_sign", "u_star": "u_star", "mode": "mode",
+                 "corridor_width": "corridor_width", "measured_width": "measured_width"}
 
 
 def chair_config_dict(sc: Scenario, calibration: str = "camera.yaml") -> dict:
@@ -135,12 +136,12 @@ def chair_config_dict(sc: Scenario, calibration: str = "camera.yaml") -> dict:
         if getattr(params, name) != getattr(mount, name):
             raise ValueError(f"control {name} = {getattr(params, name)} differs from the simulated CameraMount's "
                              f"{getattr(mount, name)}: the node would take the mount's")
-    unsupported = [k for k in sc.control_overrides if k not in _YAML_CONTROL and k not in ("corridor_width",)]
+    unsupported = [k for k in sc.control_overrides if k not in _YAML_CONTROL]
     if unsupported:
         raise ValueError(f"control_overrides {unsupported} cannot be given to the node through the chair YAML")
-    control = {"corridor_width": float(sc.width_m)}
-    control.update({key: (getattr(params, attr) if isinstance(getattr(params, attr), str)
-                          else float(getattr(params, attr))) for key, attr in _YAML_CONTROL.items()})
+    # corridor_width: the scenario's (its true width, or an override: a chair configured for another corridor)
+    control = {key: (getattr(params, attr) if isinstance(getattr(params, attr), (str, bool))
+                     else float(getattr(params, attr))) for key, attr in _YAML_CONTROL.items()}
     if sc.margins == "footprint":
         chair_width = float(sc.chair.width_m)
         control["wall_clearance"] = float(sc.wall_clearance_m)
