@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AssistanceController', 'Camera', 'CameraMount', 'CameraPose', 'ChairPose', 'ControlInput', 'ControlOutput', 'ControlParams', 'CorridorAxis', 'CorridorFeatures', 'CorridorRenderer', 'CorridorSpec', 'CorridorWorld', 'Features', 'InputClock', 'Interval', 'LineSegmentDetector', 'Overlay', 'PerceptionParams', 'Pipeline', 'PipelineResult', 'RenderSettings', 'SAFETY_CAPS', 'SafetyInput', 'SafetyOutput', 'SafetyParams', 'SafetySupervisor', 'Turn', 'Walker', 'WheelchairVsError', 'camera_pose', 'continuous_inverse', 'feature_jacobian', 'ground_truth_features', 'ground_truth_features_axis', 'line_rho_through', 'median_line', 'set_num_threads', 'theta_star']
+__all__: list[str] = ['AssistanceController', 'Camera', 'CameraMount', 'CameraPose', 'ChairPose', 'ControlInput', 'ControlOutput', 'ControlParams', 'CorridorAxis', 'CorridorFeatures', 'CorridorRenderer', 'CorridorSpec', 'CorridorWorld', 'Features', 'InputClock', 'Interval', 'LineSegmentDetector', 'Overlay', 'PerceptionParams', 'Pipeline', 'PipelineResult', 'RenderSettings', 'SAFETY_CAPS', 'SafetyInput', 'SafetyOutput', 'SafetyParams', 'SafetySupervisor', 'Turn', 'Walker', 'WheelchairVsError', 'camera_pose', 'continuous_inverse', 'feature_jacobian', 'ground_truth_features', 'ground_truth_features_axis', 'law_corridor_width', 'line_rho_through', 'median_line', 'set_num_threads', 'theta_star']
 class WheelchairVsError(ValueError):
     pass
 class Features:
@@ -172,7 +172,7 @@ class ControlParams:
     @property
     def corridor_width(self) -> float:
         """
-        W_cor [m]
+        W_cor configured [m]: the θ_m intervals' width until the camera measured one
         """
     @corridor_width.setter
     def corridor_width(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -257,6 +257,14 @@ class ControlParams:
         """
     @margin_r.setter
     def margin_r(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def measured_width(self) -> bool:
+        """
+        W_cor follows the width the camera measured over its last frames (within ±50 % of corridor_width); False: always corridor_width
+        """
+    @measured_width.setter
+    def measured_width(self, arg0: bool) -> None:
         ...
     @property
     def mode(self) -> str:
@@ -704,6 +712,12 @@ class SafetyInput:
     def confidence(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def corridor_width_m(self) -> float:
+        ...
+    @corridor_width_m.setter
+    def corridor_width_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def frame_digest(self) -> int:
         ...
     @frame_digest.setter
@@ -779,6 +793,11 @@ class SafetyOutput:
         the paper's law before the safety rules
         """
     @property
+    def corridor_width_m(self) -> float:
+        """
+        W_cor of the law's θ_m intervals this tick (measured or configured) [m]
+        """
+    @property
     def feature_age(self) -> float:
         """
         [s]
@@ -841,6 +860,11 @@ class SafetySupervisor:
     @property
     def armed(self) -> bool:
         ...
+    @property
+    def configured_corridor_width(self) -> float:
+        """
+        ControlParams.corridor_width as given [m] (controller.params: the one in use)
+        """
     @property
     def controller(self) -> AssistanceController:
         ...
@@ -1215,6 +1239,22 @@ class PerceptionParams:
     def vp_distance_px(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def width_memory_min_frames(self) -> int:
+        """
+        two-boundary frames within width_memory_s needed to use their width
+        """
+    @width_memory_min_frames.setter
+    def width_memory_min_frames(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def width_memory_s(self) -> float:
+        """
+        a hidden boundary is inferred from the median width the two-boundary frames of the last this many seconds measured (corridor_width_memory.hpp), in [s]; 0: always from the configured corridor width
+        """
+    @width_memory_s.setter
+    def width_memory_s(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def width_tolerance(self) -> float:
         """
         implied corridor width vs W_cor, relative; 0: no width check (unknown h and W_cor)
@@ -1277,6 +1317,16 @@ class CorridorFeatures(Features):
         the best other Manhattan frame's horizon vote over the frame's (1: a tie), or None
         """
     @property
+    def inferred_width_m(self) -> typing.Any:
+        """
+        the width W a hidden boundary was inferred from, in [m]; None with both boundaries (or none)
+        """
+    @property
+    def inferred_width_measured(self) -> bool:
+        """
+        that W is the one the last frames measured (the width memory), not the configured W_cor
+        """
+    @property
     def inlier_share(self) -> float:
         """
         inlier length / non-vertical length of the vanishing-point vote, in [0, 1]
@@ -1302,6 +1352,11 @@ class CorridorFeatures(Features):
         (u, v) in input pixels of the measured point, also when the integrity check rejected it, or None
         """
     @property
+    def recent_width_m(self) -> typing.Any:
+        """
+        median width of the valid two-boundary frames of the last width_memory_s, this one included, in [m] (the law's W_cor with ControlParams.measured_width); None: too few
+        """
+    @property
     def right_boundary(self) -> typing.Any:
         ...
     @property
@@ -1312,7 +1367,7 @@ class CorridorFeatures(Features):
     @property
     def theta_m_from_width(self) -> bool:
         """
-        one boundary only: θ_m used the known corridor width
+        one boundary only: θ_m used the corridor width inferred_width_m
         """
     @property
     def valid(self) -> bool:
@@ -1860,6 +1915,10 @@ def ground_truth_features(camera: Camera, pose: CameraPose, world: CorridorWorld
 def ground_truth_features_axis(camera: Camera, pose: CameraPose, axis: CorridorAxis) -> CorridorFeatures:
     """
     ground_truth_features for a given leg axis.
+    """
+def law_corridor_width(params: ControlParams, measured_m: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    """
+    The W_cor of the law's θ_m intervals for a measured width [m] (NaN: none): the measured one within [max(0.5 corridor_width, margin_l + margin_r + 0.02), 1.5 corridor_width] with params.measured_width, else corridor_width (measured_corridor_width.hpp).
     """
 def line_rho_through(x_f: typing.SupportsFloat | typing.SupportsIndex, y_f: typing.SupportsFloat | typing.SupportsIndex, theta: typing.SupportsFloat | typing.SupportsIndex) -> float:
     """
