@@ -13,6 +13,7 @@
 #include "wheelchair_vs/error.hpp"
 #include "wheelchair_vs/perception/corridor_width_memory.hpp"
 #include "wheelchair_vs/perception/feature_extractor.hpp"
+#include "wheelchair_vs/pipeline.hpp"
 #include "wheelchair_vs/safety/safety_supervisor.hpp"
 
 using namespace wvs;
@@ -210,4 +211,28 @@ TEST(MeasuredCorridorWidth, AHiddenBoundaryIsInferredFromTheWidthTheLastFramesMe
     for (int k = 0; k < 3; ++k) fb = with.extract(b, nullptr, nullptr, nullptr, 4.0 + 0.1 * k);
     EXPECT_FALSE(fb.inferred_width_measured);
     EXPECT_DOUBLE_EQ(fb.inferred_width_m, 1.8);
+}
+
+TEST(MeasuredCorridorWidth, PipelineStepUsesItAndOneSwitchTurnsBothUsesOff) {
+    // The raw law (Pipeline.step, offline) on a rendered 1.4 m corridor with 1.8 m configured.
+    wvs_test::Scene s;
+    s.d_left = 0.5;
+    s.d_right = 0.9;
+    const cv::Mat frame = wvs_test::render(kCam, s);
+    ControlParams cp;
+    cp.corridor_width = 1.8;
+    Pipeline on(kCam, cp);
+    PipelineResult r;
+    for (int k = 0; k < 4; ++k) r = on.step(frame, 0.1 * k, 0.3, 0.0);
+    ASSERT_EQ(r.status, PipelineStatus::Ok) << r.message;
+    EXPECT_NEAR(r.features.recent_width_m, 1.4, 0.05);
+    EXPECT_NEAR(on.controller().params().corridor_width, r.features.recent_width_m, 0.005);
+    // measured_width false: the law keeps 1.8 m and the perception remembers nothing (a hidden boundary would be
+    // inferred from 1.8 m too, the width the limits use).
+    cp.measured_width = false;
+    Pipeline off(kCam, cp);
+    for (int k = 0; k < 4; ++k) r = off.step(frame, 0.1 * k, 0.3, 0.0);
+    ASSERT_EQ(r.status, PipelineStatus::Ok) << r.message;
+    EXPECT_TRUE(std::isnan(r.features.recent_width_m));
+    EXPECT_DOUBLE_EQ(off.controller().params().corridor_width, 1.8);
 }
