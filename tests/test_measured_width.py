@@ -68,3 +68,31 @@ def test_the_chair_yaml_switches_it_and_names_a_bad_value():
     assert cfg.control_params().measured_width is False
     with pytest.raises(ConfigError, match=r"control\.measured_width"):
         config_from_dict({"camera": camera, "control": {"measured_width": "sometimes"}})
+
+
+def test_the_overlay_draws_the_limits_at_the_width_the_supervisors_law_used():
+    """Pipeline.overlay with a loop record (status.overlay_extras): the θ_m limits at the record's law_width_m and
+    a panel line saying which width; without it, the pipeline's own (configured) limits."""
+    import cv2
+
+    from wheelchair_vs import Camera, Pipeline
+    from wheelchair_vs.config import default_control_params
+    from wheelchair_vs.status import overlay_extras
+
+    from corridor_scene import shared_data
+
+    data = shared_data("yud-indoor")
+    img = cv2.imread(str(data / "P1080062.jpg"))
+    pipe = Pipeline(Camera.from_file(str(data / "ground_truth.json")), default_control_params())  # 1.8 m
+    res = pipe.perceive(img, 0.0)
+    assert res.features.valid
+    base = {"u": 0.3, "omega": 0.0, "u_op": 0.3, "omega_op": 0.0, "f_x": 0.0, "f_y": 0.0, "h_xf": 0.0,
+            "h_thetam": 0.0, "safety_state": "active", "safety_reasons": ""}
+    at_12, at_18 = overlay_extras(dict(base, law_width_m=1.2)), overlay_extras(dict(base, law_width_m=1.8))
+    assert "theta_m limits at W 1.20 m" in at_12["lines"]
+    plain = pipe.overlay(img, res, lines=at_18["lines"], h_xf=0.0, h_theta=0.0)
+    same = pipe.overlay(img, res, **at_18)
+    other = pipe.overlay(img, res, lines=at_18["lines"], h_xf=0.0, h_theta=0.0,
+                         corridor_width_m=at_12["corridor_width_m"])
+    assert np.array_equal(plain, same)  # 1.8 m is the pipeline's own width
+    assert np.abs(other.astype(int) - plain.astype(int)).sum() > 0  # the limit lines moved

@@ -66,9 +66,9 @@ void bind_overlay(py::module_& m) {
     pipeline.def(
         "overlay",
         [](PyPipeline& p, const py::object& image, const PipelineResult& r, double h_xf, double h_theta,
-           const std::vector<std::string>& lines, const py::object& truth) {
+           const std::vector<std::string>& lines, const py::object& truth, double corridor_width_m) {
             const cv::Mat view = mat_view(image, "image");
-            const OverlayExtras extras{h_xf, h_theta, lines, features_of(truth, "truth")};
+            const OverlayExtras extras{h_xf, h_theta, lines, features_of(truth, "truth"), corridor_width_m};
             cv::Mat bgr;
             {
                 py::gil_scoped_release release;
@@ -79,9 +79,11 @@ void bind_overlay(py::module_& m) {
         },
         py::arg("image"), py::arg("result"), py::arg("h_xf") = kNaN, py::arg("h_theta") = kNaN,
         py::arg("lines") = std::vector<std::string>{}, py::arg("truth") = py::none(),
+        py::arg("corridor_width_m") = kNaN,
         "BGR HxWx3 copy of the image with the features drawn (Figs. 10, 15, 16), the numbers and a legend; "
         "h_xf/h_theta: the weights the supervisor's law used (perceive reports none), lines: text for the panel, "
-        "truth: the simulator's ground truth (Features or its dict), drawn in orange.");
+        "truth: the simulator's ground truth (Features or its dict), drawn in orange; corridor_width_m: the W_cor "
+        "the supervisor's law used [m] (its θ_m limits are drawn; NaN: the pipeline's own).");
 
     py::class_<PyOverlay>(m, "Overlay",
                           "The pipeline's overlay for a camera, without a pipeline: features from a log record or "
@@ -90,7 +92,8 @@ void bind_overlay(py::module_& m) {
         .def(
             "draw",
             [](const PyOverlay& o, const py::object& image, const py::object& features, const py::object& truth,
-               double h_xf, double h_theta, const std::vector<std::string>& lines, const std::string& status) {
+               double h_xf, double h_theta, const std::vector<std::string>& lines, const std::string& status,
+               double /*corridor_width_m: no limits drawn here*/) {
                 const cv::Mat view = mat_view(image, "image");
                 OverlayInput in;
                 in.features = features_of(features, "features").value_or(CorridorFeatures{});
@@ -109,7 +112,8 @@ void bind_overlay(py::module_& m) {
             },
             py::arg("image"), py::arg("features") = py::none(), py::arg("truth") = py::none(),
             py::arg("h_xf") = kNaN, py::arg("h_theta") = kNaN, py::arg("lines") = std::vector<std::string>{},
-            py::arg("status") = "",
+            py::arg("status") = "", py::arg("corridor_width_m") = kNaN,
             "BGR HxWx3 copy of the image with `features` (Features or a dict: a log record) and `truth` (the "
-            "simulator's ground truth, orange) drawn, the panel (weights h, lines) and the legend.");
+            "simulator's ground truth, orange) drawn, the panel (weights h, lines) and the legend; "
+            "corridor_width_m is accepted as Pipeline.overlay's and unused (no limits are drawn here).");
 }

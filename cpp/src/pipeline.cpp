@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "wheelchair_vs/control/measured_corridor_width.hpp"
+#include "wheelchair_vs/control/theta_intervals.hpp"
 #include "wheelchair_vs/error.hpp"
 #include "wheelchair_vs/perception/overlay.hpp"
 
@@ -234,6 +235,15 @@ cv::Mat Pipeline::overlay(const cv::Mat& image, const PipelineResult& result, co
     in.truth = extras.truth;
     in.xf_interval = controller_.xf_interval();
     in.theta_interval = controller_.theta_interval();
+    if (std::isfinite(extras.corridor_width_m) && extras.corridor_width_m > 0) {
+        // The limits the supervisor's law used: at its (measured or configured) width.
+        const ControlParams& c = controller_.params();
+        try {
+            in.theta_interval = theta_intervals(extras.corridor_width_m, c.mount.h, c.margin_l, c.margin_r, c.margin_act);
+        } catch (const Error&) {
+            // a width the chair does not fit: the pipeline's own limits stay drawn
+        }
+    }
     if (result.status != PipelineStatus::Ok) in.status = result.message;
     if (!resized_) return overlay_copy(image, in, rectifier_);
     // A frame perceived at the working size: drawn there, then shown at the input's size.

@@ -1484,9 +1484,9 @@ class Pipeline:
     """
     def __init__(self, camera: Camera, params: ControlParams, perception: typing.Any = None) -> None:
         ...
-    def overlay(self, image: typing.Any, result: PipelineResult, h_xf: typing.SupportsFloat | typing.SupportsIndex = ..., h_theta: typing.SupportsFloat | typing.SupportsIndex = ..., lines: collections.abc.Sequence[str] = [], truth: typing.Any = None) -> numpy.typing.NDArray[numpy.uint8]:
+    def overlay(self, image: typing.Any, result: PipelineResult, h_xf: typing.SupportsFloat | typing.SupportsIndex = ..., h_theta: typing.SupportsFloat | typing.SupportsIndex = ..., lines: collections.abc.Sequence[str] = [], truth: typing.Any = None, corridor_width_m: typing.SupportsFloat | typing.SupportsIndex = ...) -> numpy.typing.NDArray[numpy.uint8]:
         """
-        BGR HxWx3 copy of the image with the features drawn (Figs. 10, 15, 16), the numbers and a legend; h_xf/h_theta: the weights the supervisor's law used (perceive reports none), lines: text for the panel, truth: the simulator's ground truth (Features or its dict), drawn in orange.
+        BGR HxWx3 copy of the image with the features drawn (Figs. 10, 15, 16), the numbers and a legend; h_xf/h_theta: the weights the supervisor's law used (perceive reports none), lines: text for the panel, truth: the simulator's ground truth (Features or its dict), drawn in orange; corridor_width_m: the W_cor the supervisor's law used [m] (its θ_m limits are drawn; NaN: the pipeline's own).
         """
     def perceive(self, image: typing.Any, t: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> PipelineResult:
         """
@@ -1542,9 +1542,9 @@ class Overlay:
     """
     def __init__(self, camera: Camera) -> None:
         ...
-    def draw(self, image: typing.Any, features: typing.Any = None, truth: typing.Any = None, h_xf: typing.SupportsFloat | typing.SupportsIndex = ..., h_theta: typing.SupportsFloat | typing.SupportsIndex = ..., lines: collections.abc.Sequence[str] = [], status: str = '') -> numpy.typing.NDArray[numpy.uint8]:
+    def draw(self, image: typing.Any, features: typing.Any = None, truth: typing.Any = None, h_xf: typing.SupportsFloat | typing.SupportsIndex = ..., h_theta: typing.SupportsFloat | typing.SupportsIndex = ..., lines: collections.abc.Sequence[str] = [], status: str = '', corridor_width_m: typing.SupportsFloat | typing.SupportsIndex = ...) -> numpy.typing.NDArray[numpy.uint8]:
         """
-        BGR HxWx3 copy of the image with `features` (Features or a dict: a log record) and `truth` (the simulator's ground truth, orange) drawn, the panel (weights h, lines) and the legend.
+        BGR HxWx3 copy of the image with `features` (Features or a dict: a log record) and `truth` (the simulator's ground truth, orange) drawn, the panel (weights h, lines) and the legend; corridor_width_m is accepted as Pipeline.overlay's and unused (no limits are drawn here).
         """
 class Turn:
     """

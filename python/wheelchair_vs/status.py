@@ -7,6 +7,8 @@ three say the same thing. ROS-free.
 """
 from __future__ import annotations
 
+import math
+
 __all__ = ["explain", "REASONS", "STATES", "StatusLine"]
 
 # What each state means for the user.
@@ -101,8 +103,8 @@ class StatusLine:
 
 def overlay_extras(record: dict) -> dict:
     """The keyword arguments of ``Pipeline.overlay`` for a loop record (``LoopOutput.record``, a log row): the
-    weights the supervisor's law used and the panel's lines — the command sent, the force and the state in
-    words."""
+    weights and the corridor width (its θ_m limits) the supervisor's law used, and the panel's lines — the command
+    sent, the force and the state in words."""
     def num(key):
         try:
             return float(record.get(key, float("nan")))
@@ -111,7 +113,9 @@ def overlay_extras(record: dict) -> dict:
 
     lines = [f"u {num('u'):+.2f} m/s  w {num('omega'):+.2f} rad/s  (user {num('u_op'):+.2f}, {num('omega_op'):+.2f})",
              f"force ({num('f_x'):+.2f}, {num('f_y'):+.2f}) N"]
+    if math.isfinite(num("law_width_m")):
+        lines.append(f"theta_m limits at W {num('law_width_m'):.2f} m")
     state = str(record.get("safety_state", "") or "")
     if state:
         lines.append(explain(state, str(record.get("safety_reasons", "") or ""))[:70])
-    return {"h_xf": num("h_xf"), "h_theta": num("h_thetam"), "lines": lines}
+    return {"h_xf": num("h_xf"), "h_theta": num("h_thetam"), "lines": lines, "corridor_width_m": num("law_width_m")}

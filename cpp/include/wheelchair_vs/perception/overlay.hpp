@@ -39,6 +39,9 @@ struct OverlayExtras {
     double h_theta = std::numeric_limits<double>::quiet_NaN();
     std::vector<std::string> lines;
     std::optional<CorridorFeatures> truth;  // drawn in orange (vanishing point, boundaries); none on a chair
+    // W_cor the supervisor's law used (SafetyOutput.corridor_width_m), in [m]: the θ_m limits are drawn at it;
+    // NaN: at the pipeline's own controller's width.
+    double corridor_width_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Draws on `bgr` (CV_8UC3, the input image size of the rectifier's camera).
