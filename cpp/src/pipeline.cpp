@@ -105,10 +105,7 @@ PipelineResult Pipeline::step(const cv::Mat& image, double t, double u_op, doubl
         in.omega_op = omega_op;
         // The θ_m intervals at the width the last frames measured (measured_corridor_width.hpp), as the
         // SafetySupervisor does with the features it holds.
-        ControlParams c = controller_.params();
-        c.corridor_width = configured_width_;
-        const double w = law_corridor_width(c, r.features.recent_width_m);
-        if (std::abs(w - controller_.params().corridor_width) > 0.005) controller_.set_corridor_width(w);
+        apply_law_corridor_width(controller_, configured_width_, r.features.recent_width_m);
         r.control = controller_.step(in);
     }
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();

@@ -13,4 +13,17 @@ double law_corridor_width(const ControlParams& p, double measured_m) {
     return std::clamp(measured_m, lo, hi);
 }
 
+void apply_law_corridor_width(AssistanceController& ctl, double configured_m, double measured_m) {
+    ControlParams c = ctl.params();
+    c.corridor_width = configured_m;
+    const double w = law_corridor_width(c, measured_m);
+    if (std::abs(w - ctl.params().corridor_width) <= 0.005) return;
+    try {
+        ctl.set_corridor_width(w);
+    } catch (const std::exception&) {
+        // law_corridor_width keeps the chair's free travel > 0, so the intervals are ordered; should the
+        // controller still refuse, the intervals in force stay.
+    }
+}
+
 }  // namespace wvs

@@ -99,18 +99,6 @@ void SafetySupervisor::set_control_params(const ControlParams& control) {
     configured_width_ = control.corridor_width;  // the measured one, if any, is applied again at the next law run
 }
 
-void SafetySupervisor::apply_corridor_width() {
-    ControlParams c = controller_.params();
-    c.corridor_width = configured_width_;
-    const double w = law_corridor_width(c, held_width_);
-    if (std::abs(w - controller_.params().corridor_width) <= 0.005) return;  // 5 mm: θ_m limits move < 0.2°
-    try {
-        controller_.set_corridor_width(w);
-    } catch (const std::exception&) {
-        // law_corridor_width keeps the chair's free travel > 0, so the intervals are ordered; should the
-        // controller still refuse, the intervals in force stay (they were valid when set).
-    }
-}
 
 SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
     const SafetyParams& p = params_;
@@ -257,7 +245,8 @@ SafetyOutput SafetySupervisor::step(const SafetyInput& in) {
     if (armed_) {
         const bool run_law = features_usable || features_predicted;
         if (run_law) {
-            apply_corridor_width();  // the width measured with the features in use (measured_corridor_width.hpp)
+            // the θ_m limits at the width measured with the features in use (measured_corridor_width.hpp)
+            apply_law_corridor_width(controller_, configured_width_, held_width_);
             ControlInput ci;
             ci.s = held_;
             ci.u_op = u_op;

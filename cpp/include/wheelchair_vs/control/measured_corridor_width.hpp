@@ -18,6 +18,7 @@
 // min_free_travel_m (theta_intervals refuses F = W - margin_l - margin_r <= 0; a measured corridor narrower than
 // the chair is one to be centred in as tightly as the intervals allow, not a reason to stop correcting).
 #pragma once
+#include "wheelchair_vs/control/assistance_controller.hpp"
 #include "wheelchair_vs/control/control_params.hpp"
 
 namespace wvs {
@@ -28,5 +29,11 @@ constexpr double min_free_travel_m = 0.02;   // F the intervals keep at least, i
 // The W_cor for the law: `measured_m` (finite, > 0) bounded as above when p.measured_width is on, else (or
 // NaN: nothing measured) p.corridor_width, in [m].
 double law_corridor_width(const ControlParams& p, double measured_m);
+
+// Sets ctl's W_cor to law_corridor_width(ctl's params with corridor_width = configured_m, measured_m) when that
+// moved more than 5 mm from the one in force (the θ_m limits then move < 0.2°). The SafetySupervisor (with the
+// width held with its features) and Pipeline::step (this frame's) call it before the law; never throws (a width
+// the controller refused would leave the intervals in force, which were valid when set).
+void apply_law_corridor_width(AssistanceController& ctl, double configured_m, double measured_m);
 
 }  // namespace wvs

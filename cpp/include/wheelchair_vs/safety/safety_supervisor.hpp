@@ -220,9 +220,6 @@ public:
     bool armed() const { return armed_; }
 
 private:
-    // The law's W_cor from the width held with the features (law_corridor_width), set when it moved > 5 mm.
-    void apply_corridor_width();
-
     AssistanceController controller_;
     SafetyParams params_;
     bool armed_ = false;
