@@ -61,6 +61,8 @@ def _frame_writer(writer, world, fov, camera):
         last = {key: log.rows[key][-1] for key in ("u", "omega", "u_op", "omega_op", "f_x", "f_y", "h_xf",
                                                    "h_thetam")}
         last.update(safety_state=log.safety_state[-1] if log.safety_state else "")
+        # the width the supervisor's law used (its θ_m limits are drawn at it)
+        last["law_width_m"] = log.chair_records[-1].get("law_width_m", float("nan")) if log.chair_records else float("nan")
         if pipeline is not None:
             cam_img = pipeline.overlay(image, result, **overlay_extras(last))
         else:  # the oracle: the law ran on the ground truth, nothing was measured
