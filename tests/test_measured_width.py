@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from wheelchair_vs import ControlParams, law_corridor_width
+from wheelchair_vs import ControlParams, law_corridor_width, law_corridor_width_bounds
 from wheelchair_vs.config import ConfigError, config_from_dict
 from wheelchair_vs.sim import Scenario, run, run_metrics
 
@@ -57,6 +57,7 @@ def test_the_law_width_is_bounded_around_the_configured_one():
     assert law_corridor_width(p, 50.0) == pytest.approx(2.7)
     assert law_corridor_width(p, 0.1) == pytest.approx(0.9)
     assert law_corridor_width(p, math.nan) == pytest.approx(1.8)
+    assert law_corridor_width_bounds(p) == pytest.approx((0.9, 2.7))  # what config --check prints
     p.measured_width = False
     assert law_corridor_width(p, 1.2) == pytest.approx(1.8)
 

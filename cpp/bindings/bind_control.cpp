@@ -136,5 +136,7 @@ void bind_control(py::module_& m) {
           "The W_cor of the law's θ_m intervals for a measured width [m] (NaN: none): the measured one within "
           "[max(0.5 corridor_width, margin_l + margin_r + 0.02), 1.5 corridor_width] with params.measured_width, "
           "else corridor_width (measured_corridor_width.hpp).");
+    m.def("law_corridor_width_bounds", &law_corridor_width_bounds, py::arg("params"),
+          "(lo, hi) [m] the measured width is clamped to with params.measured_width (measured_corridor_width.hpp).");
     m.def("theta_star", &theta_star, py::arg("w"), py::arg("h"), "θ_m* = atan(-w/h) (paper-notes item 4).");
 }

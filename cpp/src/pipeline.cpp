@@ -71,8 +71,7 @@ Pipeline::Pipeline(const CameraModel& camera, const ControlParams& control, cons
     : input_camera_(camera),
       rectifier_(working_camera_of(camera, with_control(features, control))),
       extractor_(rectifier_.camera(), with_control(features, control)),
-      controller_(control),
-      configured_width_(control.corridor_width) {
+      controller_(control) {
     sx_ = static_cast<double>(rectifier_.camera().width) / camera.width;
     sy_ = static_cast<double>(rectifier_.camera().height) / camera.height;
     resized_ = rectifier_.camera().width != camera.width || rectifier_.camera().height != camera.height;
@@ -85,7 +84,6 @@ Pipeline::Pipeline(const CameraModel& camera, const ControlParams& control, cons
 void Pipeline::set_corridor_width(double width_m) {
     controller_.set_corridor_width(width_m);  // validates (throws wvs::Error) before anything changes
     extractor_.set_corridor_width(width_m);
-    configured_width_ = width_m;
 }
 
 void Pipeline::reset() {
@@ -105,7 +103,8 @@ PipelineResult Pipeline::step(const cv::Mat& image, double t, double u_op, doubl
         in.omega_op = omega_op;
         // The θ_m intervals at the width the last frames measured (measured_corridor_width.hpp), as the
         // SafetySupervisor does with the features it holds.
-        apply_law_corridor_width(controller_, configured_width_, r.features.recent_width_m);
+        // (The configured W_cor is the extractor's: set_corridor_width sets both.)
+        apply_law_corridor_width(controller_, extractor_.params().corridor_width, r.features.recent_width_m);
         r.control = controller_.step(in);
     }
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();

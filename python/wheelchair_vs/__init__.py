@@ -13,7 +13,7 @@ from ._core import WheelchairVsError
 from ._core import CameraMount, Features, line_rho_through, median_line
 # The control law (§5) and the safety layer around it.
 from ._core import AssistanceController, ControlInput, ControlOutput, ControlParams, Interval
-from ._core import continuous_inverse, feature_jacobian, law_corridor_width, theta_star
+from ._core import continuous_inverse, feature_jacobian, law_corridor_width, law_corridor_width_bounds, theta_star
 from ._core import SAFETY_CAPS, SafetyInput, SafetyOutput, SafetyParams, SafetySupervisor
 # Perception (§4): one frame in, CorridorFeatures out.
 from ._core import CorridorFeatures, LineSegmentDetector, Overlay, PerceptionParams, Pipeline, PipelineResult
@@ -51,6 +51,7 @@ __all__ = [
     "continuous_inverse",
     "feature_jacobian",
     "law_corridor_width",
+    "law_corridor_width_bounds",
     "line_rho_through",
     "median_line",
     "set_num_threads",

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AssistanceController', 'Camera', 'CameraMount', 'CameraPose', 'ChairPose', 'ControlInput', 'ControlOutput', 'ControlParams', 'CorridorAxis', 'CorridorFeatures', 'CorridorRenderer', 'CorridorSpec', 'CorridorWorld', 'Features', 'InputClock', 'Interval', 'LineSegmentDetector', 'Overlay', 'PerceptionParams', 'Pipeline', 'PipelineResult', 'RenderSettings', 'SAFETY_CAPS', 'SafetyInput', 'SafetyOutput', 'SafetyParams', 'SafetySupervisor', 'Turn', 'Walker', 'WheelchairVsError', 'camera_pose', 'continuous_inverse', 'feature_jacobian', 'ground_truth_features', 'ground_truth_features_axis', 'law_corridor_width', 'line_rho_through', 'median_line', 'set_num_threads', 'theta_star']
+__all__: list[str] = ['AssistanceController', 'Camera', 'CameraMount', 'CameraPose', 'ChairPose', 'ControlInput', 'ControlOutput', 'ControlParams', 'CorridorAxis', 'CorridorFeatures', 'CorridorRenderer', 'CorridorSpec', 'CorridorWorld', 'Features', 'InputClock', 'Interval', 'LineSegmentDetector', 'Overlay', 'PerceptionParams', 'Pipeline', 'PipelineResult', 'RenderSettings', 'SAFETY_CAPS', 'SafetyInput', 'SafetyOutput', 'SafetyParams', 'SafetySupervisor', 'Turn', 'Walker', 'WheelchairVsError', 'camera_pose', 'continuous_inverse', 'feature_jacobian', 'ground_truth_features', 'ground_truth_features_axis', 'law_corridor_width', 'law_corridor_width_bounds', 'line_rho_through', 'median_line', 'set_num_threads', 'theta_star']
 class WheelchairVsError(ValueError):
     pass
 class Features:
@@ -1919,6 +1919,10 @@ def ground_truth_features_axis(camera: Camera, pose: CameraPose, axis: CorridorA
 def law_corridor_width(params: ControlParams, measured_m: typing.SupportsFloat | typing.SupportsIndex) -> float:
     """
     The W_cor of the law's θ_m intervals for a measured width [m] (NaN: none): the measured one within [max(0.5 corridor_width, margin_l + margin_r + 0.02), 1.5 corridor_width] with params.measured_width, else corridor_width (measured_corridor_width.hpp).
+    """
+def law_corridor_width_bounds(params: ControlParams) -> tuple[float, float]:
+    """
+    (lo, hi) [m] the measured width is clamped to with params.measured_width (measured_corridor_width.hpp).
     """
 def line_rho_through(x_f: typing.SupportsFloat | typing.SupportsIndex, y_f: typing.SupportsFloat | typing.SupportsIndex, theta: typing.SupportsFloat | typing.SupportsIndex) -> float:
     """

@@ -292,14 +292,20 @@ class Camera(_CoreCamera):
     HFOV_RANGE_DEG = (10.0, 170.0)  # assumed(): a pinhole's plausible horizontal field of view, in [deg]
 
     @classmethod
-    def assumed(cls, width: int, height: int, hfov_deg: float, option: str = "--hfov") -> tuple["Camera", str]:
-        """For images nobody calibrated: the pinhole of horizontal field of view ``hfov_deg`` at width x height,
-        principal point at the centre, no distortion (fx = fy = (width / 2) / tan(hfov / 2)); with the sentence
-        that says it was assumed. A field of view outside HFOV_RANGE_DEG is refused naming ``option``."""
+    def check_hfov(cls, hfov_deg: float, option: str = "--hfov") -> None:
+        """Refuses, naming ``option`` and the value, a field of view outside HFOV_RANGE_DEG (before any image
+        is read, so that a bad value is one error, not one per image)."""
         lo, hi = cls.HFOV_RANGE_DEG
         if not (isinstance(hfov_deg, (int, float)) and lo <= hfov_deg <= hi):
             raise WheelchairVsError(f"{option} = {hfov_deg!r} deg: expected a horizontal field of view from "
                                     f"{lo:g} to {hi:g} deg")
+
+    @classmethod
+    def assumed(cls, width: int, height: int, hfov_deg: float, option: str = "--hfov") -> tuple["Camera", str]:
+        """For images nobody calibrated: the pinhole of horizontal field of view ``hfov_deg`` at width x height,
+        principal point at the centre, no distortion (fx = fy = (width / 2) / tan(hfov / 2)); with the sentence
+        that says it was assumed. A field of view outside HFOV_RANGE_DEG is refused naming ``option``."""
+        cls.check_hfov(hfov_deg, option)
         c = _CoreCamera.from_fov(int(width), int(height), math.radians(hfov_deg))  # CameraModel::from_fov
         cam = cls(c.width, c.height, c.fx, c.fy, c.cx, c.cy, [])
         return cam, (f"assumed ({option} {hfov_deg:g}): pinhole {width}x{height}, fx = fy = {c.fx:.1f} px, "

@@ -334,7 +334,8 @@ class ChairConfig:
 
         c = self.control
         kwargs = {"mode": c.mode,
-                  "corridor_width": c.corridor_width, "measured_width": bool(c.measured_width), "margin_l": c.margin_l, "margin_r": c.margin_r,
+                  "corridor_width": c.corridor_width, "measured_width": bool(c.measured_width),
+                  "margin_l": c.margin_l, "margin_r": c.margin_r,
                   "margin_act": c.margin_act, "xf_min": c.xf_min, "xf_safe_min": c.xf_safe_min,
                   "xf_safe_max": c.xf_safe_max, "xf_max": c.xf_max, "lambda": c.lambda_, "alpha": c.alpha,
                   "f_max": c.f_max, "force_sign": c.force_sign, "u_star": c.u_star, "law": c.law,

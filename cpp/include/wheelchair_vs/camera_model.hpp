@@ -26,11 +26,11 @@ struct CameraModel {
     // principal point outside the image, a fisheye with dist[4..7] not zero).
     void validate() const;
 
-    // The image is not a distortion-free pinhole's: a coefficient is nonzero, or the model is the fisheye's
-    // (an equidistant projection even with k1-k4 zero).
     // Throws wvs::Error "<what>image size CxR does not match the camera's WxH" unless cols x rows is its size.
     void require_image_size(int cols, int rows, const std::string& what = "") const;
 
+    // The image is not a distortion-free pinhole's: a coefficient is nonzero, or the model is the fisheye's
+    // (an equidistant projection even with k1-k4 zero).
     bool has_distortion() const;
     // k4, k5 or k6 nonzero (and not fisheye): the rational model (8 coefficients); else the 5-coefficient one.
     bool is_rational() const;

@@ -73,7 +73,6 @@ private:
     Rectifier rectifier_;
     FeatureExtractor extractor_;
     AssistanceController controller_;
-    double configured_width_;  // ControlParams.corridor_width (or set_corridor_width's), in [m]
     bool downscaled_ = false;  // rectification writes the processing-scale image directly
     bool has_last_t_ = false;
     double last_t_ = 0.0;

@@ -5,11 +5,15 @@
 
 namespace wvs {
 
+std::pair<double, double> law_corridor_width_bounds(const ControlParams& p) {
+    const double W = p.corridor_width;
+    const double lo = std::max((1.0 - width_deviation_max) * W, p.margin_l + p.margin_r + min_free_travel_m);
+    return {lo, std::max(lo, (1.0 + width_deviation_max) * W)};
+}
+
 double law_corridor_width(const ControlParams& p, double measured_m) {
-    const double configured = p.corridor_width;
-    if (!p.measured_width || !std::isfinite(measured_m) || measured_m <= 0.0) return configured;
-    const double lo = std::max((1.0 - width_deviation_max) * configured, p.margin_l + p.margin_r + min_free_travel_m);
-    const double hi = std::max(lo, (1.0 + width_deviation_max) * configured);
+    if (!p.measured_width || !std::isfinite(measured_m) || measured_m <= 0.0) return p.corridor_width;
+    const auto [lo, hi] = law_corridor_width_bounds(p);
     return std::clamp(measured_m, lo, hi);
 }
 

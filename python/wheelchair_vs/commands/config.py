@@ -553,9 +553,9 @@ def _check_control(cfg, state, report, **_) -> None:
                   f"{th.max:.4f}] rad, theta_m* = {dp['theta_star']:.4f} rad (corridor_width {p.corridor_width:g} m, "
                   f"h {p.h:g} m)")
     if p.measured_width:
-        from .. import PerceptionParams, law_corridor_width
+        from .. import PerceptionParams, law_corridor_width_bounds
 
-        lo, hi = law_corridor_width(p, 1e-9), law_corridor_width(p, 1e9)
+        lo, hi = law_corridor_width_bounds(p)
         report.detail(f"corridor width: measured (control.measured_width): the theta_m limits follow the width the "
                       f"camera measures with both boundaries (median of the last {PerceptionParams().width_memory_s:g} "
                       f"s), within [{lo:.2f}, {hi:.2f}] m; corridor_width {p.corridor_width:g} m until it has one, "

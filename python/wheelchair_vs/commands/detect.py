@@ -86,7 +86,7 @@ def run(args) -> int:
         return Pipeline(cam, cfg.control_params() if cfg is not None else default_control_params(), perception)
 
     if args.hfov is not None:
-        Camera.assumed(640, 480, args.hfov)  # refused now, naming the value, rather than at the first image
+        Camera.check_hfov(args.hfov)
         pipes = {}  # (width, height) -> the Pipeline of the camera assumed at that size
     else:
         pipe = pipeline(Camera.from_file(args.camera))

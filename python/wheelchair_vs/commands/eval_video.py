@@ -125,7 +125,7 @@ def run(args) -> int:
     if args.hfov is not None:
         if args.camera is not None:
             raise WheelchairVsError("--hfov assumes a camera: give it or --camera FILE, not both")
-        Camera.assumed(640, 480, args.hfov)  # refused now, naming the value, rather than at the first frame
+        Camera.check_hfov(args.hfov)
     report, rows = evaluate(args)
     if args.csv is not None:
         write_csv(args.csv, rows)

@@ -18,6 +18,8 @@
 // min_free_travel_m (theta_intervals refuses F = W - margin_l - margin_r <= 0; a measured corridor narrower than
 // the chair is one to be centred in as tightly as the intervals allow, not a reason to stop correcting).
 #pragma once
+#include <utility>
+
 #include "wheelchair_vs/control/assistance_controller.hpp"
 #include "wheelchair_vs/control/control_params.hpp"
 
@@ -25,6 +27,10 @@ namespace wvs {
 
 constexpr double width_deviation_max = 0.5;  // relative to the configured W_cor
 constexpr double min_free_travel_m = 0.02;   // F the intervals keep at least, in [m]
+
+// [lo, hi] the measured width is clamped to, in [m]: lo = max((1 - width_deviation_max) corridor_width,
+// margin_l + margin_r + min_free_travel_m), hi = max(lo, (1 + width_deviation_max) corridor_width).
+std::pair<double, double> law_corridor_width_bounds(const ControlParams& p);
 
 // The W_cor for the law: `measured_m` (finite, > 0) bounded as above when p.measured_width is on, else (or
 // NaN: nothing measured) p.corridor_width, in [m].
